@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.20)
+project(mfgp VERSION 0.1.0 LANGUAGES CXX)
+
+option(MFGP_BUILD_TESTS "Build the test suite" ON)
+option(MFGP_WERROR "Treat warnings in the project's own targets as errors" OFF)
+set(MFGP_SANITIZE "" CACHE STRING "Sanitizers for the project's targets, e.g. address;undefined")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.0 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(spdlog REQUIRED)
+
+# Where the CMU clips live when neither --data nor $MFGP_DATA is given: ../shared/cmu beside the
+# checkout (the layout of the development and CI machines).
+get_filename_component(MFGP_DEFAULT_DATA_ROOT "${CMAKE_SOURCE_DIR}/../shared/cmu" ABSOLUTE)
+
+# Warnings and sanitizers for the project's own targets only.
+function(mfgp_target_settings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                            -Wno-sign-conversion)
+  if(MFGP_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(MFGP_SANITIZE)
+    string(REPLACE ";" "," _san "${MFGP_SANITIZE}")
+    target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer
+                                              -fno-sanitize-recover=all)
+    target_link_options(${target} PRIVATE -fsanitize=${_san})
+  endif()
+endfunction()
+
+add_subdirectory(src)
+add_subdirectory(apps)
+add_subdirectory(bench)
+
+if(MFGP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,10 @@
+add_library(mfgp_cli STATIC cli_common.cc)
+target_link_libraries(mfgp_cli PUBLIC mfgp::core CLI11::CLI11 spdlog::spdlog)
+target_compile_definitions(mfgp_cli PRIVATE MFGP_VERSION="${PROJECT_VERSION}")
+mfgp_target_settings(mfgp_cli)
+
+foreach(app train predict synth)
+  add_executable(mfgp-${app} mfgp_${app}.cc)
+  target_link_libraries(mfgp-${app} PRIVATE mfgp_cli)
+  mfgp_target_settings(mfgp-${app})
+endforeach()

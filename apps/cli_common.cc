@@ -1,0 +1,81 @@
+#include "cli_common.h"
+
+#include <cstdlib>
+#include <iostream>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "core/error.h"
+#include "io/data_root.h"
+
+namespace mfgp::apps {
+
+void AddCommonOptions(CLI::App* app, CommonOptions* options) {
+  app->add_option("--log-level", options->log_level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  app->set_version_flag("--version", std::string("mfgp ") + MFGP_VERSION);
+}
+
+void AddDataOption(CLI::App* app, std::string* data) {
+  app->add_option("--data", *data,
+                  "CMU data folder (SS/SS.asf, SS/SS_TT.amc); default $MFGP_DATA, else "
+                  "../shared/cmu beside the checkout");
+}
+
+std::string DataRootFrom(const std::string& data_option) {
+  const io::DataRoot root = io::ResolveDataRoot(data_option, std::getenv("MFGP_DATA"));
+  spdlog::debug("data root {} (from {})", root.path, root.origin);
+  return root.path;
+}
+
+namespace {
+int ExitCodeFor(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::kUsage: return kExitUsage;
+    case ErrorKind::kParse:
+    case ErrorKind::kConfig:
+    case ErrorKind::kModel: return kExitBadInput;
+    case ErrorKind::kNumeric: return kExitNumeric;
+    case ErrorKind::kIo: return kExitIo;
+  }
+  return kExitBadInput;
+}
+}  // namespace
+
+int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options,
+            const std::function<int()>& body) {
+  const std::string program = app->get_name();
+  auto logger = spdlog::stderr_color_mt(program);
+  logger->set_pattern("%n: %^%l%$: %v");
+  spdlog::set_default_logger(logger);
+  try {
+    app->parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app->exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app->exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app->exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << program << ": usage error: " << e.what() << "\n"
+              << "Run '" << program << " --help' for the options.\n";
+    return kExitUsage;
+  }
+  spdlog::set_level(spdlog::level::from_str(options.log_level));
+  try {
+    return body();
+  } catch (const Error& e) {
+    std::cerr << program << ": " << ErrorKindName(e.kind()) << ": " << e.what() << "\n";
+    return ExitCodeFor(e.kind());
+  } catch (const std::bad_alloc&) {
+    std::cerr << program << ": out of memory\n";
+    return kExitNumeric;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": internal error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+}  // namespace mfgp::apps

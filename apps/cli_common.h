@@ -1,0 +1,38 @@
+// What the three apps share: the error-to-exit-code contract, logging set-up, common options.
+//
+// Exit codes (README, "Exit codes"):
+//   0 success; 1 usage error (bad or missing command-line arguments); 2 bad input (malformed or
+//   inconsistent file, missing data); 3 numerical failure; 4 i/o failure (cannot write output).
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace mfgp::apps {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitUsage = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitNumeric = 3;
+inline constexpr int kExitIo = 4;
+
+struct CommonOptions {
+  std::string log_level = "info";
+};
+
+// Adds --log-level and --version to `app`.
+void AddCommonOptions(CLI::App* app, CommonOptions* options);
+
+// Parses the command line and runs `body`; turns every mfgp::Error and CLI11 error into one line
+// on stderr ("program: kind: context: message") and its exit code.
+int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options,
+            const std::function<int()>& body);
+
+// --data DIR option (the data root, see io/data_root.h).
+void AddDataOption(CLI::App* app, std::string* data);
+// Resolves the data root from --data, $MFGP_DATA and the default; logs which one is used.
+std::string DataRootFrom(const std::string& data_option);
+
+}  // namespace mfgp::apps

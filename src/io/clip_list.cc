@@ -1,0 +1,162 @@
+#include "io/clip_list.h"
+
+#include <filesystem>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "mocap/amc.h"
+
+namespace mfgp::io {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string ClipSpec::DisplayName() const {
+  return stands_in_for.empty() ? name : stands_in_for + " (" + name + ")";
+}
+
+std::string ClipSpec::Label(const std::string& key) const {
+  const auto it = labels.find(key);
+  return it == labels.end() ? "" : it->second;
+}
+
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const std::string& path, const std::string& message) const {
+    throw Error(ErrorKind::kConfig, file_ + ": " + path, message);
+  }
+
+  void Keys(const json& object, const std::string& path, const std::set<std::string>& allowed,
+            const std::set<std::string>& required) const {
+    if (!object.is_object()) Fail(path, "expected a JSON object");
+    for (const auto& [key, value] : object.items()) {
+      if (!allowed.count(key)) Fail(Join(path, key), "unknown key");
+    }
+    for (const std::string& key : required) {
+      if (!object.contains(key)) Fail(Join(path, key), "missing key");
+    }
+  }
+
+  std::string String(const json& object, const std::string& path, const std::string& key) const {
+    const json& v = object.at(key);
+    if (!v.is_string()) Fail(Join(path, key), "expected a string");
+    const std::string s = v.get<std::string>();
+    if (s.empty()) Fail(Join(path, key), "must not be empty");
+    return s;
+  }
+
+  int Int(const json& object, const std::string& path, const std::string& key) const {
+    const json& v = object.at(key);
+    if (!v.is_number_integer()) Fail(Join(path, key), "expected an integer");
+    const auto i = v.get<long long>();
+    if (i < -2147483647LL || i > 2147483647LL) Fail(Join(path, key), "integer out of range");
+    return static_cast<int>(i);
+  }
+
+  static std::string Join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+ClipList ParseClipList(const std::string& text, const std::string& file_name) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw Error(ErrorKind::kParse, file_name, std::string("invalid JSON: ") + e.what());
+  }
+  Reader r(file_name);
+  r.Keys(doc, "", {"downsample", "description", "clips"}, {"downsample", "clips"});
+  ClipList list;
+  list.file = file_name;
+  list.downsample = r.Int(doc, "", "downsample");
+  if (list.downsample < 1) r.Fail("downsample", "must be >= 1");
+  if (doc.contains("description")) list.description = r.String(doc, "", "description");
+  const json& clips = doc.at("clips");
+  if (!clips.is_array()) r.Fail("clips", "expected an array of clips");
+  if (clips.empty()) r.Fail("clips", "the list holds no clips");
+  for (std::size_t i = 0; i < clips.size(); ++i) {
+    const std::string path = "clips[" + std::to_string(i) + "]";
+    const json& c = clips[i];
+    r.Keys(c, path,
+           {"amc", "asf", "subject", "gait", "labels", "first", "last", "name", "stands_in_for"},
+           {"amc", "asf"});
+    ClipSpec spec;
+    spec.json_path = path;
+    spec.amc = r.String(c, path, "amc");
+    spec.asf = r.String(c, path, "asf");
+    spec.name = c.contains("name") ? r.String(c, path, "name") : fs::path(spec.amc).stem().string();
+    if (c.contains("stands_in_for")) spec.stands_in_for = r.String(c, path, "stands_in_for");
+    for (const char* key : {"subject", "gait"}) {
+      if (c.contains(key)) spec.labels[key] = r.String(c, path, key);
+    }
+    if (c.contains("labels")) {
+      const json& labels = c.at("labels");
+      if (!labels.is_object()) r.Fail(path + ".labels", "expected an object of string labels");
+      for (const auto& [key, value] : labels.items()) {
+        if (spec.labels.count(key)) r.Fail(path + ".labels." + key, "label given twice");
+        spec.labels[key] = r.String(labels, path + ".labels", key);
+      }
+    }
+    if (c.contains("first")) spec.first = r.Int(c, path, "first");
+    if (c.contains("last")) spec.last = r.Int(c, path, "last");
+    if (spec.first < 0) r.Fail(path + ".first", "must be >= 0");
+    if (spec.last < -1) r.Fail(path + ".last", "must be >= 0, or -1 for the end of the clip");
+    if (spec.last >= 0 && spec.last < spec.first) r.Fail(path + ".last", "is before `first`");
+    list.clips.push_back(std::move(spec));
+  }
+  return list;
+}
+
+ClipList LoadClipList(const std::string& path) { return ParseClipList(ReadFile(path), path); }
+
+LoadedClips LoadClips(const ClipList& list, const std::string& data_root, MissingClips policy) {
+  LoadedClips out;
+  std::map<std::string, std::shared_ptr<const mocap::Skeleton>> skeletons;
+  for (const ClipSpec& spec : list.clips) {
+    const std::string asf = (fs::path(data_root) / spec.asf).string();
+    const std::string amc = (fs::path(data_root) / spec.amc).string();
+    std::error_code ec;
+    const bool have_asf = fs::is_regular_file(asf, ec);
+    const bool have_amc = fs::is_regular_file(amc, ec);
+    if (!have_asf || !have_amc) {
+      if (policy == MissingClips::kSkip) {
+        out.missing.push_back(spec);
+        continue;
+      }
+      throw Error(ErrorKind::kConfig, list.file + ": " + spec.json_path,
+                  "clip " + spec.DisplayName() + ": file not found: " + (have_asf ? amc : asf));
+    }
+    auto& skeleton = skeletons[asf];
+    if (!skeleton) skeleton = std::make_shared<const mocap::Skeleton>(mocap::LoadSkeleton(asf));
+    LoadedClip clip;
+    clip.spec = spec;
+    clip.asf_path = asf;
+    clip.amc_path = amc;
+    clip.skeleton = skeleton;
+    try {
+      clip.motion = mocap::FrameRange(
+          mocap::Downsample(mocap::LoadMotion(amc, *skeleton), list.downsample), spec.first,
+          spec.last);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::kConfig) throw;
+      throw Error(ErrorKind::kConfig, list.file + ": " + spec.json_path, e.what());
+    }
+    out.clips.push_back(std::move(clip));
+  }
+  return out;
+}
+
+}  // namespace mfgp::io

@@ -1,0 +1,39 @@
+// Forward kinematics of an ASF skeleton (FORMATS.md, Rotations):
+//   M = rotation of the bone's DOFs, first-listed acting first (dof rx ry rz: Rz Ry Rx);
+//   L(b) = C M C^T;  R(b) = R(parent) L(b);  end(b) = start(b) + R(b) direction length;
+//   start(b) = end(parent); root: R = C M C^T, position = position + (TX, TY, TZ).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mocap/motion.h"
+#include "mocap/skeleton.h"
+
+namespace mfgp::mocap {
+
+struct Pose {
+  std::vector<Eigen::Matrix3d> rotation;  // world rotation R(b) per bone
+  std::vector<Eigen::Vector3d> start;     // bone start (BVH joint position)
+  std::vector<Eigen::Vector3d> end;       // bone end
+};
+
+// M of a bone from one frame's channel values (rotation DOFs only; translations ignored).
+Eigen::Matrix3d DofRotation(const Bone& bone, const double* frame);
+// Root translation (TX, TY, TZ) of a frame, in file units (zero for channels the root lacks).
+Eigen::Vector3d RootTranslation(const Bone& root, const double* frame);
+
+// Positions scaled by `unit_scale` (skeleton.metres_per_unit() for metres, 1 for file units).
+void ForwardKinematics(const Skeleton& skeleton, const double* frame, double unit_scale,
+                       Pose* pose);
+
+// Bone start and end positions of every frame in metres: rows = frames, columns = 3 per bone
+// (x, y, z), bones in skeleton order.
+struct JointTrajectories {
+  Eigen::MatrixXd start;
+  Eigen::MatrixXd end;
+};
+JointTrajectories ComputeJointTrajectories(const Skeleton& skeleton, const Motion& motion);
+
+}  // namespace mfgp::mocap
