@@ -1,1 +1,34 @@
-# placeholder, filled below
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+set(MFGP_TEST_TMP_DIR "${CMAKE_BINARY_DIR}/test-tmp")
+file(MAKE_DIRECTORY "${MFGP_TEST_TMP_DIR}")
+
+add_library(mfgp_catch_main STATIC support/catch_main.cc)
+target_link_libraries(mfgp_catch_main PUBLIC Catch2::Catch2)
+
+function(mfgp_unit_test name module)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE mfgp::core mfgp_catch_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    MFGP_FIXTURES_DIR="${CMAKE_SOURCE_DIR}/data-fixtures"
+    MFGP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    MFGP_TEST_TMP_DIR="${MFGP_TEST_TMP_DIR}")
+  mfgp_target_settings(${name})
+  # One label per module (Catch2 2.13 cannot pass a label list through catch_discover_tests).
+  catch_discover_tests(${name} TEST_PREFIX "${module}/" PROPERTIES LABELS "${module}")
+endfunction()
+
+mfgp_unit_test(test_mocap mocap
+  mocap/test_rotation.cc
+  mocap/test_asf_amc.cc
+  mocap/test_kinematics.cc
+  mocap/test_features.cc
+  mocap/test_bvh.cc)
+mfgp_unit_test(test_io io
+  io/test_clip_list.cc
+  io/test_atomic_file.cc)
+
+add_subdirectory(cli)
+add_subdirectory(readers)

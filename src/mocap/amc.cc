@@ -149,7 +149,7 @@ std::string FormatAmc(const Skeleton& skeleton, const Motion& motion) {
       for (std::size_t k = 0; k < bone.dofs.size(); ++k) {
         double v = motion.values(f, bone.first_channel + static_cast<int>(k));
         if (IsRotation(bone.dofs[k])) v = RadToDeg(v);
-        std::snprintf(buf, sizeof buf, " %.6f", v);
+        std::snprintf(buf, sizeof buf, " %.10g", v);
         out += buf;
       }
       out += '\n';
