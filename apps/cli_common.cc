@@ -16,6 +16,7 @@ void AddCommonOptions(CLI::App* app, CommonOptions* options) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
   app->set_version_flag("--version", std::string("mfgp ") + MFGP_VERSION);
+  app->fallthrough();  // --log-level may also follow a subcommand
 }
 
 void AddDataOption(CLI::App* app, std::string* data) {

@@ -1,1 +1,74 @@
+# Process-level contract tests: exit codes, one-line error messages naming file and line (or JSON
+# path), no partial output, options that change the output. Label "cli".
+set(RUN ${CMAKE_CURRENT_SOURCE_DIR}/run_case.sh ${CMAKE_BINARY_DIR}/test-tmp/cli)
+set(FIX ${CMAKE_SOURCE_DIR}/data-fixtures)
+set(SYNTH $<TARGET_FILE:mfgp-synth>)
+set(TRAIN $<TARGET_FILE:mfgp-train>)
+set(PREDICT $<TARGET_FILE:mfgp-predict>)
 
+function(mfgp_cli_test name rc regex absent)
+  add_test(NAME cli/${name} COMMAND bash ${RUN} ${name} ${rc} ${regex} ${absent} -- ${ARGN})
+  set_tests_properties(cli/${name} PROPERTIES LABELS "cli")
+endfunction()
+
+# Each malformed skeleton: exit 2, one line naming file:line, no BVH written.
+foreach(case IN ITEMS "empty.asf:1" "truncated.asf:33" "binary.asf:1" "duplicate_bone.asf:37"
+                      "hierarchy_cycle.asf:48" "unknown_parent.asf:48" "missing_section.asf:43"
+                      "unknown_dof.asf:30" "nonnumeric.asf:39")
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 file)
+  list(GET parts 1 line)
+  mfgp_cli_test(bad-${file} 2 "mfgp-synth: parse error: .*bad/${file}:${line}" out.bvh
+                ${SYNTH} convert --asf ${FIX}/bad/${file} --amc ${FIX}/tiny.amc -o @TMP@/out.bvh)
+endforeach()
+# Each malformed motion.
+foreach(case IN ITEMS "empty.amc:1" "truncated.amc:14" "binary.amc:1" "unknown_bone.amc:10"
+                      "wrong_count.amc:6" "nonnumeric.amc:14" "nan.amc:7" "inf.amc:13"
+                      "missing_bone.amc:11" "duplicate_bone.amc:11")
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 file)
+  list(GET parts 1 line)
+  mfgp_cli_test(bad-${file} 2 "mfgp-synth: parse error: .*bad/${file}:${line}" out.bvh
+                ${SYNTH} convert --asf ${FIX}/tiny.asf --amc ${FIX}/bad/${file} -o @TMP@/out.bvh)
+endforeach()
+# A failed conversion never replaces a good file.
+mfgp_cli_test(bad-input-keeps-good-file 2 "truncated.amc:14" keep:out.bvh
+              ${SYNTH} convert --asf ${FIX}/tiny.asf --amc ${FIX}/bad/truncated.amc -o @TMP@/out.bvh)
+
+# Clip lists.
+mfgp_cli_test(cliplist-missing-key 2 "config error: .*cliplist_missing_key.json: clips\\[0\\]\\.asf: missing key" out.csv
+              ${SYNTH} features --clips ${FIX}/bad/cliplist_missing_key.json --data ${FIX} -o @TMP@/out.csv)
+mfgp_cli_test(cliplist-unknown-key 2 "clips\\[0\\]\\.gaitt: unknown key" out.csv
+              ${SYNTH} features --clips ${FIX}/bad/cliplist_unknown_key.json --data ${FIX} -o @TMP@/out.csv)
+mfgp_cli_test(cliplist-bad-json 2 "parse error: .*cliplist_bad_json.json: invalid JSON" out.csv
+              ${SYNTH} features --clips ${FIX}/bad/cliplist_bad_json.json --data ${FIX} -o @TMP@/out.csv)
+mfgp_cli_test(cliplist-bad-type 2 "downsample: expected an integer" out.csv
+              ${SYNTH} features --clips ${FIX}/bad/cliplist_bad_type.json --data ${FIX} -o @TMP@/out.csv)
+mfgp_cli_test(cliplist-missing-file-train 2 "clips\\[1\\]: clip no_such_clip: file not found: .*no_such_clip.amc" -
+              ${TRAIN} --clips ${FIX}/bad/cliplist_missing_file.json --data ${FIX})
+mfgp_cli_test(features-skips-missing-clip 0 "clip 07_12 .* skipped" -
+              ${SYNTH} features --clips ${CMAKE_SOURCE_DIR}/configs/paper-test.json -o @TMP@/out.csv)
+mfgp_cli_test(features-of-tiny-skeleton 2 "model error: .*lowerback" out.csv
+              ${SYNTH} features --clips ${CMAKE_CURRENT_SOURCE_DIR}/tiny-list.json --data ${FIX} -o @TMP@/out.csv)
+
+# Data folder, usage, i/o.
+mfgp_cli_test(no-data-folder 2 "CMU data folder not found .*--data .*MFGP_DATA.*mocap.cs.cmu.edu" -
+              ${TRAIN} --clips ${CMAKE_SOURCE_DIR}/configs/paper-train.json --data /nonexistent/cmu)
+mfgp_cli_test(usage-no-subcommand 1 "usage error" - ${SYNTH})
+mfgp_cli_test(usage-missing-option 1 "usage error: .*--amc" out.bvh ${SYNTH} convert --asf ${FIX}/tiny.asf -o @TMP@/out.bvh)
+mfgp_cli_test(usage-bad-order 1 "usage error: .*rotation-order" out.bvh
+              ${SYNTH} convert --asf ${FIX}/tiny.asf --amc ${FIX}/tiny.amc --rotation-order ABC -o @TMP@/out.bvh)
+mfgp_cli_test(predict-not-yet 1 "no prediction commands yet" - ${PREDICT})
+mfgp_cli_test(unwritable-output 4 "i/o error: .*/no/such/dir/out.bvh" -
+              ${SYNTH} convert --asf ${FIX}/tiny.asf --amc ${FIX}/tiny.amc -o @TMP@/no/such/dir/out.bvh)
+mfgp_cli_test(help-describes-convert 0 "--via-features" - ${SYNTH} convert --help)
+mfgp_cli_test(version 0 "mfgp [0-9]+\\.[0-9]+" - ${TRAIN} --version)
+
+# Output contracts: the tiny fixture's BVH equals the golden file; options change the output.
+add_test(NAME cli/convert-golden COMMAND bash -c
+  "${SYNTH} convert --asf ${FIX}/tiny.asf --amc ${FIX}/tiny.amc -o $0/golden.bvh --log-level warn && cmp $0/golden.bvh ${FIX}/golden/tiny.bvh && \
+   ${SYNTH} convert --asf ${FIX}/tiny.asf --amc ${FIX}/tiny.amc -o $0/xyz.bvh --rotation-order XYZ --log-level warn && ! cmp -s $0/xyz.bvh $0/golden.bvh && grep -q 'Xrotation Yrotation Zrotation' $0/xyz.bvh && \
+   ${SYNTH} convert --asf ${FIX}/tiny.asf --amc ${FIX}/tiny.amc -o $0/tiny.amc --log-level warn && grep -q ':DEGREES' $0/tiny.amc && \
+   ${SYNTH} convert --asf ${FIX}/tiny.asf --amc ${FIX}/tiny.amc -o $0/ds.bvh --downsample 2 --log-level warn && grep -q 'Frames: 2' $0/ds.bvh"
+  ${CMAKE_BINARY_DIR}/test-tmp)
+set_tests_properties(cli/convert-golden PROPERTIES LABELS "cli")
