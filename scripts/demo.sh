@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The main job: installs what is missing, builds mfgp, and runs the paper's pipeline as far as this
+# release goes: checks the training clips of [WFH07], converts the training and test clips to the
+# 89-D features (CSV) and to BVH (directly and through the features), and lists the files.
+#   scripts/demo.sh [--data DIR] [--out DIR]      (default out/demo)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+data_args=()
+out=out/demo
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --data) data_args=(--data "$2"); shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    *) echo "usage: scripts/demo.sh [--data DIR] [--out DIR]" >&2; exit 1 ;;
+  esac
+done
+start=$(date +%s)
+scripts/setup.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target mfgp-train mfgp-synth >/dev/null
+bin=build/apps
+mkdir -p "$out/bvh"
+
+echo "## Training set ([WFH07] footnote 3)"
+"$bin/mfgp-train" --clips configs/paper-train.json "${data_args[@]}"
+echo
+echo "## 89-D features"
+"$bin/mfgp-synth" features --clips configs/paper-train.json -o "$out/paper-train-features.csv" "${data_args[@]}"
+"$bin/mfgp-synth" features --clips configs/paper-test.json -o "$out/paper-test-features.csv" "${data_args[@]}"
+echo
+echo "## BVH (30 Hz; directly and through the 89-D features)"
+for list in configs/paper-train.json configs/paper-test.json; do
+  # amc and asf of every listed clip, one pair a line
+  sed -n 's/.*"amc": "\([^"]*\)", "asf": "\([^"]*\)".*/\1 \2/p' "$list" | while read -r amc asf; do
+    clip=$(basename "$amc" .amc)
+    if "$bin/mfgp-synth" convert --asf "$asf" --amc "$amc" --downsample 4 -o "$out/bvh/$clip.bvh" \
+         "${data_args[@]}" --log-level warn 2>"$out/.err"; then
+      "$bin/mfgp-synth" convert --asf "$asf" --amc "$amc" --downsample 4 --via-features \
+        -o "$out/bvh/$clip-via-features.bvh" "${data_args[@]}" --log-level warn
+    else
+      echo "note: $clip skipped: $(cat "$out/.err")"
+    fi
+  done
+done
+rm -f "$out/.err"
+echo
+echo "## Files"
+find "$out" -type f | sort | while read -r f; do printf '%8s  %s\n' "$(du -h "$f" | cut -f1)" "$f"; done
+echo
+echo "Done in $(( $(date +%s) - start )) s. Next: model training (mfgp-train) and the paper's"
+echo "prediction tables (mfgp-predict) come with the multifactor GP model."

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The test command: installs what is missing, builds mfgp with warnings as errors, runs every test
+# (unit, CLI contracts, independent BVH readers), then builds the project again with
+# AddressSanitizer + UndefinedBehaviorSanitizer and runs the tests once more.
+#   scripts/test.sh            # from the checkout; CMU data from $MFGP_DATA or ../shared/cmu
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc 2>/dev/null || echo 2)
+scripts/setup.sh --with-node build
+
+echo "== Release build (warnings are errors)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMFGP_WERROR=ON >/dev/null
+cmake --build build -j"$jobs"
+echo "== Tests"
+(cd build && ctest --output-on-failure -j"$jobs")
+
+echo "== Sanitizer build (address, undefined)"
+mkdir -p build-asan
+ln -sfn ../build/node build-asan/node
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMFGP_WERROR=ON \
+  -DMFGP_SANITIZE="address;undefined" >/dev/null
+cmake --build build-asan -j"$jobs"
+echo "== Tests under the sanitizers"
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --output-on-failure -j"$jobs")
