@@ -26,6 +26,10 @@ mfgp_unit_test(test_mocap mocap
   mocap/test_kinematics.cc
   mocap/test_features.cc
   mocap/test_bvh.cc)
+mfgp_unit_test(test_model model
+  model/test_kernels.cc
+  model/test_terms.cc
+  model/test_objective.cc)
 mfgp_unit_test(test_io io
   io/test_clip_list.cc
   io/test_atomic_file.cc)

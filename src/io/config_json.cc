@@ -1,0 +1,217 @@
+#include "io/config_json.h"
+
+#include "core/atomic_file.h"
+#include "io/json_reader.h"
+
+namespace mfgp::io {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+namespace {
+
+model::FactorConfig FactorFromJson(const JsonReader& r, const json& j, const std::string& path) {
+  r.Keys(j, path, {"name", "tie", "kernel", "dim", "gamma", "learn_gamma"}, {"name", "tie", "kernel", "dim"});
+  model::FactorConfig f;
+  f.name = r.String(j, path, "name");
+  f.tie = r.String(j, path, "tie");
+  const std::string kernel = r.String(j, path, "kernel");
+  if (!model::ParseKernel(kernel, &f.kernel)) r.Fail(JsonReader::Join(path, "kernel"), "expected \"linear\" or \"rbf\"");
+  const long long dim = r.Int(j, path, "dim");
+  if (dim < 1 || dim > 100) r.Fail(JsonReader::Join(path, "dim"), "must be 1..100, got " + std::to_string(dim));
+  f.dim = static_cast<int>(dim);
+  if (j.contains("gamma")) f.gamma = r.Number(j, path, "gamma");
+  if (j.contains("learn_gamma")) f.learn_gamma = r.Bool(j, path, "learn_gamma");
+  if (f.kernel == model::KernelType::kLinear && (j.contains("gamma") || j.contains("learn_gamma"))) {
+    r.Fail(JsonReader::Join(path, "gamma"), "a linear kernel has no gamma");
+  }
+  return f;
+}
+
+}  // namespace
+
+model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
+  const JsonReader r(file, ErrorKind::kConfig);
+  r.Keys(j, "", {"name", "description", "factors", "dynamics", "noise", "std_floor", "init", "train"},
+         {"name", "factors"});
+  model::ModelConfig c;
+  c.name = r.String(j, "", "name");
+  if (j.contains("description")) c.description = r.String(j, "", "description", true);
+  const json& factors = r.Array(j, "", "factors");
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    c.factors.push_back(FactorFromJson(r, factors[i], JsonReader::Index("factors", i)));
+  }
+  if (j.contains("dynamics")) {
+    const json& d = j.at("dynamics");
+    r.Keys(d, "dynamics", {"type", "weight", "alpha", "learn_alpha", "alpha_prior"}, {"type"});
+    const std::string type = r.String(d, "dynamics", "type");
+    if (type == "none") {
+      c.dynamics.type = model::DynamicsType::kNone;
+    } else if (type == "gpdm") {
+      c.dynamics.type = model::DynamicsType::kGpdm;
+    } else if (type == "cdm") {
+      c.dynamics.type = model::DynamicsType::kCdm;
+    } else {
+      r.Fail("dynamics.type", "expected \"none\", \"gpdm\" or \"cdm\"");
+    }
+    if (d.contains("weight")) {
+      if (d.at("weight").is_string()) {
+        if (d.at("weight").get<std::string>() != "D/d") r.Fail("dynamics.weight", "expected a number or \"D/d\"");
+        c.dynamics.weight_d_over_q = true;
+      } else {
+        c.dynamics.weight = r.Number(d, "dynamics", "weight");
+      }
+    }
+    if (d.contains("alpha")) {
+      const json& a = r.Array(d, "dynamics", "alpha", 4);
+      for (std::size_t k = 0; k < 4; ++k) {
+        if (!a[k].is_number()) r.Fail(JsonReader::Index("dynamics.alpha", k), "expected a number");
+        c.dynamics.alpha[k] = a[k].get<double>();
+      }
+    }
+    if (d.contains("learn_alpha")) c.dynamics.learn_alpha = r.Bool(d, "dynamics", "learn_alpha");
+    if (d.contains("alpha_prior")) {
+      const std::string p = r.String(d, "dynamics", "alpha_prior");
+      if (p != "inverse" && p != "uniform") r.Fail("dynamics.alpha_prior", "expected \"inverse\" or \"uniform\"");
+      c.dynamics.alpha_inverse_prior = p == "inverse";
+    }
+  }
+  if (j.contains("noise")) {
+    const json& n = j.at("noise");
+    r.Keys(n, "noise", {"beta", "learn"}, {});
+    if (n.contains("beta")) c.beta = r.Number(n, "noise", "beta");
+    if (n.contains("learn")) c.learn_beta = r.Bool(n, "noise", "learn");
+  }
+  if (j.contains("std_floor")) c.std_floor = r.Number(j, "", "std_floor");
+  if (j.contains("init")) {
+    const json& in = j.at("init");
+    r.Keys(in, "init", {"content", "style", "noise"}, {});
+    if (in.contains("content")) c.init.content = r.String(in, "init", "content");
+    if (in.contains("style")) c.init.style = r.String(in, "init", "style");
+    if (in.contains("noise")) c.init.noise = r.Number(in, "init", "noise");
+  }
+  ValidateConfig(c, file);
+  return c;
+}
+
+void ValidateConfig(const model::ModelConfig& c, const std::string& file) {
+  const JsonReader r(file, ErrorKind::kConfig);
+  if (c.factors.empty()) r.Fail("factors", "a model needs at least one factor");
+  int content = -1;
+  for (std::size_t i = 0; i < c.factors.size(); ++i) {
+    const model::FactorConfig& f = c.factors[i];
+    const std::string path = JsonReader::Index("factors", i);
+    for (std::size_t k = 0; k < i; ++k) {
+      if (c.factors[k].name == f.name) r.Fail(path + ".name", "factor name '" + f.name + "' used twice");
+    }
+    if (f.dim < 1) r.Fail(path + ".dim", "must be >= 1");
+    if (!(f.gamma > 0)) r.Fail(path + ".gamma", "must be positive");
+    if (f.tie == model::kTieFrame) {
+      if (content >= 0) r.Fail(path + ".tie", "only one factor may be tied to \"frame\" (the content)");
+      content = static_cast<int>(i);
+    }
+  }
+  if (content < 0) r.Fail("factors", "one factor must be tied to \"frame\" (the content)");
+  const model::FactorConfig& cf = c.factors[static_cast<std::size_t>(content)];
+  const std::string cpath = JsonReader::Index("factors", static_cast<std::size_t>(content));
+  if (c.dynamics.type == model::DynamicsType::kCdm) {
+    if (cf.kernel != model::KernelType::kRbf) r.Fail(cpath + ".kernel", "CDM content needs an rbf kernel");
+    if (cf.dim != 2) r.Fail(cpath + ".dim", "CDM content lies on a circle: dim must be 2");
+  }
+  if (!(c.dynamics.weight > 0)) r.Fail("dynamics.weight", "must be positive");
+  for (int k = 0; k < 4; ++k) {
+    if (!(c.dynamics.alpha[k] > 0)) r.Fail("dynamics.alpha[" + std::to_string(k) + "]", "must be positive");
+  }
+  if (!(c.beta > 0)) r.Fail("noise.beta", "must be positive");
+  if (!(c.std_floor >= 0 && c.std_floor < 1)) r.Fail("std_floor", "must be in [0, 1)");
+  if (c.init.content != "pca" && c.init.content != "pca_clip_centred") {
+    r.Fail("init.content", "expected \"pca\" or \"pca_clip_centred\"");
+  }
+  if (c.init.style != "orthogonal" && c.init.style != "svd") r.Fail("init.style", "expected \"orthogonal\" or \"svd\"");
+  if (!(c.init.noise >= 0)) r.Fail("init.noise", "must be >= 0");
+}
+
+ConfigFile ParseConfig(const std::string& text, const std::string& file) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw Error(ErrorKind::kParse, file, std::string("invalid JSON: ") + e.what());
+  }
+  ConfigFile out;
+  out.model = ModelConfigFromJson(j, file);
+  if (j.contains("train")) {
+    const JsonReader r(file, ErrorKind::kConfig);
+    const json& t = j.at("train");
+    r.Keys(t, "train", {"max_iterations", "restarts", "seed", "function_tolerance", "gradient_tolerance",
+                        "parameter_tolerance", "progress_every"}, {});
+    auto positive_int = [&](const char* key, int* out_value) {
+      if (!t.contains(key)) return;
+      const long long v = r.Int(t, "train", key);
+      if (v < 1 || v > 100000000) r.Fail(std::string("train.") + key, "must be a positive integer");
+      *out_value = static_cast<int>(v);
+    };
+    positive_int("max_iterations", &out.train.max_iterations);
+    positive_int("restarts", &out.train.restarts);
+    positive_int("progress_every", &out.train.progress_every);
+    if (t.contains("seed")) {
+      const long long s = r.Int(t, "train", "seed");
+      if (s < 0 || s > 4294967295LL) r.Fail("train.seed", "must be in 0..2^32-1");
+      out.train.seed = static_cast<unsigned>(s);
+    }
+    if (t.contains("function_tolerance")) out.train.function_tolerance = r.Number(t, "train", "function_tolerance");
+    if (t.contains("gradient_tolerance")) out.train.gradient_tolerance = r.Number(t, "train", "gradient_tolerance");
+    if (t.contains("parameter_tolerance")) out.train.parameter_tolerance = r.Number(t, "train", "parameter_tolerance");
+  }
+  return out;
+}
+
+ConfigFile LoadConfig(const std::string& path) { return ParseConfig(ReadFile(path), path); }
+
+ordered_json ModelConfigToJson(const model::ModelConfig& c) {
+  ordered_json j;
+  j["name"] = c.name;
+  j["description"] = c.description;
+  j["factors"] = ordered_json::array();
+  for (const model::FactorConfig& f : c.factors) {
+    ordered_json fj;
+    fj["name"] = f.name;
+    fj["tie"] = f.tie;
+    fj["kernel"] = model::KernelName(f.kernel);
+    fj["dim"] = f.dim;
+    if (f.kernel == model::KernelType::kRbf) {
+      fj["gamma"] = f.gamma;
+      fj["learn_gamma"] = f.learn_gamma;
+    }
+    j["factors"].push_back(fj);
+  }
+  ordered_json d;
+  d["type"] = model::DynamicsName(c.dynamics.type);
+  if (c.dynamics.weight_d_over_q) {
+    d["weight"] = "D/d";
+  } else {
+    d["weight"] = c.dynamics.weight;
+  }
+  d["alpha"] = {c.dynamics.alpha[0], c.dynamics.alpha[1], c.dynamics.alpha[2], c.dynamics.alpha[3]};
+  d["learn_alpha"] = c.dynamics.learn_alpha;
+  d["alpha_prior"] = c.dynamics.alpha_inverse_prior ? "inverse" : "uniform";
+  j["dynamics"] = d;
+  j["noise"] = {{"beta", c.beta}, {"learn", c.learn_beta}};
+  j["std_floor"] = c.std_floor;
+  j["init"] = {{"content", c.init.content}, {"style", c.init.style}, {"noise", c.init.noise}};
+  return j;
+}
+
+ordered_json TrainOptionsToJson(const model::TrainOptions& t) {
+  ordered_json j;
+  j["max_iterations"] = t.max_iterations;
+  j["restarts"] = t.restarts;
+  j["seed"] = t.seed;
+  j["function_tolerance"] = t.function_tolerance;
+  j["gradient_tolerance"] = t.gradient_tolerance;
+  j["parameter_tolerance"] = t.parameter_tolerance;
+  j["progress_every"] = t.progress_every;
+  return j;
+}
+
+}  // namespace mfgp::io

@@ -1,0 +1,86 @@
+// Strict JSON field access with messages naming the file and JSON path (shared by the clip list,
+// config and model readers).
+#pragma once
+
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+
+namespace mfgp::io {
+
+class JsonReader {
+ public:
+  JsonReader(std::string file, ErrorKind kind) : file_(std::move(file)), kind_(kind) {}
+
+  [[noreturn]] void Fail(const std::string& path, const std::string& message) const {
+    throw Error(kind_, file_.empty() ? path : file_ + ": " + path, message);
+  }
+  static std::string Join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  static std::string Index(const std::string& path, std::size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+  }
+
+  void Keys(const nlohmann::json& object, const std::string& path,
+            const std::set<std::string>& allowed, const std::set<std::string>& required) const {
+    if (!object.is_object()) Fail(path.empty() ? "(top level)" : path, "expected a JSON object");
+    for (const auto& item : object.items()) {
+      if (!allowed.count(item.key())) Fail(Join(path, item.key()), "unknown key");
+    }
+    for (const std::string& key : required) {
+      if (!object.contains(key)) Fail(Join(path, key), "missing key");
+    }
+  }
+
+  const nlohmann::json& At(const nlohmann::json& object, const std::string& path, const std::string& key) const {
+    if (!object.contains(key)) Fail(Join(path, key), "missing key");
+    return object.at(key);
+  }
+
+  std::string String(const nlohmann::json& object, const std::string& path, const std::string& key,
+                     bool allow_empty = false) const {
+    const nlohmann::json& v = At(object, path, key);
+    if (!v.is_string()) Fail(Join(path, key), "expected a string");
+    std::string s = v.get<std::string>();
+    if (s.empty() && !allow_empty) Fail(Join(path, key), "must not be empty");
+    return s;
+  }
+
+  long long Int(const nlohmann::json& object, const std::string& path, const std::string& key) const {
+    const nlohmann::json& v = At(object, path, key);
+    if (!v.is_number_integer()) Fail(Join(path, key), "expected an integer");
+    return v.get<long long>();
+  }
+
+  double Number(const nlohmann::json& object, const std::string& path, const std::string& key) const {
+    const nlohmann::json& v = At(object, path, key);
+    if (!v.is_number()) Fail(Join(path, key), "expected a number");
+    return v.get<double>();
+  }
+
+  bool Bool(const nlohmann::json& object, const std::string& path, const std::string& key) const {
+    const nlohmann::json& v = At(object, path, key);
+    if (!v.is_boolean()) Fail(Join(path, key), "expected true or false");
+    return v.get<bool>();
+  }
+
+  const nlohmann::json& Array(const nlohmann::json& object, const std::string& path, const std::string& key,
+                              std::size_t size = 0) const {
+    const nlohmann::json& v = At(object, path, key);
+    if (!v.is_array()) Fail(Join(path, key), "expected an array");
+    if (size > 0 && v.size() != size) {
+      Fail(Join(path, key), "expected " + std::to_string(size) + " elements, found " + std::to_string(v.size()));
+    }
+    return v;
+  }
+
+ private:
+  std::string file_;
+  ErrorKind kind_;
+};
+
+}  // namespace mfgp::io

@@ -1,0 +1,77 @@
+// The configuration of a multifactor GP model: which factors, which kernels, which dynamics, and
+// how learning starts and stops. Read from JSON by io/config_json.h; every field has a documented
+// default, and Validate() names the offending key.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "model/kernels.h"
+
+namespace mfgp::model {
+
+inline const char* const kTieFrame = "frame";
+
+struct FactorConfig {
+  std::string name;                // e.g. "subject", "gait", "content"
+  std::string tie = kTieFrame;     // a clip label (one vector per value) or "frame" (one per frame)
+  KernelType kernel = KernelType::kRbf;
+  int dim = 3;
+  double gamma = 1.0;       // RBF inverse width, initial (or fixed) value
+  bool learn_gamma = true;  // RBF only; prior p(gamma) ~ 1/gamma when learned [WFH07 sec. 3]
+};
+
+enum class DynamicsType { kNone, kGpdm, kCdm };
+const char* DynamicsName(DynamicsType type);
+
+struct DynamicsConfig {
+  DynamicsType type = DynamicsType::kNone;
+  // Weight of the dynamics log-likelihood: 1 for the GPDM; D/d for the B-GPDM [Urtasun et al.
+  // 2006a]. weight_d_over_q = true means "D / content dimension" (set by "weight": "D/d").
+  double weight = 1.0;
+  bool weight_d_over_q = false;
+  // GPDM dynamics kernel k(x, x') = a1 exp(-a2/2 |x - x'|^2) + a3 x^T x' + 1/a4 delta
+  // [Wang et al. 2006, eq. 11]; initial (or fixed) values.
+  double alpha[4] = {1.0, 1.0, 0.1, 100.0};
+  bool learn_alpha = false;
+  bool alpha_inverse_prior = true;  // p(alpha) ~ prod 1/alpha_i when learned [Wang et al. 2006]
+};
+
+struct InitConfig {
+  // Content of GPDM variants and plain GPLVMs: PCA of the normalised features ("pca") or of the
+  // features with each clip's mean removed ("pca_clip_centred"); scaled to unit variance.
+  std::string content = "pca";
+  // Style vectors: "orthogonal" (value v starts at the unit vector e_v, needs values <= dim) or
+  // "svd" (principal directions of the per-value mean features); then the gauge normalisation.
+  std::string style = "orthogonal";
+  double noise = 0.01;  // std of the seeded random perturbation added to every latent at start
+};
+
+struct ModelConfig {
+  std::string name;
+  std::string description;
+  std::vector<FactorConfig> factors;
+  DynamicsConfig dynamics;
+  double beta = 100.0;     // initial noise precision (normalised features)
+  bool learn_beta = true;  // prior p(beta) ~ 1/beta [WFH07 sec. 3]
+  // Feature standard deviations below std_floor * (median standard deviation) are raised to it
+  // before normalising, so nearly constant dimensions do not blow up.
+  double std_floor = 0.05;
+  InitConfig init;
+
+  // Index of the factor tied to "frame" (the content); -1 if none.
+  int ContentFactor() const;
+};
+
+struct TrainOptions {
+  int max_iterations = 5000;
+  int restarts = 1;  // runs from perturbed starts (seeds seed, seed + 1, ...); the best is kept
+  unsigned seed = 1;
+  int threads = 1;
+  double function_tolerance = 1e-9;
+  double gradient_tolerance = 1e-6;
+  double parameter_tolerance = 1e-10;
+  int progress_every = 50;  // iterations between progress reports
+};
+
+}  // namespace mfgp::model

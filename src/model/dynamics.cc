@@ -1,0 +1,82 @@
+#include "model/dynamics.h"
+
+#include <cmath>
+
+#include "model/kernels.h"
+
+namespace mfgp::model {
+
+namespace {
+constexpr double kLog2Pi = 1.8378770664093454836;
+}
+
+double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips,
+                          const double alpha[4], MatrixXd* dx, double d_log_alpha[4],
+                          JitterLog* jitter) {
+  const Eigen::Index q = x.cols();
+  Eigen::Index n_x = 0;
+  for (const ClipRows& c : clips) n_x += c.length - 1;
+  x_in_.resize(n_x, q);
+  x_out_.resize(n_x, q);
+  Eigen::Index r = 0;
+  double first_prior = 0.0;
+  for (const ClipRows& c : clips) {
+    x_in_.middleRows(r, c.length - 1) = x.middleRows(c.start, c.length - 1);
+    x_out_.middleRows(r, c.length - 1) = x.middleRows(c.start + 1, c.length - 1);
+    r += c.length - 1;
+    first_prior += 0.5 * x.row(c.start).squaredNorm();
+  }
+  // K_X = a1 exp(-a2/2 r^2) + a3 X X^T + a4^-1 I
+  RbfKernel(x_in_, alpha[1], &rbf_);
+  k_ = alpha[0] * rbf_;
+  k_.noalias() += alpha[2] * (x_in_ * x_in_.transpose());
+  k_.diagonal().array() += 1.0 / alpha[3];
+  FactoriseWithJitter(&k_, jitter);
+  const double log_det = LogDetFromFactor(k_);
+  a_ = x_out_;
+  SolveWithFactor(k_, &a_);  // A = K_X^-1 X_out
+  const double value = 0.5 * static_cast<double>(q) * log_det + 0.5 * x_out_.cwiseProduct(a_).sum() +
+                       first_prior +
+                       0.5 * static_cast<double>((n_x + static_cast<Eigen::Index>(clips.size())) * q) * kLog2Pi;
+  if (dx == nullptr) return value;
+
+  InverseFromFactor(k_, &kinv_);
+  g_ = (0.5 * static_cast<double>(q)) * kinv_;
+  g_.noalias() -= 0.5 * (a_ * a_.transpose());
+  // Hyperparameters: K_X = a1 R + a3 X X^T + a4^-1 I.
+  d_log_alpha[0] = alpha[0] * g_.cwiseProduct(rbf_).sum();
+  h_ = alpha[0] * g_;
+  d_log_alpha[1] = RbfKernelGradient(x_in_, alpha[1], rbf_, h_, &scratch_, &d_in_);
+  d_log_alpha[2] = alpha[2] * (x_in_.transpose() * g_ * x_in_).trace();
+  d_log_alpha[3] = -g_.trace() / alpha[3];
+  d_in_.noalias() += 2.0 * alpha[2] * (g_ * x_in_);
+  // Scatter to the content rows: in-points, out-points, first-point prior.
+  dx->setZero(x.rows(), q);
+  r = 0;
+  for (const ClipRows& c : clips) {
+    dx->middleRows(c.start, c.length - 1) += d_in_.middleRows(r, c.length - 1);
+    dx->middleRows(c.start + 1, c.length - 1) += a_.middleRows(r, c.length - 1);
+    dx->row(c.start) += x.row(c.start);
+    r += c.length - 1;
+  }
+  return value;
+}
+
+void CircleBackprop(const std::vector<double>& theta0, const std::vector<double>& dtheta,
+                    const std::vector<ClipRows>& clips, const MatrixXd& dx, double* d_phase) {
+  for (std::size_t k = 0; k < clips.size(); ++k) {
+    double d0 = 0.0;
+    double d1 = 0.0;
+    for (int t = 0; t < clips[k].length; ++t) {
+      const double theta = theta0[k] + t * dtheta[k];
+      // x = (cos theta, sin theta): dL/dtheta = -sin theta dL/dx1 + cos theta dL/dx2
+      const double g = -std::sin(theta) * dx(clips[k].start + t, 0) + std::cos(theta) * dx(clips[k].start + t, 1);
+      d0 += g;
+      d1 += t * g;
+    }
+    d_phase[2 * k] = d0;
+    d_phase[2 * k + 1] = d1;
+  }
+}
+
+}  // namespace mfgp::model

@@ -1,0 +1,38 @@
+// Content dynamics [WFH07 sec. 3]: the GPDM term (x_t = h(x_{t-1}) + noise, h a GP with a
+// linear + RBF kernel [Wang et al. 2006]) and the CDM circle (model.h, CircleContent).
+//
+// GPDM, for the content X of several clips (transitions never cross clips):
+//   X_in = rows x_1 .. x_{T-1} of every clip, X_out = rows x_2 .. x_T, N_X rows in all;
+//   K_X(x, x') = a1 exp(-a2/2 |x - x'|^2) + a3 x^T x' + a4^-1 delta      [Wang et al. 2006, eq. 11]
+//   L_X = q/2 log|K_X| + 1/2 tr(K_X^-1 X_out X_out^T) + 1/2 sum_clips |x_1|^2
+//         + (N_X + clips) q/2 log 2 pi                                    [Wang et al. 2006, eq. 8]
+// (x_1 of each clip ~ N(0, I)). Gradient: dL/dX_out = K_X^-1 X_out; G_X = dL/dK_X =
+// 1/2 (q K_X^-1 - K_X^-1 X_out X_out^T K_X^-1), pushed through the kernel to X_in and log a_k.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/data.h"
+#include "model/linalg.h"
+
+namespace mfgp::model {
+
+class GpdmTerm {
+ public:
+  // x: N x q content of all training points; clips give the rows of each clip. Returns L_X;
+  // when dx is non-null fills dL/dx (N x q) and dL/dlog a_k.
+  double Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips, const double alpha[4],
+                  MatrixXd* dx, double d_log_alpha[4], JitterLog* jitter);
+
+ private:
+  MatrixXd x_in_, x_out_, rbf_, k_, kinv_, a_, g_, h_, scratch_, d_in_;
+};
+
+// Chain rule of the CDM circle: from dL/dx (N x 2) to dL/dtheta0 and dL/ddtheta per clip,
+// written as [theta0_c, dtheta_c] pairs into `d_phase` (2 per clip).
+void CircleBackprop(const std::vector<double>& theta0, const std::vector<double>& dtheta,
+                    const std::vector<ClipRows>& clips, const MatrixXd& dx, double* d_phase);
+
+}  // namespace mfgp::model

@@ -1,0 +1,68 @@
+#include "model/gplvm.h"
+
+#include <cmath>
+
+namespace mfgp::model {
+
+namespace {
+constexpr double kLog2Pi = 1.8378770664093454836;
+}
+
+double MappingTerm::Evaluate(const MatrixXd& y, const std::vector<MatrixXd>& points,
+                             const std::vector<KernelType>& kernels,
+                             const std::vector<double>& gamma, double beta, const VectorXd& w,
+                             MappingGradient* grad, JitterLog* jitter) {
+  const Eigen::Index n = y.rows();
+  const Eigen::Index d = y.cols();
+  const std::size_t m = points.size();
+  factor_k_.resize(m);
+  // K = K_1 o K_2 o ... o K_M + beta^-1 I  [WFH07 eq. 14]
+  for (std::size_t f = 0; f < m; ++f) {
+    if (kernels[f] == KernelType::kLinear) {
+      LinearKernel(points[f], &factor_k_[f]);
+    } else {
+      RbfKernel(points[f], gamma[f], &factor_k_[f]);
+    }
+  }
+  k_ = factor_k_[0];
+  for (std::size_t f = 1; f < m; ++f) k_.array() *= factor_k_[f].array();
+  k_.diagonal().array() += 1.0 / beta;
+  FactoriseWithJitter(&k_, jitter);  // k_ now holds L in its lower triangle
+  const double log_det = LogDetFromFactor(k_);
+  // Z = K^-1 Y; q_d = y_d^T K^-1 y_d
+  z_ = y;
+  SolveWithFactor(k_, &z_);
+  const VectorXd q = y.cwiseProduct(z_).colwise().sum().transpose();
+  const VectorXd w2 = w.array().square();
+  const double value = 0.5 * static_cast<double>(d) * log_det + 0.5 * w2.dot(q) -
+                       static_cast<double>(n) * w.array().log().sum() +
+                       0.5 * static_cast<double>(n * d) * kLog2Pi;
+  if (grad == nullptr) return value;
+
+  // G = 1/2 (D K^-1 - (K^-1 Y W)(K^-1 Y W)^T)
+  InverseFromFactor(k_, &kinv_);
+  z_ = z_ * w.asDiagonal();
+  g_ = (0.5 * static_cast<double>(d)) * kinv_;
+  g_.selfadjointView<Eigen::Lower>().rankUpdate(z_, -0.5);
+  g_.triangularView<Eigen::StrictlyUpper>() = g_.transpose();
+
+  grad->d_log_w = (w2.array() * q.array() - static_cast<double>(n)).matrix();
+  grad->d_log_beta = -g_.trace() / beta;
+  grad->d_points.resize(m);
+  grad->d_log_gamma.assign(m, 0.0);
+  for (std::size_t f = 0; f < m; ++f) {
+    // Upstream for factor f: H = G o prod_{g != f} K_g (product rule).
+    h_ = g_;
+    for (std::size_t other = 0; other < m; ++other) {
+      if (other != f) h_.array() *= factor_k_[other].array();
+    }
+    if (kernels[f] == KernelType::kLinear) {
+      LinearKernelGradient(points[f], h_, &grad->d_points[f]);
+    } else {
+      grad->d_log_gamma[f] = RbfKernelGradient(points[f], gamma[f], factor_k_[f], h_, &a_, &grad->d_points[f]);
+    }
+  }
+  return value;
+}
+
+}  // namespace mfgp::model

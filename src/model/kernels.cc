@@ -1,0 +1,50 @@
+#include "model/kernels.h"
+
+namespace mfgp::model {
+
+const char* KernelName(KernelType type) { return type == KernelType::kLinear ? "linear" : "rbf"; }
+
+bool ParseKernel(const std::string& text, KernelType* type) {
+  if (text == "linear") {
+    *type = KernelType::kLinear;
+  } else if (text == "rbf") {
+    *type = KernelType::kRbf;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void LinearKernel(const MatrixXd& x, MatrixXd* k) { k->noalias() = x * x.transpose(); }
+
+void LinearKernelGradient(const MatrixXd& x, const MatrixXd& h, MatrixXd* dx) {
+  dx->noalias() = 2.0 * (h * x);
+}
+
+void SquaredDistances(const MatrixXd& x, MatrixXd* d2) {
+  const VectorXd sq = x.rowwise().squaredNorm();
+  d2->noalias() = -2.0 * (x * x.transpose());
+  d2->colwise() += sq;
+  d2->rowwise() += sq.transpose();
+  *d2 = d2->cwiseMax(0.0);
+  d2->diagonal().setZero();
+}
+
+void RbfKernel(const MatrixXd& x, double gamma, MatrixXd* k) {
+  SquaredDistances(x, k);
+  // k_ij = exp(-gamma/2 |x_i - x_j|^2)  [WFH07 eq. 4]
+  *k = (-0.5 * gamma * k->array()).exp().matrix();
+}
+
+double RbfKernelGradient(const MatrixXd& x, double gamma, const MatrixXd& k, const MatrixXd& h,
+                         MatrixXd* a, MatrixXd* dx) {
+  *a = h.cwiseProduct(k);
+  const VectorXd row_sum = a->rowwise().sum();
+  const MatrixXd ax = (*a) * x;
+  *dx = -2.0 * gamma * (x.array().colwise() * row_sum.array() - ax.array()).matrix();
+  const double s1 = row_sum.dot(x.rowwise().squaredNorm());
+  const double s2 = x.cwiseProduct(ax).sum();
+  return -gamma * (s1 - s2);
+}
+
+}  // namespace mfgp::model

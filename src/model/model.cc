@@ -1,0 +1,191 @@
+#include "model/model.h"
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/SVD>
+
+#include "core/error.h"
+
+namespace mfgp::model {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Top `q` principal directions of the rows of `y` (centred); returns the projections.
+MatrixXd PrincipalProjections(const MatrixXd& y, int q) {
+  const MatrixXd centred = y.rowwise() - y.colwise().mean();
+  Eigen::BDCSVD<MatrixXd> svd(centred, Eigen::ComputeThinV);
+  const int k = std::min<int>(q, static_cast<int>(svd.matrixV().cols()));
+  MatrixXd proj = MatrixXd::Zero(y.rows(), q);
+  proj.leftCols(k) = centred * svd.matrixV().leftCols(k);
+  return proj;
+}
+
+MatrixXd ClipCentred(const TrainingData& data) {
+  MatrixXd y = data.y;
+  for (const ClipRows& c : data.clips) {
+    auto block = y.middleRows(c.start, c.length);
+    block.rowwise() -= block.colwise().mean();
+  }
+  return y;
+}
+
+// Phase per clip from the angle of the first two principal components of the clip-centred
+// features (shared by all clips, so phase 0 means the same pose everywhere): theta_t is the
+// unwrapped angle, fitted by least squares theta0 + t dtheta.
+std::vector<ClipPhase> EstimatePhases(const TrainingData& data) {
+  const MatrixXd pcs = PrincipalProjections(ClipCentred(data), 2);
+  std::vector<ClipPhase> phases;
+  for (const ClipRows& c : data.clips) {
+    std::vector<double> angle(static_cast<std::size_t>(c.length));
+    for (int t = 0; t < c.length; ++t) {
+      double a = std::atan2(pcs(c.start + t, 1), pcs(c.start + t, 0));
+      if (t > 0) a += 2 * kPi * std::round((angle[t - 1] - a) / (2 * kPi));
+      angle[static_cast<std::size_t>(t)] = a;
+    }
+    // Least squares line through (t, angle).
+    double st = 0, sa = 0, stt = 0, sta = 0;
+    for (int t = 0; t < c.length; ++t) {
+      st += t;
+      sa += angle[t];
+      stt += static_cast<double>(t) * t;
+      sta += t * angle[t];
+    }
+    const double n = c.length;
+    const double slope = (n * sta - st * sa) / std::max(n * stt - st * st, 1e-12);
+    phases.push_back({(sa - slope * st) / n, slope});
+  }
+  return phases;
+}
+
+}  // namespace
+
+MatrixXd CircleContent(const std::vector<ClipPhase>& phases, const std::vector<ClipRows>& clips) {
+  int n = 0;
+  for (const ClipRows& c : clips) n = std::max(n, c.start + c.length);
+  MatrixXd x(n, 2);
+  for (std::size_t k = 0; k < clips.size(); ++k) {
+    for (int t = 0; t < clips[k].length; ++t) {
+      const double theta = phases[k].theta0 + t * phases[k].dtheta;  // [WFH07 sec. 3, CDM]
+      x(clips[k].start + t, 0) = std::cos(theta);
+      x(clips[k].start + t, 1) = std::sin(theta);
+    }
+  }
+  return x;
+}
+
+double NormaliseGauge(MatrixXd* latent) {
+  const double norm = latent->norm();
+  if (norm <= 0) return 1.0;
+  const double scale = std::sqrt(static_cast<double>(latent->rows())) / norm;
+  *latent *= scale;
+  return scale;
+}
+
+MatrixXd Model::Points(int f) const {
+  if (f == content_factor() && config.dynamics.type == DynamicsType::kCdm) {
+    return CircleContent(phases, data.clips);
+  }
+  const FactorState& s = factors[static_cast<std::size_t>(f)];
+  MatrixXd x(static_cast<Eigen::Index>(s.index.size()), s.latent.cols());
+  for (std::size_t i = 0; i < s.index.size(); ++i) x.row(static_cast<Eigen::Index>(i)) = s.latent.row(s.index[i]);
+  return x;
+}
+
+int Model::ContentDim() const {
+  const int c = content_factor();
+  if (c < 0) return 0;
+  return config.dynamics.type == DynamicsType::kCdm ? 2 : config.factors[c].dim;
+}
+
+double Model::DynamicsWeight() const {
+  if (!config.dynamics.weight_d_over_q) return config.dynamics.weight;
+  return static_cast<double>(data.num_dims()) / std::max(1, ContentDim());
+}
+
+Model InitialModel(const ModelConfig& config, const TrainingData& data,
+                   const std::vector<std::string>& feature_names, unsigned seed) {
+  Model m;
+  m.config = config;
+  m.feature_names = feature_names;
+  m.data = data;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = data.num_points();
+  const int content = config.ContentFactor();
+  for (std::size_t f = 0; f < config.factors.size(); ++f) {
+    const FactorConfig& fc = config.factors[f];
+    FactorState s;
+    if (static_cast<int>(f) == content) {
+      s.index.resize(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) s.index[static_cast<std::size_t>(i)] = i;
+      if (config.dynamics.type == DynamicsType::kCdm) {
+        m.phases = EstimatePhases(data);
+        s.latent = CircleContent(m.phases, data.clips);
+      } else {
+        const MatrixXd source = config.init.content == "pca_clip_centred" ? ClipCentred(data) : data.y;
+        s.latent = PrincipalProjections(source, fc.dim);
+        const double sd = std::sqrt(s.latent.col(0).squaredNorm() / std::max(1, n - 1));
+        if (sd > 0) s.latent /= sd;
+      }
+    } else {
+      for (const ClipRows& c : data.clips) {
+        const auto it = c.labels.find(fc.tie);
+        if (it == c.labels.end()) {
+          throw Error(ErrorKind::kConfig, "factors[" + std::to_string(f) + "].tie",
+                      "clip " + c.name + " has no label '" + fc.tie + "' (factor '" + fc.name + "')");
+        }
+        int v = -1;
+        for (std::size_t k = 0; k < s.values.size(); ++k) {
+          if (s.values[k] == it->second) v = static_cast<int>(k);
+        }
+        if (v < 0) {
+          v = static_cast<int>(s.values.size());
+          s.values.push_back(it->second);
+        }
+        for (int t = 0; t < c.length; ++t) s.index.push_back(v);
+      }
+      const int num_values = static_cast<int>(s.values.size());
+      if (config.init.style == "orthogonal" && num_values <= fc.dim) {
+        s.latent = MatrixXd::Zero(num_values, fc.dim);
+        for (int v = 0; v < num_values; ++v) s.latent(v, v) = 1.0;
+      } else {
+        MatrixXd means = MatrixXd::Zero(num_values, data.num_dims());
+        VectorXd counts = VectorXd::Zero(num_values);
+        for (int i = 0; i < n; ++i) {
+          means.row(s.index[static_cast<std::size_t>(i)]) += data.y.row(i);
+          counts[s.index[static_cast<std::size_t>(i)]] += 1.0;
+        }
+        for (int v = 0; v < num_values; ++v) means.row(v) /= counts[v];
+        Eigen::BDCSVD<MatrixXd> svd(means, Eigen::ComputeThinU);
+        s.latent = MatrixXd::Zero(num_values, fc.dim);
+        const int k = std::min<int>(fc.dim, static_cast<int>(svd.matrixU().cols()));
+        s.latent.leftCols(k) = svd.matrixU().leftCols(k);
+        for (int j = k; j < fc.dim; ++j) s.latent.col(j).setConstant(1.0 / std::sqrt(num_values));
+      }
+    }
+    if (!(static_cast<int>(f) == content && config.dynamics.type == DynamicsType::kCdm)) {
+      for (Eigen::Index i = 0; i < s.latent.size(); ++i) s.latent.data()[i] += config.init.noise * normal(rng);
+    }
+    if (fc.kernel == KernelType::kLinear) NormaliseGauge(&s.latent);
+    m.factors.push_back(std::move(s));
+  }
+  if (config.dynamics.type == DynamicsType::kCdm) {
+    for (ClipPhase& p : m.phases) {
+      p.theta0 += config.init.noise * normal(rng);
+      p.dtheta *= 1.0 + config.init.noise * normal(rng);
+    }
+  }
+  m.hyper.beta = config.beta;
+  m.hyper.gamma.assign(config.factors.size(), 0.0);
+  for (std::size_t f = 0; f < config.factors.size(); ++f) {
+    if (config.factors[f].kernel == KernelType::kRbf) m.hyper.gamma[f] = config.factors[f].gamma;
+  }
+  m.hyper.w = VectorXd::Ones(data.num_dims());
+  for (int k = 0; k < 4; ++k) m.hyper.alpha[k] = config.dynamics.alpha[k];
+  return m;
+}
+
+}  // namespace mfgp::model

@@ -1,0 +1,118 @@
+#include "model/objective.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace mfgp::model {
+
+MfgpObjective::MfgpObjective(const Model& model)
+    : structure_(model), layout_(model), work_(model) {}
+
+bool MfgpObjective::Evaluate(const double* parameters, double* cost, double* gradient) const {
+  try {
+    const Eigen::Map<const Eigen::VectorXd> p(parameters, layout_.size());
+    Eigen::VectorXd g;
+    *cost = Evaluate(p, gradient != nullptr ? &g : nullptr, nullptr);
+    if (gradient != nullptr) Eigen::Map<Eigen::VectorXd>(gradient, layout_.size()) = g;
+    return true;
+  } catch (const Error& e) {
+    last_error_ = e.what();
+    return false;
+  } catch (const std::exception& e) {
+    last_error_ = e.what();
+    return false;
+  }
+}
+
+double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradient,
+                               ObjectiveTerms* terms) const {
+  ++evaluations_;
+  if (!p.allFinite()) throw Error(ErrorKind::kNumeric, "", "non-finite parameters");
+  layout_.Unpack(p, &work_);
+  const ModelConfig& c = work_.config;
+  const std::size_t m = c.factors.size();
+  const int content = c.ContentFactor();
+
+  std::vector<MatrixXd> points(m);
+  std::vector<KernelType> kernels(m);
+  for (std::size_t f = 0; f < m; ++f) {
+    points[f] = work_.Points(static_cast<int>(f));
+    kernels[f] = c.factors[f].kernel;
+  }
+  MappingGradient mg;
+  ObjectiveTerms t;
+  t.mapping = mapping_.Evaluate(work_.data.y, points, kernels, work_.hyper.gamma, work_.hyper.beta,
+                                work_.hyper.w, gradient != nullptr ? &mg : nullptr, &jitter_);
+  MatrixXd d_content;
+  double d_log_alpha[4] = {0, 0, 0, 0};
+  const double lambda = work_.DynamicsWeight();
+  if (c.dynamics.type == DynamicsType::kGpdm) {
+    t.dynamics = lambda * gpdm_.Evaluate(points[static_cast<std::size_t>(content)], work_.data.clips,
+                                         work_.hyper.alpha, gradient != nullptr ? &d_content : nullptr,
+                                         d_log_alpha, &jitter_);
+  }
+  // Priors: p(beta, gamma) ~ (beta gamma)^-1 -> + log beta + log gamma  [WFH07 sec. 3]
+  if (c.learn_beta) t.prior += std::log(work_.hyper.beta);
+  for (std::size_t f = 0; f < m; ++f) {
+    if (c.factors[f].kernel == KernelType::kRbf && c.factors[f].learn_gamma) {
+      t.prior += std::log(work_.hyper.gamma[f]);
+    }
+  }
+  const bool alpha_prior = c.dynamics.type == DynamicsType::kGpdm && c.dynamics.learn_alpha &&
+                           c.dynamics.alpha_inverse_prior;
+  if (alpha_prior) {
+    for (int k = 0; k < 4; ++k) t.prior += std::log(work_.hyper.alpha[k]);
+  }
+  const double value = t.total();
+  if (!std::isfinite(value)) throw Error(ErrorKind::kNumeric, "", "objective is not finite");
+  if (terms != nullptr) *terms = t;
+  if (gradient == nullptr) return value;
+
+  Eigen::VectorXd& g = *gradient;
+  g.setZero(layout_.size());
+  for (const Slice& s : layout_.slices()) {
+    double* out = g.data() + s.offset;
+    if (s.name == "phase") {
+      std::vector<double> theta0, dtheta;
+      for (const ClipPhase& ph : work_.phases) {
+        theta0.push_back(ph.theta0);
+        dtheta.push_back(ph.dtheta);
+      }
+      CircleBackprop(theta0, dtheta, work_.data.clips, mg.d_points[static_cast<std::size_t>(s.factor)], out);
+    } else if (s.name.rfind("factor:", 0) == 0) {
+      const std::size_t f = static_cast<std::size_t>(s.factor);
+      MatrixXd d_points = mg.d_points[f];
+      if (static_cast<int>(f) == content && c.dynamics.type == DynamicsType::kGpdm) d_points += lambda * d_content;
+      // Tied factors: a value's gradient is the sum over its points.
+      const FactorState& fs = work_.factors[f];
+      MatrixXd d_latent = MatrixXd::Zero(fs.latent.rows(), fs.latent.cols());
+      for (std::size_t i = 0; i < fs.index.size(); ++i) d_latent.row(fs.index[i]) += d_points.row(static_cast<Eigen::Index>(i));
+      if (c.factors[f].kernel == KernelType::kLinear) {
+        // Gauge s = a z / |z| (a = sqrt(V)): dL/dz = (a/|z|) (g - (g . zhat) zhat), row-major z.
+        Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> z(
+            p.data() + s.offset, fs.latent.rows(), fs.latent.cols());
+        const double norm = z.norm();
+        const double a = std::sqrt(static_cast<double>(fs.latent.rows()));
+        const MatrixXd zhat = z / norm;
+        const double proj = d_latent.cwiseProduct(zhat).sum();
+        d_latent = (a / norm) * (d_latent - proj * zhat);
+      }
+      for (Eigen::Index r = 0; r < d_latent.rows(); ++r) {
+        for (Eigen::Index k = 0; k < d_latent.cols(); ++k) *out++ = d_latent(r, k);
+      }
+    } else if (s.name == "log_beta") {
+      *out = mg.d_log_beta + 1.0;
+    } else if (s.name.rfind("log_gamma:", 0) == 0) {
+      *out = mg.d_log_gamma[static_cast<std::size_t>(s.factor)] + 1.0;
+    } else if (s.name == "log_w") {
+      for (Eigen::Index d = 0; d < mg.d_log_w.size(); ++d) out[d] = mg.d_log_w[d];
+    } else if (s.name == "log_alpha") {
+      for (int k = 0; k < 4; ++k) out[k] = lambda * d_log_alpha[k] + (alpha_prior ? 1.0 : 0.0);
+    }
+  }
+  if (!g.allFinite()) throw Error(ErrorKind::kNumeric, "", "gradient is not finite");
+  return value;
+}
+
+}  // namespace mfgp::model

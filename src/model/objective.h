@@ -1,0 +1,62 @@
+// The negative log posterior of a multifactor GP model as a ceres::FirstOrderFunction
+// [WFH07 sec. 3]:
+//
+//   L = L_Y (gplvm.h)                          mapping likelihood over all D outputs
+//     + lambda L_X (dynamics.h)                GPDM dynamics; lambda = 1 (GPDM) or D/q (B-GPDM)
+//     + log beta + sum_f log gamma_f           prior p(beta, gamma) ~ (beta gamma)^-1
+//     + sum_k log a_k                          GPDM hyperparameter prior, when learned with it
+// Everything else has a uniform prior. CDM content is a deterministic function of the per-clip
+// phases, so it has no dynamics term. Linear factors go through the scale gauge (params.h).
+// Parameters: ParameterLayout order (params.h).
+#pragma once
+
+#include <string>
+
+#include <ceres/first_order_function.h>
+
+#include "model/dynamics.h"
+#include "model/gplvm.h"
+#include "model/model.h"
+#include "model/params.h"
+
+namespace mfgp::model {
+
+struct ObjectiveTerms {
+  double mapping = 0.0;
+  double dynamics = 0.0;  // weighted
+  double prior = 0.0;
+  double total() const { return mapping + dynamics + prior; }
+};
+
+class MfgpObjective : public ceres::FirstOrderFunction {
+ public:
+  // `model` fixes the structure (configuration, data, factor indices, fixed hyperparameters);
+  // its learnable values are overwritten from the parameter vector at each evaluation.
+  explicit MfgpObjective(const Model& model);
+
+  // Ceres interface: never throws; a failure (non-finite value, failed Cholesky) returns false
+  // and is kept in last_error().
+  bool Evaluate(const double* parameters, double* cost, double* gradient) const override;
+  int NumParameters() const override { return layout_.size(); }
+
+  // Throws Error on failure. gradient may be null.
+  double Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradient, ObjectiveTerms* terms) const;
+
+  const ParameterLayout& layout() const { return layout_; }
+  const Model& model_at_last_evaluation() const { return work_; }
+  const std::string& last_error() const { return last_error_; }
+  const JitterLog& jitter() const { return jitter_; }
+  int evaluations() const { return evaluations_; }
+
+ private:
+  Model structure_;
+  ParameterLayout layout_;
+  mutable Model work_;
+  mutable MappingTerm mapping_;
+  mutable GpdmTerm gpdm_;
+  mutable JitterLog jitter_;
+  mutable std::string last_error_;
+  mutable int evaluations_ = 0;
+};
+
+}  // namespace mfgp::model

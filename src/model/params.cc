@@ -1,0 +1,109 @@
+#include "model/params.h"
+
+#include <cmath>
+
+namespace mfgp::model {
+
+ParameterLayout::ParameterLayout(const Model& model) {
+  const ModelConfig& c = model.config;
+  auto add = [&](const std::string& name, int size, int factor) {
+    slices_.push_back({name, size_, size, factor});
+    size_ += size;
+  };
+  const int content = c.ContentFactor();
+  for (std::size_t f = 0; f < c.factors.size(); ++f) {
+    if (static_cast<int>(f) == content && c.dynamics.type == DynamicsType::kCdm) {
+      add("phase", 2 * static_cast<int>(model.phases.size()), static_cast<int>(f));
+    } else {
+      add("factor:" + c.factors[f].name, static_cast<int>(model.factors[f].latent.size()), static_cast<int>(f));
+    }
+  }
+  if (c.learn_beta) add("log_beta", 1, -1);
+  for (std::size_t f = 0; f < c.factors.size(); ++f) {
+    if (c.factors[f].kernel == KernelType::kRbf && c.factors[f].learn_gamma) {
+      add("log_gamma:" + c.factors[f].name, 1, static_cast<int>(f));
+    }
+  }
+  add("log_w", static_cast<int>(model.hyper.w.size()), -1);
+  if (c.dynamics.type == DynamicsType::kGpdm && c.dynamics.learn_alpha) add("log_alpha", 4, -1);
+}
+
+const Slice& ParameterLayout::SliceAt(int i) const {
+  for (const Slice& s : slices_) {
+    if (i >= s.offset && i < s.offset + s.size) return s;
+  }
+  return slices_.back();
+}
+
+int ParameterLayout::Offset(const std::string& name) const {
+  for (const Slice& s : slices_) {
+    if (s.name == name) return s.offset;
+  }
+  return -1;
+}
+
+namespace {
+// Row-major copy of a matrix into / out of the flat vector.
+void ToFlat(const Eigen::MatrixXd& m, double* out) {
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    for (Eigen::Index k = 0; k < m.cols(); ++k) *out++ = m(r, k);
+  }
+}
+void FromFlat(const double* in, Eigen::MatrixXd* m) {
+  for (Eigen::Index r = 0; r < m->rows(); ++r) {
+    for (Eigen::Index k = 0; k < m->cols(); ++k) (*m)(r, k) = *in++;
+  }
+}
+}  // namespace
+
+Eigen::VectorXd ParameterLayout::Pack(const Model& model) const {
+  Eigen::VectorXd p(size_);
+  for (const Slice& s : slices_) {
+    double* out = p.data() + s.offset;
+    if (s.name == "phase") {
+      for (const ClipPhase& ph : model.phases) {
+        *out++ = ph.theta0;
+        *out++ = ph.dtheta;
+      }
+    } else if (s.name.rfind("factor:", 0) == 0) {
+      ToFlat(model.factors[static_cast<std::size_t>(s.factor)].latent, out);
+    } else if (s.name == "log_beta") {
+      *out = std::log(model.hyper.beta);
+    } else if (s.name.rfind("log_gamma:", 0) == 0) {
+      *out = std::log(model.hyper.gamma[static_cast<std::size_t>(s.factor)]);
+    } else if (s.name == "log_w") {
+      for (Eigen::Index d = 0; d < model.hyper.w.size(); ++d) out[d] = std::log(model.hyper.w[d]);
+    } else if (s.name == "log_alpha") {
+      for (int k = 0; k < 4; ++k) out[k] = std::log(model.hyper.alpha[k]);
+    }
+  }
+  return p;
+}
+
+void ParameterLayout::Unpack(const Eigen::VectorXd& p, Model* model) const {
+  for (const Slice& s : slices_) {
+    const double* in = p.data() + s.offset;
+    if (s.name == "phase") {
+      for (ClipPhase& ph : model->phases) {
+        ph.theta0 = *in++;
+        ph.dtheta = *in++;
+      }
+    } else if (s.name.rfind("factor:", 0) == 0) {
+      FactorState& f = model->factors[static_cast<std::size_t>(s.factor)];
+      FromFlat(in, &f.latent);
+      if (model->config.factors[static_cast<std::size_t>(s.factor)].kernel == KernelType::kLinear) {
+        NormaliseGauge(&f.latent);
+      }
+    } else if (s.name == "log_beta") {
+      model->hyper.beta = std::exp(*in);
+    } else if (s.name.rfind("log_gamma:", 0) == 0) {
+      model->hyper.gamma[static_cast<std::size_t>(s.factor)] = std::exp(*in);
+    } else if (s.name == "log_w") {
+      for (Eigen::Index d = 0; d < model->hyper.w.size(); ++d) model->hyper.w[d] = std::exp(in[d]);
+    } else if (s.name == "log_alpha") {
+      for (int k = 0; k < 4; ++k) model->hyper.alpha[k] = std::exp(in[k]);
+    }
+  }
+}
+
+}  // namespace mfgp::model

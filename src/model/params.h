@@ -1,0 +1,52 @@
+// The flat parameter vector that L-BFGS optimises, as named slices of a Model.
+//
+// Order (slices present only when learned):
+//   for each factor f, in configuration order:
+//     "factor:<name>"  its latent vectors, row-major (values x dim, or N x dim for the content);
+//                      for linear factors these are the unnormalised z of the gauge
+//                      s = sqrt(V) z / ||z||_F (model.h, NormaliseGauge)
+//     "phase"          instead, for CDM content: theta0, dtheta per clip
+//   "log_beta"         log noise precision
+//   "log_gamma:<name>" log RBF inverse width, per RBF factor with learn_gamma
+//   "log_w"            log output scales w_d, D values
+//   "log_alpha"        log GPDM dynamics hyperparameters a1..a4 (learn_alpha)
+// Positive parameters live in log space.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/model.h"
+
+namespace mfgp::model {
+
+struct Slice {
+  std::string name;
+  int offset = 0;
+  int size = 0;
+  int factor = -1;  // factor index for factor/phase/gamma slices
+};
+
+class ParameterLayout {
+ public:
+  explicit ParameterLayout(const Model& model);
+
+  int size() const { return size_; }
+  const std::vector<Slice>& slices() const { return slices_; }
+  // The slice holding flat index i (for finite-difference reports).
+  const Slice& SliceAt(int i) const;
+  // -1 when absent.
+  int Offset(const std::string& name) const;
+
+  Eigen::VectorXd Pack(const Model& model) const;
+  // Writes the parameters into `model` (applying the gauge to linear factors).
+  void Unpack(const Eigen::VectorXd& p, Model* model) const;
+
+ private:
+  std::vector<Slice> slices_;
+  int size_ = 0;
+};
+
+}  // namespace mfgp::model

@@ -1,0 +1,68 @@
+#include <catch2/catch.hpp>
+
+#include "model/objective.h"
+#include "support/fd_check.h"
+#include "support/synthetic.h"
+
+using namespace mfgp::model;
+using mfgp::testing::CheckGradient;
+using mfgp::testing::PaperVariant;
+using mfgp::testing::SyntheticData;
+
+namespace {
+const char* const kVariants[] = {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"};
+}
+
+TEST_CASE("whole objective: analytic gradient matches central differences for all five variants",
+          "[grad][objective]") {
+  const TrainingData data = SyntheticData(8, 4);
+  const std::vector<std::string> names(4, "f");
+  for (const char* variant : kVariants) {
+    ModelConfig config = PaperVariant(variant);
+    config.init.noise = 0.3;  // random points away from the symmetric start
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      Model model = InitialModel(config, data, names, seed);
+      model.hyper.beta = 5.0 + seed;
+      model.hyper.w = VectorXd::LinSpaced(4, 0.8, 1.3);
+      const MfgpObjective objective(model);
+      const Eigen::VectorXd p = objective.layout().Pack(model);
+      Eigen::VectorXd g;
+      objective.Evaluate(p, &g, nullptr);
+      auto f = [&](const Eigen::VectorXd& x) { return objective.Evaluate(x, nullptr, nullptr); };
+      const auto r = CheckGradient(f, p, g, 1e-5, 1e-3,
+                                   [&](int i) { return objective.layout().SliceAt(i).name; });
+      INFO(variant << " seed " << seed << " (" << p.size() << " parameters)\n" << r.report);
+      CHECK(r.max_relative_error < 1e-5);
+    }
+  }
+}
+
+TEST_CASE("priors: (beta gamma)^-1 adds log beta + log gamma, nothing for fixed ones", "[objective][prior]") {
+  const TrainingData data = SyntheticData(8, 4);
+  ModelConfig config = PaperVariant("cdm-style");
+  Model model = InitialModel(config, data, std::vector<std::string>(4, "f"), 1);
+  model.hyper.beta = 7.0;
+  model.hyper.gamma.back() = 2.0;
+  ObjectiveTerms t;
+  MfgpObjective(model).Evaluate(ParameterLayout(model).Pack(model), nullptr, &t);
+  CHECK(t.prior == Approx(std::log(7.0) + std::log(2.0)));
+  config.learn_beta = false;
+  config.factors.back().learn_gamma = false;
+  Model fixed = InitialModel(config, data, std::vector<std::string>(4, "f"), 1);
+  MfgpObjective(fixed).Evaluate(ParameterLayout(fixed).Pack(fixed), nullptr, &t);
+  CHECK(t.prior == 0.0);
+  CHECK(ParameterLayout(fixed).Offset("log_beta") == -1);
+}
+
+TEST_CASE("B-GPDM weights the dynamics by D/d", "[objective]") {
+  const TrainingData data = SyntheticData(8, 6);
+  Model g = InitialModel(PaperVariant("gpdm"), data, std::vector<std::string>(6, "f"), 1);
+  Model b = InitialModel(PaperVariant("bgpdm"), data, std::vector<std::string>(6, "f"), 1);
+  CHECK(g.DynamicsWeight() == 1.0);
+  CHECK(b.DynamicsWeight() == Approx(6.0 / 3.0));
+  ObjectiveTerms tg, tb;
+  MfgpObjective(g).Evaluate(ParameterLayout(g).Pack(g), nullptr, &tg);
+  MfgpObjective(b).Evaluate(ParameterLayout(b).Pack(b), nullptr, &tb);
+  CHECK(tb.dynamics == Approx(2.0 * tg.dynamics));
+  CHECK(tb.mapping == Approx(tg.mapping));
+}
