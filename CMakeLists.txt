@@ -18,6 +18,7 @@ find_package(Ceres 2.0 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 # Where the CMU clips live when neither --data nor $MFGP_DATA is given: ../shared/cmu beside the
 # checkout (the layout of the development and CI machines).
@@ -27,6 +28,11 @@ get_filename_component(MFGP_DEFAULT_DATA_ROOT "${CMAKE_SOURCE_DIR}/../shared/cmu
 function(mfgp_target_settings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                             -Wno-sign-conversion)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports a false -Warray-bounds inside libstdc++'s red-black tree whenever
+    # nlohmann::json objects are built (GCC bug 106199 family); it is not in our code.
+    target_compile_options(${target} PRIVATE -Wno-array-bounds)
+  endif()
   if(MFGP_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

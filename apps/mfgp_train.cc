@@ -1,41 +1,86 @@
-// mfgp-train: learns a multifactor GP model from a clip list. This build loads and checks the
-// training clips (every listed clip must exist and parse, and featurise) and prints what a model
-// would be trained on; the model itself comes with the next release.
+// mfgp-train: learns a multifactor GP model [WFH07] from a clip list and writes it as JSON.
+#include <Eigen/Core>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
+#include <csignal>
+#include <cstdio>
 #include <iostream>
 
 #include "cli_common.h"
 #include "io/clip_list.h"
+#include "io/config_json.h"
+#include "io/model_json.h"
+#include "io/training_set.h"
 #include "mocap/features.h"
+#include "model/train.h"
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnSigint(int) { g_interrupted = true; }
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace mfgp;
-  CLI::App app{"mfgp-train: check a training clip list (model training is not in this build yet)",
-               "mfgp-train"};
+  CLI::App app{"mfgp-train: learn a multifactor GP model of motion from a clip list", "mfgp-train"};
   apps::CommonOptions common;
   apps::AddCommonOptions(&app, &common);
-  std::string clips, data;
-  app.add_option("--clips", clips, "training clip list (JSON)")->required()->check(CLI::ExistingFile);
+  std::string config_path, clips_path, output, data;
+  int seed = -1, restarts = 0, max_iterations = 0, threads = 1, progress_every = 0;
+  app.add_option("--config", config_path, "model configuration (JSON, e.g. configs/cdm-style.json)")->required()->check(CLI::ExistingFile);
+  app.add_option("--clips", clips_path, "training clip list (JSON)")->required()->check(CLI::ExistingFile);
+  app.add_option("-o,--output", output, "model file to write (JSON, atomically)")->required();
   apps::AddDataOption(&app, &data);
+  app.add_option("--seed", seed, "random seed of the first start (default: the config's train.seed)")->check(CLI::Range(0, 2147483647));
+  app.add_option("--restarts", restarts, "starts from seeds seed, seed+1, ...; the best is kept")->check(CLI::Range(1, 1000));
+  app.add_option("--max-iterations", max_iterations, "L-BFGS iteration cap per start")->check(CLI::Range(1, 100000000));
+  app.add_option("--threads", threads, "threads for dense linear algebra (Eigen/OpenMP)")->check(CLI::Range(1, 256))->capture_default_str();
+  app.add_option("--progress-every", progress_every, "iterations between progress lines")->check(CLI::Range(1, 1000000));
 
   return apps::RunMain(&app, argc, argv, common, [&] {
-    const io::ClipList list = io::LoadClipList(clips);
+    Eigen::setNbThreads(threads);
+    io::ConfigFile config = io::LoadConfig(config_path);
+    if (seed >= 0) config.train.seed = static_cast<unsigned>(seed);
+    if (restarts > 0) config.train.restarts = restarts;
+    if (max_iterations > 0) config.train.max_iterations = max_iterations;
+    if (progress_every > 0) config.train.progress_every = progress_every;
+    config.train.threads = threads;
+    const io::ClipList list = io::LoadClipList(clips_path);
     const io::LoadedClips loaded = io::LoadClips(list, apps::DataRootFrom(data), io::MissingClips::kError);
-    std::cout << "| clip | subject | gait | frames | feature rows | source frames |\n"
-              << "| --- | --- | --- | ---: | ---: | --- |\n";
-    long total = 0;
-    for (const io::LoadedClip& c : loaded.clips) {
-      const long rows = mocap::EncodeFeatures(*c.skeleton, c.motion).features.rows();
-      total += rows;
-      std::cout << "| " << c.spec.DisplayName() << " | " << c.spec.Label("subject") << " | "
-                << c.spec.Label("gait") << " | " << c.motion.num_frames() << " | " << rows << " | "
-                << c.motion.SourceFrame(0) << "-" << c.motion.SourceFrame(c.motion.num_frames() - 1)
-                << " |\n";
+    const io::TrainingSet set = io::BuildTrainingSet(list, loaded);
+    const model::TrainingData training = model::BuildTrainingData(set.clips, config.model.std_floor);
+    spdlog::info("model '{}': {} clips, N = {} frames, D = {}; {} restart(s), at most {} iterations each",
+                 config.model.name, training.clips.size(), training.num_points(), training.num_dims(),
+                 config.train.restarts, config.train.max_iterations);
+    model::TrainCallbacks callbacks;
+    callbacks.progress = [](const model::ProgressReport& r) {
+      spdlog::info("start {}/{}  iteration {:5d}  objective {:.6e}  |gradient| {:.3e}  {:.1f} s", r.restart + 1,
+                   r.restarts, r.iteration, r.objective, r.gradient_norm, r.seconds);
+    };
+    callbacks.should_stop = [] { return g_interrupted.load(); };
+    std::signal(SIGINT, OnSigint);
+    model::TrainResult result = model::Train(config.model, training, mocap::FeatureNames(), config.train, callbacks);
+    std::signal(SIGINT, SIG_DFL);
+    result.model.provenance = set.provenance;
+
+    std::cout << "| start | seed | iterations | evaluations | initial objective | final objective | seconds | termination |\n"
+              << "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n";
+    for (std::size_t r = 0; r < result.restarts.size(); ++r) {
+      const model::TrainSummary& s = result.restarts[r];
+      char line[512];
+      std::snprintf(line, sizeof line, "| %zu%s | %u | %d | %d | %.6e | %.6e | %.2f | %s |\n", r + 1,
+                    static_cast<int>(r) == result.model.summary.best_restart ? " (best)" : "", s.seed, s.iterations,
+                    s.evaluations, s.initial_objective, s.final_objective, s.seconds, s.termination.c_str());
+      std::cout << line;
     }
-    std::cout << "\n" << loaded.clips.size() << " clips, " << total
-              << " training frames (89-D features, downsampled by " << list.downsample << ").\n";
-    spdlog::warn("model training is not implemented in this build; the clips above are what it will use");
+    io::SaveModel(output, result.model);
+    spdlog::info("wrote {} ({} training frames, objective {:.6e}, {:.2f} s in all{})", output, training.num_points(),
+                 result.model.summary.final_objective, result.model.summary.seconds,
+                 result.model.summary.jitter_events > 0 ? ", jitter used" : "");
+    if (result.model.summary.interrupted) {
+      spdlog::warn("interrupted: the model holds the iterate at the interruption and is marked so");
+      return apps::kExitInterrupted;
+    }
     return apps::kExitOk;
   });
 }

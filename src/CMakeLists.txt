@@ -14,6 +14,9 @@ add_library(mfgp_core
   io/clip_list.cc
   io/csv.cc
   io/config_json.cc
+  io/model_json.cc
+  io/training_set.cc
+  core/sha256.cc
   model/kernels.cc
   model/config.cc
   model/data.cc
@@ -23,15 +26,14 @@ add_library(mfgp_core
   model/gplvm.cc
   model/dynamics.cc
   model/objective.cc
+  model/train.cc
+  model/predict.cc
 )
 add_library(mfgp::core ALIAS mfgp_core)
 target_include_directories(mfgp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mfgp_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Ceres::ceres)
+target_link_libraries(mfgp_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Ceres::ceres OpenSSL::Crypto)
 target_compile_definitions(mfgp_core PUBLIC JSON_DIAGNOSTICS=1
   PRIVATE MFGP_DEFAULT_DATA_ROOT="${MFGP_DEFAULT_DATA_ROOT}" MFGP_VERSION="${PROJECT_VERSION}")
+find_package(OpenMP REQUIRED)
+target_link_libraries(mfgp_core PUBLIC OpenMP::OpenMP_CXX)
 mfgp_target_settings(mfgp_core)
-# GCC 12 reports a false -Warray-bounds inside libstdc++'s red-black tree when nlohmann::json
-# objects are built (GCC bug 106199 family); it is not in our code.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(io/clip_list.cc io/config_json.cc PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
-endif()

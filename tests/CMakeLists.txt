@@ -29,10 +29,12 @@ mfgp_unit_test(test_mocap mocap
 mfgp_unit_test(test_model model
   model/test_kernels.cc
   model/test_terms.cc
-  model/test_objective.cc)
+  model/test_objective.cc
+  model/test_train.cc)
 mfgp_unit_test(test_io io
   io/test_clip_list.cc
-  io/test_atomic_file.cc)
+  io/test_atomic_file.cc
+  io/test_model_json.cc)
 
 add_subdirectory(cli)
 add_subdirectory(readers)

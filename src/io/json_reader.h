@@ -25,7 +25,8 @@ class JsonReader {
     return path + "[" + std::to_string(i) + "]";
   }
 
-  void Keys(const nlohmann::json& object, const std::string& path,
+  template <class J>
+  void Keys(const J& object, const std::string& path,
             const std::set<std::string>& allowed, const std::set<std::string>& required) const {
     if (!object.is_object()) Fail(path.empty() ? "(top level)" : path, "expected a JSON object");
     for (const auto& item : object.items()) {
@@ -36,41 +37,47 @@ class JsonReader {
     }
   }
 
-  const nlohmann::json& At(const nlohmann::json& object, const std::string& path, const std::string& key) const {
+  template <class J>
+  const J& At(const J& object, const std::string& path, const std::string& key) const {
     if (!object.contains(key)) Fail(Join(path, key), "missing key");
     return object.at(key);
   }
 
-  std::string String(const nlohmann::json& object, const std::string& path, const std::string& key,
+  template <class J>
+  std::string String(const J& object, const std::string& path, const std::string& key,
                      bool allow_empty = false) const {
-    const nlohmann::json& v = At(object, path, key);
+    const J& v = At(object, path, key);
     if (!v.is_string()) Fail(Join(path, key), "expected a string");
-    std::string s = v.get<std::string>();
+    std::string s = v.template get<std::string>();
     if (s.empty() && !allow_empty) Fail(Join(path, key), "must not be empty");
     return s;
   }
 
-  long long Int(const nlohmann::json& object, const std::string& path, const std::string& key) const {
-    const nlohmann::json& v = At(object, path, key);
+  template <class J>
+  long long Int(const J& object, const std::string& path, const std::string& key) const {
+    const J& v = At(object, path, key);
     if (!v.is_number_integer()) Fail(Join(path, key), "expected an integer");
-    return v.get<long long>();
+    return v.template get<long long>();
   }
 
-  double Number(const nlohmann::json& object, const std::string& path, const std::string& key) const {
-    const nlohmann::json& v = At(object, path, key);
+  template <class J>
+  double Number(const J& object, const std::string& path, const std::string& key) const {
+    const J& v = At(object, path, key);
     if (!v.is_number()) Fail(Join(path, key), "expected a number");
-    return v.get<double>();
+    return v.template get<double>();
   }
 
-  bool Bool(const nlohmann::json& object, const std::string& path, const std::string& key) const {
-    const nlohmann::json& v = At(object, path, key);
+  template <class J>
+  bool Bool(const J& object, const std::string& path, const std::string& key) const {
+    const J& v = At(object, path, key);
     if (!v.is_boolean()) Fail(Join(path, key), "expected true or false");
-    return v.get<bool>();
+    return v.template get<bool>();
   }
 
-  const nlohmann::json& Array(const nlohmann::json& object, const std::string& path, const std::string& key,
+  template <class J>
+  const J& Array(const J& object, const std::string& path, const std::string& key,
                               std::size_t size = 0) const {
-    const nlohmann::json& v = At(object, path, key);
+    const J& v = At(object, path, key);
     if (!v.is_array()) Fail(Join(path, key), "expected an array");
     if (size > 0 && v.size() != size) {
       Fail(Join(path, key), "expected " + std::to_string(size) + " elements, found " + std::to_string(v.size()));

@@ -1,0 +1,42 @@
+// MAP learning of a multifactor GP model [WFH07 sec. 3]: L-BFGS (ceres::GradientProblemSolver) on
+// the negative log posterior (objective.h), from one or more seeded starts; the best is kept.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "model/config.h"
+#include "model/model.h"
+
+namespace mfgp::model {
+
+struct ProgressReport {
+  int restart = 0;     // 0-based
+  int restarts = 1;
+  int iteration = 0;
+  double objective = 0.0;
+  double gradient_norm = 0.0;
+  double seconds = 0.0;  // since the start of training
+};
+
+struct TrainCallbacks {
+  std::function<void(const ProgressReport&)> progress;  // every options.progress_every iterations
+  std::function<void(const ProgressReport&, const TrainSummary&)> restart_done;
+  std::function<bool()> should_stop;  // polled every iteration (Ctrl-C); stops at the current iterate
+};
+
+struct TrainResult {
+  Model model;  // the best restart
+  std::vector<TrainSummary> restarts;
+};
+
+// Validates options (Error(kConfig) naming the option) and trains. Error(kNumeric) when the
+// objective is not finite at the start; Error(kConfig) for labels the data lacks.
+TrainResult Train(const ModelConfig& config, const TrainingData& data,
+                  const std::vector<std::string>& feature_names, const TrainOptions& options,
+                  const TrainCallbacks& callbacks);
+
+void ValidateTrainOptions(const TrainOptions& options);
+
+}  // namespace mfgp::model

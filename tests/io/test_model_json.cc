@@ -1,0 +1,153 @@
+#include <cstdlib>
+
+#include <catch2/catch.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "io/config_json.h"
+#include "io/model_json.h"
+#include "model/predict.h"
+#include "model/train.h"
+#include "support/synthetic.h"
+#include "support/test_paths.h"
+
+using namespace mfgp;
+using namespace mfgp::model;
+using mfgp::testing::FixturePath;
+using mfgp::testing::PaperVariant;
+using mfgp::testing::SyntheticData;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+Model SmallModel(const std::string& variant, int iterations = 20) {
+  const TrainingData data = SyntheticData(8, 4);
+  TrainOptions options;
+  options.max_iterations = iterations;
+  Model m = Train(PaperVariant(variant), data, {"f0", "f1", "f2", "f3"}, options, {}).model;
+  m.provenance.mfgp_version = "test";
+  m.provenance.clip_list = "synthetic";
+  m.provenance.downsample = 1;
+  return m;
+}
+
+// Predictions at the training inputs and at shifted ones.
+MatrixXd Predictions(const Model& m) {
+  std::vector<MatrixXd> inputs = TrainingInputs(m);
+  MatrixXd a = PredictAt(m, inputs).mean;
+  for (MatrixXd& x : inputs) x.array() += 0.1;
+  MatrixXd b = PredictAt(m, inputs).mean;
+  MatrixXd out(a.rows() + b.rows(), a.cols());
+  out << a, b;
+  return out;
+}
+
+void ExpectModelError(const json& j, const std::string& path, const std::string& message) {
+  try {
+    io::ModelFromJson(j, "m.json");
+    FAIL("no error for " << path);
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::kModel);
+    CHECK(e.context() == "m.json: " + path);
+    CHECK_THAT(e.message(), Catch::Matchers::Contains(message));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("model JSON: save -> load -> save is byte-identical, predictions equal to 1e-12", "[io][model]") {
+  for (const char* variant : {"gpdm", "bgpdm-style", "cdm-style"}) {
+    const Model m = SmallModel(variant);
+    const std::string text = io::FormatModel(m);
+    const Model back = io::ModelFromJson(json::parse(text), "m.json");
+    CHECK(io::FormatModel(back) == text);
+    const MatrixXd a = Predictions(m);
+    const MatrixXd b = Predictions(back);
+    INFO(variant);
+    CHECK((a - b).cwiseAbs().maxCoeff() <= 1e-12);
+    // Through a file, atomically.
+    const std::string path = mfgp::testing::TempDir(std::string("model_json_") + variant) + "/m.json";
+    io::SaveModel(path, m);
+    CHECK(ReadFile(path) == text);
+    CHECK(io::FormatModel(io::LoadModel(path)) == text);
+  }
+}
+
+TEST_CASE("model JSON: unknown keys, missing fields and wrong shapes are named by path", "[io][model][bad]") {
+  const json good = json::parse(io::FormatModel(SmallModel("cdm-style", 3)));
+  json j = good;
+  j["extra"] = 1;
+  ExpectModelError(j, "extra", "unknown key");
+  j = good;
+  j.erase("hyperparameters");
+  ExpectModelError(j, "hyperparameters", "missing key");
+  j = good;
+  j["hyperparameters"]["w"].erase(0);
+  ExpectModelError(j, "hyperparameters.w", "expected 4 numbers, found 3");
+  j = good;
+  j["schema_version"] = 99;
+  ExpectModelError(j, "schema_version", "unsupported schema version 99");
+  j = good;
+  j["clips"][1]["features"][2] = json::array({1, 2});
+  ExpectModelError(j, "clips[1].features[2]", "expected 4 numbers, found 2");
+  j = good;
+  j["factors"]["subject"]["a"] = "x";
+  ExpectModelError(j, "factors.subject.a", "expected an array");
+  j = good;
+  j["config"]["factors"][0]["dim"] = 0;
+  ExpectModelError(j, "config.factors[0].dim", "must be 1..100");
+  j = good;
+  j["clips"][0].erase("theta0");
+  ExpectModelError(j, "clips[0].theta0", "missing key");
+}
+
+TEST_CASE("schema version 1 fixtures still load and predict", "[io][model][golden]") {
+  for (const char* name : {"model_v1_cdm.json", "model_v1_gpdm.json"}) {
+    INFO(name);
+    const std::string path = FixturePath(std::string("models/") + name);
+    const Model m = io::LoadModel(path);
+    CHECK(io::FormatModel(m) == ReadFile(path));
+    const MatrixXd p = Predictions(m);
+    CHECK(p.allFinite());
+    // At the training inputs the posterior mean is close to the training data (noise is small).
+    const MatrixXd at_train = PredictAt(m, TrainingInputs(m)).mean;
+    CHECK((at_train - m.data.y).cwiseAbs().maxCoeff() < 1.0);
+  }
+}
+
+// Run by hand (`test_io "[.generate]"`) to rewrite the fixtures of the current schema version.
+TEST_CASE("write the schema fixtures", "[.generate]") {
+  io::SaveModel(FixturePath("models/model_v1_cdm.json"), SmallModel("cdm-style", 30));
+  io::SaveModel(FixturePath("models/model_v1_gpdm.json"), SmallModel("gpdm-style", 30));
+}
+
+TEST_CASE("the five paper configurations load; bad configurations name their key", "[io][config]") {
+  for (const char* name : {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"}) {
+    const io::ConfigFile c = io::LoadConfig(std::string(MFGP_SOURCE_DIR) + "/configs/" + name + ".json");
+    CHECK(c.model.name == name);
+    CHECK(c.model.ContentFactor() >= 0);
+  }
+  const std::string base = R"({"name": "x", "factors": [
+      {"name": "subject", "tie": "subject", "kernel": "linear", "dim": 3},
+      {"name": "content", "tie": "frame", "kernel": "rbf", "dim": 2}], "dynamics": {"type": "cdm"}})";
+  auto expect = [&](const std::string& from, const std::string& to, const std::string& path, const std::string& msg) {
+    std::string text = base;
+    REQUIRE(text.find(from) != std::string::npos);
+    text.replace(text.find(from), from.size(), to);
+    try {
+      io::ParseConfig(text, "c.json");
+      FAIL("no error for " << path);
+    } catch (const Error& e) {
+      CHECK(e.kind() == ErrorKind::kConfig);
+      CHECK(e.context() == "c.json: " + path);
+      CHECK_THAT(e.message(), Catch::Matchers::Contains(msg));
+    }
+  };
+  expect("\"dim\": 3", "\"dim\": 0", "factors[0].dim", "must be 1..100");
+  expect("\"kernel\": \"linear\"", "\"kernel\": \"cubic\"", "factors[0].kernel", "expected \"linear\" or \"rbf\"");
+  expect("\"dim\": 2}", "\"dim\": 3}", "factors[1].dim", "circle");
+  expect("\"tie\": \"subject\"", "\"tie\": \"frame\"", "factors[1].tie", "only one factor");
+  expect("\"type\": \"cdm\"", "\"type\": \"hmm\"", "dynamics.type", "expected");
+  expect("\"name\": \"x\",", "\"name\": \"x\", \"colour\": 1,", "colour", "unknown key");
+  expect("{\"type\": \"cdm\"}", "{\"type\": \"gpdm\", \"alpha\": [1, 2]}", "dynamics.alpha", "expected 4 elements");
+}

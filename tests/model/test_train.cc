@@ -1,0 +1,192 @@
+#include <cmath>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "core/error.h"
+#include "model/objective.h"
+#include "model/predict.h"
+#include "model/train.h"
+#include "support/synthetic.h"
+
+using namespace mfgp;
+using namespace mfgp::model;
+using mfgp::testing::PaperVariant;
+using mfgp::testing::SyntheticData;
+
+namespace {
+
+// A known multifactor process: y = sum_ijk W_ijk s_i g_j phi_k(theta) + noise, multilinear in the
+// subject and gait vectors, nonlinear (Fourier) in the phase theta = theta0 + t dtheta.
+struct Process {
+  std::vector<Eigen::Vector3d> s, g;
+  std::vector<Eigen::MatrixXd> w;  // per output: (3*3) x 5
+  double noise = 0.02;
+
+  Eigen::VectorXd Mean(int subject, int gait, double theta) const {
+    Eigen::VectorXd phi(5);
+    phi << 1.0, std::cos(theta), std::sin(theta), std::cos(2 * theta), std::sin(2 * theta);
+    Eigen::VectorXd sg(9);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) sg[3 * i + j] = s[subject][i] * g[gait][j];
+    }
+    Eigen::VectorXd y(static_cast<Eigen::Index>(w.size()));
+    for (std::size_t d = 0; d < w.size(); ++d) y[static_cast<Eigen::Index>(d)] = sg.dot(w[d] * phi);
+    return y;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("recovery: a stylistic CDM fitted to a known multifactor process predicts held-out frames "
+          "near the noise level", "[train][recovery]") {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Process p;
+  for (int k = 0; k < 2; ++k) {
+    p.s.push_back(Eigen::Vector3d(1.0, 0.4 * k, 0.2 + 0.3 * n(rng)));
+    p.g.push_back(Eigen::Vector3d(1.0, 0.5 * n(rng), 0.6 * k));
+  }
+  for (int d = 0; d < 6; ++d) {
+    Eigen::MatrixXd w(9, 5);
+    for (Eigen::Index i = 0; i < w.size(); ++i) w.data()[i] = n(rng);
+    p.w.push_back(w);
+  }
+  // Four clips (subject, gait) = (0,0), (0,1), (1,0), (1,1); 40 frames each at true step 0.25; the
+  // even frames train, the odd ones are held out.
+  const int pairs[4][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
+  std::vector<ClipFeatures> clips;
+  std::vector<Eigen::MatrixXd> held_out_truth;
+  for (int c = 0; c < 4; ++c) {
+    ClipFeatures cf;
+    cf.name = "clip" + std::to_string(c);
+    cf.labels = {{"subject", std::to_string(pairs[c][0])}, {"gait", std::to_string(pairs[c][1])}};
+    cf.features.resize(20, 6);
+    Eigen::MatrixXd truth(20, 6);
+    const double theta0 = 0.7 * c;
+    for (int t = 0; t < 40; ++t) {
+      const Eigen::VectorXd mean = p.Mean(pairs[c][0], pairs[c][1], theta0 + 0.25 * t);
+      if (t % 2 == 0) {
+        for (int d = 0; d < 6; ++d) cf.features(t / 2, d) = mean[d] + p.noise * n(rng);
+      } else {
+        truth.row(t / 2) = mean.transpose();
+      }
+    }
+    clips.push_back(cf);
+    held_out_truth.push_back(truth);
+  }
+  const TrainingData data = BuildTrainingData(clips, 0.0);
+  TrainOptions options;
+  options.max_iterations = 2000;
+  options.restarts = 2;
+  const TrainResult result = Train(PaperVariant("cdm-style"), data, std::vector<std::string>(6, "y"), options, {});
+  const Model& m = result.model;
+  CHECK(m.summary.final_objective < m.summary.initial_objective);
+  // Held-out frame k of clip c sits half a training step after training row k.
+  double sq = 0.0, signal = 0.0;
+  int count = 0;
+  for (int c = 0; c < 4; ++c) {
+    std::vector<MatrixXd> inputs(3);
+    const int rows = 19;  // the last odd frame lies beyond the clip's last training row
+    for (int f = 0; f < 2; ++f) {
+      const FactorState& s = m.factors[static_cast<std::size_t>(f)];
+      inputs[static_cast<std::size_t>(f)] = s.latent.row(s.index[static_cast<std::size_t>(m.data.clips[c].start)]).replicate(rows, 1);
+    }
+    inputs[2].resize(rows, 2);
+    for (int k = 0; k < rows; ++k) {
+      const double theta = m.phases[c].theta0 + (k + 0.5) * m.phases[c].dtheta;
+      inputs[2](k, 0) = std::cos(theta);
+      inputs[2](k, 1) = std::sin(theta);
+    }
+    const MatrixXd pred = m.data.normalisation.Undo(PredictAt(m, inputs).mean);
+    const MatrixXd truth = held_out_truth[static_cast<std::size_t>(c)].topRows(rows);
+    sq += (pred - truth).squaredNorm();
+    signal += (truth.rowwise() - m.data.normalisation.mean.transpose()).squaredNorm();
+    count += static_cast<int>(truth.size());
+  }
+  const double rms = std::sqrt(sq / count);
+  const double signal_rms = std::sqrt(signal / count);
+  INFO("held-out RMS " << rms << " (noise " << p.noise << ", signal RMS " << signal_rms << ")");
+  CHECK(rms < 3.0 * p.noise);
+  CHECK(rms < 0.05 * signal_rms);
+}
+
+TEST_CASE("training lowers the objective for all five variants and stops at the iteration cap", "[train]") {
+  const TrainingData data = SyntheticData(12, 5);
+  for (const char* v : {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"}) {
+    TrainOptions options;
+    options.max_iterations = 25;
+    const TrainResult r = Train(PaperVariant(v), data, std::vector<std::string>(5, "f"), options, {});
+    INFO(v << ": " << r.model.summary.termination);
+    CHECK(r.model.summary.final_objective < r.model.summary.initial_objective);
+    CHECK(r.model.summary.iterations <= 25);
+    CHECK(std::isfinite(r.model.summary.final_objective));
+    // The model holds the final iterate: re-evaluating it gives the reported objective.
+    const MfgpObjective objective(r.model);
+    CHECK(objective.Evaluate(objective.layout().Pack(r.model), nullptr, nullptr) ==
+          Approx(r.model.summary.final_objective).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("a tiny synthetic fit reaches convergence, restarts keep the best", "[train]") {
+  const TrainingData data = SyntheticData(10, 4);
+  TrainOptions options;
+  options.max_iterations = 5000;
+  options.restarts = 3;
+  options.seed = 7;
+  const TrainResult r = Train(PaperVariant("cdm-style"), data, std::vector<std::string>(4, "f"), options, {});
+  REQUIRE(r.restarts.size() == 3);
+  double best = 1e300;
+  for (const TrainSummary& s : r.restarts) best = std::min(best, s.final_objective);
+  CHECK(r.model.summary.final_objective == best);
+  CHECK(r.model.summary.converged);
+  CHECK(r.restarts[1].seed == 8);
+}
+
+TEST_CASE("should_stop ends training at the current iterate, marked interrupted", "[train]") {
+  const TrainingData data = SyntheticData(10, 4);
+  TrainOptions options;
+  options.max_iterations = 1000;
+  options.restarts = 3;
+  int calls = 0;
+  TrainCallbacks callbacks;
+  callbacks.should_stop = [&] { return ++calls > 5; };
+  int reports = 0;
+  options.progress_every = 2;
+  callbacks.progress = [&](const ProgressReport& p) {
+    ++reports;
+    CHECK(std::isfinite(p.objective));
+  };
+  const TrainResult r = Train(PaperVariant("gpdm-style"), data, std::vector<std::string>(4, "f"), options, callbacks);
+  CHECK(r.model.summary.interrupted);
+  CHECK(r.restarts.size() == 1);
+  CHECK(r.model.summary.iterations <= 6);
+  CHECK(reports >= 2);
+}
+
+TEST_CASE("numerical failure at the start is a clear Numeric error", "[train]") {
+  const TrainingData data = SyntheticData(8, 4);
+  ModelConfig config = PaperVariant("gpdm");
+  config.beta = 1e-320;  // noise variance overflows to inf
+  try {
+    Train(config, data, std::vector<std::string>(4, "f"), TrainOptions(), {});
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::kNumeric);
+    CHECK_THAT(e.message(), Catch::Matchers::Contains("initial point"));
+  }
+}
+
+TEST_CASE("a factor tied to a label the clips lack is refused, naming the key", "[train][config]") {
+  const TrainingData data = SyntheticData(8, 4);
+  ModelConfig config = PaperVariant("cdm-style");
+  config.factors[1].tie = "speed";
+  try {
+    InitialModel(config, data, std::vector<std::string>(4, "f"), 1);
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::kConfig);
+    CHECK(e.context() == "factors[1].tie");
+    CHECK_THAT(e.message(), Catch::Matchers::Contains("speed"));
+  }
+}
