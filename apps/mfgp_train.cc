@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
     const io::LoadedClips loaded = io::LoadClips(list, apps::DataRootFrom(data), io::MissingClips::kError);
     const io::TrainingSet set = io::BuildTrainingSet(list, loaded);
     const model::TrainingData training = model::BuildTrainingData(set.clips, config.model.std_floor);
+    model::CheckFactorLabels(config.model, training, config_path);
     spdlog::info("model '{}': {} clips, N = {} frames, D = {}; {} restart(s), at most {} iterations each",
                  config.model.name, training.clips.size(), training.num_points(), training.num_dims(),
                  config.train.restarts, config.train.max_iterations);

@@ -105,6 +105,22 @@ double Model::DynamicsWeight() const {
   return static_cast<double>(data.num_dims()) / std::max(1, ContentDim());
 }
 
+void CheckFactorLabels(const ModelConfig& config, const TrainingData& data, const std::string& file) {
+  for (std::size_t f = 0; f < config.factors.size(); ++f) {
+    const FactorConfig& fc = config.factors[f];
+    if (fc.tie == kTieFrame) continue;
+    for (const ClipRows& c : data.clips) {
+      if (c.labels.count(fc.tie)) continue;
+      std::string have;
+      for (const auto& [key, value] : c.labels) have += (have.empty() ? "" : ", ") + key;
+      const std::string path = "factors[" + std::to_string(f) + "].tie";
+      throw Error(ErrorKind::kConfig, file.empty() ? path : file + ": " + path,
+                  "clip " + c.name + " has no label '" + fc.tie + "' (factor '" + fc.name + "'; the clip has: " +
+                      (have.empty() ? "no labels" : have) + ")");
+    }
+  }
+}
+
 Model InitialModel(const ModelConfig& config, const TrainingData& data,
                    const std::vector<std::string>& feature_names, unsigned seed) {
   Model m;
@@ -133,10 +149,7 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data,
     } else {
       for (const ClipRows& c : data.clips) {
         const auto it = c.labels.find(fc.tie);
-        if (it == c.labels.end()) {
-          throw Error(ErrorKind::kConfig, "factors[" + std::to_string(f) + "].tie",
-                      "clip " + c.name + " has no label '" + fc.tie + "' (factor '" + fc.name + "')");
-        }
+        if (it == c.labels.end()) CheckFactorLabels(config, data, "");
         int v = -1;
         for (std::size_t k = 0; k < s.values.size(); ++k) {
           if (s.values[k] == it->second) v = static_cast<int>(k);

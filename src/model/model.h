@@ -91,6 +91,9 @@ struct Model {
 Model InitialModel(const ModelConfig& config, const TrainingData& data,
                    const std::vector<std::string>& feature_names, unsigned seed);
 
+// Error(kConfig) with context "<file>: factors[i].tie" when a clip lacks a factor's label.
+void CheckFactorLabels(const ModelConfig& config, const TrainingData& data, const std::string& file);
+
 // CDM content on the unit circle: x_t = [cos theta_t, sin theta_t], theta_t = theta0 + t dtheta,
 // t = 0 .. length-1 for each clip [WFH07 sec. 3].
 MatrixXd CircleContent(const std::vector<ClipPhase>& phases, const std::vector<ClipRows>& clips);

@@ -44,16 +44,16 @@ mfgp_cli_test(cliplist-bad-json 2 "parse error: .*cliplist_bad_json.json: invali
               ${SYNTH} features --clips ${FIX}/bad/cliplist_bad_json.json --data ${FIX} -o @TMP@/out.csv)
 mfgp_cli_test(cliplist-bad-type 2 "downsample: expected an integer" out.csv
               ${SYNTH} features --clips ${FIX}/bad/cliplist_bad_type.json --data ${FIX} -o @TMP@/out.csv)
-mfgp_cli_test(cliplist-missing-file-train 2 "clips\\[1\\]: clip no_such_clip: file not found: .*no_such_clip.amc" -
-              ${TRAIN} --clips ${FIX}/bad/cliplist_missing_file.json --data ${FIX})
+mfgp_cli_test(cliplist-missing-file-train 2 "clips\\[1\\]: clip no_such_clip: file not found: .*no_such_clip.amc" model.json
+              ${TRAIN} --config ${CMAKE_SOURCE_DIR}/configs/cdm-style.json --clips ${FIX}/bad/cliplist_missing_file.json --data ${FIX} -o @TMP@/model.json)
 mfgp_cli_test(features-skips-missing-clip 0 "clip 07_12 .* skipped" -
               ${SYNTH} features --clips ${CMAKE_SOURCE_DIR}/configs/paper-test.json -o @TMP@/out.csv)
 mfgp_cli_test(features-of-tiny-skeleton 2 "model error: .*lowerback" out.csv
               ${SYNTH} features --clips ${CMAKE_CURRENT_SOURCE_DIR}/tiny-list.json --data ${FIX} -o @TMP@/out.csv)
 
 # Data folder, usage, i/o.
-mfgp_cli_test(no-data-folder 2 "CMU data folder not found .*--data .*MFGP_DATA.*mocap.cs.cmu.edu" -
-              ${TRAIN} --clips ${CMAKE_SOURCE_DIR}/configs/paper-train.json --data /nonexistent/cmu)
+mfgp_cli_test(no-data-folder 2 "CMU data folder not found .*--data .*MFGP_DATA.*mocap.cs.cmu.edu" model.json
+              ${TRAIN} --config ${CMAKE_SOURCE_DIR}/configs/cdm-style.json --clips ${CMAKE_SOURCE_DIR}/configs/paper-train.json --data /nonexistent/cmu -o @TMP@/model.json)
 mfgp_cli_test(usage-no-subcommand 1 "usage error" - ${SYNTH})
 mfgp_cli_test(usage-missing-option 1 "usage error: .*--amc" out.bvh ${SYNTH} convert --asf ${FIX}/tiny.asf -o @TMP@/out.bvh)
 mfgp_cli_test(usage-bad-order 1 "usage error: .*rotation-order" out.bvh
@@ -72,3 +72,21 @@ add_test(NAME cli/convert-golden COMMAND bash -c
    ${SYNTH} convert --asf ${FIX}/tiny.asf --amc ${FIX}/tiny.amc -o $0/ds.bvh --downsample 2 --log-level warn && grep -q 'Frames: 2' $0/ds.bvh"
   ${CMAKE_BINARY_DIR}/test-tmp)
 set_tests_properties(cli/convert-golden PROPERTIES LABELS "cli")
+
+# mfgp-train: the five paper variants on the real training clips with a small iteration cap write
+# loadable models and lower the objective (tests/cli/train_variant.sh checks both).
+foreach(variant IN ITEMS gpdm gpdm-style bgpdm bgpdm-style cdm-style)
+  add_test(NAME cli/train-${variant} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_variant.sh ${TRAIN}
+           ${CMAKE_SOURCE_DIR}/configs/${variant}.json ${CMAKE_SOURCE_DIR}/configs/paper-train.json
+           ${CMAKE_BINARY_DIR}/test-tmp/cli/train-${variant} $<TARGET_FILE:mfgp-test-model>)
+  set_tests_properties(cli/train-${variant} PROPERTIES LABELS "cli" TIMEOUT 300)
+endforeach()
+# Bad configurations name their key; nothing is written.
+mfgp_cli_test(config-unknown-label 2 "config error: .*bad-config-label.json: factors\\[1\\]\\.tie: clip 02_02 has no label 'speed'" model.json
+              ${TRAIN} --config ${CMAKE_CURRENT_SOURCE_DIR}/bad-config-label.json --clips ${CMAKE_SOURCE_DIR}/configs/paper-train.json -o @TMP@/model.json)
+mfgp_cli_test(config-zero-dim 2 "config error: .*bad-config-dim.json: factors\\[0\\]\\.dim: must be 1..100, got 0" model.json
+              ${TRAIN} --config ${CMAKE_CURRENT_SOURCE_DIR}/bad-config-dim.json --clips ${CMAKE_SOURCE_DIR}/configs/paper-train.json -o @TMP@/model.json)
+mfgp_cli_test(config-label-missing-in-list 2 "config error: .*cdm-style.json: factors\\[0\\]\\.tie: clip tiny has no label 'subject'" model.json
+              ${TRAIN} --config ${CMAKE_SOURCE_DIR}/configs/cdm-style.json --clips ${CMAKE_CURRENT_SOURCE_DIR}/nolabel-list.json -o @TMP@/model.json)
+mfgp_cli_test(train-keeps-good-model 2 "factors\\[0\\]\\.dim" keep:model.json
+              ${TRAIN} --config ${CMAKE_CURRENT_SOURCE_DIR}/bad-config-dim.json --clips ${CMAKE_SOURCE_DIR}/configs/paper-train.json -o @TMP@/model.json)

@@ -10,3 +10,7 @@ add_test(NAME reader/threejs-bvh
           $<TARGET_FILE:mfgp-test-fk> ${MFGP_THREE_DIR} ${MFGP_DEFAULT_DATA_ROOT}
           ${CMAKE_BINARY_DIR}/test-tmp/readers)
 set_tests_properties(reader/threejs-bvh PROPERTIES LABELS "reader" TIMEOUT 600)
+
+add_executable(mfgp-test-model model_check.cc)
+target_link_libraries(mfgp-test-model PRIVATE mfgp::core)
+mfgp_target_settings(mfgp-test-model)
