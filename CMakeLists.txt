@@ -3,6 +3,7 @@ project(mfgp VERSION 0.1.0 LANGUAGES CXX)
 
 option(MFGP_BUILD_TESTS "Build the test suite" ON)
 option(MFGP_WERROR "Treat warnings in the project's own targets as errors" OFF)
+option(MFGP_NATIVE "Compile for this machine's CPU (-march=native: AVX2/FMA for Eigen)" ON)
 set(MFGP_SANITIZE "" CACHE STRING "Sanitizers for the project's targets, e.g. address;undefined")
 
 set(CMAKE_CXX_STANDARD 17)
@@ -32,6 +33,13 @@ function(mfgp_target_settings target)
     # GCC 12 reports a false -Warray-bounds inside libstdc++'s red-black tree whenever
     # nlohmann::json objects are built (GCC bug 106199 family); it is not in our code.
     target_compile_options(${target} PRIVATE -Wno-array-bounds)
+  endif()
+  if(MFGP_NATIVE)
+    target_compile_options(${target} PRIVATE -march=native)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # GCC 12's own AVX-512 intrinsics header trips -Wmaybe-uninitialized inside Eigen's kernels.
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    endif()
   endif()
   if(MFGP_WERROR)
     target_compile_options(${target} PRIVATE -Werror)

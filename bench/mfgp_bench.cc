@@ -1,40 +1,46 @@
 // mfgp-bench: performance figures, printed (not timed tests).
-//   parse: read + parse every ASF and AMC in the data folder and compute their 89-D features.
+//   parse : read + parse every ASF and AMC in the data folder and compute their 89-D features
+//   rates : the machine's dense rates with Eigen (GEMM and Cholesky, GFlop/s)
+//   eval  : time per objective + gradient evaluation at N = 314, 1000, 2000 (D = 89) next to the
+//           floor = flops the evaluation needs / the measured rates
+//   train : the five paper variants trained on the paper's clips (iterations, objective, seconds)
+// `--json` prints every row as one JSON list.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <iostream>
 #include <map>
+#include <random>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Cholesky>
+#include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "io/clip_list.h"
+#include "io/config_json.h"
 #include "io/data_root.h"
+#include "io/training_set.h"
 #include "mocap/amc.h"
 #include "mocap/features.h"
+#include "model/objective.h"
+#include "model/train.h"
 
 namespace fs = std::filesystem;
 using namespace mfgp;
 using Clock = std::chrono::steady_clock;
+using nlohmann::ordered_json;
 
 namespace {
 
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
-struct ParseFigures {
-  int skeletons = 0, clips = 0;
-  long frames = 0, bytes = 0;
-  double read_s = 0, parse_s = 0, features_s = 0;
-};
-
-ParseFigures RunParse(const std::string& root) {
-  ParseFigures fig;
+// ---- parse ---------------------------------------------------------------------------------
+ordered_json RunParse(const std::string& root, int repeats) {
   std::map<std::string, std::vector<std::string>> by_subject;  // asf -> amcs
   for (const auto& entry : fs::recursive_directory_iterator(root)) {
     if (entry.path().extension() == ".amc") {
@@ -42,73 +48,246 @@ ParseFigures RunParse(const std::string& root) {
       by_subject[(entry.path().parent_path() / (subject + ".asf")).string()].push_back(entry.path().string());
     }
   }
-  for (auto& [asf, amcs] : by_subject) {
-    std::sort(amcs.begin(), amcs.end());
-    auto t0 = Clock::now();
-    const std::string asf_text = ReadFile(asf);
-    auto t1 = Clock::now();
-    const mocap::Skeleton skeleton = mocap::BuildSkeleton(mocap::ParseAsf(asf_text, asf));
-    auto t2 = Clock::now();
-    fig.read_s += Seconds(t0, t1);
-    fig.parse_s += Seconds(t1, t2);
-    ++fig.skeletons;
-    for (const std::string& amc : amcs) {
-      t0 = Clock::now();
-      const std::string text = ReadFile(amc);
-      t1 = Clock::now();
-      const mocap::Motion motion = mocap::ParseAmc(text, amc, skeleton);
-      t2 = Clock::now();
-      const mocap::EncodedClip enc = mocap::EncodeFeatures(skeleton, motion);
-      const auto t3 = Clock::now();
-      fig.read_s += Seconds(t0, t1);
-      fig.parse_s += Seconds(t1, t2);
-      fig.features_s += Seconds(t2, t3);
-      fig.frames += motion.num_frames();
-      fig.bytes += static_cast<long>(text.size());
-      ++fig.clips;
-      if (enc.features.rows() != motion.num_frames() - 1) std::abort();
+  double best = 1e300;
+  ordered_json row;
+  for (int r = 0; r < repeats; ++r) {
+    int clips = 0;
+    long frames = 0, bytes = 0;
+    double read_s = 0, parse_s = 0, features_s = 0;
+    for (auto& [asf, amcs] : by_subject) {
+      std::sort(amcs.begin(), amcs.end());
+      const mocap::Skeleton skeleton = mocap::LoadSkeleton(asf);
+      for (const std::string& amc : amcs) {
+        const auto t0 = Clock::now();
+        const std::string text = ReadFile(amc);
+        const auto t1 = Clock::now();
+        const mocap::Motion motion = mocap::ParseAmc(text, amc, skeleton);
+        const auto t2 = Clock::now();
+        const mocap::EncodedClip enc = mocap::EncodeFeatures(skeleton, motion);
+        const auto t3 = Clock::now();
+        read_s += Seconds(t0, t1);
+        parse_s += Seconds(t1, t2);
+        features_s += Seconds(t2, t3);
+        frames += motion.num_frames();
+        bytes += static_cast<long>(text.size());
+        clips += enc.features.rows() > 0 ? 1 : 0;
+      }
+    }
+    const double total = read_s + parse_s + features_s;
+    if (total < best) {
+      best = total;
+      row = {{"benchmark", "parse"}, {"clips", clips}, {"frames", frames},
+             {"megabytes", static_cast<double>(bytes) / 1e6}, {"read_s", read_s}, {"parse_s", parse_s},
+             {"features_s", features_s}, {"total_s", total}};
     }
   }
-  return fig;
+  return row;
+}
+
+// ---- rates ---------------------------------------------------------------------------------
+struct Rates {
+  double gemm_gflops = 0, chol_gflops = 0;
+};
+
+Rates MeasureRates(int n) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::MatrixXd a(n, n), b(n, n), c(n, n);
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    a.data()[i] = g(rng);
+    b.data()[i] = g(rng);
+  }
+  Rates r;
+  double best = 1e300;
+  for (int k = 0; k < 5; ++k) {
+    const auto t0 = Clock::now();
+    c.noalias() = a * b;
+    best = std::min(best, Seconds(t0, Clock::now()));
+  }
+  r.gemm_gflops = 2.0 * n * n * static_cast<double>(n) / best / 1e9;
+  Eigen::MatrixXd spd = a * a.transpose();
+  spd.diagonal().array() += n;
+  best = 1e300;
+  for (int k = 0; k < 5; ++k) {
+    Eigen::MatrixXd m = spd;
+    const auto t0 = Clock::now();
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(m);
+    best = std::min(best, Seconds(t0, Clock::now()));
+    if (llt.info() != Eigen::Success) std::abort();
+  }
+  r.chol_gflops = n * n * static_cast<double>(n) / 3.0 / best / 1e9;
+  return r;
+}
+
+// ---- eval ----------------------------------------------------------------------------------
+// Synthetic training set of N frames, D outputs: clips of 50 frames, 3 subjects x 3 gaits.
+model::TrainingData SyntheticData(int n, int d) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<model::ClipFeatures> clips;
+  for (int start = 0, c = 0; start < n; ++c) {
+    const int len = std::min(50, n - start);
+    model::ClipFeatures cf;
+    cf.name = "clip" + std::to_string(c);
+    cf.labels = {{"subject", std::to_string(c % 3)}, {"gait", std::to_string((c / 3) % 3)}};
+    cf.features.resize(len, d);
+    for (int t = 0; t < len; ++t) {
+      for (int k = 0; k < d; ++k) cf.features(t, k) = std::sin(0.2 * t + 0.1 * k + c) + 0.1 * g(rng);
+    }
+    clips.push_back(cf);
+    start += len;
+  }
+  return model::BuildTrainingData(clips, 0.05);
+}
+
+model::ModelConfig BenchModel(const std::string& name) {
+  model::ModelConfig c;
+  c.name = name;
+  const bool style = name != "gplvm-rbf" && name != "gpdm";
+  if (style) {
+    c.factors.push_back({"subject", "subject", model::KernelType::kLinear, 3, 1.0, true});
+    c.factors.push_back({"gait", "gait", model::KernelType::kLinear, 3, 1.0, true});
+  }
+  const bool cdm = name == "cdm-style";
+  c.factors.push_back({"content", model::kTieFrame, model::KernelType::kRbf, cdm ? 2 : 3, 1.0, true});
+  if (name == "gpdm" || name == "gpdm-style") {
+    c.dynamics.type = model::DynamicsType::kGpdm;
+    c.dynamics.learn_alpha = true;
+  } else if (cdm) {
+    c.dynamics.type = model::DynamicsType::kCdm;
+  }
+  return c;
+}
+
+// Flops an objective + gradient evaluation needs (the minimum of its dense algebra): Cholesky
+// n^3/3, inverse from the factor 2n^3/3 (LAPACK potri), K^-1 Y 2n^2 D, (K^-1 Y W)(.)^T n^2 D, and
+// per factor the kernel and its contraction (~ (4 q + 6) n^2); the same for the dynamics.
+struct Flops {
+  double cholesky = 0, other = 0;
+};
+Flops EvalFlops(const model::Model& m) {
+  Flops f;
+  const double n = m.data.num_points(), d = m.data.num_dims();
+  f.cholesky = n * n * n / 3.0;
+  f.other = 2.0 * n * n * n / 3.0 + 3.0 * n * n * d;
+  for (const model::FactorConfig& fc : m.config.factors) f.other += (4.0 * fc.dim + 6.0) * n * n;
+  if (m.config.dynamics.type == model::DynamicsType::kGpdm) {
+    const double nx = n - static_cast<double>(m.data.clips.size());
+    const double q = m.ContentDim();
+    f.cholesky += nx * nx * nx / 3.0;
+    f.other += 2.0 * nx * nx * nx / 3.0 + 3.0 * nx * nx * q + (4.0 * q + 10.0) * nx * nx;
+  }
+  return f;
+}
+
+ordered_json RunEval(int n, const std::string& name, const Rates& rates, int repeats) {
+  const model::TrainingData data = SyntheticData(n, 89);
+  const model::Model m = model::InitialModel(BenchModel(name), data, std::vector<std::string>(89, "f"), 1);
+  const model::MfgpObjective objective(m);
+  const Eigen::VectorXd p = objective.layout().Pack(m);
+  Eigen::VectorXd g;
+  objective.Evaluate(p, &g, nullptr);  // warm-up (allocations)
+  std::vector<double> times;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = Clock::now();
+    objective.Evaluate(p, &g, nullptr);
+    times.push_back(Seconds(t0, Clock::now()) * 1e3);
+  }
+  std::sort(times.begin(), times.end());
+  const Flops f = EvalFlops(m);
+  const double floor_ms = (f.cholesky / (rates.chol_gflops * 1e9) + f.other / (rates.gemm_gflops * 1e9)) * 1e3;
+  const double ms = times[times.size() / 2];
+  return {{"benchmark", "eval"}, {"N", n}, {"D", 89}, {"model", name}, {"parameters", objective.NumParameters()},
+          {"ms_per_eval", ms}, {"floor_ms", floor_ms}, {"ratio_to_floor", ms / floor_ms},
+          {"gflop", (f.cholesky + f.other) / 1e9}};
+}
+
+// ---- train ---------------------------------------------------------------------------------
+ordered_json RunTrain(const std::string& root, const std::string& variant) {
+  const io::ConfigFile config = io::LoadConfig(std::string(MFGP_SOURCE_DIR) + "/configs/" + variant + ".json");
+  const io::ClipList list = io::LoadClipList(std::string(MFGP_SOURCE_DIR) + "/configs/paper-train.json");
+  const io::LoadedClips loaded = io::LoadClips(list, root, io::MissingClips::kError);
+  const io::TrainingSet set = io::BuildTrainingSet(list, loaded);
+  const model::TrainingData data = model::BuildTrainingData(set.clips, config.model.std_floor);
+  const auto t0 = Clock::now();
+  const model::TrainResult r = model::Train(config.model, data, mocap::FeatureNames(), config.train, {});
+  const double s = Seconds(t0, Clock::now());
+  const model::TrainSummary& sum = r.model.summary;
+  return {{"benchmark", "train"}, {"N", data.num_points()}, {"model", variant}, {"iterations", sum.iterations},
+          {"evaluations", sum.evaluations}, {"converged", sum.converged}, {"final_objective", sum.final_objective},
+          {"seconds", s}, {"ms_per_eval", 1e3 * s / std::max(1, sum.evaluations)}, {"termination", sum.termination}};
+}
+
+void PrintTable(const std::vector<ordered_json>& rows, const std::string& kind) {
+  std::vector<std::string> keys;
+  for (const auto& r : rows) {
+    if (r["benchmark"] != kind) continue;
+    for (const auto& item : r.items()) {
+      if (item.key() != "benchmark" && std::find(keys.begin(), keys.end(), item.key()) == keys.end()) keys.push_back(item.key());
+    }
+  }
+  if (keys.empty()) return;
+  std::printf("\n### %s\n\n|", kind.c_str());
+  for (const auto& k : keys) std::printf(" %s |", k.c_str());
+  std::printf("\n|");
+  for (std::size_t i = 0; i < keys.size(); ++i) std::printf(" --- |");
+  std::printf("\n");
+  for (const auto& r : rows) {
+    if (r["benchmark"] != kind) continue;
+    std::printf("|");
+    for (const auto& k : keys) {
+      const auto& v = r.contains(k) ? r[k] : ordered_json();
+      if (v.is_number_float()) {
+        std::printf(" %.4g |", v.get<double>());
+      } else if (v.is_string()) {
+        std::printf(" %s |", v.get<std::string>().c_str());
+      } else {
+        std::printf(" %s |", v.dump().c_str());
+      }
+    }
+    std::printf("\n");
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"mfgp-bench: performance figures", "mfgp-bench"};
+  CLI::App app{"mfgp-bench: performance figures (parse, rates, eval, train)", "mfgp-bench"};
   std::string data;
   bool json = false;
-  int repeats = 3;
+  int repeats = 5, threads = 1;
+  std::vector<std::string> only;
+  std::vector<int> sizes = {314, 1000, 2000};
   app.add_option("--data", data, "CMU data folder (default $MFGP_DATA, else ../shared/cmu)");
   app.add_flag("--json", json, "print the figures as a JSON list");
-  app.add_option("--repeats", repeats, "runs of each benchmark (the best is reported)")
-      ->check(CLI::Range(1, 100));
+  app.add_option("--repeats", repeats, "runs of each timing (median reported; parse: best)")->check(CLI::Range(1, 1000));
+  app.add_option("--threads", threads, "threads for Eigen's dense algebra")->check(CLI::Range(1, 256));
+  app.add_option("--only", only, "benchmarks to run: parse rates eval train (default: all)");
+  app.add_option("--sizes", sizes, "N of the eval benchmark");
   CLI11_PARSE(app, argc, argv);
+  Eigen::setNbThreads(threads);
+  auto wanted = [&](const std::string& b) { return only.empty() || std::find(only.begin(), only.end(), b) != only.end(); };
   try {
-    const std::string root = io::ResolveDataRoot(data, std::getenv("MFGP_DATA")).path;
-    ParseFigures best;
-    double best_total = 1e300;
-    for (int r = 0; r < repeats; ++r) {
-      const ParseFigures f = RunParse(root);
-      const double total = f.read_s + f.parse_s + f.features_s;
-      if (total < best_total) {
-        best_total = total;
-        best = f;
+    std::vector<ordered_json> rows;
+    const std::string root = (wanted("parse") || wanted("train")) ? io::ResolveDataRoot(data, std::getenv("MFGP_DATA")).path : "";
+    if (wanted("parse")) rows.push_back(RunParse(root, repeats));
+    const Rates rates = MeasureRates(1000);
+    rows.push_back({{"benchmark", "rates"}, {"threads", threads}, {"gemm_gflops", rates.gemm_gflops},
+                    {"cholesky_gflops", rates.chol_gflops}});
+    if (wanted("eval")) {
+      for (int n : sizes) {
+        for (const char* name : {"gplvm-rbf", "product-9d", "gpdm-style", "cdm-style"}) {
+          rows.push_back(RunEval(n, name, rates, n >= 2000 ? std::max(3, repeats / 2) : repeats));
+        }
       }
     }
+    if (wanted("train")) {
+      for (const char* v : {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"}) rows.push_back(RunTrain(root, v));
+    }
     if (json) {
-      std::printf(
-          "[{\"benchmark\": \"parse\", \"skeletons\": %d, \"clips\": %d, \"frames\": %ld, "
-          "\"megabytes\": %.2f, \"read_s\": %.4f, \"parse_s\": %.4f, \"features_s\": %.4f, "
-          "\"total_s\": %.4f}]\n",
-          best.skeletons, best.clips, best.frames, static_cast<double>(best.bytes) / 1e6, best.read_s, best.parse_s,
-          best.features_s, best_total);
+      std::printf("%s\n", ordered_json(rows).dump(1).c_str());
     } else {
-      std::printf("| benchmark | skeletons | clips | frames | MB | read s | parse s | features s | total s |\n");
-      std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
-      std::printf("| parse + featurise (best of %d) | %d | %d | %ld | %.1f | %.3f | %.3f | %.3f | %.3f |\n",
-                  repeats, best.skeletons, best.clips, best.frames, static_cast<double>(best.bytes) / 1e6, best.read_s,
-                  best.parse_s, best.features_s, best_total);
+      for (const char* kind : {"parse", "rates", "eval", "train"}) PrintTable(rows, kind);
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "mfgp-bench: %s: %s\n", ErrorKindName(e.kind()), e.what());

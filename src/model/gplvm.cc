@@ -29,9 +29,15 @@ double MappingTerm::Evaluate(const MatrixXd& y, const std::vector<MatrixXd>& poi
   k_.diagonal().array() += 1.0 / beta;
   FactoriseWithJitter(&k_, jitter);  // k_ now holds L in its lower triangle
   const double log_det = LogDetFromFactor(k_);
-  // Z = K^-1 Y; q_d = y_d^T K^-1 y_d
-  z_ = y;
-  SolveWithFactor(k_, &z_);
+  // Z = K^-1 Y; q_d = y_d^T K^-1 y_d. With a gradient K^-1 is needed anyway, and one GEMM with it
+  // is cheaper than two triangular solves.
+  if (grad != nullptr) {
+    InverseFromFactor(k_, &kinv_, /*lower_only=*/true);
+    z_.noalias() = kinv_.selfadjointView<Eigen::Lower>() * y;
+  } else {
+    z_ = y;
+    SolveWithFactor(k_, &z_);
+  }
   const VectorXd q = y.cwiseProduct(z_).colwise().sum().transpose();
   const VectorXd w2 = w.array().square();
   const double value = 0.5 * static_cast<double>(d) * log_det + 0.5 * w2.dot(q) -
@@ -40,9 +46,9 @@ double MappingTerm::Evaluate(const MatrixXd& y, const std::vector<MatrixXd>& poi
   if (grad == nullptr) return value;
 
   // G = 1/2 (D K^-1 - (K^-1 Y W)(K^-1 Y W)^T)
-  InverseFromFactor(k_, &kinv_);
   z_ = z_ * w.asDiagonal();
-  g_ = (0.5 * static_cast<double>(d)) * kinv_;
+  g_.resize(n, n);
+  g_.triangularView<Eigen::Lower>() = (0.5 * static_cast<double>(d)) * kinv_;
   g_.selfadjointView<Eigen::Lower>().rankUpdate(z_, -0.5);
   g_.triangularView<Eigen::StrictlyUpper>() = g_.transpose();
 
@@ -51,15 +57,19 @@ double MappingTerm::Evaluate(const MatrixXd& y, const std::vector<MatrixXd>& poi
   grad->d_points.resize(m);
   grad->d_log_gamma.assign(m, 0.0);
   for (std::size_t f = 0; f < m; ++f) {
-    // Upstream for factor f: H = G o prod_{g != f} K_g (product rule).
-    h_ = g_;
-    for (std::size_t other = 0; other < m; ++other) {
-      if (other != f) h_.array() *= factor_k_[other].array();
+    // Upstream for factor f: H = G o prod_{g != f} K_g (product rule); G itself for one factor.
+    if (m > 1) {
+      const std::size_t first = f == 0 ? 1 : 0;
+      h_ = g_.cwiseProduct(factor_k_[first]);
+      for (std::size_t other = first + 1; other < m; ++other) {
+        if (other != f) h_.array() *= factor_k_[other].array();
+      }
     }
+    const MatrixXd& h = m > 1 ? h_ : g_;
     if (kernels[f] == KernelType::kLinear) {
-      LinearKernelGradient(points[f], h_, &grad->d_points[f]);
+      LinearKernelGradient(points[f], h, &grad->d_points[f]);
     } else {
-      grad->d_log_gamma[f] = RbfKernelGradient(points[f], gamma[f], factor_k_[f], h_, &a_, &grad->d_points[f]);
+      grad->d_log_gamma[f] = RbfKernelGradient(points[f], gamma[f], factor_k_[f], h, &a_, &grad->d_points[f]);
     }
   }
   return value;

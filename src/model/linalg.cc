@@ -63,17 +63,36 @@ void InvertLowerInPlace(Eigen::Ref<Eigen::MatrixXd> a) {
   c = -(bottom.triangularView<Eigen::Lower>() * c);
 }
 
+// Lower triangle of S = U^T U for lower-triangular U (LAPACK's lauum), recursively:
+//   U = [A 0; C B]:  U^T U = [A^T A + C^T C,  C^T B;  B^T C,  B^T B]
+// n^3/3 flops, in Eigen's blocked rank-k and triangular products.
+void LowerGramInto(const Eigen::Ref<const Eigen::MatrixXd>& u, Eigen::Ref<Eigen::MatrixXd> s) {
+  const Eigen::Index n = u.rows();
+  if (n <= 64) {
+    const Eigen::MatrixXd lower = u.triangularView<Eigen::Lower>();
+    s.triangularView<Eigen::Lower>() = lower.transpose() * lower;
+    return;
+  }
+  const Eigen::Index h = n / 2;
+  const auto a = u.topLeftCorner(h, h);
+  const auto b = u.bottomRightCorner(n - h, n - h);
+  const auto c = u.bottomLeftCorner(n - h, h);
+  LowerGramInto(a, s.topLeftCorner(h, h));
+  s.topLeftCorner(h, h).selfadjointView<Eigen::Lower>().rankUpdate(c.transpose());
+  s.bottomLeftCorner(n - h, h).noalias() = b.triangularView<Eigen::Lower>().transpose() * c;
+  LowerGramInto(b, s.bottomRightCorner(n - h, n - h));
+}
+
 }  // namespace
 
-void InverseFromFactor(const Eigen::MatrixXd& l, Eigen::MatrixXd* inverse) {
+void InverseFromFactor(const Eigen::MatrixXd& l, Eigen::MatrixXd* inverse, bool lower_only) {
   const Eigen::Index n = l.rows();
+  Eigen::MatrixXd linv = l.triangularView<Eigen::Lower>();
+  InvertLowerInPlace(linv);  // lower triangle: L^-1 (n^3/3 flops)
+  // K^-1 = L^-T L^-1 (n^3/3 flops), lower triangle, then mirrored.
   inverse->resize(n, n);
-  inverse->triangularView<Eigen::Lower>() = l.triangularView<Eigen::Lower>();
-  InvertLowerInPlace(*inverse);  // lower triangle: L^-1
-  inverse->triangularView<Eigen::StrictlyUpper>().setZero();
-  // K^-1 = L^-T L^-1 (symmetric): the product of the triangle with its transpose.
-  const Eigen::MatrixXd linv = *inverse;
-  inverse->noalias() = linv.transpose().triangularView<Eigen::Upper>() * linv;
+  LowerGramInto(linv, *inverse);
+  if (!lower_only) inverse->triangularView<Eigen::StrictlyUpper>() = inverse->transpose();
 }
 
 void SolveWithFactor(const Eigen::MatrixXd& l, Eigen::MatrixXd* b) {

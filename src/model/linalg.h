@@ -24,8 +24,8 @@ double LogDetFromFactor(const Eigen::MatrixXd& l);
 
 // K^-1 from the lower Cholesky factor in `l` (the gradient of log|K| needs all of K^-1, so here an
 // explicit inverse is the point, not a shortcut): L^-1 by a blocked triangular inversion, then
-// L^-T L^-1. `inverse` may not alias `l`.
-void InverseFromFactor(const Eigen::MatrixXd& l, Eigen::MatrixXd* inverse);
+// L^-T L^-1. `inverse` may not alias `l`. With lower_only, only the lower triangle is written.
+void InverseFromFactor(const Eigen::MatrixXd& l, Eigen::MatrixXd* inverse, bool lower_only = false);
 
 // Solves K X = B in place with the factor in `l`.
 void SolveWithFactor(const Eigen::MatrixXd& l, Eigen::MatrixXd* b);

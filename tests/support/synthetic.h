@@ -37,8 +37,9 @@ inline model::TrainingData SyntheticData(int frames_per_clip = 10, int dims = 5,
   return model::BuildTrainingData(clips, 0.05);
 }
 
-// The five paper variants, as configured in configs/*.json, in code for tests that must not
-// depend on the files.
+// The five paper variants' structure (as in configs/*.json), in code for tests that must not
+// depend on the files. The GPDM hyperparameters are learned here (fixed in the configs) so that
+// their gradients are exercised too.
 inline model::ModelConfig PaperVariant(const std::string& name) {
   model::ModelConfig c;
   c.name = name;
