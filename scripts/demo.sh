@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds mfgp, and runs the paper's pipeline as far as this
-# release goes: checks the training clips of [WFH07], converts the training and test clips to the
-# 89-D features (CSV) and to BVH (directly and through the features), and lists the files.
+# release goes: converts the training and test clips of [WFH07] to the 89-D features (CSV) and to
+# BVH (directly and through the features), trains the paper's five models on the training clips,
+# and lists the files.
 #   scripts/demo.sh [--data DIR] [--out DIR]      (default out/demo)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,11 +20,8 @@ scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target mfgp-train mfgp-synth >/dev/null
 bin=build/apps
-mkdir -p "$out/bvh"
+mkdir -p "$out/bvh" "$out/models"
 
-echo "## Training set ([WFH07] footnote 3)"
-"$bin/mfgp-train" --clips configs/paper-train.json "${data_args[@]}"
-echo
 echo "## 89-D features"
 "$bin/mfgp-synth" features --clips configs/paper-train.json -o "$out/paper-train-features.csv" "${data_args[@]}"
 "$bin/mfgp-synth" features --clips configs/paper-test.json -o "$out/paper-test-features.csv" "${data_args[@]}"
@@ -44,8 +42,16 @@ for list in configs/paper-train.json configs/paper-test.json; do
 done
 rm -f "$out/.err"
 echo
+echo "## Training the five models of [WFH07] Table 1 (configs/*.json, clips configs/paper-train.json)"
+for v in gpdm gpdm-style bgpdm bgpdm-style cdm-style; do
+  echo
+  echo "### $v"
+  "$bin/mfgp-train" --config "configs/$v.json" --clips configs/paper-train.json -o "$out/models/$v.json" \
+    --progress-every 2000 "${data_args[@]}"
+done
+echo
 echo "## Files"
 find "$out" -type f | sort | while read -r f; do printf '%8s  %s\n' "$(du -h "$f" | cut -f1)" "$f"; done
 echo
-echo "Done in $(( $(date +%s) - start )) s. Next: model training (mfgp-train) and the paper's"
-echo "prediction tables (mfgp-predict) come with the multifactor GP model."
+echo "Done in $(( $(date +%s) - start )) s. Next: the paper's prediction tables (mfgp-predict) and"
+echo "synthesis of new motions (mfgp-synth generate)."

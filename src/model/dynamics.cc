@@ -40,9 +40,11 @@ double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips,
                        0.5 * static_cast<double>((n_x + static_cast<Eigen::Index>(clips.size())) * q) * kLog2Pi;
   if (dx == nullptr) return value;
 
-  InverseFromFactor(k_, &kinv_);
-  g_ = (0.5 * static_cast<double>(q)) * kinv_;
-  g_.noalias() -= 0.5 * (a_ * a_.transpose());
+  InverseFromFactor(k_, &kinv_, /*lower_only=*/true);
+  g_.resize(n_x, n_x);
+  g_.triangularView<Eigen::Lower>() = (0.5 * static_cast<double>(q)) * kinv_;
+  g_.selfadjointView<Eigen::Lower>().rankUpdate(a_, -0.5);
+  g_.triangularView<Eigen::StrictlyUpper>() = g_.transpose();
   // Hyperparameters: K_X = a1 R + a3 X X^T + a4^-1 I.
   d_log_alpha[0] = alpha[0] * g_.cwiseProduct(rbf_).sum();
   h_ = alpha[0] * g_;
