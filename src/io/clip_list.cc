@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "io/json_reader.h"
 #include "mocap/amc.h"
 
 namespace mfgp::io {
@@ -24,50 +25,11 @@ std::string ClipSpec::Label(const std::string& key) const {
 }
 
 namespace {
-
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const std::string& path, const std::string& message) const {
-    throw Error(ErrorKind::kConfig, file_ + ": " + path, message);
-  }
-
-  void Keys(const json& object, const std::string& path, const std::set<std::string>& allowed,
-            const std::set<std::string>& required) const {
-    if (!object.is_object()) Fail(path, "expected a JSON object");
-    for (const auto& [key, value] : object.items()) {
-      if (!allowed.count(key)) Fail(Join(path, key), "unknown key");
-    }
-    for (const std::string& key : required) {
-      if (!object.contains(key)) Fail(Join(path, key), "missing key");
-    }
-  }
-
-  std::string String(const json& object, const std::string& path, const std::string& key) const {
-    const json& v = object.at(key);
-    if (!v.is_string()) Fail(Join(path, key), "expected a string");
-    const std::string s = v.get<std::string>();
-    if (s.empty()) Fail(Join(path, key), "must not be empty");
-    return s;
-  }
-
-  int Int(const json& object, const std::string& path, const std::string& key) const {
-    const json& v = object.at(key);
-    if (!v.is_number_integer()) Fail(Join(path, key), "expected an integer");
-    const auto i = v.get<long long>();
-    if (i < -2147483647LL || i > 2147483647LL) Fail(Join(path, key), "integer out of range");
-    return static_cast<int>(i);
-  }
-
-  static std::string Join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
- private:
-  std::string file_;
-};
-
+int ClampedInt(const JsonReader& r, const json& object, const std::string& path, const std::string& key) {
+  const long long i = r.Int(object, path, key);
+  if (i < -2147483647LL || i > 2147483647LL) r.Fail(JsonReader::Join(path, key), "integer out of range");
+  return static_cast<int>(i);
+}
 }  // namespace
 
 ClipList ParseClipList(const std::string& text, const std::string& file_name) {
@@ -77,11 +39,11 @@ ClipList ParseClipList(const std::string& text, const std::string& file_name) {
   } catch (const json::parse_error& e) {
     throw Error(ErrorKind::kParse, file_name, std::string("invalid JSON: ") + e.what());
   }
-  Reader r(file_name);
+  const JsonReader r(file_name, ErrorKind::kConfig);
   r.Keys(doc, "", {"downsample", "description", "clips"}, {"downsample", "clips"});
   ClipList list;
   list.file = file_name;
-  list.downsample = r.Int(doc, "", "downsample");
+  list.downsample = ClampedInt(r, doc, "", "downsample");
   if (list.downsample < 1) r.Fail("downsample", "must be >= 1");
   if (doc.contains("description")) list.description = r.String(doc, "", "description");
   const json& clips = doc.at("clips");
@@ -110,8 +72,8 @@ ClipList ParseClipList(const std::string& text, const std::string& file_name) {
         spec.labels[key] = r.String(labels, path + ".labels", key);
       }
     }
-    if (c.contains("first")) spec.first = r.Int(c, path, "first");
-    if (c.contains("last")) spec.last = r.Int(c, path, "last");
+    if (c.contains("first")) spec.first = ClampedInt(r, c, path, "first");
+    if (c.contains("last")) spec.last = ClampedInt(r, c, path, "last");
     if (spec.first < 0) r.Fail(path + ".first", "must be >= 0");
     if (spec.last < -1) r.Fail(path + ".last", "must be >= 0, or -1 for the end of the clip");
     if (spec.last >= 0 && spec.last < spec.first) r.Fail(path + ".last", "is before `first`");
