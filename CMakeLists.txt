@@ -35,11 +35,9 @@ function(mfgp_target_settings target)
     target_compile_options(${target} PRIVATE -Wno-array-bounds)
   endif()
   if(MFGP_NATIVE)
-    target_compile_options(${target} PRIVATE -march=native)
-    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-      # GCC 12's own AVX-512 intrinsics header trips -Wmaybe-uninitialized inside Eigen's kernels.
-      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
-    endif()
+    # AVX-512 stays off: GCC 12's AVX-512 intrinsics trip -Wuninitialized inside Eigen's kernels,
+    # and AVX2 + FMA measured as fast here.
+    target_compile_options(${target} PRIVATE -march=native -mno-avx512f)
   endif()
   if(MFGP_WERROR)
     target_compile_options(${target} PRIVATE -Werror)

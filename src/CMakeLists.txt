@@ -28,6 +28,9 @@ add_library(mfgp_core
   model/objective.cc
   model/train.cc
   model/predict.cc
+  eval/conditional.cc
+  eval/inference.cc
+  eval/extrapolate.cc
 )
 add_library(mfgp::core ALIAS mfgp_core)
 target_include_directories(mfgp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

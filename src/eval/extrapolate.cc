@@ -1,0 +1,71 @@
+#include "eval/extrapolate.h"
+
+#include <cmath>
+
+#include "model/kernels.h"
+#include "model/linalg.h"
+
+namespace mfgp::eval {
+
+using model::DynamicsType;
+
+model::Posterior PosesAt(const model::Model& model, const InferredClip& clip, const MatrixXd& content) {
+  const int content_factor = model.config.ContentFactor();
+  std::vector<MatrixXd> inputs(model.config.factors.size());
+  for (std::size_t f = 0; f < inputs.size(); ++f) {
+    inputs[f] = static_cast<int>(f) == content_factor ? content
+                                                      : MatrixXd(clip.factor_vectors[f].transpose().replicate(content.rows(), 1));
+  }
+  return model::PredictAt(model, inputs);
+}
+
+Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, int given, int predict) {
+  Extrapolation out;
+  const model::ModelConfig& c = model.config;
+  const int cf = c.ContentFactor();
+  if (c.dynamics.type == DynamicsType::kCdm) {
+    out.content.resize(predict, 2);
+    for (int t = 0; t < predict; ++t) {
+      const double theta = clip.theta0 + (given + t) * clip.dtheta;  // [WFH07 sec. 3, CDM]
+      out.content(t, 0) = std::cos(theta);
+      out.content(t, 1) = std::sin(theta);
+    }
+  } else if (c.dynamics.type == DynamicsType::kGpdm) {
+    // Mean prediction of the dynamics GP trained on the training transitions.
+    const MatrixXd x = model.Points(cf);
+    Eigen::Index n_x = 0;
+    for (const model::ClipRows& r : model.data.clips) n_x += r.length - 1;
+    MatrixXd x_in(n_x, x.cols()), x_out(n_x, x.cols());
+    Eigen::Index row = 0;
+    for (const model::ClipRows& r : model.data.clips) {
+      x_in.middleRows(row, r.length - 1) = x.middleRows(r.start, r.length - 1);
+      x_out.middleRows(row, r.length - 1) = x.middleRows(r.start + 1, r.length - 1);
+      row += r.length - 1;
+    }
+    const double* a = model.hyper.alpha;
+    MatrixXd k;
+    model::RbfKernel(x_in, a[1], &k);
+    k = a[0] * k + a[2] * (x_in * x_in.transpose());
+    k.diagonal().array() += 1.0 / a[3];
+    model::FactoriseWithJitter(&k, nullptr);
+    MatrixXd coef = x_out;
+    model::SolveWithFactor(k, &coef);  // K_X^-1 X_out
+    out.content.resize(predict, x.cols());
+    Eigen::RowVectorXd current = clip.content.row(clip.content.rows() - 1);
+    for (int t = 0; t < predict; ++t) {
+      // k_X(x, X_in) = a1 exp(-a2/2 |x - x_i|^2) + a3 x . x_i   [Wang et al. 2006, eq. 11]
+      const Eigen::VectorXd d2 = (x_in.rowwise() - current).rowwise().squaredNorm();
+      const Eigen::VectorXd kx = a[0] * (-0.5 * a[1] * d2.array()).exp().matrix() + a[2] * (x_in * current.transpose());
+      current = kx.transpose() * coef;
+      out.content.row(t) = current;
+    }
+  } else {
+    out.content = clip.content.row(clip.content.rows() - 1).replicate(predict, 1);
+  }
+  const model::Posterior p = PosesAt(model, clip, out.content);
+  out.mean = p.mean;
+  out.variance = p.variance;
+  return out;
+}
+
+}  // namespace mfgp::eval

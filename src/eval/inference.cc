@@ -1,0 +1,353 @@
+#include "eval/inference.h"
+
+#include <cmath>
+#include <limits>
+
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
+
+#include "core/error.h"
+#include "eval/conditional.h"
+#include "model/dynamics.h"
+#include "model/kernels.h"
+#include "model/linalg.h"
+#include "model/predict.h"
+
+namespace mfgp::eval {
+
+using model::DynamicsType;
+using model::KernelType;
+
+namespace {
+
+constexpr double kLog2Pi = 1.8378770664093454836;
+
+// Cross kernel between training points a (N x q) and new points b (k x q).
+MatrixXd Cross(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b) {
+  if (kernel == KernelType::kLinear) return a * b.transpose();
+  MatrixXd d2 = -2.0 * a * b.transpose();
+  d2.colwise() += a.rowwise().squaredNorm();
+  d2.rowwise() += b.rowwise().squaredNorm().transpose();
+  return (-0.5 * gamma * d2.cwiseMax(0.0).array()).exp().matrix();  // [WFH07 eq. 4]
+}
+
+// dL/d(new points) through a cross kernel with upstream H (N x k): linear H^T A; RBF
+// gamma (A'^T T - diag(colsum A') N) with A' = H o B.
+MatrixXd CrossGradient(KernelType kernel, double gamma, const MatrixXd& train, const MatrixXd& fresh,
+                       const MatrixXd& b, const MatrixXd& h) {
+  if (kernel == KernelType::kLinear) return h.transpose() * train;
+  const MatrixXd a = h.cwiseProduct(b);
+  const VectorXd col = a.colwise().sum().transpose();
+  return gamma * (a.transpose() * train - (fresh.array().colwise() * col.array()).matrix());
+}
+
+// Dynamics kernel between a (n x q) and b (m x q): a1 exp(-a2/2 r^2) + a3 a b^T.
+MatrixXd DynamicsCross(const double alpha[4], const MatrixXd& a, const MatrixXd& b) {
+  return alpha[0] * Cross(KernelType::kRbf, alpha[1], a, b) + alpha[2] * (a * b.transpose());
+}
+
+class Forward : public ceres::FirstOrderFunction {
+ public:
+  explicit Forward(const InferenceObjective& o) : o_(o) {}
+  bool Evaluate(const double* p, double* cost, double* g) const override { return o_.Evaluate(p, cost, g); }
+  int NumParameters() const override { return o_.NumParameters(); }
+
+ private:
+  const InferenceObjective& o_;
+};
+
+}  // namespace
+
+InferenceObjective::InferenceObjective(const model::Model& model, const MatrixXd& y_new,
+                                       const InferenceOptions& options)
+    : model_(model), y_new_(y_new), options_(options) {
+  const model::ModelConfig& c = model.config;
+  if (y_new.cols() != model.data.num_dims()) {
+    throw Error(ErrorKind::kModel, "", "the clip has " + std::to_string(y_new.cols()) +
+                                           " feature dimensions, the model " + std::to_string(model.data.num_dims()));
+  }
+  frames_ = static_cast<int>(y_new.rows());
+  if (frames_ < 2) throw Error(ErrorKind::kUsage, "", "inference needs at least 2 given frames");
+  for (const auto& [name, value] : options.fixed) {
+    bool found = false;
+    for (const model::FactorConfig& f : c.factors) found = found || (f.name == name && f.tie != model::kTieFrame);
+    if (!found) throw Error(ErrorKind::kModel, "", "no style factor named '" + name + "' to fix");
+  }
+  const int content = c.ContentFactor();
+  free_offset_.assign(c.factors.size(), -1);
+  fixed_value_.resize(c.factors.size());
+  for (std::size_t f = 0; f < c.factors.size(); ++f) {
+    if (static_cast<int>(f) == content) continue;
+    const auto it = options.fixed.find(c.factors[f].name);
+    if (it == options.fixed.end()) {
+      free_offset_[f] = num_parameters_;
+      num_parameters_ += c.factors[f].dim;
+      continue;
+    }
+    const model::FactorState& s = model.factors[f];
+    std::string known;
+    for (std::size_t v = 0; v < s.values.size(); ++v) {
+      if (s.values[v] == it->second) fixed_value_[f] = s.latent.row(static_cast<Eigen::Index>(v)).transpose();
+      known += (v ? ", " : "") + s.values[v];
+    }
+    if (fixed_value_[f].size() == 0) {
+      throw Error(ErrorKind::kModel, "", "factor '" + c.factors[f].name + "' has no learned value '" + it->second +
+                                             "' (learned: " + known + ")");
+    }
+  }
+  content_offset_ = num_parameters_;
+  num_parameters_ += c.dynamics.type == DynamicsType::kCdm ? 2 : frames_ * c.factors[static_cast<std::size_t>(content)].dim;
+
+  // Training factorisations, once.
+  train_points_ = model::TrainingInputs(model);
+  MatrixXd k = MatrixXd::Ones(model.data.num_points(), model.data.num_points());
+  for (std::size_t f = 0; f < c.factors.size(); ++f) {
+    k.array() *= Cross(c.factors[f].kernel, model.hyper.gamma[f], train_points_[f], train_points_[f]).array();
+  }
+  k.diagonal().array() += 1.0 / model.hyper.beta;
+  model::FactoriseWithJitter(&k, nullptr);
+  model::InverseFromFactor(k, &kinv_);
+  z_ = kinv_ * model.data.y;
+  if (c.dynamics.type == DynamicsType::kGpdm) {
+    const MatrixXd& x = train_points_[static_cast<std::size_t>(content)];
+    Eigen::Index n_x = 0;
+    for (const model::ClipRows& clip : model.data.clips) n_x += clip.length - 1;
+    x_in_.resize(n_x, x.cols());
+    MatrixXd x_out(n_x, x.cols());
+    Eigen::Index r = 0;
+    for (const model::ClipRows& clip : model.data.clips) {
+      x_in_.middleRows(r, clip.length - 1) = x.middleRows(clip.start, clip.length - 1);
+      x_out.middleRows(r, clip.length - 1) = x.middleRows(clip.start + 1, clip.length - 1);
+      r += clip.length - 1;
+    }
+    MatrixXd kx = DynamicsCross(model.hyper.alpha, x_in_, x_in_);
+    kx.diagonal().array() += 1.0 / model.hyper.alpha[3];
+    model::FactoriseWithJitter(&kx, nullptr);
+    model::InverseFromFactor(kx, &kx_inv_);
+    zx_ = kx_inv_ * x_out;
+  }
+}
+
+std::vector<MatrixXd> InferenceObjective::NewPoints(const InferredClip& state) const {
+  const model::ModelConfig& c = model_.config;
+  std::vector<MatrixXd> points(c.factors.size());
+  const int content = c.ContentFactor();
+  for (std::size_t f = 0; f < c.factors.size(); ++f) {
+    if (static_cast<int>(f) == content) {
+      points[f] = state.content;
+    } else {
+      points[f] = state.factor_vectors[f].transpose().replicate(frames_, 1);
+    }
+  }
+  return points;
+}
+
+VectorXd InferenceObjective::Pack(const InferredClip& s) const {
+  VectorXd p(num_parameters_);
+  for (std::size_t f = 0; f < free_offset_.size(); ++f) {
+    if (free_offset_[f] >= 0) p.segment(free_offset_[f], s.factor_vectors[f].size()) = s.factor_vectors[f];
+  }
+  if (model_.config.dynamics.type == DynamicsType::kCdm) {
+    p[content_offset_] = s.theta0;
+    p[content_offset_ + 1] = s.dtheta;
+  } else {
+    for (Eigen::Index t = 0; t < s.content.rows(); ++t) {
+      p.segment(content_offset_ + t * s.content.cols(), s.content.cols()) = s.content.row(t).transpose();
+    }
+  }
+  return p;
+}
+
+InferredClip InferenceObjective::Unpack(const VectorXd& p) const {
+  const model::ModelConfig& c = model_.config;
+  InferredClip s;
+  s.factor_vectors.resize(c.factors.size());
+  for (std::size_t f = 0; f < c.factors.size(); ++f) {
+    if (free_offset_[f] >= 0) {
+      s.factor_vectors[f] = p.segment(free_offset_[f], c.factors[f].dim);
+    } else {
+      s.factor_vectors[f] = fixed_value_[f];
+    }
+  }
+  if (c.dynamics.type == DynamicsType::kCdm) {
+    s.theta0 = p[content_offset_];
+    s.dtheta = p[content_offset_ + 1];
+    s.content = model::CircleContent({{s.theta0, s.dtheta}}, {{"new", {}, 0, frames_}});
+  } else {
+    const int q = c.factors[static_cast<std::size_t>(c.ContentFactor())].dim;
+    s.content.resize(frames_, q);
+    for (int t = 0; t < frames_; ++t) s.content.row(t) = p.segment(content_offset_ + t * q, q).transpose();
+  }
+  return s;
+}
+
+bool InferenceObjective::Evaluate(const double* parameters, double* cost, double* gradient) const {
+  try {
+    VectorXd g;
+    *cost = Evaluate(Eigen::Map<const VectorXd>(parameters, num_parameters_), gradient ? &g : nullptr);
+    if (gradient) Eigen::Map<VectorXd>(gradient, num_parameters_) = g;
+    return std::isfinite(*cost);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+double InferenceObjective::Evaluate(const VectorXd& p, VectorXd* gradient) const {
+  const model::ModelConfig& c = model_.config;
+  const std::size_t m = c.factors.size();
+  const int content = c.ContentFactor();
+  const InferredClip state = Unpack(p);
+  const std::vector<MatrixXd> fresh = NewPoints(state);
+  // Mapping: B = prod_f B_f (N x k), C = prod_f C_f + beta^-1 I (k x k)  [WFH07 eq. 14]
+  std::vector<MatrixXd> bf(m), cf(m);
+  MatrixXd b = MatrixXd::Ones(model_.data.num_points(), frames_);
+  MatrixXd cc = MatrixXd::Ones(frames_, frames_);
+  for (std::size_t f = 0; f < m; ++f) {
+    bf[f] = Cross(c.factors[f].kernel, model_.hyper.gamma[f], train_points_[f], fresh[f]);
+    cf[f] = Cross(c.factors[f].kernel, model_.hyper.gamma[f], fresh[f], fresh[f]);
+    b.array() *= bf[f].array();
+    cc.array() *= cf[f].array();
+  }
+  cc.diagonal().array() += 1.0 / model_.hyper.beta;
+  ConditionalGradient cg;
+  double value = ConditionalTerm(kinv_, z_, b, cc, y_new_, model_.hyper.w, gradient ? &cg : nullptr);
+
+  // GPDM: the new clip's transitions conditioned on the training transitions, plus x_1 ~ N(0, I).
+  const bool gpdm = c.dynamics.type == DynamicsType::kGpdm;
+  const double lambda = model_.DynamicsWeight();
+  ConditionalGradient dg;
+  MatrixXd bx, cx_rbf;
+  const MatrixXd& x = state.content;
+  if (gpdm) {
+    const MatrixXd x_in = x.topRows(frames_ - 1);
+    const MatrixXd x_out = x.bottomRows(frames_ - 1);
+    bx = DynamicsCross(model_.hyper.alpha, x_in_, x_in);
+    cx_rbf = Cross(KernelType::kRbf, model_.hyper.alpha[1], x_in, x_in);
+    MatrixXd cx = model_.hyper.alpha[0] * cx_rbf + model_.hyper.alpha[2] * (x_in * x_in.transpose());
+    cx.diagonal().array() += 1.0 / model_.hyper.alpha[3];
+    const double dyn = ConditionalTerm(kx_inv_, zx_, bx, cx, x_out, VectorXd(), gradient ? &dg : nullptr) +
+                       0.5 * x.row(0).squaredNorm() + 0.5 * static_cast<double>(x.cols()) * kLog2Pi;
+    value += lambda * dyn;
+  }
+  if (gradient == nullptr) return value;
+
+  VectorXd& g = *gradient;
+  g.setZero(num_parameters_);
+  MatrixXd d_content;
+  for (std::size_t f = 0; f < m; ++f) {
+    if (free_offset_[f] < 0 && static_cast<int>(f) != content) continue;
+    MatrixXd hb = cg.d_b;
+    MatrixXd hc = cg.d_c;
+    for (std::size_t o = 0; o < m; ++o) {
+      if (o == f) continue;
+      hb.array() *= bf[o].array();
+      hc.array() *= cf[o].array();
+    }
+    MatrixXd d = CrossGradient(c.factors[f].kernel, model_.hyper.gamma[f], train_points_[f], fresh[f], bf[f], hb);
+    MatrixXd dc, scratch;
+    if (c.factors[f].kernel == KernelType::kLinear) {
+      model::LinearKernelGradient(fresh[f], hc, &dc);
+    } else {
+      model::RbfKernelGradient(fresh[f], model_.hyper.gamma[f], cf[f], hc, &scratch, &dc);
+    }
+    d += dc;
+    if (static_cast<int>(f) == content) {
+      d_content = d;
+    } else {
+      g.segment(free_offset_[f], c.factors[f].dim) = d.colwise().sum().transpose();
+    }
+  }
+  if (gpdm) {
+    const MatrixXd x_in = x.topRows(frames_ - 1);
+    const double* a = model_.hyper.alpha;
+    // Through B_X = a1 R(X_in_train, x_in) + a3 X_in_train x_in^T.
+    const MatrixXd r_b = Cross(KernelType::kRbf, a[1], x_in_, x_in);
+    MatrixXd d_in = CrossGradient(KernelType::kRbf, a[1], x_in_, x_in, r_b, a[0] * dg.d_b) +
+                    CrossGradient(KernelType::kLinear, 0.0, x_in_, x_in, MatrixXd(), a[2] * dg.d_b);
+    // Through C_X = a1 R(x_in, x_in) + a3 x_in x_in^T + a4^-1 I.
+    MatrixXd d_rbf, d_lin, scratch;
+    model::RbfKernelGradient(x_in, a[1], cx_rbf, a[0] * dg.d_c, &scratch, &d_rbf);
+    model::LinearKernelGradient(x_in, a[2] * dg.d_c, &d_lin);
+    d_in += d_rbf + d_lin;
+    MatrixXd d_dyn = MatrixXd::Zero(frames_, x.cols());
+    d_dyn.topRows(frames_ - 1) += d_in;
+    d_dyn.bottomRows(frames_ - 1) += dg.d_t;
+    d_dyn.row(0) += x.row(0);
+    d_content += lambda * d_dyn;
+  }
+  if (c.dynamics.type == DynamicsType::kCdm) {
+    model::CircleBackprop({state.theta0}, {state.dtheta}, {{"new", {}, 0, frames_}}, d_content, g.data() + content_offset_);
+  } else {
+    for (int t = 0; t < frames_; ++t) g.segment(content_offset_ + t * d_content.cols(), d_content.cols()) = d_content.row(t).transpose();
+  }
+  return value;
+}
+
+std::vector<InferredClip> InferenceObjective::Starts() const {
+  const model::ModelConfig& c = model_.config;
+  const int content = c.ContentFactor();
+  std::vector<InferredClip> starts;
+  const MatrixXd& y = model_.data.y;
+  for (std::size_t k = 0; k < model_.data.clips.size(); ++k) {
+    if (options_.starts > 0 && static_cast<int>(starts.size()) >= options_.starts) break;
+    const model::ClipRows& clip = model_.data.clips[k];
+    InferredClip s;
+    s.factor_vectors.resize(c.factors.size());
+    for (std::size_t f = 0; f < c.factors.size(); ++f) {
+      if (static_cast<int>(f) == content) continue;
+      const model::FactorState& fs = model_.factors[f];
+      s.factor_vectors[f] = free_offset_[f] >= 0 ? VectorXd(fs.latent.row(fs.index[static_cast<std::size_t>(clip.start)]).transpose())
+                                                 : fixed_value_[f];
+    }
+    // Nearest frames of this training clip to each given frame.
+    std::vector<int> nearest(static_cast<std::size_t>(frames_));
+    for (int t = 0; t < frames_; ++t) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int r = 0; r < clip.length; ++r) {
+        const double dist = (y.row(clip.start + r) - y_new_.row(t)).squaredNorm();
+        if (dist < best) {
+          best = dist;
+          nearest[static_cast<std::size_t>(t)] = r;
+        }
+      }
+    }
+    if (c.dynamics.type == DynamicsType::kCdm) {
+      const model::ClipPhase& ph = model_.phases[k];
+      s.theta0 = ph.theta0 + nearest[0] * ph.dtheta;
+      s.dtheta = ph.dtheta;
+    } else {
+      const MatrixXd& x = train_points_[static_cast<std::size_t>(content)];
+      s.content.resize(frames_, x.cols());
+      for (int t = 0; t < frames_; ++t) s.content.row(t) = x.row(clip.start + nearest[static_cast<std::size_t>(t)]);
+    }
+    starts.push_back(s);
+  }
+  return starts;
+}
+
+InferredClip InferClip(const model::Model& model, const MatrixXd& y_new, const InferenceOptions& options) {
+  const InferenceObjective objective(model, y_new, options);
+  InferredClip best;
+  best.objective = std::numeric_limits<double>::infinity();
+  const std::vector<InferredClip> starts = objective.Starts();
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    VectorXd p = objective.Pack(starts[k]);
+    ceres::GradientProblem problem(new Forward(objective));
+    ceres::GradientProblemSolver::Options solver;
+    solver.max_num_iterations = options.max_iterations;
+    solver.function_tolerance = options.function_tolerance;
+    solver.logging_type = ceres::SILENT;
+    ceres::GradientProblemSolver::Summary summary;
+    ceres::Solve(solver, problem, p.data(), &summary);
+    if (std::isfinite(summary.final_cost) && summary.final_cost < best.objective) {
+      best = objective.Unpack(p);
+      best.objective = summary.final_cost;
+      best.start_used = static_cast<int>(k);
+      best.iterations = static_cast<int>(summary.iterations.size()) - 1;
+    }
+  }
+  if (!std::isfinite(best.objective)) throw Error(ErrorKind::kNumeric, "", "inference failed from every start");
+  return best;
+}
+
+}  // namespace mfgp::eval

@@ -1,0 +1,83 @@
+// Inference of a new clip's hidden factors from its first frames, with the model fixed
+// [WFH07 sec. 4.1]: maximise the joint posterior of the new unknowns (style vectors, content)
+// given the observed frames and the training data.
+//
+// The objective is the model's own negative log posterior over the training set augmented by the
+// new clip, as a function of the new unknowns only (the training part is a constant):
+//   -log p(Y*, X* | Y, X, theta) = L_Y([Y; Y*], [X; X*]) - L_Y(Y, X)
+//                                  + lambda (L_X(clips + new clip) - L_X(clips)),
+// i.e. the exact joint Gaussian conditional of the new frames (not frame by frame), evaluated in
+// O(N^2 k) per step from the training factorisation (conditional.h).
+//
+// Unknowns: one vector per tied factor (new by default; a factor may be fixed to a learned value,
+// e.g. subject "08"), and the content: a latent trajectory (GPDM / no dynamics) or theta0, dtheta
+// (CDM).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <ceres/first_order_function.h>
+
+#include "model/model.h"
+
+namespace mfgp::eval {
+
+using model::MatrixXd;
+using model::VectorXd;
+
+struct InferenceOptions {
+  // Factor name -> learned label value to hold that factor at (instead of estimating a new vector).
+  std::map<std::string, std::string> fixed;
+  int max_iterations = 300;
+  int starts = 0;  // 0: one start per training clip (its style, its nearest content); else at most this many
+  double function_tolerance = 1e-9;
+};
+
+struct InferredClip {
+  std::vector<VectorXd> factor_vectors;  // per factor (tied factors; empty for the content)
+  MatrixXd content;                      // frames x dim (GPDM / none); CDM: the circle points
+  double theta0 = 0.0, dtheta = 0.0;     // CDM
+  double objective = 0.0;
+  int start_used = 0;
+  int iterations = 0;
+};
+
+class InferenceObjective : public ceres::FirstOrderFunction {
+ public:
+  // y_new: frames x D in normalised units.
+  InferenceObjective(const model::Model& model, const MatrixXd& y_new, const InferenceOptions& options);
+
+  bool Evaluate(const double* parameters, double* cost, double* gradient) const override;
+  int NumParameters() const override { return num_parameters_; }
+  double Evaluate(const VectorXd& p, VectorXd* gradient) const;  // throws Error
+
+  // Parameter vector of a state, and back.
+  VectorXd Pack(const InferredClip& state) const;
+  InferredClip Unpack(const VectorXd& p) const;
+  // Starting states (one per training clip, see InferenceOptions::starts).
+  std::vector<InferredClip> Starts() const;
+
+ private:
+  // New-point inputs of every factor (k x dim) from a state.
+  std::vector<MatrixXd> NewPoints(const InferredClip& state) const;
+
+  const model::Model& model_;
+  MatrixXd y_new_;
+  InferenceOptions options_;
+  std::vector<int> free_offset_;       // per factor: offset of its free vector, -1 if fixed / content
+  std::vector<VectorXd> fixed_value_;  // per factor: the fixed learned vector
+  std::vector<MatrixXd> train_points_;
+  MatrixXd kinv_, z_;                  // mapping: K^-1, K^-1 Y
+  MatrixXd x_in_, kx_inv_, zx_;        // GPDM: training X_in, K_X^-1, K_X^-1 X_out
+  int content_offset_ = 0;
+  int num_parameters_ = 0;
+  int frames_ = 0;
+};
+
+// Several starts, L-BFGS each, the best kept. Error(kModel) when the features do not fit the model
+// (dimension) or a fixed label is unknown.
+InferredClip InferClip(const model::Model& model, const MatrixXd& y_new_normalised, const InferenceOptions& options);
+
+}  // namespace mfgp::eval
