@@ -35,9 +35,18 @@ function(mfgp_target_settings target)
     target_compile_options(${target} PRIVATE -Wno-array-bounds)
   endif()
   if(MFGP_NATIVE)
-    # AVX-512 stays off: GCC 12's AVX-512 intrinsics trip -Wuninitialized inside Eigen's kernels,
-    # and AVX2 + FMA measured as fast here.
-    target_compile_options(${target} PRIVATE -march=native -mno-avx512f)
+    # AVX-512 doubles Eigen's rates on the development machine (66 vs 31 GFlop/s GEMM).
+    target_compile_options(${target} PRIVATE -march=native)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # GCC 12's own AVX-512 intrinsics (_mm512_undefined_*) trip -W(maybe-)uninitialized inside
+      # Eigen's kernels. The sanitizer build, where speed does not matter, leaves AVX-512 off and
+      # keeps both warnings (as errors in CI), so our code is still checked for them.
+      if(MFGP_SANITIZE)
+        target_compile_options(${target} PRIVATE -mno-avx512f)
+      else()
+        target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
+      endif()
+    endif()
   endif()
   if(MFGP_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
