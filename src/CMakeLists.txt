@@ -31,6 +31,9 @@ add_library(mfgp_core
   eval/conditional.cc
   eval/inference.cc
   eval/extrapolate.cc
+  eval/protocol.cc
+  eval/table.cc
+  eval/experiment.cc
 )
 add_library(mfgp::core ALIAS mfgp_core)
 target_include_directories(mfgp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,7 +5,7 @@ set(MFGP_TEST_TMP_DIR "${CMAKE_BINARY_DIR}/test-tmp")
 file(MAKE_DIRECTORY "${MFGP_TEST_TMP_DIR}")
 
 add_library(mfgp_catch_main STATIC support/catch_main.cc)
-target_link_libraries(mfgp_catch_main PUBLIC Catch2::Catch2)
+target_link_libraries(mfgp_catch_main PUBLIC Catch2::Catch2 Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 function(mfgp_unit_test name module)
   add_executable(${name} ${ARGN})

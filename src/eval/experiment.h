@@ -1,0 +1,38 @@
+// The paper's prediction experiments over a set of models and test clips (Tables 1 and 2).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "eval/protocol.h"
+#include "eval/table.h"
+#include "model/model.h"
+
+namespace mfgp::eval {
+
+struct TestClip {
+  std::string name;       // display name
+  std::string paper_key;  // the clip the paper names
+  std::string gait;       // "run" selects the running lengths of the long protocol
+  bool missing = false;
+  MatrixXd features;      // raw 89-D features (frames x D)
+};
+
+struct TableOptions {
+  std::string protocol = "long";  // "long" or "short"
+  int start = 0;                  // long protocol: first given frame
+  int short_count = 24;           // short protocol: random starts per clip
+  unsigned seed = 1;              // short protocol: seed of the start frames
+  int given = 0, predict = 0;     // 0: the protocol's own lengths
+  bool baselines = true;
+  InferenceOptions inference;
+};
+
+// Runs every model (and the baselines, on the first model's normalisation and training set) on
+// every present clip. Error(kModel) when the models' feature layouts differ from each other.
+// `progress` receives one line per finished (clip, column).
+Table RunTable(const std::vector<model::Model>& models, const std::vector<TestClip>& clips, const TableOptions& options,
+               const std::function<void(const std::string&)>& progress);
+
+}  // namespace mfgp::eval

@@ -1,0 +1,132 @@
+#include "eval/protocol.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/error.h"
+#include "eval/extrapolate.h"
+
+namespace mfgp::eval {
+
+const char* MethodName(Method method) {
+  switch (method) {
+    case Method::kModel: return "model";
+    case Method::kTrainingMean: return "training-mean";
+    case Method::kGivenMean: return "given-mean";
+    case Method::kNearestNeighbour: return "nearest-neighbour";
+  }
+  return "model";
+}
+
+CaseSpec LongCase(const std::string& gait, int frames, int start) {
+  CaseSpec c;
+  c.start = start;
+  if (gait == "run") {
+    c.given = 13;  // [WFH07 footnote 4]
+    c.predict = 20;
+  }
+  if (start < 0 || start + c.given + c.predict > frames) {
+    throw Error(ErrorKind::kConfig, "", "the clip has " + std::to_string(frames) + " frames; the long protocol needs " +
+                                            std::to_string(c.given + c.predict) + " from frame " + std::to_string(start));
+  }
+  return c;
+}
+
+std::vector<CaseSpec> ShortCases(int frames, int count, unsigned seed, int given, int predict) {
+  const int last = frames - given - predict;
+  if (last < 0) {
+    throw Error(ErrorKind::kConfig, "", "the clip has " + std::to_string(frames) + " frames; the short protocol needs " +
+                                            std::to_string(given + predict));
+  }
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> pick(0, last);
+  std::vector<CaseSpec> cases;
+  for (int i = 0; i < count; ++i) cases.push_back({pick(rng), given, predict});
+  return cases;
+}
+
+double RmsNormalised(const MatrixXd& predicted, const MatrixXd& truth) {
+  return std::sqrt((predicted - truth).squaredNorm() / static_cast<double>(truth.size()));
+}
+
+double RmsDegrees(const model::Model& model, const MatrixXd& predicted, const MatrixXd& truth) {
+  const MatrixXd p = model.data.normalisation.Undo(predicted);
+  const MatrixXd t = model.data.normalisation.Undo(truth);
+  const Eigen::Index cols = model.data.num_dims() == 89 ? 43 : model.data.num_dims();
+  const double rad = std::sqrt((p.leftCols(cols) - t.leftCols(cols)).squaredNorm() / static_cast<double>(t.rows() * cols));
+  return rad * 180.0 / 3.14159265358979323846;
+}
+
+namespace {
+
+// Nearest-neighbour continuation: the training window (within one clip) closest to the last
+// `window` frames, continued by the frames that follow it; when the clip ends, match again.
+MatrixXd NearestNeighbour(const model::Model& model, const MatrixXd& given, int predict) {
+  const MatrixXd& y = model.data.y;
+  const int window = static_cast<int>(given.rows());
+  MatrixXd history = given;
+  MatrixXd out(predict, y.cols());
+  int produced = 0;
+  while (produced < predict) {
+    const int w = std::min<int>(window, static_cast<int>(history.rows()));
+    const MatrixXd recent = history.bottomRows(w);
+    double best = std::numeric_limits<double>::infinity();
+    int best_row = -1, best_end = -1;
+    for (const model::ClipRows& c : model.data.clips) {
+      for (int s = 0; s + w < c.length; ++s) {  // at least one frame must follow the window
+        const double d = (y.middleRows(c.start + s, w) - recent).squaredNorm();
+        if (d < best) {
+          best = d;
+          best_row = c.start + s + w;
+          best_end = c.start + c.length;
+        }
+      }
+    }
+    if (best_row < 0) throw Error(ErrorKind::kConfig, "", "no training window for the nearest-neighbour baseline");
+    const int take = std::min(predict - produced, best_end - best_row);
+    out.middleRows(produced, take) = y.middleRows(best_row, take);
+    MatrixXd grown(history.rows() + take, y.cols());
+    grown << history, y.middleRows(best_row, take);
+    history = grown;
+    produced += take;
+  }
+  return out;
+}
+
+}  // namespace
+
+CaseResult RunCase(const model::Model& model, const MatrixXd& clip, const CaseSpec& c, Method method,
+                   const InferenceOptions& options) {
+  if (c.start < 0 || c.start + c.given + c.predict > clip.rows()) {
+    throw Error(ErrorKind::kConfig, "", "prediction case out of the clip's range");
+  }
+  const MatrixXd given = clip.middleRows(c.start, c.given);
+  CaseResult r;
+  r.truth = clip.middleRows(c.start + c.given, c.predict);
+  r.variance = MatrixXd::Zero(c.predict, clip.cols());
+  switch (method) {
+    case Method::kModel: {
+      r.inferred = InferClip(model, given, options);
+      const Extrapolation e = Extrapolate(model, r.inferred, c.given, c.predict);
+      r.predicted = e.mean;
+      r.variance = e.variance;
+      break;
+    }
+    case Method::kTrainingMean:
+      r.predicted = MatrixXd::Zero(c.predict, clip.cols());  // the mean pose in normalised units
+      break;
+    case Method::kGivenMean:
+      r.predicted = given.colwise().mean().replicate(c.predict, 1);
+      break;
+    case Method::kNearestNeighbour:
+      r.predicted = NearestNeighbour(model, given, c.predict);
+      break;
+  }
+  r.rms = RmsNormalised(r.predicted, r.truth);
+  r.rms_deg = RmsDegrees(model, r.predicted, r.truth);
+  return r;
+}
+
+}  // namespace mfgp::eval

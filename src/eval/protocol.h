@@ -1,0 +1,52 @@
+// The prediction protocols of [WFH07] sec. 4.1 and their error measures, for a model and for the
+// baselines a reader asks for.
+//
+// Long: from the clip's start frame, walking clips 25 frames given / 40 predicted, running clips
+// (gait label "run") 13 / 20 [WFH07 footnote 4]. Short: 10 given / 20 predicted from 24 random
+// start frames drawn with a fixed seed [WFH07 footnote 5]; mean and standard error.
+// Errors: RMS over all predicted frames and all D feature dimensions in the model's normalised
+// units (predicting the training mean pose scores about 1), and the RMS of the 43 joint angles in
+// degrees (raw feature units).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "eval/inference.h"
+#include "model/model.h"
+
+namespace mfgp::eval {
+
+enum class Method { kModel, kTrainingMean, kGivenMean, kNearestNeighbour };
+const char* MethodName(Method method);  // "model", "training-mean", "given-mean", "nearest-neighbour"
+
+struct CaseSpec {
+  int start = 0;
+  int given = 25;
+  int predict = 40;
+};
+
+struct CaseResult {
+  double rms = 0.0;      // normalised units
+  double rms_deg = 0.0;  // joint angles, degrees
+  MatrixXd predicted;    // predict x D, normalised
+  MatrixXd truth;        // predict x D, normalised
+  MatrixXd variance;     // predict x D (model only; zeros for baselines)
+  InferredClip inferred;  // model only
+};
+
+// The long-protocol case for a clip of `frames` feature rows; Error(kConfig) when too short.
+CaseSpec LongCase(const std::string& gait, int frames, int start);
+// `count` short-protocol cases (start frames uniform over those that leave room), seeded.
+std::vector<CaseSpec> ShortCases(int frames, int count, unsigned seed, int given = 10, int predict = 20);
+
+// clip: all feature rows of the clip in the model's normalised units.
+CaseResult RunCase(const model::Model& model, const MatrixXd& clip, const CaseSpec& c, Method method,
+                   const InferenceOptions& options);
+
+double RmsNormalised(const MatrixXd& predicted, const MatrixXd& truth);
+// RMS in degrees over the 43 angle features (columns 0..42 of the 89-D layout; all columns for
+// another layout), after undoing the normalisation.
+double RmsDegrees(const model::Model& model, const MatrixXd& predicted, const MatrixXd& truth);
+
+}  // namespace mfgp::eval

@@ -1,0 +1,213 @@
+#include "eval/table.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace mfgp::eval {
+
+using nlohmann::ordered_json;
+
+namespace {
+
+const char* const kPaperModels[] = {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"};
+
+struct PaperRow {
+  const char* clip;
+  double values[5];  // NaN where not published
+};
+
+constexpr double kNa = std::numeric_limits<double>::quiet_NaN();
+
+// [WFH07] Table 1 (long prediction, RMS).
+const PaperRow kTable1[] = {
+    {"07_02", {1.56, 0.91, 1.75, 0.76, 0.38}}, {"08_04", {1.18, 0.48, 1.30, 0.97, 0.47}},
+    {"08_05", {1.91, 0.56, 1.29, 0.57, 1.77}}, {"08_11", {2.42, 1.06, 1.52, 1.36, 0.80}},
+    {"07_04", {1.10, 1.10, 1.17, 1.32, 0.72}}, {"07_12", {1.45, 1.06, 1.39, 0.78, 0.57}},
+    {"37_01", {1.04, 0.75, 0.98, 0.91, 0.35}}, {"16_35", {1.41, 0.53, 0.55, 0.40, 0.39}},
+    {"09_07", {1.34, 0.49, 0.87, 0.67, 0.57}}, {"avg", {1.49, 0.77, 1.20, 0.86, 0.67}}};
+// [WFH07] Table 2 (short prediction, mean and standard error over 24 starts).
+const PaperRow kTable2[] = {{"07_04", {kNa, kNa, 1.21, 0.92, 1.12}},
+                            {"07_12", {kNa, kNa, 1.48, 0.88, 1.14}},
+                            {"37_01", {kNa, kNa, 1.00, 0.70, 0.85}}};
+const PaperRow kTable2Se[] = {{"07_04", {kNa, kNa, 0.035, 0.030, 0.048}},
+                              {"07_12", {kNa, kNa, 0.033, 0.037, 0.050}},
+                              {"37_01", {kNa, kNa, 0.026, 0.013, 0.019}}};
+
+std::string Num(double v, int decimals = 2) {
+  if (!(v == v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+}  // namespace
+
+bool PaperValue(const std::string& protocol, const std::string& clip, const std::string& model, double* rms,
+                double* stderr_rms) {
+  int m = -1;
+  for (int k = 0; k < 5; ++k) {
+    if (model == kPaperModels[k]) m = k;
+  }
+  if (m < 0) return false;
+  if (protocol == "long") {
+    for (const PaperRow& r : kTable1) {
+      if (clip == r.clip) {
+        *rms = r.values[m];
+        *stderr_rms = kNa;
+        return true;
+      }
+    }
+  } else {
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (clip == kTable2[i].clip && kTable2[i].values[m] == kTable2[i].values[m]) {
+        *rms = kTable2[i].values[m];
+        *stderr_rms = kTable2Se[i].values[m];
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+void Table::ComputeAverage() {
+  average.clear();
+  std::vector<std::string> columns = models;
+  columns.insert(columns.end(), baselines.begin(), baselines.end());
+  for (const std::string& col : columns) {
+    double sum = 0, sum_deg = 0;
+    int n = 0;
+    for (const TableRow& r : rows) {
+      const auto it = r.cells.find(col);
+      if (r.missing || it == r.cells.end() || !it->second.present()) continue;
+      sum += it->second.rms;
+      sum_deg += it->second.rms_deg;
+      ++n;
+    }
+    if (n > 0) {
+      Cell c;
+      c.rms = sum / n;
+      c.rms_deg = sum_deg / n;
+      average[col] = c;
+    }
+  }
+}
+
+std::string FormatMarkdown(const Table& t) {
+  std::vector<std::string> columns = t.models;
+  columns.insert(columns.end(), t.baselines.begin(), t.baselines.end());
+  std::string out = "RMS, normalised feature units (" + t.protocol + " prediction); the paper's value in parentheses\n\n| clip |";
+  std::string sep = "| --- |";
+  for (const std::string& c : columns) {
+    out += " " + c + " |";
+    sep += " ---: |";
+  }
+  out += "\n" + sep + "\n";
+  auto cell_text = [&](const TableRow* row, const std::string& col, const Cell* cell) {
+    std::string s;
+    if (cell != nullptr && cell->present()) {
+      s = Num(cell->rms);
+      if (cell->stderr_rms == cell->stderr_rms) s += " ± " + Num(cell->stderr_rms, 3);
+    }
+    double paper, paper_se;
+    const std::string key = row ? row->paper_key : "avg";
+    if (PaperValue(t.protocol, key, col, &paper, &paper_se) && paper == paper) {
+      s += (s.empty() ? "— (" : " (") + Num(paper) + (paper_se == paper_se ? " ± " + Num(paper_se, 3) : "") + ")";
+    }
+    return s;
+  };
+  for (const TableRow& r : t.rows) {
+    out += "| " + r.clip + (r.missing ? " (missing)" : "") + " |";
+    for (const std::string& c : columns) {
+      const auto it = r.cells.find(c);
+      out += " " + cell_text(&r, c, it == r.cells.end() ? nullptr : &it->second) + " |";
+    }
+    out += "\n";
+  }
+  out += "| average |";
+  for (const std::string& c : columns) {
+    const auto it = t.average.find(c);
+    const Cell* cell = it == t.average.end() ? nullptr : &it->second;
+    out += " " + (t.protocol == "long" ? cell_text(nullptr, c, cell) : (cell ? Num(cell->rms) : std::string())) + " |";
+  }
+  out += "\n\nJoint-angle RMS, degrees (43 angles)\n\n| clip |";
+  for (const std::string& c : columns) out += " " + c + " |";
+  out += "\n" + sep + "\n";
+  for (const TableRow& r : t.rows) {
+    out += "| " + r.clip + (r.missing ? " (missing)" : "") + " |";
+    for (const std::string& c : columns) {
+      const auto it = r.cells.find(c);
+      out += " " + (it == r.cells.end() ? std::string() : Num(it->second.rms_deg, 1)) + " |";
+    }
+    out += "\n";
+  }
+  out += "| average |";
+  for (const std::string& c : columns) {
+    const auto it = t.average.find(c);
+    out += " " + (it == t.average.end() ? std::string() : Num(it->second.rms_deg, 1)) + " |";
+  }
+  return out + "\n";
+}
+
+std::string FormatCsv(const Table& t) {
+  std::vector<std::string> columns = t.models;
+  columns.insert(columns.end(), t.baselines.begin(), t.baselines.end());
+  std::string out = "protocol,clip,missing,column,rms,rms_deg,stderr,paper_rms,paper_stderr\n";
+  char buf[256];
+  for (const TableRow& r : t.rows) {
+    for (const std::string& c : columns) {
+      const auto it = r.cells.find(c);
+      const Cell cell = it == r.cells.end() ? Cell() : it->second;
+      double paper = kNa, paper_se = kNa;
+      PaperValue(t.protocol, r.paper_key, c, &paper, &paper_se);
+      std::snprintf(buf, sizeof buf, "%s,%s,%d,%s,%s,%s,%s,%s,%s\n", t.protocol.c_str(), r.clip.c_str(), r.missing ? 1 : 0,
+                    c.c_str(), Num(cell.rms, 6).c_str(), Num(cell.rms_deg, 6).c_str(), Num(cell.stderr_rms, 6).c_str(),
+                    Num(paper, 3).c_str(), Num(paper_se, 3).c_str());
+      out += buf;
+    }
+  }
+  return out;
+}
+
+ordered_json TableToJson(const Table& t) {
+  auto num = [](double v) { return v == v ? ordered_json(v) : ordered_json(); };
+  ordered_json j;
+  j["protocol"] = t.protocol;
+  j["models"] = t.models;
+  j["baselines"] = t.baselines;
+  std::vector<std::string> columns = t.models;
+  columns.insert(columns.end(), t.baselines.begin(), t.baselines.end());
+  ordered_json rows = ordered_json::array();
+  for (const TableRow& r : t.rows) {
+    ordered_json row;
+    row["clip"] = r.clip;
+    row["paper_clip"] = r.paper_key;
+    row["missing"] = r.missing;
+    ordered_json rms = ordered_json::object(), deg = ordered_json::object(), se = ordered_json::object(),
+                 paper = ordered_json::object();
+    for (const std::string& c : columns) {
+      const auto it = r.cells.find(c);
+      if (it == r.cells.end()) continue;
+      rms[c] = num(it->second.rms);
+      deg[c] = num(it->second.rms_deg);
+      if (t.protocol == "short") se[c] = num(it->second.stderr_rms);
+      double p, ps;
+      if (PaperValue(t.protocol, r.paper_key, c, &p, &ps)) paper[c] = num(p);
+    }
+    row["rms"] = rms;
+    row["rms_deg"] = deg;
+    row["stderr"] = se;
+    row["paper_rms"] = paper;
+    rows.push_back(row);
+  }
+  j["rows"] = rows;
+  ordered_json avg = ordered_json::object(), avg_deg = ordered_json::object();
+  for (const auto& [c, cell] : t.average) {
+    avg[c] = num(cell.rms);
+    avg_deg[c] = num(cell.rms_deg);
+  }
+  j["average"] = avg;
+  j["average_deg"] = avg_deg;
+  return j;
+}
+
+}  // namespace mfgp::eval

@@ -1,0 +1,47 @@
+// Prediction tables in the paper's layout (rows = clips, columns = models, an average row) as
+// Markdown, CSV and JSON, with the paper's published values beside ours where they exist
+// ([WFH07] Tables 1 and 2).
+#pragma once
+
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace mfgp::eval {
+
+struct Cell {
+  double rms = std::numeric_limits<double>::quiet_NaN();
+  double rms_deg = std::numeric_limits<double>::quiet_NaN();
+  double stderr_rms = std::numeric_limits<double>::quiet_NaN();  // short protocol
+  bool present() const { return rms == rms; }
+};
+
+struct TableRow {
+  std::string clip;       // display name, e.g. "07_04 (07_05)"
+  std::string paper_key;  // the clip the paper names, e.g. "07_04"
+  bool missing = false;   // listed but absent from the data folder
+  std::map<std::string, Cell> cells;  // column -> values
+};
+
+struct Table {
+  std::string protocol;  // "long" or "short"
+  std::vector<std::string> models;     // model columns (their config names)
+  std::vector<std::string> baselines;  // baseline columns
+  std::vector<TableRow> rows;
+  std::map<std::string, Cell> average;  // over the rows present
+
+  void ComputeAverage();
+};
+
+// The paper's value for (protocol, clip, model config name), if it published one.
+bool PaperValue(const std::string& protocol, const std::string& clip, const std::string& model, double* rms,
+                double* stderr_rms);
+
+std::string FormatMarkdown(const Table& table);
+std::string FormatCsv(const Table& table);
+nlohmann::ordered_json TableToJson(const Table& table);
+
+}  // namespace mfgp::eval
