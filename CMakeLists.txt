@@ -20,6 +20,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(OpenSSL REQUIRED)
+find_package(OpenMP REQUIRED)
 
 # Where the CMU clips live when neither --data nor $MFGP_DATA is given: ../shared/cmu beside the
 # checkout (the layout of the development and CI machines).

@@ -40,6 +40,6 @@ target_include_directories(mfgp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mfgp_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Ceres::ceres OpenSSL::Crypto)
 target_compile_definitions(mfgp_core PUBLIC JSON_DIAGNOSTICS=1
   PRIVATE MFGP_DEFAULT_DATA_ROOT="${MFGP_DEFAULT_DATA_ROOT}" MFGP_VERSION="${PROJECT_VERSION}")
-find_package(OpenMP REQUIRED)
+
 target_link_libraries(mfgp_core PUBLIC OpenMP::OpenMP_CXX)
 mfgp_target_settings(mfgp_core)

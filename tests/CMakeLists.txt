@@ -32,7 +32,8 @@ mfgp_unit_test(test_model model
   model/test_objective.cc
   model/test_train.cc)
 mfgp_unit_test(test_eval eval
-  eval/test_inference.cc)
+  eval/test_inference.cc
+  eval/test_protocol.cc)
 mfgp_unit_test(test_io io
   io/test_clip_list.cc
   io/test_atomic_file.cc

@@ -35,13 +35,14 @@ Table RunTable(const std::vector<model::Model>& models, const std::vector<TestCl
     }
     const int frames = static_cast<int>(clip.features.rows());
     std::vector<CaseSpec> cases;
+    try {
     if (o.protocol == "long") {
-      CaseSpec c = LongCase(clip.gait, frames, o.start);
-      if (o.given > 0) c.given = o.given;
-      if (o.predict > 0) c.predict = o.predict;
-      cases.push_back(c);
+      cases.push_back(LongCase(clip.gait, frames, o.start, o.given, o.predict));
     } else {
       cases = ShortCases(frames, o.short_count, o.seed, o.given > 0 ? o.given : 10, o.predict > 0 ? o.predict : 20);
+    }
+    } catch (const Error& e) {
+      throw Error(e.kind(), clip.name, e.message());
     }
     auto run_column = [&](const model::Model& m, Method method, const std::string& column) {
       const MatrixXd y = m.data.normalisation.Apply(clip.features);

@@ -20,13 +20,15 @@ const char* MethodName(Method method) {
   return "model";
 }
 
-CaseSpec LongCase(const std::string& gait, int frames, int start) {
+CaseSpec LongCase(const std::string& gait, int frames, int start, int given, int predict) {
   CaseSpec c;
   c.start = start;
   if (gait == "run") {
     c.given = 13;  // [WFH07 footnote 4]
     c.predict = 20;
   }
+  if (given > 0) c.given = given;
+  if (predict > 0) c.predict = predict;
   if (start < 0 || start + c.given + c.predict > frames) {
     throw Error(ErrorKind::kConfig, "", "the clip has " + std::to_string(frames) + " frames; the long protocol needs " +
                                             std::to_string(c.given + c.predict) + " from frame " + std::to_string(start));

@@ -35,8 +35,9 @@ struct CaseResult {
   InferredClip inferred;  // model only
 };
 
-// The long-protocol case for a clip of `frames` feature rows; Error(kConfig) when too short.
-CaseSpec LongCase(const std::string& gait, int frames, int start);
+// The long-protocol case for a clip of `frames` feature rows (given / predict > 0 override the
+// paper's lengths); Error(kConfig) when the clip is too short.
+CaseSpec LongCase(const std::string& gait, int frames, int start, int given = 0, int predict = 0);
 // `count` short-protocol cases (start frames uniform over those that leave room), seeded.
 std::vector<CaseSpec> ShortCases(int frames, int count, unsigned seed, int given = 10, int predict = 20);
 

@@ -1,0 +1,132 @@
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "core/error.h"
+#include "eval/experiment.h"
+#include "eval/protocol.h"
+#include "eval/table.h"
+#include "model/train.h"
+#include "support/synthetic.h"
+
+using namespace mfgp;
+using namespace mfgp::eval;
+using namespace mfgp::model;
+using mfgp::testing::PaperVariant;
+using mfgp::testing::SyntheticData;
+
+TEST_CASE("protocol lengths follow the paper: walk 25/40, run 13/20, short 10/20 at seeded starts", "[protocol]") {
+  const CaseSpec walk = LongCase("walk", 80, 0);
+  CHECK(walk.given == 25);
+  CHECK(walk.predict == 40);
+  const CaseSpec run = LongCase("run", 40, 3);
+  CHECK(run.given == 13);
+  CHECK(run.predict == 20);
+  CHECK(run.start == 3);
+  CHECK_THROWS_AS(LongCase("walk", 60, 0), Error);
+  const auto a = ShortCases(100, 24, 5);
+  const auto b = ShortCases(100, 24, 5);
+  REQUIRE(a.size() == 24);
+  bool differ = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].start == b[i].start);
+    CHECK(a[i].start >= 0);
+    CHECK(a[i].start + 30 <= 100);
+    differ = differ || a[i].start != a[0].start;
+  }
+  CHECK(differ);
+  CHECK(ShortCases(100, 24, 6)[0].start != a[0].start);  // seed matters (for this pair of seeds)
+  CHECK_THROWS_AS(ShortCases(20, 24, 1), Error);
+}
+
+TEST_CASE("error measures and baselines", "[protocol]") {
+  TrainOptions options;
+  options.max_iterations = 30;
+  const Model m = Train(PaperVariant("cdm-style"), SyntheticData(30, 89), std::vector<std::string>(89, "f"), options, {}).model;
+  const MatrixXd clip = m.data.y.topRows(30);  // a training clip, as if it were new
+  const CaseSpec c{2, 10, 15};
+  // Predicting the training mean: RMS = RMS of the truth in normalised units.
+  const CaseResult mean = RunCase(m, clip, c, Method::kTrainingMean, {});
+  CHECK(mean.rms == Approx(std::sqrt(clip.middleRows(12, 15).squaredNorm() / (15.0 * 89))));
+  // Degrees: 43 angle columns, raw units.
+  const MatrixXd raw_p = m.data.normalisation.Undo(mean.predicted), raw_t = m.data.normalisation.Undo(mean.truth);
+  CHECK(mean.rms_deg == Approx(std::sqrt((raw_p.leftCols(43) - raw_t.leftCols(43)).squaredNorm() / (15.0 * 43)) * 180 / M_PI));
+  const CaseResult given = RunCase(m, clip, c, Method::kGivenMean, {});
+  CHECK((given.predicted.row(0) - clip.middleRows(2, 10).colwise().mean()).norm() < 1e-12);
+  // Nearest neighbour on a training clip finds the clip itself and continues it exactly.
+  const CaseResult nn = RunCase(m, clip, c, Method::kNearestNeighbour, {});
+  CHECK(nn.rms < 1e-12);
+  const CaseResult model = RunCase(m, clip, c, Method::kModel, {});
+  CHECK(std::isfinite(model.rms));
+  CHECK(model.predicted.rows() == 15);
+}
+
+TEST_CASE("tables: averages over present rows, paper values, JSON layout", "[table]") {
+  Table t;
+  t.protocol = "long";
+  t.models = {"cdm-style"};
+  t.baselines = {"given-mean"};
+  TableRow a{"07_02", "07_02", false, {}};
+  a.cells["cdm-style"].rms = 0.5;
+  a.cells["cdm-style"].rms_deg = 10;
+  a.cells["given-mean"].rms = 1.0;
+  a.cells["given-mean"].rms_deg = 20;
+  TableRow b{"07_04 (07_05)", "07_04", false, {}};
+  b.cells["cdm-style"].rms = 0.7;
+  b.cells["cdm-style"].rms_deg = 12;
+  TableRow missing{"07_12", "07_12", true, {}};
+  t.rows = {a, b, missing};
+  t.ComputeAverage();
+  CHECK(t.average["cdm-style"].rms == Approx(0.6));
+  CHECK(t.average["given-mean"].rms == Approx(1.0));
+  double p, se;
+  REQUIRE(PaperValue("long", "07_04", "cdm-style", &p, &se));
+  CHECK(p == 0.72);
+  REQUIRE(PaperValue("short", "37_01", "bgpdm-style", &p, &se));
+  CHECK(p == 0.70);
+  CHECK(se == 0.013);
+  CHECK_FALSE(PaperValue("short", "37_01", "gpdm", &p, &se));
+  const std::string md = FormatMarkdown(t);
+  CHECK_THAT(md, Catch::Matchers::Contains("| 07_02 | 0.50 (0.38) | 1.00 |"));
+  CHECK_THAT(md, Catch::Matchers::Contains("| 07_12 (missing) | — (0.57) |"));
+  CHECK_THAT(md, Catch::Matchers::Contains("| average | 0.60 (0.67) | 1.00 |"));
+  const auto j = TableToJson(t);
+  CHECK(j["protocol"] == "long");
+  CHECK(j["models"][0] == "cdm-style");
+  CHECK(j["rows"][1]["clip"] == "07_04 (07_05)");
+  CHECK(j["rows"][1]["rms"]["cdm-style"] == 0.7);
+  CHECK(j["rows"][0]["rms_deg"]["given-mean"] == 20.0);
+  CHECK(j["average"]["cdm-style"].get<double>() == Approx(0.6));
+  CHECK_THAT(FormatCsv(t), Catch::Matchers::Contains("long,07_02,0,cdm-style,0.500000,10.000000,,0.380,"));
+}
+
+TEST_CASE("RunTable: one row per listed clip, missing rows kept, feature layouts must agree", "[table]") {
+  TrainOptions options;
+  options.max_iterations = 20;
+  const TrainingData data = SyntheticData(40, 89);
+  const Model m = Train(PaperVariant("cdm-style"), data, std::vector<std::string>(89, "f"), options, {}).model;
+  TestClip present{"c0", "c0", "walk", false, m.data.normalisation.Undo(data.y.topRows(40))};
+  present.features.conservativeResize(40, 89);
+  TestClip run{"c1", "c1", "run", false, m.data.normalisation.Undo(data.y.middleRows(40, 40))};
+  TestClip absent{"c2", "c2", "walk", true, MatrixXd()};
+  TableOptions o;
+  o.inference.max_iterations = 20;
+  o.inference.starts = 1;
+  o.given = 10;
+  o.predict = 20;
+  const Table t = RunTable({m}, {present, run, absent}, o, nullptr);
+  REQUIRE(t.rows.size() == 3);
+  CHECK(t.rows[2].missing);
+  CHECK(t.rows[0].cells.at("cdm-style").present());
+  CHECK(t.rows[0].cells.size() == 4);  // the model and three baselines
+  o.protocol = "short";
+  o.short_count = 3;
+  const Table s = RunTable({m}, {present}, o, nullptr);
+  o.given = 30;  // 30 + 20 > 40 frames: the clip is named
+  CHECK_THROWS_WITH(RunTable({m}, {present}, o, nullptr), Catch::Matchers::Contains("needs 50"));
+  o.given = 10;
+  CHECK(s.rows[0].cells.at("cdm-style").stderr_rms >= 0.0);
+  Model other = m;
+  other.feature_names[0] = "something else";
+  CHECK_THROWS_WITH(RunTable({m, other}, {present}, o, nullptr), Catch::Matchers::Contains("another feature layout"));
+}
