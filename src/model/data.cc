@@ -8,10 +8,18 @@
 namespace mfgp::model {
 
 MatrixXd Normalisation::Apply(const MatrixXd& y) const {
+  if (y.cols() != mean.size()) {
+    throw Error(ErrorKind::kModel, "", "the clip has " + std::to_string(y.cols()) + " feature dimensions, the model " +
+                                           std::to_string(mean.size()));
+  }
   return ((y.rowwise() - mean.transpose()).array().rowwise() / std.transpose().array()).matrix();
 }
 
 MatrixXd Normalisation::Undo(const MatrixXd& y_normalised) const {
+  if (y_normalised.cols() != mean.size()) {
+    throw Error(ErrorKind::kModel, "", "features have " + std::to_string(y_normalised.cols()) +
+                                           " dimensions, the model " + std::to_string(mean.size()));
+  }
   return ((y_normalised.array().rowwise() * std.transpose().array()).rowwise() +
           mean.transpose().array())
       .matrix();

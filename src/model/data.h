@@ -22,6 +22,7 @@ struct Normalisation {
   double std_floor = 0.0;  // the relative floor used
   int floored = 0;         // how many dimensions were raised to the floor
 
+  // Error(kModel) when the number of columns differs from the model's.
   MatrixXd Apply(const MatrixXd& y) const;
   MatrixXd Undo(const MatrixXd& y_normalised) const;
 };

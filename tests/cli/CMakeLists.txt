@@ -58,7 +58,7 @@ mfgp_cli_test(usage-no-subcommand 1 "usage error" - ${SYNTH})
 mfgp_cli_test(usage-missing-option 1 "usage error: .*--amc" out.bvh ${SYNTH} convert --asf ${FIX}/tiny.asf -o @TMP@/out.bvh)
 mfgp_cli_test(usage-bad-order 1 "usage error: .*rotation-order" out.bvh
               ${SYNTH} convert --asf ${FIX}/tiny.asf --amc ${FIX}/tiny.amc --rotation-order ABC -o @TMP@/out.bvh)
-mfgp_cli_test(predict-not-yet 1 "no prediction commands yet" - ${PREDICT})
+mfgp_cli_test(predict-no-subcommand 1 "usage error" - ${PREDICT})
 mfgp_cli_test(unwritable-output 4 "i/o error: .*/no/such/dir/out.bvh" -
               ${SYNTH} convert --asf ${FIX}/tiny.asf --amc ${FIX}/tiny.amc -o @TMP@/no/such/dir/out.bvh)
 mfgp_cli_test(help-describes-convert 0 "--via-features" - ${SYNTH} convert --help)
@@ -90,3 +90,19 @@ mfgp_cli_test(config-label-missing-in-list 2 "config error: .*cdm-style.json: fa
               ${TRAIN} --config ${CMAKE_SOURCE_DIR}/configs/cdm-style.json --clips ${CMAKE_CURRENT_SOURCE_DIR}/nolabel-list.json -o @TMP@/model.json)
 mfgp_cli_test(train-keeps-good-model 2 "factors\\[0\\]\\.dim" keep:model.json
               ${TRAIN} --config ${CMAKE_CURRENT_SOURCE_DIR}/bad-config-dim.json --clips ${CMAKE_SOURCE_DIR}/configs/paper-train.json -o @TMP@/model.json)
+
+# mfgp-predict end to end on real clips, and its error messages.
+add_test(NAME cli/predict-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/predict_e2e.sh ${TRAIN} ${PREDICT}
+         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/predict-e2e)
+set_tests_properties(cli/predict-e2e PROPERTIES LABELS "cli" TIMEOUT 600)
+mfgp_cli_test(predict-other-layout 2 "model error: the clip has 89 feature dimensions, the model 4" pred.csv
+              ${PREDICT} clip --model ${FIX}/models/model_v1_cdm.json --asf 07/07.asf --amc 07/07_02.amc -o @TMP@/pred.csv)
+set(CDM_MODEL ${CMAKE_BINARY_DIR}/test-tmp/cli/train-cdm-style/model.json)  # from cli/train-cdm-style
+mfgp_cli_test(predict-unknown-label 2 "model error: factor 'subject' has no learned value 'zz' \\(learned: 02, 35, 08\\)" pred.csv
+              ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --fix subject=zz -o @TMP@/pred.csv)
+mfgp_cli_test(predict-bad-fix 1 "usage error: --fix: expected FACTOR=VALUE" pred.csv
+              ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --fix subject -o @TMP@/pred.csv)
+set_tests_properties(cli/train-cdm-style PROPERTIES FIXTURES_SETUP cdm_model)
+set_tests_properties(cli/predict-unknown-label cli/predict-bad-fix PROPERTIES FIXTURES_REQUIRED cdm_model)
+mfgp_cli_test(predict-bad-model-file 2 "parse error: .*cliplist_bad_json.json: invalid JSON" pred.csv
+              ${PREDICT} clip --model ${FIX}/bad/cliplist_bad_json.json --asf 07/07.asf --amc 07/07_02.amc -o @TMP@/pred.csv)

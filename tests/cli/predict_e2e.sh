@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# mfgp-predict end to end on real CMU clips with small iteration counts: trains a small stylistic
+# CDM (15 iterations), runs `table` (long and short) and `clip`, and checks the outputs' shape.
+#   predict_e2e.sh TRAIN PREDICT SOURCE_DIR OUT_DIR
+set -euo pipefail
+train=$1 predict=$2 src=$3 out=$4
+rm -rf "$out" && mkdir -p "$out"
+fail() { echo "FAIL: $*"; exit 1; }
+"$train" --config "$src/configs/cdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/m.json" \
+  --max-iterations 15 --log-level warn >/dev/null
+"$predict" table --models "$out/m.json" --clips "$src/tests/cli/predict-list.json" --protocol long \
+  --max-iterations 10 --starts 1 -o "$out/long" >"$out/long.md" 2>"$out/long.err"
+cat "$out/long.md"
+grep -q '^| 07_02 | [0-9]' "$out/long.md" || fail "no 07_02 row"
+grep -q '^| 16_35 | [0-9]' "$out/long.md" || fail "no 16_35 row"
+grep -q '^| 07_12 (missing) |' "$out/long.md" || fail "missing clip not marked"
+grep -q 'nearest-neighbour' "$out/long.md" || fail "no baseline columns"
+grep -q "07_12 .*marked missing" "$out/long.err" || fail "no note about the missing clip"
+for key in '"protocol": "long"' '"models": \[' '"rows": \[' '"average": {' '"rms_deg": {'; do
+  grep -q "$key" "$out/long/table.json" || fail "table.json lacks $key"
+done
+[ "$(grep -c '"clip":' "$out/long/table.json")" = 3 ] || fail "table.json should hold 3 rows"
+head -1 "$out/long/table.csv" | grep -q '^protocol,clip,missing,column,rms' || fail "table.csv header"
+"$predict" table --models "$out/m.json" --clips "$src/tests/cli/predict-list.json" --protocol short --count 3 \
+  --max-iterations 5 --starts 1 --no-baselines -o "$out/short" >"$out/short.md" 2>/dev/null
+grep -q '^| 07_02 | [0-9.]* ± [0-9.]*' "$out/short.md" || fail "short table lacks mean ± stderr"
+grep -q '"stderr": {' "$out/short/table.json" || fail "short table.json lacks stderr"
+"$predict" clip --model "$out/m.json" --asf 07/07.asf --amc 07/07_02.amc --given 25 --predict 40 \
+  --max-iterations 10 --starts 1 -o "$out/pred.csv" >"$out/clip.md" 2>/dev/null
+cat "$out/clip.md"
+[ "$(wc -l <"$out/pred.csv")" = 41 ] || fail "pred.csv should hold a header and 40 rows"
+head -1 "$out/pred.csv" | grep -q 'pred.root.exp_x.*true.root.exp_x.*var.root.exp_x' || fail "pred.csv header"
+echo "4 passed, 0 failed"
