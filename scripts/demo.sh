@@ -2,7 +2,8 @@
 # The main job: installs what is missing, builds mfgp, and runs the paper's pipeline as far as this
 # release goes: converts the training and test clips of [WFH07] to the 89-D features (CSV) and to
 # BVH (directly and through the features), trains the paper's five models on the training clips,
-# and lists the files.
+# prints the paper's Tables 1 and 2 (long and short prediction) with its values beside ours, and
+# lists the files.
 #   scripts/demo.sh [--data DIR] [--out DIR]      (default out/demo)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,7 +19,7 @@ done
 start=$(date +%s)
 scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target mfgp-train mfgp-synth >/dev/null
+cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target mfgp-train mfgp-synth mfgp-predict >/dev/null
 bin=build/apps
 mkdir -p "$out/bvh" "$out/models"
 
@@ -49,9 +50,19 @@ for v in gpdm gpdm-style bgpdm bgpdm-style cdm-style; do
   "$bin/mfgp-train" --config "configs/$v.json" --clips configs/paper-train.json -o "$out/models/$v.json" \
     --progress-every 2000 "${data_args[@]}"
 done
+m=$out/models
+echo
+echo "## Table 1: long prediction ([WFH07] sec. 4.1; walk 25 given / 40 predicted, run 13 / 20)"
+echo
+"$bin/mfgp-predict" table --models "$m/gpdm.json,$m/gpdm-style.json,$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json" \
+  --clips configs/paper-test.json --protocol long -o "$out/table1" --log-level warn "${data_args[@]}"
+echo
+echo "## Table 2: short prediction (10 given / 20 predicted, 24 random starts, seed 1; mean ± standard error)"
+echo
+"$bin/mfgp-predict" table --models "$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json" \
+  --clips configs/paper-test-short.json --protocol short -o "$out/table2" --log-level warn "${data_args[@]}"
 echo
 echo "## Files"
 find "$out" -type f | sort | while read -r f; do printf '%8s  %s\n' "$(du -h "$f" | cut -f1)" "$f"; done
 echo
-echo "Done in $(( $(date +%s) - start )) s. Next: the paper's prediction tables (mfgp-predict) and"
-echo "synthesis of new motions (mfgp-synth generate)."
+echo "Done in $(( $(date +%s) - start )) s. Next: synthesis of new motions (mfgp-synth generate)."

@@ -106,3 +106,6 @@ set_tests_properties(cli/train-cdm-style PROPERTIES FIXTURES_SETUP cdm_model)
 set_tests_properties(cli/predict-unknown-label cli/predict-bad-fix PROPERTIES FIXTURES_REQUIRED cdm_model)
 mfgp_cli_test(predict-bad-model-file 2 "parse error: .*cliplist_bad_json.json: invalid JSON" pred.csv
               ${PREDICT} clip --model ${FIX}/bad/cliplist_bad_json.json --asf 07/07.asf --amc 07/07_02.amc -o @TMP@/pred.csv)
+add_test(NAME cli/train-interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_train.sh ${TRAIN}
+         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/train-interrupted $<TARGET_FILE:mfgp-test-model>)
+set_tests_properties(cli/train-interrupted PROPERTIES LABELS "cli" TIMEOUT 120)
