@@ -22,14 +22,6 @@ namespace {
 
 constexpr double kLog2Pi = 1.8378770664093454836;
 
-// Cross kernel between training points a (N x q) and new points b (k x q).
-MatrixXd Cross(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b) {
-  if (kernel == KernelType::kLinear) return a * b.transpose();
-  MatrixXd d2 = -2.0 * a * b.transpose();
-  d2.colwise() += a.rowwise().squaredNorm();
-  d2.rowwise() += b.rowwise().squaredNorm().transpose();
-  return (-0.5 * gamma * d2.cwiseMax(0.0).array()).exp().matrix();  // [WFH07 eq. 4]
-}
 
 // dL/d(new points) through a cross kernel with upstream H (N x k): linear H^T A; RBF
 // gamma (A'^T T - diag(colsum A') N) with A' = H o B.
@@ -43,7 +35,7 @@ MatrixXd CrossGradient(KernelType kernel, double gamma, const MatrixXd& train, c
 
 // Dynamics kernel between a (n x q) and b (m x q): a1 exp(-a2/2 r^2) + a3 a b^T.
 MatrixXd DynamicsCross(const double alpha[4], const MatrixXd& a, const MatrixXd& b) {
-  return alpha[0] * Cross(KernelType::kRbf, alpha[1], a, b) + alpha[2] * (a * b.transpose());
+  return alpha[0] * model::CrossKernel(KernelType::kRbf, alpha[1], a, b) + alpha[2] * (a * b.transpose());
 }
 
 class Forward : public ceres::FirstOrderFunction {
@@ -102,7 +94,7 @@ InferenceObjective::InferenceObjective(const model::Model& model, const MatrixXd
   train_points_ = model::TrainingInputs(model);
   MatrixXd k = MatrixXd::Ones(model.data.num_points(), model.data.num_points());
   for (std::size_t f = 0; f < c.factors.size(); ++f) {
-    k.array() *= Cross(c.factors[f].kernel, model.hyper.gamma[f], train_points_[f], train_points_[f]).array();
+    k.array() *= model::CrossKernel(c.factors[f].kernel, model.hyper.gamma[f], train_points_[f], train_points_[f]).array();
   }
   k.diagonal().array() += 1.0 / model.hyper.beta;
   model::FactoriseWithJitter(&k, nullptr);
@@ -203,8 +195,8 @@ double InferenceObjective::Evaluate(const VectorXd& p, VectorXd* gradient) const
   MatrixXd b = MatrixXd::Ones(model_.data.num_points(), frames_);
   MatrixXd cc = MatrixXd::Ones(frames_, frames_);
   for (std::size_t f = 0; f < m; ++f) {
-    bf[f] = Cross(c.factors[f].kernel, model_.hyper.gamma[f], train_points_[f], fresh[f]);
-    cf[f] = Cross(c.factors[f].kernel, model_.hyper.gamma[f], fresh[f], fresh[f]);
+    bf[f] = model::CrossKernel(c.factors[f].kernel, model_.hyper.gamma[f], train_points_[f], fresh[f]);
+    cf[f] = model::CrossKernel(c.factors[f].kernel, model_.hyper.gamma[f], fresh[f], fresh[f]);
     b.array() *= bf[f].array();
     cc.array() *= cf[f].array();
   }
@@ -222,7 +214,7 @@ double InferenceObjective::Evaluate(const VectorXd& p, VectorXd* gradient) const
     const MatrixXd x_in = x.topRows(frames_ - 1);
     const MatrixXd x_out = x.bottomRows(frames_ - 1);
     bx = DynamicsCross(model_.hyper.alpha, x_in_, x_in);
-    cx_rbf = Cross(KernelType::kRbf, model_.hyper.alpha[1], x_in, x_in);
+    cx_rbf = model::CrossKernel(KernelType::kRbf, model_.hyper.alpha[1], x_in, x_in);
     MatrixXd cx = model_.hyper.alpha[0] * cx_rbf + model_.hyper.alpha[2] * (x_in * x_in.transpose());
     cx.diagonal().array() += 1.0 / model_.hyper.alpha[3];
     const double dyn = ConditionalTerm(kx_inv_, zx_, bx, cx, x_out, VectorXd(), gradient ? &dg : nullptr) +
@@ -261,7 +253,7 @@ double InferenceObjective::Evaluate(const VectorXd& p, VectorXd* gradient) const
     const MatrixXd x_in = x.topRows(frames_ - 1);
     const double* a = model_.hyper.alpha;
     // Through B_X = a1 R(X_in_train, x_in) + a3 X_in_train x_in^T.
-    const MatrixXd r_b = Cross(KernelType::kRbf, a[1], x_in_, x_in);
+    const MatrixXd r_b = model::CrossKernel(KernelType::kRbf, a[1], x_in_, x_in);
     MatrixXd d_in = CrossGradient(KernelType::kRbf, a[1], x_in_, x_in, r_b, a[0] * dg.d_b) +
                     CrossGradient(KernelType::kLinear, 0.0, x_in_, x_in, MatrixXd(), a[2] * dg.d_b);
     // Through C_X = a1 R(x_in, x_in) + a3 x_in x_in^T + a4^-1 I.

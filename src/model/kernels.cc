@@ -21,6 +21,14 @@ void LinearKernelGradient(const MatrixXd& x, const MatrixXd& h, MatrixXd* dx) {
   dx->noalias() = 2.0 * (h * x);
 }
 
+MatrixXd CrossKernel(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b) {
+  if (kernel == KernelType::kLinear) return a * b.transpose();
+  MatrixXd d2 = -2.0 * a * b.transpose();
+  d2.colwise() += a.rowwise().squaredNorm();
+  d2.rowwise() += b.rowwise().squaredNorm().transpose();
+  return (-0.5 * gamma * d2.cwiseMax(0.0).array()).exp().matrix();  // [WFH07 eq. 4]
+}
+
 void SquaredDistances(const MatrixXd& x, MatrixXd* d2) {
   const VectorXd sq = x.rowwise().squaredNorm();
   d2->noalias() = -2.0 * (x * x.transpose());

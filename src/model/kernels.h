@@ -33,6 +33,10 @@ void RbfKernel(const MatrixXd& x, double gamma, MatrixXd* k);
 double RbfKernelGradient(const MatrixXd& x, double gamma, const MatrixXd& k, const MatrixXd& h,
                          MatrixXd* a, MatrixXd* dx);
 
+// Cross-kernel between the rows of a (n x q) and of b (m x q): linear a b^T, or RBF
+// exp(-gamma/2 |a_i - b_j|^2) [WFH07 eq. 4]; n x m.
+MatrixXd CrossKernel(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b);
+
 // Squared distances |x_i - x_j|^2 (clamped at 0 against rounding).
 void SquaredDistances(const MatrixXd& x, MatrixXd* d2);
 

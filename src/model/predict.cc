@@ -6,19 +6,6 @@
 
 namespace mfgp::model {
 
-namespace {
-
-// Cross-kernel of factor f between query points a (M x q) and training points b (N x q).
-MatrixXd Cross(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b) {
-  if (kernel == KernelType::kLinear) return a * b.transpose();
-  MatrixXd d2 = -2.0 * a * b.transpose();
-  d2.colwise() += a.rowwise().squaredNorm();
-  d2.rowwise() += b.rowwise().squaredNorm().transpose();
-  return (-0.5 * gamma * d2.cwiseMax(0.0).array()).exp().matrix();  // [WFH07 eq. 4]
-}
-
-}  // namespace
-
 std::vector<MatrixXd> TrainingInputs(const Model& model) {
   std::vector<MatrixXd> points;
   for (std::size_t f = 0; f < model.config.factors.size(); ++f) points.push_back(model.Points(static_cast<int>(f)));
@@ -39,8 +26,8 @@ Posterior PredictAt(const Model& model, const std::vector<MatrixXd>& points) {
       throw Error(ErrorKind::kUsage, "", "query inputs of factor '" + fc.name + "' have the wrong shape");
     }
     const double gamma = model.hyper.gamma[f];
-    k.array() *= Cross(fc.kernel, gamma, train[f], train[f]).array();
-    ks.array() *= Cross(fc.kernel, gamma, points[f], train[f]).array();
+    k.array() *= CrossKernel(fc.kernel, gamma, train[f], train[f]).array();
+    ks.array() *= CrossKernel(fc.kernel, gamma, points[f], train[f]).array();
     if (fc.kernel == KernelType::kLinear) kss.array() *= points[f].rowwise().squaredNorm().array();
   }
   k.diagonal().array() += 1.0 / model.hyper.beta;
