@@ -38,6 +38,7 @@ struct Common {
   std::string data;
   std::vector<std::string> fix;
   int max_iterations = 300, starts = 0;
+  bool optimise_dynamics = false;
 };
 
 eval::InferenceOptions Inference(const Common& c) {
@@ -45,6 +46,7 @@ eval::InferenceOptions Inference(const Common& c) {
   o.fixed = ParseFixed(c.fix);
   o.max_iterations = c.max_iterations;
   o.starts = c.starts;
+  o.optimise_dynamics = c.optimise_dynamics;
   return o;
 }
 
@@ -116,6 +118,8 @@ void AddInference(CLI::App* cmd, Common* c) {
   apps::AddDataOption(cmd, &c->data);
   cmd->add_option("--fix", c->fix, "hold a style factor at a learned value, FACTOR=VALUE (e.g. subject=08); repeatable");
   cmd->add_option("--max-iterations", c->max_iterations, "L-BFGS iterations per inference start")->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_flag("--optimise-dynamics", c->optimise_dynamics,
+                "GPDM variants: optimise the future content under the joint dynamics distribution (the paper's method) instead of mean prediction");
   cmd->add_option("--starts", c->starts, "inference starts (0: one per training clip)")->check(CLI::Range(0, 1000))->capture_default_str();
 }
 

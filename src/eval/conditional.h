@@ -11,6 +11,9 @@
 
 #include <Eigen/Core>
 
+#include "model/kernels.h"
+#include "model/model.h"
+
 namespace mfgp::eval {
 
 struct ConditionalGradient {
@@ -21,5 +24,23 @@ struct ConditionalGradient {
 double ConditionalTerm(const Eigen::MatrixXd& kinv, const Eigen::MatrixXd& z, const Eigen::MatrixXd& b,
                        const Eigen::MatrixXd& c, const Eigen::MatrixXd& t, const Eigen::VectorXd& w,
                        ConditionalGradient* grad);
+
+// dL/d(new points b) through a cross kernel B = k(a_i, b_j) with upstream H = dL/dB (N x k):
+// linear H^T A; RBF gamma (A'^T A - diag(colsum A') B) with A' = H o B  [WFH07 eq. 4].
+Eigen::MatrixXd CrossGradient(model::KernelType kernel, double gamma, const Eigen::MatrixXd& a,
+                              const Eigen::MatrixXd& b, const Eigen::MatrixXd& k, const Eigen::MatrixXd& h);
+
+// The GPDM dynamics of a new trajectory x (k x q) given the training transitions: the Gaussian
+// conditional of x_2..x_k given x_1..x_{k-1} under the learned dynamics GP, plus x_1 ~ N(0, I)
+// [Wang et al. 2006, eq. 8 with the new clip appended]; equals L_X(clips + new) - L_X(clips).
+class GpdmConditional {
+ public:
+  explicit GpdmConditional(const model::Model& model);
+  double Evaluate(const Eigen::MatrixXd& x, Eigen::MatrixXd* dx) const;
+
+ private:
+  double alpha_[4];
+  Eigen::MatrixXd x_in_, kx_inv_, zx_;  // training X_in, K_X^-1, K_X^-1 X_out
+};
 
 }  // namespace mfgp::eval

@@ -1,6 +1,10 @@
 #include "eval/extrapolate.h"
 
 #include <cmath>
+#include <vector>
+
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
 
 #include "model/kernels.h"
 #include "model/linalg.h"
@@ -19,7 +23,47 @@ model::Posterior PosesAt(const model::Model& model, const InferredClip& clip, co
   return model::PredictAt(model, inputs);
 }
 
-Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, int given, int predict) {
+FutureDynamicsObjective::FutureDynamicsObjective(const model::Model& model, const MatrixXd& fixed_rows, int future_rows)
+    : dynamics_(model), fixed_(fixed_rows), future_(future_rows) {}
+
+MatrixXd FutureDynamicsObjective::Trajectory(const double* p) const {
+  MatrixXd x(fixed_.rows() + future_, fixed_.cols());
+  x.topRows(fixed_.rows()) = fixed_;
+  for (int t = 0; t < future_; ++t) {
+    for (Eigen::Index k = 0; k < fixed_.cols(); ++k) x(fixed_.rows() + t, k) = p[t * fixed_.cols() + k];
+  }
+  return x;
+}
+
+bool FutureDynamicsObjective::Evaluate(const double* p, double* cost, double* gradient) const {
+  try {
+    MatrixXd dx;
+    *cost = dynamics_.Evaluate(Trajectory(p), gradient ? &dx : nullptr);
+    if (gradient) {
+      for (int t = 0; t < future_; ++t) {
+        for (Eigen::Index k = 0; k < fixed_.cols(); ++k) gradient[t * fixed_.cols() + k] = dx(fixed_.rows() + t, k);
+      }
+    }
+    return std::isfinite(*cost);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+namespace {
+class Forward : public ceres::FirstOrderFunction {
+ public:
+  explicit Forward(const FutureDynamicsObjective& o) : o_(o) {}
+  bool Evaluate(const double* p, double* c, double* g) const override { return o_.Evaluate(p, c, g); }
+  int NumParameters() const override { return o_.NumParameters(); }
+
+ private:
+  const FutureDynamicsObjective& o_;
+};
+}  // namespace
+
+Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, int given, int predict,
+                          bool optimise_dynamics, int max_iterations) {
   Extrapolation out;
   const model::ModelConfig& c = model.config;
   const int cf = c.ContentFactor();
@@ -58,6 +102,22 @@ Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, i
       const Eigen::VectorXd kx = a[0] * (-0.5 * a[1] * d2.array()).exp().matrix() + a[2] * (x_in * current.transpose());
       current = kx.transpose() * coef;
       out.content.row(t) = current;
+    }
+    if (optimise_dynamics) {
+      // The joint dynamics distribution of the new trajectory, future rows free, from the mean
+      // prediction [WFH07 sec. 4.1; Wang et al. 2006].
+      const FutureDynamicsObjective objective(model, clip.content, predict);
+      std::vector<double> p(static_cast<std::size_t>(objective.NumParameters()));
+      for (int t = 0; t < predict; ++t) {
+        for (Eigen::Index j = 0; j < x.cols(); ++j) p[static_cast<std::size_t>(t * x.cols() + j)] = out.content(t, j);
+      }
+      ceres::GradientProblem problem(new Forward(objective));
+      ceres::GradientProblemSolver::Options solver;
+      solver.max_num_iterations = max_iterations;
+      solver.logging_type = ceres::SILENT;
+      ceres::GradientProblemSolver::Summary summary;
+      ceres::Solve(solver, problem, p.data(), &summary);
+      if (std::isfinite(summary.final_cost)) out.content = objective.Trajectory(p.data()).bottomRows(predict);
     }
   } else {
     out.content = clip.content.row(clip.content.rows() - 1).replicate(predict, 1);

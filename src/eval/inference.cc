@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
@@ -19,24 +20,6 @@ using model::DynamicsType;
 using model::KernelType;
 
 namespace {
-
-constexpr double kLog2Pi = 1.8378770664093454836;
-
-
-// dL/d(new points) through a cross kernel with upstream H (N x k): linear H^T A; RBF
-// gamma (A'^T T - diag(colsum A') N) with A' = H o B.
-MatrixXd CrossGradient(KernelType kernel, double gamma, const MatrixXd& train, const MatrixXd& fresh,
-                       const MatrixXd& b, const MatrixXd& h) {
-  if (kernel == KernelType::kLinear) return h.transpose() * train;
-  const MatrixXd a = h.cwiseProduct(b);
-  const VectorXd col = a.colwise().sum().transpose();
-  return gamma * (a.transpose() * train - (fresh.array().colwise() * col.array()).matrix());
-}
-
-// Dynamics kernel between a (n x q) and b (m x q): a1 exp(-a2/2 r^2) + a3 a b^T.
-MatrixXd DynamicsCross(const double alpha[4], const MatrixXd& a, const MatrixXd& b) {
-  return alpha[0] * model::CrossKernel(KernelType::kRbf, alpha[1], a, b) + alpha[2] * (a * b.transpose());
-}
 
 class Forward : public ceres::FirstOrderFunction {
  public:
@@ -100,24 +83,7 @@ InferenceObjective::InferenceObjective(const model::Model& model, const MatrixXd
   model::FactoriseWithJitter(&k, nullptr);
   model::InverseFromFactor(k, &kinv_);
   z_ = kinv_ * model.data.y;
-  if (c.dynamics.type == DynamicsType::kGpdm) {
-    const MatrixXd& x = train_points_[static_cast<std::size_t>(content)];
-    Eigen::Index n_x = 0;
-    for (const model::ClipRows& clip : model.data.clips) n_x += clip.length - 1;
-    x_in_.resize(n_x, x.cols());
-    MatrixXd x_out(n_x, x.cols());
-    Eigen::Index r = 0;
-    for (const model::ClipRows& clip : model.data.clips) {
-      x_in_.middleRows(r, clip.length - 1) = x.middleRows(clip.start, clip.length - 1);
-      x_out.middleRows(r, clip.length - 1) = x.middleRows(clip.start + 1, clip.length - 1);
-      r += clip.length - 1;
-    }
-    MatrixXd kx = DynamicsCross(model.hyper.alpha, x_in_, x_in_);
-    kx.diagonal().array() += 1.0 / model.hyper.alpha[3];
-    model::FactoriseWithJitter(&kx, nullptr);
-    model::InverseFromFactor(kx, &kx_inv_);
-    zx_ = kx_inv_ * x_out;
-  }
+  if (c.dynamics.type == DynamicsType::kGpdm) gpdm_ = std::make_shared<const GpdmConditional>(model);
 }
 
 std::vector<MatrixXd> InferenceObjective::NewPoints(const InferredClip& state) const {
@@ -207,20 +173,9 @@ double InferenceObjective::Evaluate(const VectorXd& p, VectorXd* gradient) const
   // GPDM: the new clip's transitions conditioned on the training transitions, plus x_1 ~ N(0, I).
   const bool gpdm = c.dynamics.type == DynamicsType::kGpdm;
   const double lambda = model_.DynamicsWeight();
-  ConditionalGradient dg;
-  MatrixXd bx, cx_rbf;
+  MatrixXd d_dyn;
   const MatrixXd& x = state.content;
-  if (gpdm) {
-    const MatrixXd x_in = x.topRows(frames_ - 1);
-    const MatrixXd x_out = x.bottomRows(frames_ - 1);
-    bx = DynamicsCross(model_.hyper.alpha, x_in_, x_in);
-    cx_rbf = model::CrossKernel(KernelType::kRbf, model_.hyper.alpha[1], x_in, x_in);
-    MatrixXd cx = model_.hyper.alpha[0] * cx_rbf + model_.hyper.alpha[2] * (x_in * x_in.transpose());
-    cx.diagonal().array() += 1.0 / model_.hyper.alpha[3];
-    const double dyn = ConditionalTerm(kx_inv_, zx_, bx, cx, x_out, VectorXd(), gradient ? &dg : nullptr) +
-                       0.5 * x.row(0).squaredNorm() + 0.5 * static_cast<double>(x.cols()) * kLog2Pi;
-    value += lambda * dyn;
-  }
+  if (gpdm) value += lambda * gpdm_->Evaluate(x, gradient ? &d_dyn : nullptr);
   if (gradient == nullptr) return value;
 
   VectorXd& g = *gradient;
@@ -249,24 +204,7 @@ double InferenceObjective::Evaluate(const VectorXd& p, VectorXd* gradient) const
       g.segment(free_offset_[f], c.factors[f].dim) = d.colwise().sum().transpose();
     }
   }
-  if (gpdm) {
-    const MatrixXd x_in = x.topRows(frames_ - 1);
-    const double* a = model_.hyper.alpha;
-    // Through B_X = a1 R(X_in_train, x_in) + a3 X_in_train x_in^T.
-    const MatrixXd r_b = model::CrossKernel(KernelType::kRbf, a[1], x_in_, x_in);
-    MatrixXd d_in = CrossGradient(KernelType::kRbf, a[1], x_in_, x_in, r_b, a[0] * dg.d_b) +
-                    CrossGradient(KernelType::kLinear, 0.0, x_in_, x_in, MatrixXd(), a[2] * dg.d_b);
-    // Through C_X = a1 R(x_in, x_in) + a3 x_in x_in^T + a4^-1 I.
-    MatrixXd d_rbf, d_lin, scratch;
-    model::RbfKernelGradient(x_in, a[1], cx_rbf, a[0] * dg.d_c, &scratch, &d_rbf);
-    model::LinearKernelGradient(x_in, a[2] * dg.d_c, &d_lin);
-    d_in += d_rbf + d_lin;
-    MatrixXd d_dyn = MatrixXd::Zero(frames_, x.cols());
-    d_dyn.topRows(frames_ - 1) += d_in;
-    d_dyn.bottomRows(frames_ - 1) += dg.d_t;
-    d_dyn.row(0) += x.row(0);
-    d_content += lambda * d_dyn;
-  }
+  if (gpdm) d_content += lambda * d_dyn;
   if (c.dynamics.type == DynamicsType::kCdm) {
     model::CircleBackprop({state.theta0}, {state.dtheta}, {{"new", {}, 0, frames_}}, d_content, g.data() + content_offset_);
   } else {

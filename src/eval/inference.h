@@ -15,11 +15,13 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <ceres/first_order_function.h>
 
+#include "eval/conditional.h"
 #include "model/model.h"
 
 namespace mfgp::eval {
@@ -33,6 +35,10 @@ struct InferenceOptions {
   int max_iterations = 300;
   int starts = 0;  // 0: one start per training clip (its style, its nearest content); else at most this many
   double function_tolerance = 1e-9;
+  // GPDM variants: after the mean prediction, optimise the future content under the joint
+  // dynamics distribution of the whole new trajectory (the paper's choice, [WFH07] sec. 4.1 after
+  // Wang et al. 2006), instead of keeping the mean prediction.
+  bool optimise_dynamics = false;
 };
 
 struct InferredClip {
@@ -70,7 +76,7 @@ class InferenceObjective : public ceres::FirstOrderFunction {
   std::vector<VectorXd> fixed_value_;  // per factor: the fixed learned vector
   std::vector<MatrixXd> train_points_;
   MatrixXd kinv_, z_;                  // mapping: K^-1, K^-1 Y
-  MatrixXd x_in_, kx_inv_, zx_;        // GPDM: training X_in, K_X^-1, K_X^-1 X_out
+  std::shared_ptr<const GpdmConditional> gpdm_;  // GPDM dynamics of the new clip
   int content_offset_ = 0;
   int num_parameters_ = 0;
   int frames_ = 0;

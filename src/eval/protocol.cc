@@ -111,7 +111,7 @@ CaseResult RunCase(const model::Model& model, const MatrixXd& clip, const CaseSp
   switch (method) {
     case Method::kModel: {
       r.inferred = InferClip(model, given, options);
-      const Extrapolation e = Extrapolate(model, r.inferred, c.given, c.predict);
+      const Extrapolation e = Extrapolate(model, r.inferred, c.given, c.predict, options.optimise_dynamics, options.max_iterations);
       r.predicted = e.mean;
       r.variance = e.variance;
       break;

@@ -161,3 +161,35 @@ TEST_CASE("inference recovers the generating process: held-out continuation near
   CHECK(e.variance.allFinite());
   CHECK((e.variance.array() >= 0).all());
 }
+
+TEST_CASE("joint-dynamics extrapolation: gradient, and it lowers the dynamics objective", "[grad][inference]") {
+  for (const char* variant : {"gpdm-style", "bgpdm"}) {
+    const Model m = Trained(variant, 12, 60);
+    const MatrixXd y_new = SyntheticData(12, 4, 9).y.middleRows(24, 6);
+    InferenceOptions options;
+    options.max_iterations = 50;
+    const InferredClip inferred = InferClip(m, y_new, options);
+    const Extrapolation mean = Extrapolate(m, inferred, 6, 5, false);
+    const Extrapolation joint = Extrapolate(m, inferred, 6, 5, true);
+    const FutureDynamicsObjective o(m, inferred.content, 5);
+    auto value = [&](const MatrixXd& future) {
+      VectorXd p(future.size());
+      for (Eigen::Index t = 0; t < future.rows(); ++t) p.segment(t * future.cols(), future.cols()) = future.row(t).transpose();
+      double c;
+      o.Evaluate(p.data(), &c, nullptr);
+      return c;
+    };
+    INFO(variant);
+    CHECK(value(joint.content) <= value(mean.content) + 1e-9);
+    CHECK(joint.mean.allFinite());
+    VectorXd p(mean.content.size());
+    for (Eigen::Index t = 0; t < 5; ++t) p.segment(t * mean.content.cols(), mean.content.cols()) = mean.content.row(t).transpose();
+    p.array() += 0.05;
+    VectorXd g(p.size());
+    double c;
+    o.Evaluate(p.data(), &c, g.data());
+    const auto r = CheckGradient([&](const VectorXd& x) { double v; o.Evaluate(x.data(), &v, nullptr); return v; }, p, g, 1e-4);
+    INFO(r.report);
+    CHECK(r.max_relative_error < 5e-4);
+  }
+}
