@@ -72,6 +72,10 @@ GpdmConditional::GpdmConditional(const model::Model& model) {
   zx_ = kx_inv_ * x_out;
 }
 
+Eigen::RowVectorXd GpdmConditional::MeanStep(const Eigen::RowVectorXd& x) const {
+  return DynamicsCross(alpha_, x, x_in_) * zx_;
+}
+
 double GpdmConditional::Evaluate(const Eigen::MatrixXd& x, Eigen::MatrixXd* dx) const {
   const Eigen::Index k = x.rows();
   const Eigen::MatrixXd x_in = x.topRows(k - 1);

@@ -37,6 +37,8 @@ class GpdmConditional {
  public:
   explicit GpdmConditional(const model::Model& model);
   double Evaluate(const Eigen::MatrixXd& x, Eigen::MatrixXd* dx) const;
+  // Mean prediction of the dynamics GP: k_X(x, X_in)^T K_X^-1 X_out [Wang et al. 2006].
+  Eigen::RowVectorXd MeanStep(const Eigen::RowVectorXd& x) const;
 
  private:
   double alpha_[4];

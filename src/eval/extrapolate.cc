@@ -6,8 +6,6 @@
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
 
-#include "model/kernels.h"
-#include "model/linalg.h"
 
 namespace mfgp::eval {
 
@@ -66,7 +64,6 @@ Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, i
                           bool optimise_dynamics, int max_iterations) {
   Extrapolation out;
   const model::ModelConfig& c = model.config;
-  const int cf = c.ContentFactor();
   if (c.dynamics.type == DynamicsType::kCdm) {
     out.content.resize(predict, 2);
     for (int t = 0; t < predict; ++t) {
@@ -76,31 +73,11 @@ Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, i
     }
   } else if (c.dynamics.type == DynamicsType::kGpdm) {
     // Mean prediction of the dynamics GP trained on the training transitions.
-    const MatrixXd x = model.Points(cf);
-    Eigen::Index n_x = 0;
-    for (const model::ClipRows& r : model.data.clips) n_x += r.length - 1;
-    MatrixXd x_in(n_x, x.cols()), x_out(n_x, x.cols());
-    Eigen::Index row = 0;
-    for (const model::ClipRows& r : model.data.clips) {
-      x_in.middleRows(row, r.length - 1) = x.middleRows(r.start, r.length - 1);
-      x_out.middleRows(row, r.length - 1) = x.middleRows(r.start + 1, r.length - 1);
-      row += r.length - 1;
-    }
-    const double* a = model.hyper.alpha;
-    MatrixXd k;
-    model::RbfKernel(x_in, a[1], &k);
-    k = a[0] * k + a[2] * (x_in * x_in.transpose());
-    k.diagonal().array() += 1.0 / a[3];
-    model::FactoriseWithJitter(&k, nullptr);
-    MatrixXd coef = x_out;
-    model::SolveWithFactor(k, &coef);  // K_X^-1 X_out
-    out.content.resize(predict, x.cols());
+    const GpdmConditional dynamics(model);
+    out.content.resize(predict, clip.content.cols());
     Eigen::RowVectorXd current = clip.content.row(clip.content.rows() - 1);
     for (int t = 0; t < predict; ++t) {
-      // k_X(x, X_in) = a1 exp(-a2/2 |x - x_i|^2) + a3 x . x_i   [Wang et al. 2006, eq. 11]
-      const Eigen::VectorXd d2 = (x_in.rowwise() - current).rowwise().squaredNorm();
-      const Eigen::VectorXd kx = a[0] * (-0.5 * a[1] * d2.array()).exp().matrix() + a[2] * (x_in * current.transpose());
-      current = kx.transpose() * coef;
+      current = dynamics.MeanStep(current);
       out.content.row(t) = current;
     }
     if (optimise_dynamics) {
@@ -109,7 +86,9 @@ Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, i
       const FutureDynamicsObjective objective(model, clip.content, predict);
       std::vector<double> p(static_cast<std::size_t>(objective.NumParameters()));
       for (int t = 0; t < predict; ++t) {
-        for (Eigen::Index j = 0; j < x.cols(); ++j) p[static_cast<std::size_t>(t * x.cols() + j)] = out.content(t, j);
+        for (Eigen::Index j = 0; j < out.content.cols(); ++j) {
+          p[static_cast<std::size_t>(t * out.content.cols() + j)] = out.content(t, j);
+        }
       }
       ceres::GradientProblem problem(new Forward(objective));
       ceres::GradientProblemSolver::Options solver;
