@@ -1,3 +1,4 @@
+#include "eval/borrowed_function.h"
 #include "eval/extrapolate.h"
 
 #include <cmath>
@@ -48,18 +49,6 @@ bool FutureDynamicsObjective::Evaluate(const double* p, double* cost, double* gr
   }
 }
 
-namespace {
-class Forward : public ceres::FirstOrderFunction {
- public:
-  explicit Forward(const FutureDynamicsObjective& o) : o_(o) {}
-  bool Evaluate(const double* p, double* c, double* g) const override { return o_.Evaluate(p, c, g); }
-  int NumParameters() const override { return o_.NumParameters(); }
-
- private:
-  const FutureDynamicsObjective& o_;
-};
-}  // namespace
-
 Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, int given, int predict,
                           bool optimise_dynamics, int max_iterations) {
   Extrapolation out;
@@ -90,7 +79,7 @@ Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, i
           p[static_cast<std::size_t>(t * out.content.cols() + j)] = out.content(t, j);
         }
       }
-      ceres::GradientProblem problem(new Forward(objective));
+      ceres::GradientProblem problem(new BorrowedFunction(objective));
       ceres::GradientProblemSolver::Options solver;
       solver.max_num_iterations = max_iterations;
       solver.logging_type = ceres::SILENT;

@@ -1,3 +1,4 @@
+#include "eval/borrowed_function.h"
 #include "eval/inference.h"
 
 #include <cmath>
@@ -18,20 +19,6 @@ namespace mfgp::eval {
 
 using model::DynamicsType;
 using model::KernelType;
-
-namespace {
-
-class Forward : public ceres::FirstOrderFunction {
- public:
-  explicit Forward(const InferenceObjective& o) : o_(o) {}
-  bool Evaluate(const double* p, double* cost, double* g) const override { return o_.Evaluate(p, cost, g); }
-  int NumParameters() const override { return o_.NumParameters(); }
-
- private:
-  const InferenceObjective& o_;
-};
-
-}  // namespace
 
 InferenceObjective::InferenceObjective(const model::Model& model, const MatrixXd& y_new,
                                        const InferenceOptions& options)
@@ -262,7 +249,7 @@ InferredClip InferClip(const model::Model& model, const MatrixXd& y_new, const I
   const std::vector<InferredClip> starts = objective.Starts();
   for (std::size_t k = 0; k < starts.size(); ++k) {
     VectorXd p = objective.Pack(starts[k]);
-    ceres::GradientProblem problem(new Forward(objective));
+    ceres::GradientProblem problem(new BorrowedFunction(objective));
     ceres::GradientProblemSolver::Options solver;
     solver.max_num_iterations = options.max_iterations;
     solver.function_tolerance = options.function_tolerance;
