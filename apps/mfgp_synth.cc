@@ -1,8 +1,13 @@
-// mfgp-synth: motions out of mfgp. This build: `convert` (a CMU clip to BVH or AMC, directly or
+// mfgp-synth: motions out of mfgp. `generate` (a new motion from a trained model [WFH07 sec. 4.2]
+// as BVH / AMC, with its checks and a contact sheet), `sheet` (contact sheet of a real clip),
+// `latent` (picture of a model's latent space), `convert` (a CMU clip to BVH or AMC, directly or
 // through the 89-D features and back) and `features` (the 89-D features of a clip list as CSV).
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <filesystem>
+#include <iostream>
+#include <optional>
 
 #include "cli_common.h"
 #include "core/atomic_file.h"
@@ -11,6 +16,11 @@
 #include "io/clip_list.h"
 #include "io/csv.h"
 #include "io/data_root.h"
+#include "io/model_json.h"
+#include "io/training_set.h"
+#include "eval/generate.h"
+#include "viz/contact_sheet.h"
+#include "viz/latent_plot.h"
 #include "mocap/amc.h"
 #include "mocap/bvh.h"
 #include "mocap/features.h"
@@ -81,13 +91,238 @@ int Features(const std::string& clips_path, const std::string& output, const std
   return apps::kExitOk;
 }
 
+
+struct GenerateOptions {
+  std::string model, output, amc, sheet, report, asf, data, subject, gait, transition, start_clip;
+  bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false;
+  int frames = 0;
+  unsigned seed = 1;
+  double fps = 0, dtheta = 0, theta0 = 0;
+};
+
+// "walk:run:40:80" -> a transition choice.
+eval::StyleChoice ParseTransition(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    if (i == text.size() || text[i] == ':') parts.push_back(text.substr(begin, i - begin)), begin = i + 1;
+  }
+  eval::StyleChoice c;
+  c.kind = eval::StyleChoice::Kind::kTransition;
+  try {
+    if (parts.size() != 4 || parts[0].empty() || parts[1].empty()) throw std::invalid_argument("parts");
+    std::size_t used = 0;
+    c.start = std::stoi(parts[2], &used);
+    if (used != parts[2].size()) throw std::invalid_argument("start");
+    c.end = std::stoi(parts[3], &used);
+    if (used != parts[3].size()) throw std::invalid_argument("end");
+  } catch (const std::exception&) {
+    throw Error(ErrorKind::kUsage, "--transition", "expected FROM:TO:START:END (e.g. walk:run:40:80), got '" + text + "'");
+  }
+  c.value = parts[0];
+  c.to = parts[1];
+  return c;
+}
+
+eval::SynthesisRequest MakeRequest(const GenerateOptions& o) {
+  eval::SynthesisRequest r;
+  r.frames = o.frames;
+  r.frame_time = o.fps > 0 ? 1.0 / o.fps : 0.0;
+  r.seed = o.seed;
+  if (o.dtheta != 0) r.dtheta = o.dtheta;
+  r.theta0 = o.theta0;
+  r.start_clip = o.start_clip;
+  r.remove_vertical_drift = !o.keep_drift;
+  using Kind = eval::StyleChoice::Kind;
+  if (!o.subject.empty()) r.styles["subject"] = {Kind::kLearned, o.subject, "", 0, 0};
+  if (o.sample_subject) r.styles["subject"] = {Kind::kSampled, "", "", 0, 0};
+  if (!o.gait.empty()) r.styles["gait"] = {Kind::kLearned, o.gait, "", 0, 0};
+  if (o.sample_gait) r.styles["gait"] = {Kind::kSampled, "", "", 0, 0};
+  if (!o.transition.empty()) r.styles["gait"] = ParseTransition(o.transition);
+  return r;
+}
+
+// The training clips whose gait is one of `gaits`, measured as the generated motion's reference.
+std::vector<eval::ReferenceFigures> References(const model::Model& model, const std::string& root,
+                                               const std::vector<std::string>& gaits) {
+  io::ClipList all = io::ClipListFromProvenance(model);
+  std::vector<eval::ReferenceFigures> out;
+  for (const std::string& gait : gaits) {
+    io::ClipList list = all;
+    list.clips.clear();
+    for (const io::ClipSpec& c : all.clips) {
+      if (c.Label("gait") == gait) list.clips.push_back(c);
+    }
+    if (list.clips.empty()) continue;
+    const io::LoadedClips loaded = io::LoadClips(list, root, io::MissingClips::kSkip);
+    std::vector<eval::ReferenceClip> clips;
+    for (const io::LoadedClip& c : loaded.clips) clips.push_back({c.spec.DisplayName(), c.skeleton.get(), &c.motion});
+    if (!clips.empty()) out.push_back(eval::MeasureReference("gait " + gait, clips));
+  }
+  return out;
+}
+
+int Generate(const GenerateOptions& o) {
+  const model::Model model = io::LoadModel(o.model);
+  const eval::SynthesisRequest request = MakeRequest(o);
+  request.Validate(model);
+  // The skeleton: --asf, else the ASF of the (nearest) subject's first training clip.
+  const bool asf_as_given = !o.asf.empty() && std::filesystem::exists(o.asf);
+  std::optional<std::string> root;
+  auto data_root = [&] {
+    if (!root) root = apps::DataRootFrom(o.data);
+    return *root;
+  };
+  eval::Synthesis synthesis = eval::Synthesise(model, request);
+  const auto subject = synthesis.nearest.find("subject");
+  const std::string asf = asf_as_given ? o.asf
+                                       : io::ResolveInputPath(o.asf.empty() ? eval::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second) : o.asf, data_root());
+  const mocap::Skeleton skeleton = mocap::LoadSkeleton(asf);
+  const eval::GeneratedMotion g = eval::GenerateMotion(model, skeleton, std::move(synthesis));
+
+  std::vector<eval::ReferenceFigures> references;
+  if (!o.no_reference && model::FindFactor(model.config, "gait") >= 0) {
+    std::vector<std::string> gaits;
+    const auto& gait = request.styles.at("gait");
+    if (gait.kind == eval::StyleChoice::Kind::kTransition) {
+      gaits = {gait.value, gait.to};
+    } else {
+      gaits = {g.synthesis.nearest.at("gait")};
+    }
+    try {
+      references = References(model, data_root(), gaits);
+    } catch (const Error& e) {
+      spdlog::warn("no reference figures from the training clips: {}", e.message());
+    }
+  }
+  const std::string ext = ToLower(std::filesystem::path(o.output).extension().string());
+  if (ext == ".amc") {
+    mocap::WriteAmc(o.output, skeleton, g.motion);
+  } else {
+    mocap::WriteBvh(o.output, skeleton, g.motion, mocap::BvhOptions{});
+  }
+  std::vector<std::string> written = {o.output};
+  if (!o.amc.empty()) mocap::WriteAmc(o.amc, skeleton, g.motion), written.push_back(o.amc);
+  const std::string report = eval::FormatGenerationReport(model, g, references);
+  if (!o.sheet.empty()) {
+    viz::ContactSheetOptions sheet;
+    sheet.title = "mfgp-synth generate: " + std::filesystem::path(o.output).filename().string() + " (model " + model.config.name +
+                  ", skeleton " + std::filesystem::path(asf).filename().string() + ")";
+    std::string line;
+    for (char c : report.substr(0, report.find("\n\n"))) {
+      if (c == '\n') sheet.notes.push_back(line), line.clear();
+      else line += c;
+    }
+    WriteFileAtomically(o.sheet, viz::ContactSheet(skeleton, g.motion, sheet));
+    written.push_back(o.sheet);
+  }
+  if (!o.report.empty()) {
+    WriteFileAtomically(o.report, eval::GenerationReportJson(model, g, references).dump(2) + "\n");
+    written.push_back(o.report);
+  }
+  std::cout << report << std::flush;
+  for (const std::string& f : written) spdlog::info("wrote {}", f);
+  return apps::kExitOk;
+}
+
+struct SheetOptions {
+  std::string asf, amc, output, data, title;
+  int downsample = 4, first = 0, last = -1, figures = 12, columns = 6;
+};
+
+int Sheet(const SheetOptions& o) {
+  const bool as_given = std::filesystem::exists(o.asf) && std::filesystem::exists(o.amc);
+  const std::string root = as_given && o.data.empty() ? std::string() : apps::DataRootFrom(o.data);
+  const mocap::Skeleton skeleton = mocap::LoadSkeleton(io::ResolveInputPath(o.asf, root));
+  const mocap::Motion motion =
+      mocap::FrameRange(mocap::Downsample(mocap::LoadMotion(io::ResolveInputPath(o.amc, root), skeleton), o.downsample), o.first, o.last);
+  const eval::MotionReport m = eval::CheckMotion(skeleton, motion);
+  viz::ContactSheetOptions sheet;
+  sheet.title = o.title.empty() ? std::filesystem::path(o.amc).stem().string() + " (skeleton " + std::filesystem::path(o.asf).filename().string() + ")" : o.title;
+  sheet.figures = o.figures;
+  sheet.columns = o.columns;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%d frames at %.2f Hz; foot skate %.3f m/s mean, %.3f m/s median; cycle %.3f Hz", motion.num_frames(),
+                1.0 / motion.frame_time, m.skate.mean_speed, m.skate.median_speed, m.frequency_hz);
+  sheet.notes.push_back(buf);
+  WriteFileAtomically(o.output, viz::ContactSheet(skeleton, motion, sheet));
+  spdlog::info("wrote {} ({})", o.output, buf);
+  return apps::kExitOk;
+}
+
+int Latent(const std::string& model_path, const std::string& output, const std::vector<std::string>& reports) {
+  const model::Model model = io::LoadModel(model_path);
+  viz::LatentPlotOptions options;
+  options.title = "latent space of " + model.config.name + " (" + std::filesystem::path(model_path).filename().string() + ")";
+  // Styles of generated motions (their --report files), drawn beside the learned ones.
+  for (const std::string& path : reports) {
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(path), nullptr, false);
+    if (j.is_discarded() || !j.contains("styles")) throw Error(ErrorKind::kParse, path, "not an mfgp-synth generate report");
+    for (const auto& [factor, style] : j["styles"].items()) {
+      const std::vector<double> v = style.at("first").get<std::vector<double>>();
+      options.extra[factor].emplace_back(std::filesystem::path(path).stem().string(),
+                                         Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+    }
+  }
+  WriteFileAtomically(output, viz::LatentPlot(model, options));
+  spdlog::info("wrote {}", output);
+  return apps::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"mfgp-synth: motions out of mfgp (BVH and AMC export, 89-D features)", "mfgp-synth"};
+  CLI::App app{"mfgp-synth: motions out of mfgp (new motions, contact sheets, latent plots, BVH and AMC export, 89-D features)", "mfgp-synth"};
   apps::CommonOptions common;
   apps::AddCommonOptions(&app, &common);
   app.require_subcommand(1);
+
+  GenerateOptions gen;
+  CLI::App* generate = app.add_subcommand("generate", "A new motion from a trained model [WFH07 sec. 4.2], as BVH (or AMC)");
+  generate->add_option("--model", gen.model, "trained model (JSON)")->required()->check(CLI::ExistingFile);
+  auto* subject = generate->add_option("--subject", gen.subject, "a learned subject (e.g. 02)");
+  auto* sample_subject = generate->add_flag("--sample-subject", gen.sample_subject, "a subject sampled from the Gaussian of the learned ones");
+  auto* gait = generate->add_option("--gait", gen.gait, "a learned gait (e.g. stride)");
+  auto* sample_gait = generate->add_flag("--sample-gait", gen.sample_gait, "a gait sampled from the Gaussian of the learned ones");
+  auto* transition = generate->add_option("--transition", gen.transition, "FROM:TO:START:END, e.g. walk:run:40:80: the gait moves linearly from FROM to TO over output frames START..END");
+  subject->excludes(sample_subject);
+  gait->excludes(sample_gait)->excludes(transition);
+  sample_gait->excludes(transition);
+  generate->add_option("--frames", gen.frames, "output frames")->required()->check(CLI::Range(2, 1000000));
+  generate->add_option("-o,--output", gen.output, "output .bvh (or .amc), written atomically")->required();
+  generate->add_option("--amc", gen.amc, "also write the motion as AMC");
+  generate->add_option("--sheet", gen.sheet, "also write a contact sheet (SVG)");
+  generate->add_option("--report", gen.report, "also write the report and checks as JSON");
+  generate->add_option("--seed", gen.seed, "seed of the sampled styles")->capture_default_str();
+  generate->add_option("--asf", gen.asf, "skeleton to show the motion on (default: the subject's, or the nearest learned subject's)");
+  generate->add_option("--fps", gen.fps, "output frame rate (default: the model's, e.g. 30; 120 resamples the model's continuous phase)")
+      ->check(CLI::Range(1.0, 1000.0));
+  generate->add_option("--dtheta", gen.dtheta, "CDM: step in phase per model frame instead of the bilinear model's (sets the speed)");
+  generate->add_option("--theta0", gen.theta0, "CDM: start phase (radians)")->capture_default_str();
+  generate->add_option("--start-clip", gen.start_clip, "GPDM: run the dynamics from this training clip's first content point");
+  generate->add_flag("--keep-vertical-drift", gen.keep_drift, "do not remove the drift of the root height (README, \"Synthesis\")");
+  generate->add_flag("--no-reference", gen.no_reference, "skip the real training clips' reference figures");
+  apps::AddDataOption(generate, &gen.data);
+
+  SheetOptions sh;
+  CLI::App* sheet = app.add_subcommand("sheet", "Contact sheet (SVG) of a CMU clip");
+  sheet->add_option("--asf", sh.asf, "skeleton (.asf); a path, or relative to the data folder")->required();
+  sheet->add_option("--amc", sh.amc, "motion (.amc); a path, or relative to the data folder")->required();
+  sheet->add_option("-o,--output", sh.output, "output SVG (written atomically)")->required();
+  sheet->add_option("--downsample", sh.downsample, "keep every N-th frame")->check(CLI::Range(1, 1000))->capture_default_str();
+  sheet->add_option("--first", sh.first, "first frame (after downsampling)")->capture_default_str();
+  sheet->add_option("--last", sh.last, "last frame (after downsampling; -1 = the end)")->capture_default_str();
+  sheet->add_option("--figures", sh.figures, "stick figures on the sheet")->check(CLI::Range(1, 200))->capture_default_str();
+  sheet->add_option("--columns", sh.columns, "figures per row")->check(CLI::Range(1, 50))->capture_default_str();
+  sheet->add_option("--title", sh.title, "title (default: the clip and skeleton)");
+  apps::AddDataOption(sheet, &sh.data);
+
+  std::string latent_model, latent_output;
+  std::vector<std::string> latent_reports;
+  CLI::App* latent = app.add_subcommand("latent", "Picture (SVG) of a model's latent space: content per clip, style vectors");
+  latent->add_option("--model", latent_model, "trained model (JSON)")->required()->check(CLI::ExistingFile);
+  latent->add_option("-o,--output", latent_output, "output SVG (written atomically)")->required();
+  latent->add_option("--styles", latent_reports, "generate --report files whose styles to draw too")->check(CLI::ExistingFile);
 
   ConvertOptions conv;
   CLI::App* convert = app.add_subcommand("convert", "A CMU clip to BVH (or AMC, by the output's extension)");
@@ -110,6 +345,9 @@ int main(int argc, char** argv) {
   apps::AddDataOption(features, &data);
 
   return apps::RunMain(&app, argc, argv, common, [&] {
+    if (generate->parsed()) return Generate(gen);
+    if (sheet->parsed()) return Sheet(sh);
+    if (latent->parsed()) return Latent(latent_model, latent_output, latent_reports);
     if (convert->parsed()) return Convert(conv);
     return Features(clips, output, data);
   });

@@ -34,6 +34,12 @@ add_library(mfgp_core
   eval/protocol.cc
   eval/table.cc
   eval/experiment.cc
+  eval/synthesis.cc
+  eval/generate.cc
+  eval/motion_checks.cc
+  viz/svg.cc
+  viz/contact_sheet.cc
+  viz/latent_plot.cc
 )
 add_library(mfgp::core ALIAS mfgp_core)
 target_include_directories(mfgp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -46,16 +46,7 @@ InferenceObjective::InferenceObjective(const model::Model& model, const MatrixXd
       num_parameters_ += c.factors[f].dim;
       continue;
     }
-    const model::FactorState& s = model.factors[f];
-    std::string known;
-    for (std::size_t v = 0; v < s.values.size(); ++v) {
-      if (s.values[v] == it->second) fixed_value_[f] = s.latent.row(static_cast<Eigen::Index>(v)).transpose();
-      known += (v ? ", " : "") + s.values[v];
-    }
-    if (fixed_value_[f].size() == 0) {
-      throw Error(ErrorKind::kModel, "", "factor '" + c.factors[f].name + "' has no learned value '" + it->second +
-                                             "' (learned: " + known + ")");
-    }
+    fixed_value_[f] = model::LearnedValue(model, static_cast<int>(f), it->second);
   }
   content_offset_ = num_parameters_;
   num_parameters_ += c.dynamics.type == DynamicsType::kCdm ? 2 : frames_ * c.factors[static_cast<std::size_t>(content)].dim;

@@ -1,5 +1,6 @@
 #include "io/training_set.h"
 
+#include "core/error.h"
 #include "core/sha256.h"
 #include "mocap/features.h"
 
@@ -27,6 +28,28 @@ TrainingSet BuildTrainingSet(const ClipList& list, const LoadedClips& loaded) {
     set.provenance.clips.push_back(p);
   }
   return set;
+}
+
+ClipList ClipListFromProvenance(const model::Model& model) {
+  if (model.provenance.clips.empty()) throw Error(ErrorKind::kModel, "provenance.clips", "the model records no training clips");
+  ClipList list;
+  list.file = model.provenance.clip_list.empty() ? "model provenance" : model.provenance.clip_list;
+  list.downsample = model.provenance.downsample;
+  for (std::size_t k = 0; k < model.provenance.clips.size(); ++k) {
+    const model::ProvenanceClip& p = model.provenance.clips[k];
+    ClipSpec spec;
+    spec.json_path = "provenance.clips[" + std::to_string(k) + "]";
+    spec.amc = p.amc;
+    spec.asf = p.asf;
+    spec.name = p.name;
+    spec.first = p.first;
+    spec.last = p.last;
+    for (const model::ClipRows& c : model.data.clips) {
+      if (c.name == p.name) spec.labels = c.labels;
+    }
+    list.clips.push_back(std::move(spec));
+  }
+  return list;
 }
 
 }  // namespace mfgp::io

@@ -19,4 +19,9 @@ struct TrainingSet {
 // Paths are recorded as the clip list gives them (relative to the data folder).
 TrainingSet BuildTrainingSet(const ClipList& list, const LoadedClips& loaded);
 
+// The inverse, for commands that need a model's training clips again (e.g. the real-motion
+// reference figures of mfgp-synth generate): a clip list of the recorded files, frame ranges,
+// downsampling and the clips' labels. Error(kModel) when the model records no clips.
+ClipList ClipListFromProvenance(const model::Model& model);
+
 }  // namespace mfgp::io

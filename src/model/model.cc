@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 
 #include "core/error.h"
+#include "mocap/motion.h"
 
 namespace mfgp::model {
 
@@ -199,6 +200,28 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data,
   m.hyper.w = VectorXd::Ones(data.num_dims());
   for (int k = 0; k < 4; ++k) m.hyper.alpha[k] = config.dynamics.alpha[k];
   return m;
+}
+
+int FindFactor(const ModelConfig& config, const std::string& name) {
+  for (std::size_t f = 0; f < config.factors.size(); ++f) {
+    if (config.factors[f].name == name) return static_cast<int>(f);
+  }
+  return -1;
+}
+
+VectorXd LearnedValue(const Model& model, int factor, const std::string& value) {
+  const FactorState& s = model.factors[static_cast<std::size_t>(factor)];
+  std::string known;
+  for (std::size_t v = 0; v < s.values.size(); ++v) {
+    if (s.values[v] == value) return s.latent.row(static_cast<Eigen::Index>(v)).transpose();
+    known += (v ? ", " : "") + s.values[v];
+  }
+  throw Error(ErrorKind::kModel, "", "factor '" + model.config.factors[static_cast<std::size_t>(factor)].name +
+                                         "' has no learned value '" + value + "' (learned: " + known + ")");
+}
+
+double ModelFrameTime(const Model& model) {
+  return mocap::kCmuFrameTime * std::max(1, model.provenance.downsample);
 }
 
 }  // namespace mfgp::model

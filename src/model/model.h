@@ -98,6 +98,16 @@ void CheckFactorLabels(const ModelConfig& config, const TrainingData& data, cons
 // t = 0 .. length-1 for each clip [WFH07 sec. 3].
 MatrixXd CircleContent(const std::vector<ClipPhase>& phases, const std::vector<ClipRows>& clips);
 
+// Index of the factor named `name`, or -1.
+int FindFactor(const ModelConfig& config, const std::string& name);
+
+// The learned vector of a tied factor's value; Error(kModel) "factor 'subject' has no learned
+// value 'zz' (learned: 02, 35, 08)" when the model does not know it.
+VectorXd LearnedValue(const Model& model, int factor, const std::string& value);
+
+// Seconds between the model's frames: CMU's 1/120 s times the training clips' downsampling.
+double ModelFrameTime(const Model& model);
+
 // Gauge of a linear factor (README, "Scale gauge"): rows rescaled so that their mean squared norm
 // is 1, s = sqrt(V) z / ||z||_F. Returns the scale applied.
 double NormaliseGauge(MatrixXd* latent);

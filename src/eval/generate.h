@@ -1,0 +1,60 @@
+// From a synthesis request to a motion on a skeleton: the synthesised 89-D rows decoded into joint
+// rotations and a root trajectory (integrating the heading-frame root velocity from the origin,
+// heading 0), placed so that the lowest foot point is on the floor (y = 0), and checked
+// (eval/motion_checks.h).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "eval/motion_checks.h"
+#include "eval/synthesis.h"
+#include "mocap/motion.h"
+#include "mocap/skeleton.h"
+
+namespace mfgp::eval {
+
+struct GeneratedMotion {
+  Synthesis synthesis;
+  mocap::Motion motion;
+  MotionReport report;
+  // Cycle frequency the model asks for, dtheta / (2 pi model frame time), when dtheta is constant
+  // over the motion (CDM); NaN otherwise.
+  double expected_frequency_hz = 0;
+};
+
+// Decodes `synthesis` (from Synthesise) on `skeleton`. Error(kModel) when the model's outputs are
+// not the 89-D feature or the skeleton lacks a bone the feature needs; Error(kNumeric) when the
+// motion has non-finite values.
+GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton& skeleton, Synthesis synthesis);
+
+// The skeleton a motion of `subject` is shown on by default: the recorded ASF (relative to the
+// data folder) of the first training clip with that subject label, or of the first clip when no
+// clip has it. Error(kModel) when the model records no clips.
+std::string DefaultSkeletonAsf(const model::Model& model, const std::string& subject);
+
+// The same figures for real clips (the training clips of a gait), as the generated motion's
+// reference: skate pooled over the clips, cycle frequency averaged over them.
+struct ReferenceClip {
+  std::string name;
+  const mocap::Skeleton* skeleton = nullptr;
+  const mocap::Motion* motion = nullptr;
+};
+struct ReferenceFigures {
+  std::string label;               // e.g. "gait walk"
+  std::vector<std::string> clips;
+  SkateReport skate;
+  double frequency_hz = 0;         // mean of the clips' measured frequencies
+};
+ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips);
+
+// Markdown: what was generated (styles, dtheta, frames, rate), then the checks table with the
+// reference columns beside the generated motion's figures.
+std::string FormatGenerationReport(const model::Model& model, const GeneratedMotion& motion,
+                                   const std::vector<ReferenceFigures>& references);
+nlohmann::ordered_json GenerationReportJson(const model::Model& model, const GeneratedMotion& motion,
+                                            const std::vector<ReferenceFigures>& references);
+
+}  // namespace mfgp::eval

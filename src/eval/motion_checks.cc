@@ -1,0 +1,146 @@
+#include "eval/motion_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "mocap/features.h"
+#include "mocap/kinematics.h"
+
+namespace mfgp::eval {
+
+namespace {
+
+std::vector<int> FootBones(const mocap::Skeleton& skeleton, const SkateOptions& options) {
+  std::vector<int> feet;
+  for (const std::string& name : options.feet) {
+    const int b = skeleton.BoneIndex(name);
+    if (b >= 0) feet.push_back(b);
+  }
+  if (feet.empty()) throw Error(ErrorKind::kModel, skeleton.source(), "the skeleton has none of the foot bones (lfoot, ltoes, rfoot, rtoes)");
+  return feet;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+double LowestFootHeight(const mocap::JointTrajectories& j, const std::vector<int>& feet) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int b : feet) lowest = std::min(lowest, j.end.col(3 * b + 1).minCoeff());
+  return lowest;
+}
+
+}  // namespace
+
+SkateReport FootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
+  const std::vector<int> feet = FootBones(skeleton, options);
+  const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, motion);
+  SkateReport r;
+  r.ground = LowestFootHeight(j, feet);
+  const int pairs = motion.num_frames() - 1;
+  for (int t = 0; t < pairs; ++t) {
+    int low = feet[0];
+    for (int b : feet) low = j.end(t, 3 * b + 1) < j.end(t, 3 * low + 1) ? b : low;
+    if (j.end(t, 3 * low + 1) - r.ground >= options.contact_height) continue;
+    const double dx = j.end(t + 1, 3 * low) - j.end(t, 3 * low);
+    const double dz = j.end(t + 1, 3 * low + 2) - j.end(t, 3 * low + 2);
+    r.speeds.push_back(std::hypot(dx, dz) / motion.frame_time);
+  }
+  r.contact_frames = static_cast<int>(r.speeds.size());
+  r.contact_fraction = pairs > 0 ? static_cast<double>(r.contact_frames) / pairs : 0.0;
+  double sum = 0;
+  for (double s : r.speeds) sum += s;
+  r.mean_speed = r.speeds.empty() ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(r.speeds.size());
+  r.median_speed = Median(r.speeds);
+  return r;
+}
+
+SkateReport PoolSkate(const std::vector<SkateReport>& reports) {
+  SkateReport pooled;
+  double fraction = 0;
+  for (const SkateReport& r : reports) {
+    pooled.speeds.insert(pooled.speeds.end(), r.speeds.begin(), r.speeds.end());
+    fraction += r.contact_fraction;
+  }
+  pooled.contact_frames = static_cast<int>(pooled.speeds.size());
+  pooled.contact_fraction = reports.empty() ? 0.0 : fraction / static_cast<double>(reports.size());
+  double sum = 0;
+  for (double s : pooled.speeds) sum += s;
+  pooled.mean_speed = pooled.speeds.empty() ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(pooled.speeds.size());
+  pooled.median_speed = Median(pooled.speeds);
+  return pooled;
+}
+
+double CyclePeriod(const Eigen::MatrixXd& signal) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Index n = signal.rows();
+  if (n < 8) return nan;
+  const Eigen::MatrixXd x = signal.rowwise() - signal.colwise().mean();
+  const double energy = x.squaredNorm();
+  if (!(energy > 0)) return nan;
+  const Eigen::Index max_lag = 2 * n / 3;
+  std::vector<double> r(static_cast<std::size_t>(max_lag + 2));
+  for (Eigen::Index l = 0; l < max_lag + 2 && l < n; ++l) {
+    r[static_cast<std::size_t>(l)] = (x.topRows(n - l).array() * x.bottomRows(n - l).array()).sum() / energy;
+  }
+  Eigen::Index l = 1;
+  while (l < max_lag && r[static_cast<std::size_t>(l)] > 0) ++l;
+  Eigen::Index best = -1;
+  for (; l <= max_lag; ++l) {
+    const double v = r[static_cast<std::size_t>(l)];
+    if (v > r[static_cast<std::size_t>(l - 1)] && v >= r[static_cast<std::size_t>(l + 1)] &&
+        (best < 0 || v > r[static_cast<std::size_t>(best)])) {
+      best = l;
+    }
+  }
+  if (best < 0 || r[static_cast<std::size_t>(best)] < 0.2) return nan;
+  // Vertex of the parabola through (best-1, best, best+1).
+  const double a = r[static_cast<std::size_t>(best - 1)], b = r[static_cast<std::size_t>(best)], c = r[static_cast<std::size_t>(best + 1)];
+  const double denom = a - 2 * b + c;
+  return static_cast<double>(best) + (denom < 0 ? 0.5 * (a - c) / denom : 0.0);
+}
+
+MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
+  MotionReport report;
+  report.finite = motion.values.allFinite();
+  if (!report.finite) return report;
+  const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, motion);
+  for (int b = 0; b < skeleton.num_bones(); ++b) {
+    const double length = skeleton.bone(b).length * skeleton.metres_per_unit();
+    for (int t = 0; t < motion.num_frames(); ++t) {
+      const double d = (j.end.block<1, 3>(t, 3 * b) - j.start.block<1, 3>(t, 3 * b)).norm();
+      report.bone_length_error = std::max(report.bone_length_error, std::abs(d - length));
+    }
+  }
+  report.skate = FootSkate(skeleton, motion, options);
+  const Eigen::MatrixXd features = mocap::EncodeFeatures(skeleton, motion).features;
+  report.period_frames = CyclePeriod(features.middleCols(21, mocap::kNumAngleFeatures - 21));
+  report.frequency_hz = 1.0 / (report.period_frames * motion.frame_time);
+  // Root height drift: mean over the last period minus mean over the first.
+  const int root = 0;
+  const int span = std::isfinite(report.period_frames)
+                       ? std::max(1, static_cast<int>(std::lround(report.period_frames)))
+                       : motion.num_frames();
+  if (span < motion.num_frames()) {
+    const Eigen::VectorXd y = j.start.col(3 * root + 1);
+    report.root_height_drift = y.tail(span).mean() - y.head(span).mean();
+  }
+  return report;
+}
+
+void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion* motion, const SkateOptions& options) {
+  const mocap::Bone& root = skeleton.bone(0);
+  int ty = -1;
+  for (std::size_t k = 0; k < root.dofs.size(); ++k) {
+    if (root.dofs[k] == mocap::Dof::kTy) ty = root.first_channel + static_cast<int>(k);
+  }
+  if (ty < 0) throw Error(ErrorKind::kModel, skeleton.source(), "the root has no TY channel to place the motion on the ground");
+  const double lowest = LowestFootHeight(mocap::ComputeJointTrajectories(skeleton, *motion), FootBones(skeleton, options));
+  motion->values.col(ty).array() += (ground - lowest) / skeleton.metres_per_unit();
+}
+
+}  // namespace mfgp::eval

@@ -1,0 +1,252 @@
+#include "eval/synthesis.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+#include "core/error.h"
+#include "eval/conditional.h"
+#include "mocap/features.h"
+#include "model/predict.h"
+
+namespace mfgp::eval {
+
+using model::DynamicsType;
+
+constexpr double kPi = 3.14159265358979323846;
+
+namespace {
+
+std::vector<int> TiedFactors(const model::ModelConfig& c) {
+  std::vector<int> tied;
+  for (std::size_t f = 0; f < c.factors.size(); ++f) {
+    if (c.factors[f].tie != model::kTieFrame) tied.push_back(static_cast<int>(f));
+  }
+  return tied;
+}
+
+std::string FactorNames(const model::ModelConfig& c) {
+  std::string names;
+  for (int f : TiedFactors(c)) names += (names.empty() ? "" : ", ") + c.factors[static_cast<std::size_t>(f)].name;
+  return names.empty() ? "none" : names;
+}
+
+// Per output row: the factor's vector under its choice.
+MatrixXd StyleTrack(const model::Model& model, int f, const StyleChoice& choice, int rows, std::mt19937_64* rng) {
+  const int dim = model.config.factors[static_cast<std::size_t>(f)].dim;
+  MatrixXd track(rows, dim);
+  switch (choice.kind) {
+    case StyleChoice::Kind::kLearned:
+      track.rowwise() = model::LearnedValue(model, f, choice.value).transpose();
+      break;
+    case StyleChoice::Kind::kSampled:
+      track.rowwise() = FitStyleGaussian(model.factors[static_cast<std::size_t>(f)].latent).Sample(rng).transpose();
+      break;
+    case StyleChoice::Kind::kTransition: {
+      const VectorXd a = model::LearnedValue(model, f, choice.value);
+      const VectorXd b = model::LearnedValue(model, f, choice.to);
+      // Row r describes output frame r + 1. Linear in the frame between start and end [WFH07 sec. 4.2].
+      for (int r = 0; r < rows; ++r) {
+        const double t = std::clamp((r + 1.0 - choice.start) / std::max(1, choice.end - choice.start), 0.0, 1.0);
+        track.row(r) = ((1 - t) * a + t * b).transpose();
+      }
+      break;
+    }
+  }
+  return track;
+}
+
+// GPDM start clip: the training clip whose labels agree with the most requested learned values.
+int ChooseStartClip(const model::Model& model, const SynthesisRequest& request, const std::map<std::string, std::string>& nearest) {
+  const auto& clips = model.data.clips;
+  if (!request.start_clip.empty()) {
+    std::string names;
+    for (std::size_t c = 0; c < clips.size(); ++c) {
+      if (clips[c].name == request.start_clip) return static_cast<int>(c);
+      names += (c ? ", " : "") + clips[c].name;
+    }
+    throw Error(ErrorKind::kUsage, "--start-clip", "the model has no training clip '" + request.start_clip + "' (clips: " + names + ")");
+  }
+  int best = 0, best_score = -1;
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    int score = 0;
+    for (const auto& [factor, value] : nearest) {
+      const int f = model::FindFactor(model.config, factor);
+      const auto it = clips[c].labels.find(model.config.factors[static_cast<std::size_t>(f)].tie);
+      score += it != clips[c].labels.end() && it->second == value;
+    }
+    if (score > best_score) best = static_cast<int>(c), best_score = score;
+  }
+  return best;
+}
+
+}  // namespace
+
+BilinearStepModel FitStepModel(const model::Model& model) {
+  const model::ModelConfig& c = model.config;
+  const std::vector<int> tied = TiedFactors(c);
+  if (c.dynamics.type != DynamicsType::kCdm || tied.size() != 2) {
+    throw Error(ErrorKind::kModel, "", std::string("the bilinear step model needs a CDM model with two style factors (this model: ") +
+                                           model::DynamicsName(c.dynamics.type) + " dynamics, style factors: " + FactorNames(c) + ")");
+  }
+  const model::FactorState& s = model.factors[static_cast<std::size_t>(tied[0])];
+  const model::FactorState& g = model.factors[static_cast<std::size_t>(tied[1])];
+  const Eigen::Index ds = s.latent.cols(), dg = g.latent.cols();
+  const Eigen::Index clips = static_cast<Eigen::Index>(model.data.clips.size());
+  // Design row of clip c: vec(s_c g_c^T), so that row . vec(W) = s_c^T W g_c.
+  MatrixXd design(clips, ds * dg);
+  VectorXd target(clips);
+  for (Eigen::Index k = 0; k < clips; ++k) {
+    const int point = model.data.clips[static_cast<std::size_t>(k)].start;
+    const VectorXd sv = s.latent.row(s.index[static_cast<std::size_t>(point)]).transpose();
+    const VectorXd gv = g.latent.row(g.index[static_cast<std::size_t>(point)]).transpose();
+    for (Eigen::Index i = 0; i < ds; ++i) {
+      for (Eigen::Index j = 0; j < dg; ++j) design(k, i * dg + j) = sv(i) * gv(j);
+    }
+    target(k) = model.phases[static_cast<std::size_t>(k)].dtheta;
+  }
+  const Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(design);
+  const VectorXd vec_w = cod.solve(target);  // minimum-norm least squares
+  BilinearStepModel out;
+  out.w = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(vec_w.data(), ds, dg);
+  out.rank = static_cast<int>(cod.rank());
+  out.rms_residual = std::sqrt((design * vec_w - target).squaredNorm() / static_cast<double>(clips));
+  return out;
+}
+
+StyleGaussian FitStyleGaussian(const MatrixXd& values) {
+  if (values.rows() < 1) throw Error(ErrorKind::kModel, "", "no learned values to fit a Gaussian to");
+  StyleGaussian g;
+  g.mean = values.colwise().mean().transpose();
+  const MatrixXd centred = values.rowwise() - g.mean.transpose();
+  g.covariance = centred.transpose() * centred / static_cast<double>(values.rows());
+  return g;
+}
+
+VectorXd StyleGaussian::Sample(std::mt19937_64* rng) const {
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(covariance);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  VectorXd z(mean.size());
+  for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = normal(*rng);
+  const VectorXd scale = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  return mean + eig.eigenvectors() * scale.cwiseProduct(z);
+}
+
+std::string NearestValue(const model::Model& model, int factor, const VectorXd& v) {
+  const model::FactorState& s = model.factors[static_cast<std::size_t>(factor)];
+  Eigen::Index best = 0;
+  (s.latent.rowwise() - v.transpose()).rowwise().squaredNorm().minCoeff(&best);
+  return s.values[static_cast<std::size_t>(best)];
+}
+
+void SynthesisRequest::Validate(const model::Model& model) const {
+  const model::ModelConfig& c = model.config;
+  if (frames < 2) throw Error(ErrorKind::kUsage, "--frames", "need at least 2 frames, got " + std::to_string(frames));
+  if (!(frame_time >= 0) || !std::isfinite(frame_time)) throw Error(ErrorKind::kUsage, "--fps", "must be positive");
+  for (const auto& [name, choice] : styles) {
+    const int f = model::FindFactor(c, name);
+    if (f < 0 || c.factors[static_cast<std::size_t>(f)].tie == model::kTieFrame) {
+      throw Error(ErrorKind::kUsage, "", "the model has no style factor '" + name + "' (style factors: " + FactorNames(c) + ")");
+    }
+    if (choice.kind == StyleChoice::Kind::kTransition && !(choice.start >= 0 && choice.end > choice.start)) {
+      throw Error(ErrorKind::kUsage, "--transition", "needs 0 <= START < END, got " + std::to_string(choice.start) + ":" + std::to_string(choice.end));
+    }
+  }
+  for (int f : TiedFactors(c)) {
+    const std::string& name = c.factors[static_cast<std::size_t>(f)].name;
+    if (!styles.count(name)) throw Error(ErrorKind::kUsage, "", "choose a value for the model's style factor '" + name + "' (--" + name + " or --sample-" + name + ")");
+  }
+  if (c.dynamics.type == DynamicsType::kNone) {
+    throw Error(ErrorKind::kModel, "", "the model has no dynamics (dynamics.type none): nothing to run forward");
+  }
+  if (dtheta && c.dynamics.type != DynamicsType::kCdm) throw Error(ErrorKind::kUsage, "--dtheta", "only for CDM models");
+}
+
+Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request) {
+  request.Validate(model);
+  const model::ModelConfig& c = model.config;
+  const int rows = request.frames - 1;
+  const int content_factor = c.ContentFactor();
+  Synthesis out;
+  out.model_frame_time = model::ModelFrameTime(model);
+  out.frame_time = request.frame_time > 0 ? request.frame_time : out.model_frame_time;
+  const double r = out.frame_time / out.model_frame_time;  // model frames per output frame
+
+  std::mt19937_64 rng(request.seed);
+  out.style.resize(c.factors.size());
+  for (int f : TiedFactors(c)) {
+    const std::string& name = c.factors[static_cast<std::size_t>(f)].name;
+    out.style[static_cast<std::size_t>(f)] = StyleTrack(model, f, request.styles.at(name), rows, &rng);
+    out.nearest[name] = NearestValue(model, f, out.style[static_cast<std::size_t>(f)].row(0).transpose());
+  }
+
+  if (c.dynamics.type == DynamicsType::kCdm) {
+    if (!request.dtheta) out.step_model = FitStepModel(model);
+    const std::vector<int> tied = TiedFactors(c);
+    out.dtheta.resize(rows);
+    out.content.resize(rows, 2);
+    double theta = request.theta0;
+    for (int j = 0; j < rows; ++j) {
+      out.dtheta(j) = request.dtheta ? *request.dtheta
+                                     : out.step_model->Predict(out.style[static_cast<std::size_t>(tied[0])].row(j).transpose(),
+                                                               out.style[static_cast<std::size_t>(tied[1])].row(j).transpose());
+      // Row j describes frame j + 1; frame 0 sits at theta0 [WFH07 sec. 3, CDM].
+      theta += r * out.dtheta(j);
+      out.content(j, 0) = std::cos(theta);
+      out.content(j, 1) = std::sin(theta);
+    }
+  } else {
+    const int clip = ChooseStartClip(model, request, out.nearest);
+    out.start_clip = model.data.clips[static_cast<std::size_t>(clip)].name;
+    const MatrixXd& latent = model.factors[static_cast<std::size_t>(content_factor)].latent;
+    const int steps = static_cast<int>(std::ceil(rows * r)) + 2;
+    MatrixXd x(steps, latent.cols());
+    x.row(0) = latent.row(model.data.clips[static_cast<std::size_t>(clip)].start);
+    const GpdmConditional dynamics(model);
+    for (int k = 1; k < steps; ++k) x.row(k) = dynamics.MeanStep(x.row(k - 1));  // [Wang et al. 2006]
+    out.content.resize(rows, latent.cols());
+    for (int j = 0; j < rows; ++j) {
+      const double t = (j + 1) * r;  // model frames after the start point (frame 0)
+      const int k = std::min(static_cast<int>(std::floor(t)), steps - 2);
+      const double a = t - k;
+      out.content.row(j) = (1 - a) * x.row(k) + a * x.row(k + 1);
+    }
+  }
+
+  std::vector<MatrixXd> inputs(c.factors.size());
+  for (std::size_t f = 0; f < c.factors.size(); ++f) {
+    inputs[f] = static_cast<int>(f) == content_factor ? out.content : out.style[f];
+  }
+  out.features = model.data.normalisation.Undo(model::PredictAt(model, inputs).mean);
+  // Velocities are differences per model frame; per output frame they scale by r.
+  if (out.features.cols() != mocap::kNumFeatures) return out;
+  out.features.rightCols(mocap::kNumFeatures - mocap::kNumAngleFeatures) *= r;
+
+  constexpr int kRootVy = 2 * mocap::kNumAngleFeatures + 1;  // vertical root velocity (features.h)
+  VectorXd drift = VectorXd::Constant(rows, out.features.col(kRootVy).mean());
+  if (c.dynamics.type == DynamicsType::kCdm) {
+    constexpr int kPhases = 64;
+    MatrixXd circle(kPhases, 2);
+    for (int k = 0; k < kPhases; ++k) circle.row(k) << std::cos(2 * kPi * k / kPhases), std::sin(2 * kPi * k / kPhases);
+    for (int j = 0; j < rows; ++j) {
+      bool same = j > 0;
+      for (std::size_t f = 0; same && f < c.factors.size(); ++f) same = out.style[f].rows() == 0 || out.style[f].row(j) == out.style[f].row(j - 1);
+      if (same) {
+        drift(j) = drift(j - 1);
+        continue;
+      }
+      std::vector<MatrixXd> cycle(c.factors.size());
+      for (std::size_t f = 0; f < c.factors.size(); ++f) {
+        cycle[f] = static_cast<int>(f) == content_factor ? circle : MatrixXd(out.style[f].row(j).replicate(kPhases, 1));
+      }
+      drift(j) = r * model.data.normalisation.Undo(model::PredictAt(model, cycle).mean).col(kRootVy).mean();
+    }
+  }
+  out.vertical_drift = drift.sum();
+  if (request.remove_vertical_drift) out.features.col(kRootVy) -= drift;
+  return out;
+}
+
+}  // namespace mfgp::eval

@@ -1,0 +1,99 @@
+// Synthesis of new motions from a trained model [WFH07 sec. 4.2].
+//
+// Styles: every tied factor (subject, gait, ...) gets, per output frame, a vector that is a learned
+// value, a sample of the Gaussian fitted to the learned values, or a linear interpolation between
+// two learned values over a frame span (a transition).
+// Content:
+//   CDM:  theta_{j+1} = theta_j + r dtheta(s_j, g_j), x_j = [cos theta_j, sin theta_j], with
+//         dtheta from the bilinear step model (or given) and r = output frame time / model frame
+//         time, so the motion is sampled at the output rate from the model's continuous phase.
+//   GPDM: x_{k+1} = k_X(x_k, X_in)^T K_X^-1 X_out (mean prediction of the dynamics GP [Wang et al.
+//         2006]) from the first content point of a training clip, at the model's rate; output
+//         frames take the content linearly interpolated at their time.
+// Poses are the GP posterior mean at (style_j, x_j) [WFH07 eq. 5], un-normalised; velocity
+// features (per model frame) are rescaled to per output frame by r.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/model.h"
+
+namespace mfgp::eval {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// Bilinear model of the CDM step sizes [WFH07 sec. 4.2]:
+//   dtheta(s, g) = s^T W g = sum_ij W_ij s_i g_j,
+// W fitted by least squares to the learned (s_c, g_c, dtheta_c) of the training clips (the
+// minimum-norm solution when the clips do not determine W).
+struct BilinearStepModel {
+  MatrixXd w;                // dim(s) x dim(g)
+  double rms_residual = 0;   // over the training clips, radians per model frame
+  int rank = 0;              // rank of the least-squares design (clips x dim(s) dim(g))
+  double Predict(const VectorXd& s, const VectorXd& g) const { return s.dot(w * g); }
+};
+// Error(kModel) unless the model has CDM dynamics and exactly two tied linear factors.
+BilinearStepModel FitStepModel(const model::Model& model);
+
+// Maximum-likelihood Gaussian of the learned values of a factor (rows of `values`): mean and
+// covariance (1/n); samples mean + V diag(sqrt(lambda)) z, z ~ N(0, I), from the eigen-
+// decomposition (the covariance of 3 vectors is singular, so no Cholesky).
+struct StyleGaussian {
+  VectorXd mean;
+  MatrixXd covariance;
+  VectorXd Sample(std::mt19937_64* rng) const;
+};
+StyleGaussian FitStyleGaussian(const MatrixXd& values);
+
+struct StyleChoice {
+  enum class Kind { kLearned, kSampled, kTransition };
+  Kind kind = Kind::kLearned;
+  std::string value;     // kLearned; kTransition: from
+  std::string to;        // kTransition
+  int start = 0, end = 0;  // kTransition: output frames; value up to start, `to` from end on
+};
+
+struct SynthesisRequest {
+  std::map<std::string, StyleChoice> styles;  // by factor name; one for every tied factor
+  int frames = 0;                             // output frames (>= 2)
+  double frame_time = 0;                      // seconds; 0 = the model's
+  unsigned seed = 1;                          // for sampled styles
+  std::optional<double> dtheta;               // CDM: radians per model frame; default: step model
+  double theta0 = 0;                          // CDM start phase
+  std::string start_clip;                     // GPDM: start at this training clip ("" = chosen)
+  bool remove_vertical_drift = true;          // see Synthesis::vertical_drift
+  // Error(kUsage) naming the problem.
+  void Validate(const model::Model& model) const;
+};
+
+struct Synthesis {
+  MatrixXd features;                 // (frames - 1) x D raw feature units, per output frame
+  MatrixXd content;                  // (frames - 1) x content dim
+  std::vector<MatrixXd> style;       // per factor: (frames - 1) x dim (empty for the content)
+  VectorXd dtheta;                   // CDM: per feature row, radians per model frame
+  double frame_time = 0, model_frame_time = 0;
+  std::optional<BilinearStepModel> step_model;
+  std::map<std::string, std::string> nearest;  // per tied factor: nearest learned value at row 0
+  std::string start_clip;            // GPDM
+  // Vertical drift: the root's height integrates the predicted vertical velocity, whose mean over
+  // a gait cycle is not exactly 0 (GP regression error), so the figure would rise or sink.
+  // Removed (request.remove_vertical_drift): CDM subtracts the cycle mean of the vertical velocity
+  // at each row's style (64 phases); GPDM subtracts its mean over the motion. The height change
+  // it removed over the whole motion, in metres:
+  double vertical_drift = 0;
+};
+
+// The motion's feature rows; decoding them (mocap::DecodeFeatures) gives `frames` frames.
+Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request);
+
+// Nearest learned value of factor f to vector v (Euclidean).
+std::string NearestValue(const model::Model& model, int factor, const VectorXd& v);
+
+}  // namespace mfgp::eval
