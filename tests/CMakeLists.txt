@@ -33,7 +33,11 @@ mfgp_unit_test(test_model model
   model/test_train.cc)
 mfgp_unit_test(test_eval eval
   eval/test_inference.cc
-  eval/test_protocol.cc)
+  eval/test_protocol.cc
+  eval/test_synthesis.cc
+  eval/test_motion_checks.cc)
+mfgp_unit_test(test_viz viz
+  viz/test_viz.cc)
 mfgp_unit_test(test_io io
   io/test_clip_list.cc
   io/test_atomic_file.cc

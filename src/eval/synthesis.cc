@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "eval/conditional.h"
+#include "eval/motion_checks.h"
 #include "mocap/features.h"
 #include "model/predict.h"
 
@@ -93,26 +94,34 @@ BilinearStepModel FitStepModel(const model::Model& model) {
   }
   const model::FactorState& s = model.factors[static_cast<std::size_t>(tied[0])];
   const model::FactorState& g = model.factors[static_cast<std::size_t>(tied[1])];
-  const Eigen::Index ds = s.latent.cols(), dg = g.latent.cols();
   const Eigen::Index clips = static_cast<Eigen::Index>(model.data.clips.size());
-  // Design row of clip c: vec(s_c g_c^T), so that row . vec(W) = s_c^T W g_c.
-  MatrixXd design(clips, ds * dg);
+  MatrixXd sv(clips, s.latent.cols()), gv(clips, g.latent.cols());
   VectorXd target(clips);
   for (Eigen::Index k = 0; k < clips; ++k) {
-    const int point = model.data.clips[static_cast<std::size_t>(k)].start;
-    const VectorXd sv = s.latent.row(s.index[static_cast<std::size_t>(point)]).transpose();
-    const VectorXd gv = g.latent.row(g.index[static_cast<std::size_t>(point)]).transpose();
-    for (Eigen::Index i = 0; i < ds; ++i) {
-      for (Eigen::Index j = 0; j < dg; ++j) design(k, i * dg + j) = sv(i) * gv(j);
-    }
+    const std::size_t point = static_cast<std::size_t>(model.data.clips[static_cast<std::size_t>(k)].start);
+    sv.row(k) = s.latent.row(s.index[point]);
+    gv.row(k) = g.latent.row(g.index[point]);
     target(k) = model.phases[static_cast<std::size_t>(k)].dtheta;
+  }
+  return FitBilinear(sv, gv, target);
+}
+
+BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
+  const Eigen::Index n = target.size(), ds = s.cols(), dg = g.cols();
+  if (s.rows() != n || g.rows() != n || n == 0) throw Error(ErrorKind::kModel, "", "bilinear fit: mismatched or empty inputs");
+  // Design row k: vec(s_k g_k^T) (row-major), so that row . vec(W) = s_k^T W g_k [WFH07 sec. 4.2].
+  MatrixXd design(n, ds * dg);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (Eigen::Index i = 0; i < ds; ++i) {
+      for (Eigen::Index j = 0; j < dg; ++j) design(k, i * dg + j) = s(k, i) * g(k, j);
+    }
   }
   const Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(design);
   const VectorXd vec_w = cod.solve(target);  // minimum-norm least squares
   BilinearStepModel out;
   out.w = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(vec_w.data(), ds, dg);
   out.rank = static_cast<int>(cod.rank());
-  out.rms_residual = std::sqrt((design * vec_w - target).squaredNorm() / static_cast<double>(clips));
+  out.rms_residual = std::sqrt((design * vec_w - target).squaredNorm() / static_cast<double>(n));
   return out;
 }
 
@@ -242,6 +251,17 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
         cycle[f] = static_cast<int>(f) == content_factor ? circle : MatrixXd(out.style[f].row(j).replicate(kPhases, 1));
       }
       drift(j) = r * model.data.normalisation.Undo(model::PredictAt(model, cycle).mean).col(kRootVy).mean();
+    }
+  }
+  if (c.dynamics.type == DynamicsType::kGpdm) {
+    // The local cycle mean: a moving average over one period of the content (in output frames),
+    // the window kept inside the motion.
+    const double period = CyclePeriod(out.content);
+    const int w = std::isfinite(period) ? std::clamp(static_cast<int>(std::lround(period)), 1, rows) : rows;
+    const VectorXd v = out.features.col(kRootVy);
+    for (int j = 0; j < rows; ++j) {
+      const int begin = std::clamp(j - w / 2, 0, rows - w);
+      drift(j) = v.segment(begin, w).mean();
     }
   }
   out.vertical_drift = drift.sum();

@@ -39,8 +39,10 @@ struct BilinearStepModel {
   int rank = 0;              // rank of the least-squares design (clips x dim(s) dim(g))
   double Predict(const VectorXd& s, const VectorXd& g) const { return s.dot(w * g); }
 };
-// Error(kModel) unless the model has CDM dynamics and exactly two tied linear factors.
+// Error(kModel) unless the model has CDM dynamics and exactly two style factors.
 BilinearStepModel FitStepModel(const model::Model& model);
+// The least-squares fit itself: row k of s and g are the pair whose target is target(k).
+BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target);
 
 // Maximum-likelihood Gaussian of the learned values of a factor (rows of `values`): mean and
 // covariance (1/n); samples mean + V diag(sqrt(lambda)) z, z ~ N(0, I), from the eigen-
@@ -85,7 +87,8 @@ struct Synthesis {
   // Vertical drift: the root's height integrates the predicted vertical velocity, whose mean over
   // a gait cycle is not exactly 0 (GP regression error), so the figure would rise or sink.
   // Removed (request.remove_vertical_drift): CDM subtracts the cycle mean of the vertical velocity
-  // at each row's style (64 phases); GPDM subtracts its mean over the motion. The height change
+  // at each row's style (64 phases); GPDM subtracts its moving average over one cycle of the content
+  // (eval::CyclePeriod; the whole motion when no cycle is found). The height change
   // it removed over the whole motion, in metres:
   double vertical_drift = 0;
 };

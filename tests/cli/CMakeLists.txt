@@ -109,3 +109,25 @@ mfgp_cli_test(predict-bad-model-file 2 "parse error: .*cliplist_bad_json.json: i
 add_test(NAME cli/train-interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_train.sh ${TRAIN}
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/train-interrupted $<TARGET_FILE:mfgp-test-model>)
 set_tests_properties(cli/train-interrupted PROPERTIES LABELS "cli" TIMEOUT 120)
+
+# mfgp-synth generate end to end on models trained on the real clips (tests/cli/synth_e2e.sh).
+add_test(NAME cli/synth-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/synth_e2e.sh ${TRAIN} ${SYNTH}
+         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e)
+set_tests_properties(cli/synth-e2e PROPERTIES LABELS "cli" TIMEOUT 900 FIXTURES_SETUP synth_models)
+set(SYNTH_CDM ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e/cdm.json)
+mfgp_cli_test(synth-unknown-subject 2 "model error: factor 'subject' has no learned value '99' \\(learned: 02, 35, 08\\)" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 99 --gait walk --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-bad-transition 1 "usage error: --transition: expected FROM:TO:START:END \\(e.g. walk:run:40:80\\), got 'walk:run:40'" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --transition walk:run:40 --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-transition-order 1 "usage error: --transition: needs 0 <= START < END, got 50:40" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --transition walk:run:50:40 --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-no-gait 1 "usage error: choose a value for the model's style factor 'gait' \\(--gait or --sample-gait\\)" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-exclusive 1 "usage error: .*--subject excludes --sample-subject" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --sample-subject --gait walk --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-not-pose-model 2 "model error: the model has 4 output dimensions. decoding a motion needs the 89-D pose feature" out.bvh
+              ${SYNTH} generate --model ${FIX}/models/model_v1_cdm.json --subject a --gait walk --frames 10 --asf 02/02.asf -o @TMP@/out.bvh)
+mfgp_cli_test(synth-keeps-good-file 2 "no learned value" keep:out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 99 --gait walk --frames 10 -o @TMP@/out.bvh)
+set_tests_properties(cli/synth-unknown-subject cli/synth-bad-transition cli/synth-transition-order cli/synth-no-gait
+                     cli/synth-exclusive cli/synth-keeps-good-file PROPERTIES FIXTURES_REQUIRED synth_models)

@@ -1,0 +1,34 @@
+// Checks one `mfgp-synth generate --report` file.
+//   node check_report.mjs REPORT.json FRAMES [frequency|nofrequency] [skate]
+// Always: the frame count, all values finite, bone lengths constant (< 1e-9 m), the root height
+// back where it started after whole cycles (|drift| < 0.03 m). `frequency`: the cycle frequency
+// measured from the output within 2% of dtheta / (2 pi model frame time). `skate`: the mean foot
+// skate at most twice that of the real training clips of the gait.
+import { readFileSync } from 'node:fs';
+
+const [file, framesArg, freq, skate] = process.argv.slice(2);
+const r = JSON.parse(readFileSync(file, 'utf8'));
+const c = r.checks;
+const fail = [];
+if (r.frames !== Number(framesArg)) fail.push(`frames ${r.frames}, expected ${framesArg}`);
+if (!c.finite) fail.push('non-finite values');
+if (!(c.bone_length_error_m < 1e-9)) fail.push(`bone length error ${c.bone_length_error_m} m`);
+if (!(Math.abs(c.root_height_drift_m) < 0.03)) fail.push(`root height drift ${c.root_height_drift_m} m`);
+if (freq === 'frequency') {
+  const rel = Math.abs(c.frequency_hz - c.expected_frequency_hz) / c.expected_frequency_hz;
+  if (!(rel < 0.02)) fail.push(`cycle ${c.frequency_hz} Hz, dtheta asks ${c.expected_frequency_hz} Hz`);
+}
+if (skate === 'skate') {
+  const ref = r.references[0];
+  if (!ref) fail.push('no reference clips');
+  else if (!(c.skate.mean_m_per_s <= 2 * ref.skate.mean_m_per_s)) {
+    fail.push(`skate ${c.skate.mean_m_per_s} m/s, real ${ref.label} ${ref.skate.mean_m_per_s} m/s`);
+  }
+}
+const ref = r.references.map((x) => `${x.label} skate ${x.skate.mean_m_per_s.toFixed(3)} m/s`).join(', ');
+console.log(`${file}: ${r.frames} frames, cycle ${c.frequency_hz?.toFixed(3)} Hz (dtheta: ${c.expected_frequency_hz?.toFixed(3)}), ` +
+            `skate ${c.skate.mean_m_per_s?.toFixed(3)} m/s; ${ref}`);
+if (fail.length) {
+  console.error(`FAIL ${file}: ${fail.join('; ')}`);
+  process.exit(1);
+}

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# mfgp-synth generate end to end on a stylistic CDM and a stylistic GPDM trained on the real
+# training clips: the paper's missing combinations, sampled styles, a transition, resampling to
+# 120 Hz and a GPDM run; each motion's printed checks and JSON report are checked
+# (check_report.mjs), its contact sheet drawn, and the options shown to change the output.
+#   synth_e2e.sh TRAIN SYNTH SOURCE_DIR OUT_DIR
+set -euo pipefail
+train=$1 synth=$2 src=$3 out=$4
+here=$(cd "$(dirname "$0")" && pwd)
+rm -rf "$out" && mkdir -p "$out"
+fail() { echo "FAIL: $*"; exit 1; }
+"$train" --config "$src/configs/cdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/cdm.json" --log-level warn >/dev/null
+"$train" --config "$src/configs/gpdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/gpdm.json" \
+  --max-iterations 300 --log-level warn >/dev/null
+
+gen() {  # name frames check... -- generate args
+  local name=$1 frames=$2; shift 2
+  local checks=()
+  while [ "$1" != "--" ]; do checks+=("$1"); shift; done
+  shift
+  "$synth" generate --frames "$frames" -o "$out/$name.bvh" --sheet "$out/$name.svg" --report "$out/$name.json" \
+    --log-level warn "$@" >"$out/$name.md"
+  grep -q '^| foot skate, mean (m/s) | [0-9]' "$out/$name.md" || fail "$name: no skate row in the printed checks"
+  grep -q '^| cycle frequency, measured (Hz) |' "$out/$name.md" || fail "$name: no frequency row"
+  grep -q "^Frames: $frames\$" "$out/$name.bvh" || fail "$name: BVH does not hold $frames frames"
+  node "$here/check_report.mjs" "$out/$name.json" "$frames" "${checks[@]}"
+  [ "$(grep -c '<text[^>]*>frame [0-9]*, ' "$out/$name.svg")" = 12 ] || fail "$name: contact sheet should label 12 figures"
+}
+# The three combinations missing from training [WFH07 sec. 4.2], and a learned one.
+gen 02-stride 200 frequency skate -- --model "$out/cdm.json" --subject 02 --gait stride
+gen 35-stride 200 frequency skate -- --model "$out/cdm.json" --subject 35 --gait stride
+gen 08-run 200 frequency skate -- --model "$out/cdm.json" --subject 08 --gait run
+gen 02-walk 200 frequency skate -- --model "$out/cdm.json" --subject 02 --gait walk
+gen 02-walk-120hz 800 frequency skate -- --model "$out/cdm.json" --subject 02 --gait walk --fps 120
+gen sampled-1 200 frequency -- --model "$out/cdm.json" --sample-subject --sample-gait --seed 1
+gen sampled-2 200 frequency -- --model "$out/cdm.json" --sample-subject --sample-gait --seed 2
+gen walk-run 240 nofrequency -- --model "$out/cdm.json" --subject 02 --transition walk:run:80:160
+gen gpdm-35-walk 150 nofrequency -- --model "$out/gpdm.json" --subject 35 --gait walk
+grep -q 'real gait walk .* | real gait run ' "$out/walk-run.md" || fail "transition: reference columns of both gaits"
+grep -q 'dynamics started at the first content point of training clip 35_01' "$out/gpdm-35-walk.md" || fail "gpdm start clip"
+
+# 120 Hz: the same motion sampled 4x as often (frame time and the cycle in Hz).
+grep -q 'Frame Time: 0.008333' "$out/02-walk-120hz.bvh" || fail "120 Hz frame time"
+grep -q 'Frame Time: 0.033333' "$out/02-walk.bvh" || fail "30 Hz frame time"
+# Options change the output: the seed, the skeleton, the speed.
+! cmp -s "$out/sampled-1.bvh" "$out/sampled-2.bvh" || fail "--seed does not change the motion"
+"$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --asf 35/35.asf -o "$out/02-on-35.bvh" --log-level warn >/dev/null
+! cmp -s "$out/02-on-35.bvh" "$out/02-stride.bvh" || fail "--asf does not change the skeleton"
+"$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --dtheta 0.3 -o "$out/fast.bvh" \
+  --report "$out/fast.json" --log-level warn >/dev/null
+node -e "const r=require('$out/fast.json'); const f=r.checks.expected_frequency_hz; if (Math.abs(f-0.3/(2*Math.PI)*30)>1e-9) process.exit(1)" \
+  || fail "--dtheta not used"
+"$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 -o "$out/02-stride.amc" --log-level warn >/dev/null
+grep -q ':DEGREES' "$out/02-stride.amc" || fail "AMC output"
+# The latent-space picture, with the sampled styles drawn in.
+"$synth" latent --model "$out/cdm.json" --styles "$out/sampled-1.json" "$out/sampled-2.json" -o "$out/latent.svg" --log-level warn
+for label in '>02<' '>35<' '>08<' '>walk<' '>run<' '>stride<' '>sampled-1<' '02_02 (gait walk, subject 02)'; do
+  grep -q "$label" "$out/latent.svg" || fail "latent plot lacks $label"
+done
+# A real clip's contact sheet.
+"$synth" sheet --asf 02/02.asf --amc 02/02_01.amc -o "$out/02_01.svg" --figures 8 --log-level warn
+[ "$(grep -c '<text[^>]*>frame [0-9]*, ' "$out/02_01.svg")" = 8 ] || fail "real clip sheet should label 8 figures"
+echo "synth e2e: all passed"

@@ -1,0 +1,103 @@
+#include <cmath>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "eval/motion_checks.h"
+#include "mocap/amc.h"
+#include "mocap/kinematics.h"
+#include "support/test_paths.h"
+
+using namespace mfgp;
+using namespace mfgp::eval;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+mocap::Skeleton Cmu02() { return mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf"); }
+
+int Channel(const mocap::Skeleton& s, const std::string& bone, mocap::Dof dof) {
+  const mocap::Bone& b = s.bone(s.BoneIndex(bone));
+  for (std::size_t k = 0; k < b.dofs.size(); ++k) {
+    if (b.dofs[k] == dof) return b.first_channel + static_cast<int>(k);
+  }
+  return -1;
+}
+
+// The rest pose sliding along x at `speed` m/s, with the root raised by `lift(t)` metres.
+template <typename Lift>
+mocap::Motion Sliding(const mocap::Skeleton& s, int frames, double speed, Lift lift) {
+  mocap::Motion m;
+  m.frame_time = 1.0 / 30;
+  m.values = mocap::FrameMatrix::Zero(frames, s.num_channels());
+  const double unit = s.metres_per_unit();
+  for (int t = 0; t < frames; ++t) {
+    m.values(t, Channel(s, "root", mocap::Dof::kTx)) = speed * t * m.frame_time / unit;
+    m.values(t, Channel(s, "root", mocap::Dof::kTy)) = lift(t) / unit;
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("cycle period of a noisy multichannel periodic signal", "[checks]") {
+  std::mt19937 rng(2);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  for (double period : {9.3, 23.7, 36.2}) {
+    Eigen::MatrixXd x(300, 4);
+    for (int t = 0; t < 300; ++t) {
+      const double p = 2 * kPi * t / period;
+      x.row(t) << std::sin(p), 0.5 * std::cos(p + 1), 0.8 * std::sin(2 * p), std::sin(p + kPi);  // left/right in antiphase
+      for (int c = 0; c < 4; ++c) x(t, c) += noise(rng);
+    }
+    INFO("period " << period);
+    CHECK(std::abs(CyclePeriod(x) - period) < 0.01 * period);
+  }
+  Eigen::MatrixXd white(300, 3);
+  for (Eigen::Index i = 0; i < white.size(); ++i) white.data()[i] = noise(rng);
+  CHECK(std::isnan(CyclePeriod(white)));
+  CHECK(std::isnan(CyclePeriod(Eigen::MatrixXd::Ones(50, 2))));
+}
+
+TEST_CASE("foot skate: a planted pose has none, a sliding one skates at its speed", "[checks]") {
+  const mocap::Skeleton s = Cmu02();
+  const SkateReport still = FootSkate(s, Sliding(s, 40, 0.0, [](int) { return 0.0; }));
+  CHECK(still.contact_fraction == 1.0);
+  CHECK(still.mean_speed < 1e-12);
+  const SkateReport slide = FootSkate(s, Sliding(s, 40, 0.7, [](int) { return 0.0; }));
+  CHECK(slide.contact_frames == 39);
+  CHECK(std::abs(slide.mean_speed - 0.7) < 1e-9);
+  CHECK(std::abs(slide.median_speed - 0.7) < 1e-9);
+  // Lifted above the contact height on every other frame: those frames do not count.
+  const SkateReport hop = FootSkate(s, Sliding(s, 40, 0.7, [](int t) { return t % 2 ? 0.2 : 0.0; }));
+  CHECK(hop.contact_frames == 20);
+  CHECK(std::abs(hop.ground - FootSkate(s, Sliding(s, 40, 0.0, [](int) { return 0.0; })).ground) < 1e-12);
+  const SkateReport pooled = PoolSkate({still, slide});
+  CHECK(pooled.contact_frames == 78);
+  CHECK(std::abs(pooled.mean_speed - 0.35) < 1e-9);
+}
+
+TEST_CASE("PlaceOnGround puts the lowest foot point at the given height", "[checks]") {
+  const mocap::Skeleton s = Cmu02();
+  mocap::Motion m = Sliding(s, 10, 0.5, [](int t) { return 0.3 + 0.01 * t; });
+  PlaceOnGround(s, 0.0, &m);
+  CHECK(std::abs(FootSkate(s, m).ground) < 1e-12);
+  PlaceOnGround(s, 0.25, &m);
+  CHECK(std::abs(FootSkate(s, m).ground - 0.25) < 1e-12);
+}
+
+TEST_CASE("checks of a real walk: constant bones, low skate, a cycle near 1 Hz", "[checks]") {
+  const mocap::Skeleton s = Cmu02();
+  const mocap::Motion m = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
+  const MotionReport r = CheckMotion(s, m);
+  CHECK(r.finite);
+  CHECK(r.bone_length_error < 1e-9);
+  INFO("skate median " << r.skate.median_speed << " m/s, cycle " << r.frequency_hz << " Hz");
+  CHECK(r.skate.median_speed < 0.2);  // planted feet barely move
+  CHECK(r.frequency_hz > 0.7);        // a walking stride cycle, ~1 s
+  CHECK(r.frequency_hz < 1.3);
+  mocap::Motion broken = m;
+  broken.values(3, 5) = std::nan("");
+  CHECK_FALSE(CheckMotion(s, broken).finite);
+}

@@ -1,0 +1,219 @@
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <Eigen/QR>
+#include <catch2/catch.hpp>
+
+#include "core/error.h"
+#include "eval/conditional.h"
+#include "eval/synthesis.h"
+#include "model/predict.h"
+#include "model/train.h"
+#include "mocap/features.h"
+#include "support/synthetic.h"
+
+using namespace mfgp;
+using namespace mfgp::eval;
+using mfgp::testing::PaperVariant;
+using mfgp::testing::SyntheticData;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Synthetic clips with 89 outputs (so the velocity columns exist) and a short fit.
+model::Model Trained(const std::string& variant, int dims = mocap::kNumFeatures) {
+  model::TrainOptions options;
+  options.max_iterations = 30;
+  return model::Train(PaperVariant(variant), SyntheticData(12, dims), std::vector<std::string>(static_cast<std::size_t>(dims), "f"),
+                      options, {})
+      .model;
+}
+
+SynthesisRequest Learned(const std::string& subject, const std::string& gait, int frames) {
+  SynthesisRequest r;
+  r.styles["subject"] = {StyleChoice::Kind::kLearned, subject, "", 0, 0};
+  r.styles["gait"] = {StyleChoice::Kind::kLearned, gait, "", 0, 0};
+  r.frames = frames;
+  return r;
+}
+
+double Angle(const MatrixXd& content, int row) { return std::atan2(content(row, 1), content(row, 0)); }
+
+double AngleDifference(double a, double b) { return std::remainder(a - b, 2 * kPi); }
+
+}  // namespace
+
+TEST_CASE("bilinear fit recovers a known W and is minimum-norm when underdetermined", "[synthesis]") {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto random = [&](int r, int c) {
+    MatrixXd m(r, c);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
+    return m;
+  };
+  const MatrixXd w = random(3, 2);
+  const MatrixXd s = random(20, 3), g = random(20, 2);
+  VectorXd target(20);
+  for (int k = 0; k < 20; ++k) target(k) = s.row(k) * w * g.row(k).transpose();
+  const BilinearStepModel fit = FitBilinear(s, g, target);
+  CHECK((fit.w - w).norm() < 1e-10);
+  CHECK(fit.rank == 6);
+  CHECK(fit.rms_residual < 1e-12);
+  CHECK(std::abs(fit.Predict(s.row(3).transpose(), g.row(3).transpose()) - target(3)) < 1e-12);
+
+  // 4 pairs, 6 unknowns: exact at the pairs, and vec(W) lies in the row space of the design.
+  const BilinearStepModel few = FitBilinear(s.topRows(4), g.topRows(4), target.head(4));
+  CHECK(few.rms_residual < 1e-12);
+  MatrixXd design(4, 6);
+  for (int k = 0; k < 4; ++k) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 2; ++j) design(k, i * 2 + j) = s(k, i) * g(k, j);
+    }
+  }
+  const MatrixXd wt = few.w.transpose();  // column-major storage of W^T = row-major vec(W)
+  const VectorXd v = Eigen::Map<const VectorXd>(wt.data(), 6);
+  const Eigen::HouseholderQR<MatrixXd> qr(design.transpose());
+  const MatrixXd q = MatrixXd(qr.householderQ()).leftCols(4);
+  CHECK((v - q * (q.transpose() * v)).norm() < 1e-10);
+}
+
+TEST_CASE("style Gaussian: moments of seeded samples, samples stay in the span of the values", "[synthesis]") {
+  MatrixXd values(3, 3);
+  values << 1, 0, 0.5, 0, 1, 0.2, 0.3, 0.3, 1;
+  const StyleGaussian g = FitStyleGaussian(values);
+  CHECK((g.mean - values.colwise().mean().transpose()).norm() < 1e-15);
+  std::mt19937_64 rng(7), again(7);
+  const int n = 40000;
+  MatrixXd samples(n, 3);
+  for (int i = 0; i < n; ++i) samples.row(i) = g.Sample(&rng).transpose();
+  CHECK((g.Sample(&again) - samples.row(0).transpose()).norm() == 0.0);  // seeded: reproducible
+  const VectorXd mean = samples.colwise().mean().transpose();
+  const MatrixXd centred = samples.rowwise() - mean.transpose();
+  const MatrixXd cov = centred.transpose() * centred / n;
+  CHECK((mean - g.mean).norm() < 0.02);
+  CHECK((cov - g.covariance).norm() < 0.03 * g.covariance.norm());
+  // 3 values span a plane through their mean; the ML covariance has rank 2.
+  const Eigen::Vector3d normal = Eigen::Vector3d(values.row(1) - values.row(0)).cross(Eigen::Vector3d(values.row(2) - values.row(0))).normalized();
+  CHECK((centred * normal).cwiseAbs().maxCoeff() < 1e-6);
+}
+
+TEST_CASE("CDM synthesis: learned styles, bilinear dtheta, phase steps at the output rate", "[synthesis]") {
+  const model::Model m = Trained("cdm-style");
+  const Synthesis s = Synthesise(m, Learned("a", "run", 40));
+  REQUIRE(s.features.rows() == 39);
+  REQUIRE(s.features.cols() == mocap::kNumFeatures);
+  REQUIRE(s.step_model.has_value());
+  // dtheta from the bilinear model at the learned pair, the same on every row.
+  const VectorXd sa = model::LearnedValue(m, 0, "a"), gr = model::LearnedValue(m, 1, "run");
+  CHECK(std::abs(s.dtheta(0) - s.step_model->Predict(sa, gr)) < 1e-14);
+  CHECK(s.dtheta.maxCoeff() - s.dtheta.minCoeff() == 0.0);
+  // The training clip of (a, run) has its own learned dtheta; the bilinear fit reproduces it
+  // (4 clips, 9 unknowns: exact).
+  CHECK(std::abs(s.dtheta(0) - m.phases[1].dtheta) < 1e-10);
+  for (int j = 0; j < 39; ++j) {
+    CHECK(std::abs(AngleDifference(Angle(s.content, j), (j + 1) * s.dtheta(0))) < 1e-12);
+  }
+  CHECK(s.nearest.at("subject") == "a");
+  CHECK(s.nearest.at("gait") == "run");
+
+  // At 4x the model's rate the phase steps by dtheta / 4 and the velocities are per output
+  // frame: output frame 4 (k + 1) is model frame k + 1.
+  SynthesisRequest fast = Learned("a", "run", 4 * 39 + 1);
+  fast.frame_time = s.model_frame_time / 4;
+  const Synthesis f = Synthesise(m, fast);
+  for (int k = 0; k < 39; k += 5) {
+    const int row = 4 * (k + 1) - 1;
+    CHECK(std::abs(AngleDifference(Angle(f.content, row), Angle(s.content, k))) < 1e-10);
+    CHECK((f.features.row(row).head(mocap::kNumAngleFeatures) - s.features.row(k).head(mocap::kNumAngleFeatures)).norm() < 1e-9);
+    CHECK((4 * f.features.row(row).tail(46) - s.features.row(k).tail(46)).norm() < 1e-9);
+  }
+}
+
+TEST_CASE("CDM synthesis: the removed vertical drift leaves no net rise over whole cycles", "[synthesis]") {
+  const model::Model m = Trained("cdm-style");
+  constexpr int kVy = 2 * mocap::kNumAngleFeatures + 1;
+  SynthesisRequest r = Learned("b", "walk", 2 * 64 + 1);
+  r.dtheta = 2 * kPi / 64;  // exactly two cycles over the 128 rows
+  const Synthesis kept = [&] { auto k = r; k.remove_vertical_drift = false; return Synthesise(m, k); }();
+  const Synthesis removed = Synthesise(m, r);
+  const double rise_kept = kept.features.col(kVy).sum(), rise = removed.features.col(kVy).sum();
+  INFO("rise without correction " << rise_kept << ", with " << rise);
+  CHECK(std::abs(rise_kept - kept.vertical_drift) < 1e-9);
+  CHECK(std::abs(rise) < 1e-9 + 1e-6 * std::abs(rise_kept));
+  CHECK(std::abs(rise_kept) > 1e-6);  // there was something to remove
+  // Everything but the vertical velocity is untouched.
+  CHECK((kept.features.leftCols(kVy) - removed.features.leftCols(kVy)).norm() == 0.0);
+}
+
+TEST_CASE("transitions interpolate the gait linearly over the frame span", "[synthesis]") {
+  const model::Model m = Trained("cdm-style");
+  SynthesisRequest r = Learned("a", "walk", 61);
+  r.styles["gait"] = {StyleChoice::Kind::kTransition, "walk", "stride", 20, 40};
+  const Synthesis s = Synthesise(m, r);
+  const VectorXd walk = model::LearnedValue(m, 1, "walk"), stride = model::LearnedValue(m, 1, "stride");
+  const MatrixXd& g = s.style[1];
+  CHECK((g.row(18).transpose() - walk).norm() < 1e-15);    // frame 19
+  CHECK((g.row(29).transpose() - 0.5 * (walk + stride)).norm() < 1e-14);  // frame 30
+  CHECK((g.row(39).transpose() - stride).norm() < 1e-15);  // frame 40
+  CHECK((g.row(59).transpose() - stride).norm() < 1e-15);
+  // dtheta follows the step model along the way.
+  const BilinearStepModel step = FitStepModel(m);
+  CHECK(std::abs(s.dtheta(29) - step.Predict(model::LearnedValue(m, 0, "a"), g.row(29).transpose())) < 1e-14);
+  CHECK(std::abs(s.dtheta(0) - s.dtheta(59)) > 1e-6);
+}
+
+TEST_CASE("sampled styles are seeded and recorded with their nearest learned value", "[synthesis]") {
+  const model::Model m = Trained("cdm-style");
+  SynthesisRequest r = Learned("a", "walk", 10);
+  r.styles["subject"].kind = StyleChoice::Kind::kSampled;
+  r.styles["gait"].kind = StyleChoice::Kind::kSampled;
+  r.seed = 3;
+  const Synthesis a = Synthesise(m, r), b = Synthesise(m, r);
+  r.seed = 4;
+  const Synthesis c = Synthesise(m, r);
+  CHECK((a.features - b.features).norm() == 0.0);
+  CHECK((a.style[0] - c.style[0]).norm() > 1e-6);
+  CHECK(a.nearest.at("subject") == NearestValue(m, 0, a.style[0].row(0).transpose()));
+}
+
+TEST_CASE("GPDM synthesis runs the mean dynamics from a training clip's first point", "[synthesis]") {
+  const model::Model m = Trained("gpdm-style");
+  SynthesisRequest r = Learned("b", "walk", 8);
+  const Synthesis s = Synthesise(m, r);
+  CHECK(s.start_clip == "clip2");  // the (b, walk) clip
+  const GpdmConditional dynamics(m);
+  const MatrixXd& latent = m.factors[2].latent;
+  Eigen::RowVectorXd x = latent.row(m.data.clips[2].start);
+  for (int j = 0; j < 7; ++j) {
+    x = dynamics.MeanStep(x);
+    CHECK((s.content.row(j) - x).norm() < 1e-12);
+  }
+  r.start_clip = "clip0";
+  CHECK(Synthesise(m, r).start_clip == "clip0");
+  r.start_clip = "nope";
+  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("no training clip 'nope' (clips: clip0, clip1, clip2, clip3)"));
+}
+
+TEST_CASE("synthesis requests are checked", "[synthesis]") {
+  const model::Model m = Trained("cdm-style", 4);
+  SynthesisRequest r = Learned("a", "walk", 10);
+  r.styles.erase("gait");
+  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("choose a value for the model's style factor 'gait'"));
+  r = Learned("a", "jog", 10);
+  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("factor 'gait' has no learned value 'jog' (learned: walk, run, stride)"));
+  r = Learned("a", "walk", 1);
+  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("at least 2 frames"));
+  r = Learned("a", "walk", 10);
+  r.styles["speed"] = {};
+  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("no style factor 'speed' (style factors: subject, gait)"));
+  r = Learned("a", "walk", 10);
+  r.styles["gait"] = {StyleChoice::Kind::kTransition, "walk", "run", 5, 5};
+  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("0 <= START < END"));
+  const model::Model gpdm = Trained("gpdm-style", 4);
+  CHECK_THROWS_WITH(FitStepModel(gpdm), Catch::Contains("needs a CDM model with two style factors (this model: gpdm dynamics"));
+  r = Learned("a", "walk", 10);
+  r.dtheta = 0.1;
+  CHECK_THROWS_WITH(Synthesise(gpdm, r), Catch::Contains("only for CDM"));
+}

@@ -1,0 +1,75 @@
+#include <regex>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "core/error.h"
+#include "mocap/amc.h"
+#include "model/train.h"
+#include "support/synthetic.h"
+#include "support/test_paths.h"
+#include "viz/contact_sheet.h"
+#include "viz/latent_plot.h"
+#include "viz/svg.h"
+
+using namespace mfgp;
+
+namespace {
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("SVG text: escaped, fixed precision, well-formed ends", "[viz]") {
+  viz::Svg svg(100, 50);
+  svg.Text(1, 2, "a < b & \"c\"");
+  svg.Line(0, 0, 1.0 / 3, 2, {});
+  const std::string s = svg.str();
+  CHECK(s.find("a &lt; b &amp; &quot;c&quot;") != std::string::npos);
+  CHECK(s.find("x2=\"0.33\"") != std::string::npos);
+  CHECK(s.rfind("<svg", 200) != std::string::npos);
+  CHECK(s.substr(s.size() - 7) == "</svg>\n");
+}
+
+TEST_CASE("contact sheet of a real clip: one figure per sample in the strip and the grid", "[viz]") {
+  const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
+  const mocap::Motion m = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
+  viz::ContactSheetOptions o;
+  o.figures = 10;
+  o.columns = 5;
+  o.title = "02_01 <walk>";
+  const std::string svg = viz::ContactSheet(s, m, o);
+  CHECK(svg.find("02_01 &lt;walk&gt;") != std::string::npos);
+  // Heads are circles of radius 0.09 m; each sampled frame is drawn twice (strip and cell).
+  const std::regex head("<circle [^>]*stroke=\"#333333\"");
+  const auto heads = std::distance(std::sregex_iterator(svg.begin(), svg.end(), head), std::sregex_iterator());
+  CHECK(heads == 20);
+  CHECK(Count(svg, "frame 0, 0.00 s") == 1);
+  CHECK(Count(svg, "<rect") == 1 + 10);  // background + cells
+  CHECK(viz::ContactSheet(s, m, o) == svg);  // deterministic
+  o.figures = 0;
+  CHECK_THROWS_AS(viz::ContactSheet(s, m, o), Error);
+}
+
+TEST_CASE("latent plot names every clip and every learned style value", "[viz]") {
+  model::TrainOptions options;
+  options.max_iterations = 10;
+  for (const char* variant : {"cdm-style", "gpdm-style"}) {
+    const model::Model m = model::Train(testing::PaperVariant(variant), testing::SyntheticData(10, 4),
+                                        std::vector<std::string>(4, "f"), options, {})
+                               .model;
+    viz::LatentPlotOptions o;
+    o.extra["gait"].emplace_back("sampled-1", Eigen::VectorXd::Ones(3));
+    const std::string svg = viz::LatentPlot(m, o);
+    for (const char* label : {">a<", ">b<", ">walk<", ">run<", ">stride<", ">sampled-1<"}) {
+      INFO(variant << " " << label);
+      CHECK(svg.find(label) != std::string::npos);
+    }
+    CHECK(Count(svg, "<polyline") == 4);  // one content track per clip
+    CHECK(Count(svg, "clip3 (gait stride, subject b)") == 1);
+  }
+}
