@@ -2,8 +2,10 @@
 # The main job: installs what is missing, builds mfgp, and runs the paper's pipeline as far as this
 # release goes: converts the training and test clips of [WFH07] to the 89-D features (CSV) and to
 # BVH (directly and through the features), trains the paper's five models on the training clips,
-# prints the paper's Tables 1 and 2 (long and short prediction) with its values beside ours, and
-# lists the files.
+# prints the paper's Tables 1 and 2 (long and short prediction) with its values beside ours,
+# synthesises new motions [WFH07 sec. 4.2] (the three subject/gait combinations missing from
+# training, two sampled styles, walk -> run and run -> stride transitions for subject 02, a GPDM
+# run) as BVH with contact sheets and checks, draws the latent spaces, and lists the files.
 #   scripts/demo.sh [--data DIR] [--out DIR]      (default out/demo)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -62,7 +64,49 @@ echo
 "$bin/mfgp-predict" table --models "$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json" \
   --clips configs/paper-test-short.json --protocol short -o "$out/table2" --log-level warn "${data_args[@]}"
 echo
+echo "## Synthesis ([WFH07] sec. 4.2): mfgp-synth generate on the stylistic CDM"
+syn=$out/synth
+mkdir -p "$syn"
+generate() {  # name frames args...
+  local name=$1 frames=$2; shift 2
+  echo
+  echo "### $name"
+  echo
+  "$bin/mfgp-synth" generate --frames "$frames" -o "$syn/$name.bvh" --sheet "$syn/$name.svg" --report "$syn/$name.json" \
+    --log-level warn "${data_args[@]}" "$@"
+}
+generate 02-stride 240 --model "$m/cdm-style.json" --subject 02 --gait stride
+generate 35-stride 240 --model "$m/cdm-style.json" --subject 35 --gait stride
+generate 08-run 240 --model "$m/cdm-style.json" --subject 08 --gait run
+generate sampled-1 240 --model "$m/cdm-style.json" --sample-subject --sample-gait --seed 1
+generate sampled-2 240 --model "$m/cdm-style.json" --sample-subject --sample-gait --seed 2
+generate 02-walk-to-run 300 --model "$m/cdm-style.json" --subject 02 --transition walk:run:90:210
+generate 02-run-to-stride 300 --model "$m/cdm-style.json" --subject 02 --transition run:stride:90:210
+generate 02-stride-120hz 960 --model "$m/cdm-style.json" --subject 02 --gait stride --fps 120
+generate gpdm-style-35-walk 240 --model "$m/gpdm-style.json" --subject 35 --gait walk
+echo
+echo "### Summary of the generated motions"
+echo
+node -e '
+const fs = require("fs"), dir = process.argv[1];
+const f = (v, d) => (v === null || v === undefined ? "n/a" : v.toFixed(d));
+console.log("| motion | frames | Hz | cycle measured (Hz) | cycle from dtheta (Hz) | foot skate mean (m/s) | real clips of the gait (m/s) |");
+console.log("| --- | ---: | ---: | ---: | ---: | ---: | --- |");
+for (const name of process.argv.slice(2)) {
+  const r = JSON.parse(fs.readFileSync(`${dir}/${name}.json`, "utf8")), c = r.checks;
+  const refs = r.references.map((x) => `${x.label} ${f(x.skate.mean_m_per_s, 3)}`).join(", ");
+  console.log(`| ${name} | ${r.frames} | ${f(1 / r.frame_time, 0)} | ${f(c.frequency_hz, 3)} | ${f(c.expected_frequency_hz, 3)} | ${f(c.skate.mean_m_per_s, 3)} | ${refs} |`);
+}' "$syn" 02-stride 35-stride 08-run sampled-1 sampled-2 02-walk-to-run 02-run-to-stride 02-stride-120hz gpdm-style-35-walk
+echo
+echo "## Pictures of real clips and of the latent spaces"
+for clip in 02/02_01 08/08_07 35/35_01; do
+  subject=${clip%%/*}
+  "$bin/mfgp-synth" sheet --asf "$subject/$subject.asf" --amc "$clip.amc" -o "$syn/real-$(basename "$clip").svg" "${data_args[@]}"
+done
+"$bin/mfgp-synth" latent --model "$m/cdm-style.json" --styles "$syn/sampled-1.json" "$syn/sampled-2.json" -o "$syn/latent-cdm-style.svg"
+"$bin/mfgp-synth" latent --model "$m/gpdm-style.json" -o "$syn/latent-gpdm-style.svg"
+echo
 echo "## Files"
 find "$out" -type f | sort | while read -r f; do printf '%8s  %s\n' "$(du -h "$f" | cut -f1)" "$f"; done
 echo
-echo "Done in $(( $(date +%s) - start )) s. Next: synthesis of new motions (mfgp-synth generate)."
+echo "Done in $(( $(date +%s) - start )) s. Contact sheets and latent plots are SVG: open them in any web browser."

@@ -123,7 +123,9 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
 
   const MotionReport& m = g.report;
   out += "| check | generated";
-  for (const ReferenceFigures& r : references) out += " | real " + r.label + " (" + std::to_string(r.clips.size()) + " clips)";
+  for (const ReferenceFigures& r : references) {
+    out += " | real " + r.label + " (" + std::to_string(r.clips.size()) + (r.clips.size() == 1 ? " clip)" : " clips)");
+  }
   out += " |\n| --- | ---:";
   for (std::size_t i = 0; i < references.size(); ++i) out += " | ---:";
   out += " |\n";

@@ -99,13 +99,7 @@ std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& m
   const int rows = (n + columns - 1) / columns;
   const double width = std::max(columns * cell_w, 480.0);
   const double header = 28.0 + 16.0 * static_cast<double>(o.notes.size()) + 8.0;
-  const double strip_h = cell_h + 24;
-  Svg svg(width, header + strip_h + rows * (cell_h + 22) + 8);
-
-  svg.Text(10, 20, o.title.empty() ? skeleton.name() : o.title, 15);
-  for (std::size_t i = 0; i < o.notes.size(); ++i) svg.Text(10, 20 + 16.0 * static_cast<double>(i + 1), o.notes[i], 11, "start", "#444444");
-
-  // Strip: figures at their true places along the direction of travel.
+  // Strip scale: the whole path fits the width (at most the grid's scale).
   const double first = Along(v, j.start, 0, 0);
   double lo = 0, hi = 0;
   for (int t : sampled) {
@@ -113,7 +107,14 @@ std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& m
     hi = std::max(hi, Along(v, j.start, t, 0) - first);
   }
   const double strip_scale = std::min(scale, (width - 0.9 * cell_w) / std::max(hi - lo, 1e-9));
-  const double strip_ground = header + cell_h;
+  const double strip_h = strip_scale * height_m * 1.08 + 24;
+  Svg svg(width, header + strip_h + rows * (cell_h + 22) + 8);
+
+  svg.Text(10, 20, o.title.empty() ? skeleton.name() : o.title, 15);
+  for (std::size_t i = 0; i < o.notes.size(); ++i) svg.Text(10, 20 + 16.0 * static_cast<double>(i + 1), o.notes[i], 11, "start", "#444444");
+
+  // Strip: figures at their true places along the direction of travel.
+  const double strip_ground = header + strip_h - 24;
   Style ground;
   ground.stroke = "#999999";
   svg.Line(0, strip_ground, width, strip_ground, ground);
