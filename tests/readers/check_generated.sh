@@ -7,8 +7,9 @@
 set -euo pipefail
 synth=$1 fk=$2 three=$3 cmu=${MFGP_DATA:-$4} model=$5 out=$6
 here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=assimp_check.sh
+source "$here/assimp_check.sh"
 [ -f "$three/examples/jsm/loaders/BVHLoader.js" ] || { echo "FAIL: three.js not found at $three" >&2; exit 1; }
-command -v assimp >/dev/null 2>&1 || { echo "FAIL: assimp not installed (scripts/test.sh installs assimp-utils)" >&2; exit 1; }
 [ -f "$model" ] || { echo "FAIL: no model at $model (made by cli/synth-e2e)" >&2; exit 1; }
 rm -rf "$out" && mkdir -p "$out"
 # name, skeleton, frames, generate flags
@@ -26,15 +27,6 @@ for c in "${cases[@]}"; do
   grep -q "^Frames: $frames\$" "$bvh" || { echo "FAIL: $bvh does not say Frames: $frames" >&2; exit 1; }
   "$fk" "$cmu/$skel" "$amc" 1 "$csv"
   node "$here/bvh_check.mjs" "$three" "$bvh" "$csv" 1e-4
-  info=$(assimp info "$bvh" 2>&1 | grep -v '%')
-  nodes=$(awk '/^Nodes:/{print $2}' <<<"$info")
-  channels=$(awk '/^Animation Channels:/{print $3}' <<<"$info")
-  joints=$(grep -cE '^ *(ROOT|JOINT) ' "$bvh")
-  ends=$(grep -c 'End Site' "$bvh")
-  echo "assimp info $(basename "$bvh"): ${nodes:-?} nodes, ${channels:-?} animation channels"
-  if [ "${nodes:-0}" != $((joints + ends)) ] || [ "${channels:-0}" != "$joints" ]; then
-    echo "FAIL: assimp read ${nodes:-no} nodes / ${channels:-no} channels from $bvh (expected $((joints + ends)) / $joints)" >&2
-    exit 1
-  fi
+  assimp_check "$bvh"
 done
 echo "${#cases[@]} generated motions passed"

@@ -6,6 +6,8 @@
 set -euo pipefail
 synth=$1 fk=$2 three=$3 cmu=${MFGP_DATA:-$4} out=$5
 here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=assimp_check.sh
+source "$here/assimp_check.sh"
 if [ ! -f "$three/examples/jsm/loaders/BVHLoader.js" ]; then
   echo "FAIL: three.js not found at $three (scripts/test.sh installs it with npm)" >&2
   exit 1
@@ -30,23 +32,7 @@ for c in "${cases[@]}"; do
   "$synth" convert --asf "$asf" --amc "$amc" --downsample "$ds" $flags -o "$bvh" --log-level warn
   "$fk" "$asf" "$amc" "$ds" "$csv" $flags
   node "$here/bvh_check.mjs" "$three" "$bvh" "$csv" 1e-4
-  if ! command -v assimp >/dev/null 2>&1; then
-    echo "FAIL: assimp not installed (scripts/test.sh installs assimp-utils)" >&2
-    exit 1
-  fi
-  if true; then
-    info=$(assimp info "$bvh" 2>&1 | grep -v '%')
-    nodes=$(awk '/^Nodes:/{print $2}' <<<"$info")
-    channels=$(awk '/^Animation Channels:/{print $3}' <<<"$info")
-    joints=$(grep -cE '^ *(ROOT|JOINT) ' "$bvh")
-    ends=$(grep -c 'End Site' "$bvh")
-    echo "assimp info $(basename "$bvh"): ${nodes:-?} nodes, ${channels:-?} animation channels"
-    if [ "${nodes:-0}" != $((joints + ends)) ] || [ "${channels:-0}" != "$joints" ]; then
-      echo "FAIL: assimp read ${nodes:-no} nodes / ${channels:-no} channels from $bvh" \
-           "(expected $((joints + ends)) / $joints)" >&2
-      exit 1
-    fi
-  fi
+  assimp_check "$bvh"
   n=$((n + 1))
 done
 echo "$n passed, 0 failed"
