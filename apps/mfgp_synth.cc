@@ -142,19 +142,12 @@ eval::SynthesisRequest MakeRequest(const GenerateOptions& o) {
   return r;
 }
 
-// The training clips whose gait is one of `gaits`, measured as the generated motion's reference.
+// The training clips of each gait in `gaits`, measured as the generated motion's reference.
 std::vector<eval::ReferenceFigures> References(const model::Model& model, const std::string& root,
                                                const std::vector<std::string>& gaits) {
-  io::ClipList all = io::ClipListFromProvenance(model);
   std::vector<eval::ReferenceFigures> out;
   for (const std::string& gait : gaits) {
-    io::ClipList list = all;
-    list.clips.clear();
-    for (const io::ClipSpec& c : all.clips) {
-      if (c.Label("gait") == gait) list.clips.push_back(c);
-    }
-    if (list.clips.empty()) continue;
-    const io::LoadedClips loaded = io::LoadClips(list, root, io::MissingClips::kSkip);
+    const io::LoadedClips loaded = io::LoadTrainingClips(model, root, "gait", gait);
     std::vector<eval::ReferenceClip> clips;
     for (const io::LoadedClip& c : loaded.clips) clips.push_back({c.spec.DisplayName(), c.skeleton.get(), &c.motion});
     if (!clips.empty()) out.push_back(eval::MeasureReference("gait " + gait, clips));

@@ -52,4 +52,16 @@ ClipList ClipListFromProvenance(const model::Model& model) {
   return list;
 }
 
+LoadedClips LoadTrainingClips(const model::Model& model, const std::string& data_root, const std::string& key,
+                              const std::string& value) {
+  ClipList list = ClipListFromProvenance(model);
+  std::vector<ClipSpec> chosen;
+  for (const ClipSpec& c : list.clips) {
+    if (c.Label(key) == value) chosen.push_back(c);
+  }
+  list.clips = std::move(chosen);
+  if (list.clips.empty()) return {};
+  return LoadClips(list, data_root, MissingClips::kSkip);
+}
+
 }  // namespace mfgp::io

@@ -24,4 +24,9 @@ TrainingSet BuildTrainingSet(const ClipList& list, const LoadedClips& loaded);
 // downsampling and the clips' labels. Error(kModel) when the model records no clips.
 ClipList ClipListFromProvenance(const model::Model& model);
 
+// The model's training clips whose label `key` equals `value`, read again from `data_root`
+// (clips whose files are absent are skipped).
+LoadedClips LoadTrainingClips(const model::Model& model, const std::string& data_root, const std::string& key,
+                              const std::string& value);
+
 }  // namespace mfgp::io

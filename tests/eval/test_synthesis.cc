@@ -190,6 +190,16 @@ TEST_CASE("GPDM synthesis runs the mean dynamics from a training clip's first po
     x = dynamics.MeanStep(x);
     CHECK((s.content.row(j) - x).norm() < 1e-12);
   }
+  // At twice the model's rate: frame 2(k+1) is model frame k+1, frame 2k+1 halfway between.
+  SynthesisRequest fast = r;
+  fast.frames = 15;
+  fast.frame_time = s.model_frame_time / 2;
+  const Synthesis f = Synthesise(m, fast);
+  for (int k = 0; k < 7; ++k) {
+    CHECK((f.content.row(2 * k + 1) - s.content.row(k)).norm() < 1e-12);
+    const Eigen::RowVectorXd before = k == 0 ? Eigen::RowVectorXd(latent.row(m.data.clips[2].start)) : Eigen::RowVectorXd(s.content.row(k - 1));
+    CHECK((f.content.row(2 * k) - 0.5 * (before + s.content.row(k))).norm() < 1e-12);
+  }
   r.start_clip = "clip0";
   CHECK(Synthesise(m, r).start_clip == "clip0");
   r.start_clip = "nope";
