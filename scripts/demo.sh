@@ -103,6 +103,7 @@ for clip in 02/02_01 08/08_07 35/35_01; do
   subject=${clip%%/*}
   "$bin/mfgp-synth" sheet --asf "$subject/$subject.asf" --amc "$clip.amc" -o "$syn/real-$(basename "$clip").svg" "${data_args[@]}"
 done
+"$bin/mfgp-synth" grid --model "$m/cdm-style.json" -o "$syn/grid-cdm-style.svg" "${data_args[@]}"
 "$bin/mfgp-synth" latent --model "$m/cdm-style.json" --styles "$syn/sampled-1.json" "$syn/sampled-2.json" -o "$syn/latent-cdm-style.svg"
 "$bin/mfgp-synth" latent --model "$m/gpdm-style.json" -o "$syn/latent-gpdm-style.svg"
 echo

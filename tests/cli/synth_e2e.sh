@@ -57,6 +57,12 @@ grep -q ':DEGREES' "$out/02-stride.amc" || fail "AMC output"
 for label in '>02<' '>35<' '>08<' '>walk<' '>run<' '>stride<' '>sampled-1<' '02_02 (gait walk, subject 02)'; do
   grep -q "$label" "$out/latent.svg" || fail "latent plot lacks $label"
 done
+# The Figure 2 grid: 9 pairs, the 3 missing from training highlighted.
+"$synth" grid --model "$out/cdm.json" -o "$out/grid.svg" --log-level warn
+[ "$(grep -c ': in training (' "$out/grid.svg")" = 6 ] || fail "grid: 6 trained pairs"
+for pair in '02 stride' '35 stride' '08 run'; do
+  grep -q ">$pair: NEW, not in training" "$out/grid.svg" || fail "grid: $pair not marked new"
+done
 # A real clip's contact sheet.
 "$synth" sheet --asf 02/02.asf --amc 02/02_01.amc -o "$out/02_01.svg" --figures 8 --log-level warn
 [ "$(grep -c '<text[^>]*>frame [0-9]*, ' "$out/02_01.svg")" = 8 ] || fail "real clip sheet should label 8 figures"

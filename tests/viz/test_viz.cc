@@ -73,3 +73,20 @@ TEST_CASE("latent plot names every clip and every learned style value", "[viz]")
     CHECK(Count(svg, "clip3 (gait stride, subject b)") == 1);
   }
 }
+
+TEST_CASE("motion grid: one cell per pair, highlighted cells framed, sizes checked", "[viz]") {
+  const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
+  const mocap::Motion m = mocap::FrameRange(mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4), 0, 30);
+  viz::MotionGridOptions o;
+  o.row_labels = {"02", "35"};
+  o.column_labels = {"walk", "run"};
+  o.figures = 4;
+  std::vector<viz::GridCell> cells = {{&s, &m, "a", false}, {&s, &m, "b", true}, {nullptr, nullptr, "empty", false}, {&s, &m, "d", false}};
+  const std::string svg = viz::MotionGrid(cells, o);
+  CHECK(Count(svg, "stroke=\"#ff7f0e\"") == 1);
+  const std::regex head("<circle [^>]*stroke=\"#333333\"");
+  CHECK(std::distance(std::sregex_iterator(svg.begin(), svg.end(), head), std::sregex_iterator()) == 3 * 4);
+  CHECK(svg.find(">empty<") != std::string::npos);
+  cells.pop_back();
+  CHECK_THROWS_AS(viz::MotionGrid(cells, o), Error);
+}
