@@ -26,6 +26,7 @@
 #include "io/data_root.h"
 #include "io/training_set.h"
 #include "mocap/amc.h"
+#include "eval/generate.h"
 #include "mocap/features.h"
 #include "model/objective.h"
 #include "model/train.h"
@@ -218,6 +219,52 @@ ordered_json RunTrain(const std::string& root, const std::string& variant) {
           {"seconds", s}, {"ms_per_eval", 1e3 * s / std::max(1, sum.evaluations)}, {"termination", sum.termination}};
 }
 
+// ---- synth ---------------------------------------------------------------------------------
+// mfgp-synth generate's work on the paper's stylistic CDM (trained here on the real clips):
+// synthesis of M frames (one pose prediction per frame; a transition also needs the cycle mean
+// of the vertical velocity at 64 phases per frame), then decoding + checks. Floor: the Cholesky of
+// K, K^-1 Y (2 N^2 D) and the mean rows (2 M N D; transition + 2 (64 M) N).
+std::vector<ordered_json> RunSynth(const std::string& root, const Rates& rates, int repeats) {
+  const io::ConfigFile config = io::LoadConfig(std::string(MFGP_SOURCE_DIR) + "/configs/cdm-style.json");
+  const io::ClipList list = io::LoadClipList(std::string(MFGP_SOURCE_DIR) + "/configs/paper-train.json");
+  const io::LoadedClips loaded = io::LoadClips(list, root, io::MissingClips::kError);
+  const io::TrainingSet set = io::BuildTrainingSet(list, loaded);
+  model::Model m = model::Train(config.model, model::BuildTrainingData(set.clips, config.model.std_floor), mocap::FeatureNames(),
+                                config.train, {})
+                       .model;
+  m.provenance = set.provenance;
+  const mocap::Skeleton& skeleton = *loaded.clips.front().skeleton;
+  std::vector<ordered_json> rows;
+  const double n = m.data.num_points(), d = m.data.num_dims();
+  for (const bool transition : {false, true}) {
+    for (const int frames : {1000, 10000}) {
+      eval::SynthesisRequest r;
+      r.styles["subject"] = {eval::StyleChoice::Kind::kLearned, "02", "", 0, 0};
+      r.styles["gait"] = transition ? eval::StyleChoice{eval::StyleChoice::Kind::kTransition, "walk", "run", 0, frames}
+                                    : eval::StyleChoice{eval::StyleChoice::Kind::kLearned, "stride", "", 0, 0};
+      r.frames = frames;
+      std::vector<double> synth, decode;
+      for (int k = 0; k < repeats; ++k) {
+        const auto t0 = Clock::now();
+        eval::Synthesis s = eval::Synthesise(m, r);
+        const auto t1 = Clock::now();
+        const eval::GeneratedMotion g = eval::GenerateMotion(m, skeleton, std::move(s));
+        synth.push_back(Seconds(t0, t1) * 1e3);
+        decode.push_back(Seconds(t1, Clock::now()) * 1e3);
+      }
+      std::sort(synth.begin(), synth.end());
+      std::sort(decode.begin(), decode.end());
+      const double mrows = frames - 1.0;
+      const double flops_other = 2 * n * n * d + 2 * mrows * n * d + (transition ? 2 * 64 * mrows * n : 0);
+      const double floor_ms = 1e3 * (n * n * n / 3 / (rates.chol_gflops * 1e9) + flops_other / (rates.gemm_gflops * 1e9));
+      rows.push_back({{"benchmark", "synth"}, {"N", m.data.num_points()}, {"style", transition ? "walk->run" : "02 stride"},
+                      {"frames", frames}, {"synth_ms", synth[synth.size() / 2]}, {"floor_ms", floor_ms},
+                      {"ratio_to_floor", synth[synth.size() / 2] / floor_ms}, {"decode_and_checks_ms", decode[decode.size() / 2]}});
+    }
+  }
+  return rows;
+}
+
 void PrintTable(const std::vector<ordered_json>& rows, const std::string& kind) {
   std::vector<std::string> keys;
   for (const auto& r : rows) {
@@ -252,7 +299,7 @@ void PrintTable(const std::vector<ordered_json>& rows, const std::string& kind) 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"mfgp-bench: performance figures (parse, rates, eval, train)", "mfgp-bench"};
+  CLI::App app{"mfgp-bench: performance figures (parse, rates, eval, train, synth)", "mfgp-bench"};
   std::string data;
   bool json = false;
   int repeats = 5, threads = 1;
@@ -262,14 +309,14 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print the figures as a JSON list");
   app.add_option("--repeats", repeats, "runs of each timing (median reported; parse: best)")->check(CLI::Range(1, 1000));
   app.add_option("--threads", threads, "threads for Eigen's dense algebra")->check(CLI::Range(1, 256));
-  app.add_option("--only", only, "benchmarks to run: parse rates eval train (default: all)");
+  app.add_option("--only", only, "benchmarks to run: parse rates eval train synth (default: all)");
   app.add_option("--sizes", sizes, "N of the eval benchmark");
   CLI11_PARSE(app, argc, argv);
   Eigen::setNbThreads(threads);
   auto wanted = [&](const std::string& b) { return only.empty() || std::find(only.begin(), only.end(), b) != only.end(); };
   try {
     std::vector<ordered_json> rows;
-    const std::string root = (wanted("parse") || wanted("train")) ? io::ResolveDataRoot(data, std::getenv("MFGP_DATA")).path : "";
+    const std::string root = (wanted("parse") || wanted("train") || wanted("synth")) ? io::ResolveDataRoot(data, std::getenv("MFGP_DATA")).path : "";
     if (wanted("parse")) rows.push_back(RunParse(root, repeats));
     const Rates rates = MeasureRates(1000);
     rows.push_back({{"benchmark", "rates"}, {"threads", threads}, {"gemm_gflops", rates.gemm_gflops},
@@ -284,10 +331,13 @@ int main(int argc, char** argv) {
     if (wanted("train")) {
       for (const char* v : {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"}) rows.push_back(RunTrain(root, v));
     }
+    if (wanted("synth")) {
+      for (const ordered_json& r : RunSynth(root, rates, repeats)) rows.push_back(r);
+    }
     if (json) {
       std::printf("%s\n", ordered_json(rows).dump(1).c_str());
     } else {
-      for (const char* kind : {"parse", "rates", "eval", "train"}) PrintTable(rows, kind);
+      for (const char* kind : {"parse", "rates", "eval", "train", "synth"}) PrintTable(rows, kind);
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "mfgp-bench: %s: %s\n", ErrorKindName(e.kind()), e.what());

@@ -228,7 +228,8 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
   for (std::size_t f = 0; f < c.factors.size(); ++f) {
     inputs[f] = static_cast<int>(f) == content_factor ? out.content : out.style[f];
   }
-  out.features = model.data.normalisation.Undo(model::PredictAt(model, inputs).mean);
+  const model::Predictor predictor(model);
+  out.features = model.data.normalisation.Undo(predictor.At(inputs, false).mean);
   // Velocities are differences per model frame; per output frame they scale by r.
   if (out.features.cols() != mocap::kNumFeatures) return out;
   out.features.rightCols(mocap::kNumFeatures - mocap::kNumAngleFeatures) *= r;
@@ -236,21 +237,34 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
   constexpr int kRootVy = 2 * mocap::kNumAngleFeatures + 1;  // vertical root velocity (features.h)
   VectorXd drift = VectorXd::Constant(rows, out.features.col(kRootVy).mean());
   if (c.dynamics.type == DynamicsType::kCdm) {
-    constexpr int kPhases = 64;
+    // Rows whose style differs from the previous row's get the cycle mean at their style: 64
+    // phases each, evaluated in chunks of rows (one factorisation per chunk).
+    constexpr int kPhases = 64, kChunk = 64;
     MatrixXd circle(kPhases, 2);
     for (int k = 0; k < kPhases; ++k) circle.row(k) << std::cos(2 * kPi * k / kPhases), std::sin(2 * kPi * k / kPhases);
+    std::vector<int> fresh;
     for (int j = 0; j < rows; ++j) {
       bool same = j > 0;
       for (std::size_t f = 0; same && f < c.factors.size(); ++f) same = out.style[f].rows() == 0 || out.style[f].row(j) == out.style[f].row(j - 1);
-      if (same) {
-        drift(j) = drift(j - 1);
-        continue;
-      }
+      if (!same) fresh.push_back(j);
+    }
+    for (std::size_t begin = 0; begin < fresh.size(); begin += kChunk) {
+      const int n = static_cast<int>(std::min<std::size_t>(kChunk, fresh.size() - begin));
       std::vector<MatrixXd> cycle(c.factors.size());
       for (std::size_t f = 0; f < c.factors.size(); ++f) {
-        cycle[f] = static_cast<int>(f) == content_factor ? circle : MatrixXd(out.style[f].row(j).replicate(kPhases, 1));
+        cycle[f].resize(n * kPhases, static_cast<int>(f) == content_factor ? 2 : out.style[f].cols());
+        for (int i = 0; i < n; ++i) {
+          cycle[f].middleRows(i * kPhases, kPhases) =
+              static_cast<int>(f) == content_factor ? circle : MatrixXd(out.style[f].row(fresh[begin + static_cast<std::size_t>(i)]).replicate(kPhases, 1));
+        }
       }
-      drift(j) = r * model.data.normalisation.Undo(model::PredictAt(model, cycle).mean).col(kRootVy).mean();
+      // Un-normalised vertical velocity y = mean + std * y_n of the one column needed.
+      const VectorXd vy = (model.data.normalisation.std(kRootVy) * predictor.At(cycle, false, kRootVy).mean.col(0)).array() +
+                          model.data.normalisation.mean(kRootVy);
+      for (int i = 0; i < n; ++i) drift(fresh[begin + static_cast<std::size_t>(i)]) = r * vy.segment(i * kPhases, kPhases).mean();
+    }
+    for (int j = 1; j < rows; ++j) {
+      if (!std::binary_search(fresh.begin(), fresh.end(), j)) drift(j) = drift(j - 1);
     }
   }
   if (c.dynamics.type == DynamicsType::kGpdm) {

@@ -16,8 +16,24 @@ struct Posterior {
   MatrixXd variance;  // M x D, of the latent function (add w_d^-2 / beta for a new observation)
 };
 
-// points[f]: M x dim_f inputs of factor f at the query points.
-Posterior PredictAt(const Model& model, const std::vector<MatrixXd>& points);
+// The training factorisation (K = L L^T and K^-1 Y), once, for any number of queries.
+class Predictor {
+ public:
+  explicit Predictor(const Model& model);
+  // points[f]: M x dim_f inputs of factor f at the query points. Without `with_variance` the
+  // variance is left empty (it costs M N^2 flops, the mean 2 M N D). With `column` >= 0 only
+  // that output's mean is computed (M x 1, normalised units of that column).
+  Posterior At(const std::vector<MatrixXd>& points, bool with_variance = true, int column = -1) const;
+
+ private:
+  const Model& model_;
+  std::vector<MatrixXd> train_;
+  MatrixXd factor_;  // L (lower triangle)
+  MatrixXd alpha_;   // K^-1 Y
+};
+
+// Predictor(model).At(points, ...).
+Posterior PredictAt(const Model& model, const std::vector<MatrixXd>& points, bool with_variance = true, int column = -1);
 
 // The training points' own inputs (Model::Points of every factor).
 std::vector<MatrixXd> TrainingInputs(const Model& model);

@@ -143,6 +143,10 @@ TEST_CASE("CDM synthesis: the removed vertical drift leaves no net rise over who
   CHECK(std::abs(rise_kept - kept.vertical_drift) < 1e-9);
   CHECK(std::abs(rise) < 1e-9 + 1e-6 * std::abs(rise_kept));
   CHECK(std::abs(rise_kept) > 1e-6);  // there was something to remove
+  // The one-column mean used for the cycle means equals the full prediction's column.
+  const std::vector<MatrixXd> inputs = model::TrainingInputs(m);
+  CHECK((model::PredictAt(m, inputs, false, kVy).mean.col(0) - model::PredictAt(m, inputs).mean.col(kVy)).norm() < 1e-12);
+  CHECK(model::PredictAt(m, inputs, false).variance.size() == 0);
   // Everything but the vertical velocity is untouched.
   CHECK((kept.features.leftCols(kVy) - removed.features.leftCols(kVy)).norm() == 0.0);
 }
