@@ -10,6 +10,7 @@
 #include <map>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <optional>
 
 #include "cli_common.h"
@@ -100,7 +101,7 @@ struct GenerateOptions {
   bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false;
   int frames = 0;
   unsigned seed = 1;
-  double fps = 0, dtheta = 0, theta0 = 0;
+  double fps = 0, dtheta = std::numeric_limits<double>::quiet_NaN(), theta0 = 0;
 };
 
 // "walk:run:40:80" -> a transition choice.
@@ -132,7 +133,7 @@ eval::SynthesisRequest MakeRequest(const GenerateOptions& o) {
   r.frames = o.frames;
   r.frame_time = o.fps > 0 ? 1.0 / o.fps : 0.0;
   r.seed = o.seed;
-  if (o.dtheta != 0) r.dtheta = o.dtheta;
+  if (!std::isnan(o.dtheta)) r.dtheta = o.dtheta;
   r.theta0 = o.theta0;
   r.start_clip = o.start_clip;
   r.remove_vertical_drift = !o.keep_drift;
@@ -170,6 +171,7 @@ int Generate(const GenerateOptions& o) {
     return *root;
   };
   eval::Synthesis synthesis = eval::Synthesise(model, request);
+  for (const std::string& w : synthesis.warnings) spdlog::warn("{}", w);
   const auto subject = synthesis.nearest.find("subject");
   const std::string asf = asf_as_given ? o.asf
                                        : io::ResolveInputPath(o.asf.empty() ? eval::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second) : o.asf, data_root());
@@ -303,9 +305,22 @@ int Latent(const std::string& model_path, const std::string& output, const std::
   // Styles of generated motions (their --report files), drawn beside the learned ones.
   for (const std::string& path : reports) {
     const nlohmann::json j = nlohmann::json::parse(ReadFile(path), nullptr, false);
-    if (j.is_discarded() || !j.contains("styles")) throw Error(ErrorKind::kParse, path, "not an mfgp-synth generate report");
+    if (j.is_discarded() || !j.contains("styles") || !j["styles"].is_object()) {
+      throw Error(ErrorKind::kParse, path, "not an mfgp-synth generate --report file (no \"styles\" object)");
+    }
     for (const auto& [factor, style] : j["styles"].items()) {
-      const std::vector<double> v = style.at("first").get<std::vector<double>>();
+      const int f = model::FindFactor(model.config, factor);
+      const std::string where = path + ": styles." + factor;
+      if (f < 0) throw Error(ErrorKind::kModel, where, "the model has no factor '" + factor + "'");
+      const int dim = model.config.factors[static_cast<std::size_t>(f)].dim;
+      if (!style.contains("first") || !style["first"].is_array() || style["first"].size() != static_cast<std::size_t>(dim)) {
+        throw Error(ErrorKind::kModel, where, "needs \"first\": a list of " + std::to_string(dim) + " numbers (the factor's dimension)");
+      }
+      std::vector<double> v;
+      for (const auto& x : style["first"]) {
+        if (!x.is_number()) throw Error(ErrorKind::kModel, where + ".first", "expected numbers");
+        v.push_back(x.get<double>());
+      }
       options.extra[factor].emplace_back(std::filesystem::path(path).stem().string(),
                                          Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
     }
@@ -343,7 +358,7 @@ int main(int argc, char** argv) {
   generate->add_option("--asf", gen.asf, "skeleton to show the motion on (default: the subject's, or the nearest learned subject's)");
   generate->add_option("--fps", gen.fps, "output frame rate (default: the model's, e.g. 30; 120 resamples the model's continuous phase)")
       ->check(CLI::Range(1.0, 1000.0));
-  generate->add_option("--dtheta", gen.dtheta, "CDM: step in phase per model frame instead of the bilinear model's (sets the speed)");
+  generate->add_option("--dtheta", gen.dtheta, "CDM: |step in phase| per model frame instead of the bilinear model's; sets the cadence and, at the same stride, the speed");
   generate->add_option("--theta0", gen.theta0, "CDM: start phase (radians)")->capture_default_str();
   generate->add_option("--start-clip", gen.start_clip, "GPDM: run the dynamics from this training clip's first content point");
   generate->add_flag("--keep-vertical-drift", gen.keep_drift, "do not remove the drift of the root height (README, \"Synthesis\")");

@@ -82,14 +82,17 @@ ReferenceFigures MeasureReference(const std::string& label, const std::vector<Re
   ReferenceFigures r;
   r.label = label;
   std::vector<SkateReport> skates;
-  double sum = 0;
+  double sum = 0, distance = 0, seconds = 0;
   int n = 0;
   for (const ReferenceClip& c : clips) {
     const MotionReport m = CheckMotion(*c.skeleton, *c.motion);
     r.clips.push_back(c.name);
     skates.push_back(m.skate);
     if (std::isfinite(m.frequency_hz)) sum += m.frequency_hz, ++n;
+    distance += m.distance;
+    seconds += (c.motion->num_frames() - 1) * c.motion->frame_time;
   }
+  r.speed = seconds > 0 ? distance / seconds : std::numeric_limits<double>::quiet_NaN();
   r.skate = PoolSkate(skates);
   r.frequency_hz = n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
   return r;
@@ -117,6 +120,7 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
     if (FirstLastDtheta(g, true) != FirstLastDtheta(g, false)) out += " -> " + Fixed(FirstLastDtheta(g, true), 4);
     out += " rad per model frame\n";
   }
+  for (const std::string& w : s.warnings) out += "- warning: " + w + "\n";
   if (!s.start_clip.empty()) out += "- dynamics started at the first content point of training clip " + s.start_clip + "\n";
   out += "- " + std::to_string(g.motion.num_frames()) + " frames at " + Fixed(1.0 / s.frame_time, 2) + " Hz (model: " +
          Fixed(1.0 / s.model_frame_time, 2) + " Hz), " + Fixed((g.motion.num_frames() - 1) * s.frame_time, 2) + " s\n\n";
@@ -144,7 +148,9 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
   row("cycle frequency, measured (Hz)", Fixed(m.frequency_hz, 3), [](const ReferenceFigures& r) { return Fixed(r.frequency_hz, 3); });
   row("cycle frequency from dtheta (Hz)", Fixed(g.expected_frequency_hz, 3), none);
   row("root height, last cycle minus first (m)", Fixed(m.root_height_drift, 3), none);
-  row("vertical drift removed (m)", Fixed(-g.synthesis.vertical_drift, 3), none);
+  row(std::string("rise from the vertical velocity's bias (m), ") + (s.vertical_drift_removed ? "removed" : "kept"), Fixed(s.vertical_drift, 3), none);
+  row("distance travelled (m)", Fixed(m.distance, 2), none);
+  row("mean speed (m/s)", Fixed(m.speed, 3), [](const ReferenceFigures& r) { return Fixed(r.speed, 3); });
   return out;
 }
 
@@ -181,10 +187,15 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
                  {"frequency_hz", num(m.frequency_hz)},
                  {"expected_frequency_hz", num(g.expected_frequency_hz)},
                  {"root_height_drift_m", num(m.root_height_drift)},
-                 {"vertical_drift_removed_m", -g.synthesis.vertical_drift}};
+                 {"vertical_velocity_bias_rise_m", g.synthesis.vertical_drift},
+                 {"vertical_drift_removed", g.synthesis.vertical_drift_removed},
+                 {"distance_m", m.distance},
+                 {"speed_m_per_s", num(m.speed)}};
+  j["warnings"] = g.synthesis.warnings;
   nlohmann::ordered_json refs = nlohmann::ordered_json::array();
   for (const ReferenceFigures& r : references) {
-    refs.push_back({{"label", r.label}, {"clips", r.clips}, {"skate", skate(r.skate)}, {"frequency_hz", num(r.frequency_hz)}});
+    refs.push_back({{"label", r.label}, {"clips", r.clips}, {"skate", skate(r.skate)}, {"frequency_hz", num(r.frequency_hz)},
+                    {"speed_m_per_s", num(r.speed)}});
   }
   j["references"] = refs;
   return j;

@@ -47,6 +47,7 @@ struct ReferenceFigures {
   std::vector<std::string> clips;
   SkateReport skate;
   double frequency_hz = 0;         // mean of the clips' measured frequencies
+  double speed = 0;                // m/s: total horizontal root path over total time
 };
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips);
 

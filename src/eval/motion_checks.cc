@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "core/error.h"
 #include "mocap/features.h"
@@ -28,27 +29,69 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-double LowestFootHeight(const mocap::JointTrajectories& j, const std::vector<int>& feet) {
-  double lowest = std::numeric_limits<double>::infinity();
-  for (int b : feet) lowest = std::min(lowest, j.end.col(3 * b + 1).minCoeff());
-  return lowest;
+// Lowest foot height per frame, and which foot point it is.
+struct Lowest {
+  Eigen::VectorXd height;
+  std::vector<int> bone;
+};
+Lowest LowestFoot(const mocap::JointTrajectories& j, const std::vector<int>& feet) {
+  const Eigen::Index frames = j.end.rows();
+  Lowest low{Eigen::VectorXd(frames), std::vector<int>(static_cast<std::size_t>(frames))};
+  for (Eigen::Index t = 0; t < frames; ++t) {
+    int best = feet[0];
+    for (int b : feet) best = j.end(t, 3 * b + 1) < j.end(t, 3 * best + 1) ? b : best;
+    low.bone[static_cast<std::size_t>(t)] = best;
+    low.height(t) = j.end(t, 3 * best + 1);
+  }
+  return low;
+}
+
+int Frames(double seconds, double frame_time) { return std::max(1, static_cast<int>(std::lround(seconds / frame_time))); }
+
+// Window of w frames around t, kept inside [0, n).
+std::pair<int, int> Window(int t, int w, int n) {
+  w = std::min(w, n);
+  const int begin = std::clamp(t - w / 2, 0, n - w);
+  return {begin, w};
+}
+
+Eigen::VectorXd LocalGroundOf(const Eigen::VectorXd& lowest, int w) {
+  const int n = static_cast<int>(lowest.size());
+  Eigen::VectorXd low(n), ground(n);
+  for (int t = 0; t < n; ++t) {
+    const auto [b, len] = Window(t, w, n);
+    low(t) = lowest.segment(b, len).minCoeff();
+  }
+  for (int t = 0; t < n; ++t) {
+    const auto [b, len] = Window(t, w, n);
+    ground(t) = low.segment(b, len).mean();
+  }
+  return ground;
 }
 
 }  // namespace
 
+Eigen::VectorXd LocalGround(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
+  const Lowest low = LowestFoot(mocap::ComputeJointTrajectories(skeleton, motion), FootBones(skeleton, options));
+  return LocalGroundOf(low.height, Frames(options.ground_window, motion.frame_time));
+}
+
 SkateReport FootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
   const std::vector<int> feet = FootBones(skeleton, options);
   const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, motion);
+  const Lowest low = LowestFoot(j, feet);
+  const Eigen::VectorXd ground = LocalGroundOf(low.height, Frames(options.ground_window, motion.frame_time));
   SkateReport r;
-  r.ground = LowestFootHeight(j, feet);
-  const int pairs = motion.num_frames() - 1;
+  r.ground = low.height.minCoeff();
+  const int k = Frames(options.interval, motion.frame_time);
+  const int pairs = motion.num_frames() - k;
   for (int t = 0; t < pairs; ++t) {
-    int low = feet[0];
-    for (int b : feet) low = j.end(t, 3 * b + 1) < j.end(t, 3 * low + 1) ? b : low;
-    if (j.end(t, 3 * low + 1) - r.ground >= options.contact_height) continue;
-    const double dx = j.end(t + 1, 3 * low) - j.end(t, 3 * low);
-    const double dz = j.end(t + 1, 3 * low + 2) - j.end(t, 3 * low + 2);
-    r.speeds.push_back(std::hypot(dx, dz) / motion.frame_time);
+    const int b = low.bone[static_cast<std::size_t>(t)];
+    if (j.end(t, 3 * b + 1) - ground(t) >= options.contact_height) continue;
+    if (j.end(t + k, 3 * b + 1) - ground(t + k) >= options.contact_height) continue;
+    const double dx = j.end(t + k, 3 * b) - j.end(t, 3 * b);
+    const double dz = j.end(t + k, 3 * b + 2) - j.end(t, 3 * b + 2);
+    r.speeds.push_back(std::hypot(dx, dz) / (k * motion.frame_time));
   }
   r.contact_frames = static_cast<int>(r.speeds.size());
   r.contact_fraction = pairs > 0 ? static_cast<double>(r.contact_frames) / pairs : 0.0;
@@ -125,10 +168,16 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
   const int span = std::isfinite(report.period_frames)
                        ? std::max(1, static_cast<int>(std::lround(report.period_frames)))
                        : motion.num_frames();
+  report.root_height_drift = std::numeric_limits<double>::quiet_NaN();
   if (span < motion.num_frames()) {
     const Eigen::VectorXd y = j.start.col(3 * root + 1);
     report.root_height_drift = y.tail(span).mean() - y.head(span).mean();
   }
+  for (int t = 1; t < motion.num_frames(); ++t) {
+    report.distance += std::hypot(j.start(t, 3 * root) - j.start(t - 1, 3 * root), j.start(t, 3 * root + 2) - j.start(t - 1, 3 * root + 2));
+  }
+  const double seconds = (motion.num_frames() - 1) * motion.frame_time;
+  report.speed = seconds > 0 ? report.distance / seconds : std::numeric_limits<double>::quiet_NaN();
   return report;
 }
 
@@ -139,8 +188,8 @@ void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion
     if (root.dofs[k] == mocap::Dof::kTy) ty = root.first_channel + static_cast<int>(k);
   }
   if (ty < 0) throw Error(ErrorKind::kModel, skeleton.source(), "the root has no TY channel to place the motion on the ground");
-  const double lowest = LowestFootHeight(mocap::ComputeJointTrajectories(skeleton, *motion), FootBones(skeleton, options));
-  motion->values.col(ty).array() += (ground - lowest) / skeleton.metres_per_unit();
+  const Eigen::VectorXd local = LocalGround(skeleton, *motion, options);
+  motion->values.col(ty).array() += (ground - local.array()) / skeleton.metres_per_unit();
 }
 
 }  // namespace mfgp::eval

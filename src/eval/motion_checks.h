@@ -12,11 +12,15 @@
 
 namespace mfgp::eval {
 
-// Foot skate: for every frame pair (t, t+1), the lowest of the foot points (ends of `feet`) at t;
-// when it is within `contact_height` of the ground (the lowest foot height of the whole motion),
-// its horizontal speed |p_xz(t+1) - p_xz(t)| / frame_time counts as skate. A planted foot gives 0.
+// Foot skate: at every frame t, the lowest of the foot points (ends of `feet`); when it is within
+// `contact_height` of the local ground both at t and at t + k (k frames = `interval` seconds, so
+// the figure does not depend on the frame rate), its horizontal speed |p_xz(t+k) - p_xz(t)| /
+// (k frame_time) counts as skate. A planted foot gives 0. The local ground (LocalGround) follows
+// floors that are not level and motions whose height changes (gait transitions).
 struct SkateOptions {
-  double contact_height = 0.05;  // metres above the ground
+  double contact_height = 0.05;       // metres above the local ground
+  double interval = 1.0 / 30.0;       // seconds between the two positions of a speed
+  double ground_window = 1.2;         // seconds (longer than a gait cycle)
   std::vector<std::string> feet = {"lfoot", "ltoes", "rfoot", "rtoes"};
 };
 
@@ -25,7 +29,7 @@ struct SkateReport {
   double median_speed = 0;      // m/s
   double contact_fraction = 0;  // of frame pairs
   int contact_frames = 0;
-  double ground = 0;            // metres (world Y)
+  double ground = 0;            // metres (world Y): the lowest foot height of the motion
   std::vector<double> speeds;   // per contact frame, m/s
 };
 // Error(kModel) when the skeleton has none of the feet.
@@ -39,17 +43,25 @@ SkateReport PoolSkate(const std::vector<SkateReport>& reports);
 //   r(l) = sum_t sum_c x_c(t) x_c(t + l) / sum_t sum_c x_c(t)^2   (channels centred; biased)
 double CyclePeriod(const Eigen::MatrixXd& signal);
 
+// Local ground per frame: the lowest foot height within a window of `ground_window` seconds
+// around the frame (kept inside the motion; the whole motion when it is shorter), then averaged
+// over the same window. Constant for a periodic motion.
+Eigen::VectorXd LocalGround(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options = {});
+
 struct MotionReport {
   bool finite = true;
   double bone_length_error = 0;  // max over frames and bones of | |end - start| - length |, metres
   SkateReport skate;
   double period_frames = 0;      // CyclePeriod of the limb angle features (89-D columns 21..42)
   double frequency_hz = 0;       // 1 / (period_frames frame_time)
-  double root_height_drift = 0;  // metres: mean root height over the last cycle minus the first
+  double root_height_drift = 0;  // metres: mean root height over the last cycle minus the first (NaN: no cycle)
+  double distance = 0;           // metres: length of the root's horizontal path
+  double speed = 0;              // m/s: distance over duration
 };
 MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options = {});
 
-// Shifts the root translation vertically so that the lowest foot point of the motion is at `ground` metres.
+// Shifts the root translation vertically, frame by frame, so that the local ground is at `ground`
+// metres (for a periodic motion: one shift, the lowest foot point of the motion on the floor).
 void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion* motion, const SkateOptions& options = {});
 
 }  // namespace mfgp::eval

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -162,6 +164,10 @@ void SynthesisRequest::Validate(const model::Model& model) const {
     if (choice.kind == StyleChoice::Kind::kTransition && !(choice.start >= 0 && choice.end > choice.start)) {
       throw Error(ErrorKind::kUsage, "--transition", "needs 0 <= START < END, got " + std::to_string(choice.start) + ":" + std::to_string(choice.end));
     }
+    if (choice.kind == StyleChoice::Kind::kTransition && choice.start >= frames - 1) {
+      throw Error(ErrorKind::kUsage, "--transition", "START " + std::to_string(choice.start) + " is not before the last frame " +
+                                                         std::to_string(frames - 1) + ": the transition would never begin");
+    }
   }
   for (int f : TiedFactors(c)) {
     const std::string& name = c.factors[static_cast<std::size_t>(f)].name;
@@ -171,6 +177,9 @@ void SynthesisRequest::Validate(const model::Model& model) const {
     throw Error(ErrorKind::kModel, "", "the model has no dynamics (dynamics.type none): nothing to run forward");
   }
   if (dtheta && c.dynamics.type != DynamicsType::kCdm) throw Error(ErrorKind::kUsage, "--dtheta", "only for CDM models");
+  if (dtheta && !(*dtheta > 0 && std::isfinite(*dtheta))) {
+    throw Error(ErrorKind::kUsage, "--dtheta", "the step size must be positive (radians per model frame; the direction is the model's)");
+  }
 }
 
 Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request) {
@@ -191,20 +200,50 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
     out.nearest[name] = NearestValue(model, f, out.style[static_cast<std::size_t>(f)].row(0).transpose());
   }
 
+  // Velocity features are differences per model frame; per output frame they scale by r, and by
+  // the cadence ratio |dtheta| / |dtheta_step| when --dtheta overrides the step model.
+  VectorXd velocity_scale = VectorXd::Constant(rows, r);
   if (c.dynamics.type == DynamicsType::kCdm) {
-    if (!request.dtheta) out.step_model = FitStepModel(model);
     const std::vector<int> tied = TiedFactors(c);
+    const bool have_step = tied.size() == 2;
+    if (have_step) {
+      out.step_model = FitStepModel(model);
+    } else if (!request.dtheta) {
+      throw Error(ErrorKind::kModel, "", "this CDM has no two style factors for the bilinear step model (style factors: " + FactorNames(c) + "): give --dtheta");
+    }
+    // The learned direction of the phase (a gauge: all clips share it) and range of |dtheta|.
+    double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
+    for (const model::ClipPhase& p : model.phases) sum += p.dtheta, lo = std::min(lo, std::abs(p.dtheta)), hi = std::max(hi, std::abs(p.dtheta));
+    const double sign = sum < 0 ? -1.0 : 1.0;
+    const double mean_abs = model.phases.empty() ? 1.0 : std::abs(sum) / static_cast<double>(model.phases.size());
     out.dtheta.resize(rows);
     out.content.resize(rows, 2);
-    double theta = request.theta0;
+    double theta = request.theta0, slowest = std::numeric_limits<double>::infinity(), fastest = -slowest;
     for (int j = 0; j < rows; ++j) {
-      out.dtheta(j) = request.dtheta ? *request.dtheta
-                                     : out.step_model->Predict(out.style[static_cast<std::size_t>(tied[0])].row(j).transpose(),
-                                                               out.style[static_cast<std::size_t>(tied[1])].row(j).transpose());
-      // Row j describes frame j + 1; frame 0 sits at theta0 [WFH07 sec. 3, CDM].
-      theta += r * out.dtheta(j);
+      const double step = have_step ? out.step_model->Predict(out.style[static_cast<std::size_t>(tied[0])].row(j).transpose(),
+                                                              out.style[static_cast<std::size_t>(tied[1])].row(j).transpose())
+                                    : sign * mean_abs;
+      slowest = std::min(slowest, step * sign);
+      fastest = std::max(fastest, step * sign);
+      out.dtheta(j) = request.dtheta ? sign * *request.dtheta : step;
+      if (request.dtheta && std::abs(step) > 1e-12) velocity_scale(j) *= *request.dtheta / std::abs(step);
+      // Row j describes frame j + 1 and sits at theta0 + j r dtheta, as row 0 of a training clip
+      // sits at its theta0 [WFH07 sec. 3, CDM].
       out.content(j, 0) = std::cos(theta);
       out.content(j, 1) = std::sin(theta);
+      theta += r * out.dtheta(j);
+    }
+    // The bilinear model extrapolates freely; say so when it leaves the learned range far behind.
+    char buf[200];
+    if (!request.dtheta && slowest <= 0.5 * lo) {
+      std::snprintf(buf, sizeof buf, "dtheta %.4f from the bilinear model is far below the learned %.4f .. %.4f: the cycle will look frozen%s",
+                    sign * slowest, sign * lo, sign * hi, slowest <= 0 ? " or reversed" : "");
+      out.warnings.push_back(buf);
+    }
+    if (!request.dtheta && fastest >= 1.5 * hi) {
+      std::snprintf(buf, sizeof buf, "dtheta %.4f from the bilinear model is far above the learned %.4f .. %.4f: the cycle will look hurried",
+                    sign * fastest, sign * lo, sign * hi);
+      out.warnings.push_back(buf);
     }
   } else {
     const int clip = ChooseStartClip(model, request, out.nearest);
@@ -217,22 +256,27 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
     for (int k = 1; k < steps; ++k) x.row(k) = dynamics.MeanStep(x.row(k - 1));  // [Wang et al. 2006]
     out.content.resize(rows, latent.cols());
     for (int j = 0; j < rows; ++j) {
-      const double t = (j + 1) * r;  // model frames after the start point (frame 0)
+      const double t = j * r;  // model frames after the start point (row 0, as in its clip)
       const int k = std::min(static_cast<int>(std::floor(t)), steps - 2);
       const double a = t - k;
       out.content.row(j) = (1 - a) * x.row(k) + a * x.row(k + 1);
     }
   }
 
-  std::vector<MatrixXd> inputs(c.factors.size());
-  for (std::size_t f = 0; f < c.factors.size(); ++f) {
-    inputs[f] = static_cast<int>(f) == content_factor ? out.content : out.style[f];
-  }
+  // Poses: the posterior mean at (style_j, x_j) [WFH07 eq. 6], in chunks of rows.
   const model::Predictor predictor(model);
-  out.features = model.data.normalisation.Undo(predictor.At(inputs, false).mean);
-  // Velocities are differences per model frame; per output frame they scale by r.
+  out.features.resize(rows, model.data.num_dims());
+  constexpr int kPoseChunk = 4096;
+  for (int begin = 0; begin < rows; begin += kPoseChunk) {
+    const int n = std::min(kPoseChunk, rows - begin);
+    std::vector<MatrixXd> inputs(c.factors.size());
+    for (std::size_t f = 0; f < c.factors.size(); ++f) {
+      inputs[f] = static_cast<int>(f) == content_factor ? MatrixXd(out.content.middleRows(begin, n)) : MatrixXd(out.style[f].middleRows(begin, n));
+    }
+    out.features.middleRows(begin, n) = model.data.normalisation.Undo(predictor.At(inputs, false).mean);
+  }
   if (out.features.cols() != mocap::kNumFeatures) return out;
-  out.features.rightCols(mocap::kNumFeatures - mocap::kNumAngleFeatures) *= r;
+  out.features.rightCols(mocap::kNumFeatures - mocap::kNumAngleFeatures).array().colwise() *= velocity_scale.array();
 
   constexpr int kRootVy = 2 * mocap::kNumAngleFeatures + 1;  // vertical root velocity (features.h)
   VectorXd drift = VectorXd::Constant(rows, out.features.col(kRootVy).mean());
@@ -261,7 +305,10 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
       // Un-normalised vertical velocity y = mean + std * y_n of the one column needed.
       const VectorXd vy = (model.data.normalisation.std(kRootVy) * predictor.At(cycle, false, kRootVy).mean.col(0)).array() +
                           model.data.normalisation.mean(kRootVy);
-      for (int i = 0; i < n; ++i) drift(fresh[begin + static_cast<std::size_t>(i)]) = r * vy.segment(i * kPhases, kPhases).mean();
+      for (int i = 0; i < n; ++i) {
+        const int j = fresh[begin + static_cast<std::size_t>(i)];
+        drift(j) = velocity_scale(j) * vy.segment(i * kPhases, kPhases).mean();
+      }
     }
     for (int j = 1; j < rows; ++j) {
       if (!std::binary_search(fresh.begin(), fresh.end(), j)) drift(j) = drift(j - 1);
@@ -279,6 +326,7 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
     }
   }
   out.vertical_drift = drift.sum();
+  out.vertical_drift_removed = request.remove_vertical_drift;
   if (request.remove_vertical_drift) out.features.col(kRootVy) -= drift;
   return out;
 }

@@ -67,7 +67,10 @@ struct SynthesisRequest {
   int frames = 0;                             // output frames (>= 2)
   double frame_time = 0;                      // seconds; 0 = the model's
   unsigned seed = 1;                          // for sampled styles
-  std::optional<double> dtheta;               // CDM: radians per model frame; default: step model
+  // CDM: |dtheta| in radians per model frame, in the learned direction of the phase; the velocity
+  // features scale by |dtheta| / |dtheta_step| (faster cadence, same stride). Default: the step
+  // model's dtheta at each frame's style.
+  std::optional<double> dtheta;
   double theta0 = 0;                          // CDM start phase
   std::string start_clip;                     // GPDM: start at this training clip ("" = chosen)
   bool remove_vertical_drift = true;          // see Synthesis::vertical_drift
@@ -84,6 +87,7 @@ struct Synthesis {
   std::optional<BilinearStepModel> step_model;
   std::map<std::string, std::string> nearest;  // per tied factor: nearest learned value at row 0
   std::string start_clip;            // GPDM
+  std::vector<std::string> warnings;  // e.g. a sampled style whose dtheta is far outside the learned range
   // Vertical drift: the root's height integrates the predicted vertical velocity, whose mean over
   // a gait cycle is not exactly 0 (GP regression error), so the figure would rise or sink.
   // Removed (request.remove_vertical_drift): CDM subtracts the cycle mean of the vertical velocity
@@ -91,6 +95,7 @@ struct Synthesis {
   // (eval::CyclePeriod; the whole motion when no cycle is found). The height change
   // it removed over the whole motion, in metres:
   double vertical_drift = 0;
+  bool vertical_drift_removed = false;
 };
 
 // The motion's feature rows; decoding them (mocap::DecodeFeatures) gives `frames` frames.

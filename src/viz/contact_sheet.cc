@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "eval/motion_checks.h"
 #include "mocap/kinematics.h"
 #include "viz/svg.h"
 
@@ -46,7 +47,7 @@ double Along(const View& v, const Eigen::MatrixXd& m, int t, int b) {
 
 // One figure: x0 = pixel of the figure's root, y0 = pixel of the ground, px per metre.
 void DrawFigure(Svg* svg, const mocap::Skeleton& s, const mocap::JointTrajectories& j, const View& v, int t, double x0,
-                double y0, double scale, double contact_height) {
+                double y0, double scale, double contact_height, double local_ground) {
   const double root = Along(v, j.start, t, 0);
   auto px = [&](const Eigen::MatrixXd& m, int b) { return x0 + scale * (Along(v, m, t, b) - root); };
   auto py = [&](const Eigen::MatrixXd& m, int b) { return y0 - scale * (m(t, 3 * b + 1) - v.ground); };
@@ -72,7 +73,7 @@ void DrawFigure(Svg* svg, const mocap::Skeleton& s, const mocap::JointTrajectori
     const int b = s.BoneIndex(name);
     if (b >= 0 && (low < 0 || j.end(t, 3 * b + 1) < j.end(t, 3 * low + 1))) low = b;
   }
-  if (low >= 0 && j.end(t, 3 * low + 1) - v.ground < contact_height) {
+  if (low >= 0 && j.end(t, 3 * low + 1) - local_ground < contact_height) {
     Style dot;
     dot.stroke = "#2ca02c";
     dot.fill = "#2ca02c";
@@ -88,6 +89,9 @@ std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& m
   const int frames = motion.num_frames();
   const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, motion);
   const View v = MakeView(j, frames);
+  eval::SkateOptions skate;
+  skate.contact_height = o.contact_height;
+  const Eigen::VectorXd local = eval::LocalGround(skeleton, motion, skate);
   const int n = std::min(o.figures, frames);
   std::vector<int> sampled;
   for (int i = 0; i < n; ++i) sampled.push_back(n == 1 ? 0 : static_cast<int>(std::lround(i * (frames - 1.0) / (n - 1))));
@@ -120,7 +124,7 @@ std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& m
   svg.Line(0, strip_ground, width, strip_ground, ground);
   for (int t : sampled) {
     const double x = 0.45 * cell_w + strip_scale * (Along(v, j.start, t, 0) - first - lo);
-    DrawFigure(&svg, skeleton, j, v, t, x, strip_ground, strip_scale, o.contact_height);
+    DrawFigure(&svg, skeleton, j, v, t, x, strip_ground, strip_scale, o.contact_height, local(t));
   }
   char buf[96];
   std::snprintf(buf, sizeof buf, "along the path: %.2f m travelled in %.2f s (scale %.0f px/m)", hi - lo,
@@ -136,7 +140,7 @@ std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& m
     frame.stroke = "#dddddd";
     svg.Rect(cx + 1, cy + 1, cell_w - 2, cell_h + 20, frame);
     svg.Line(cx + 6, cy + cell_h, cx + cell_w - 6, cy + cell_h, ground);
-    DrawFigure(&svg, skeleton, j, v, t, cx + 0.5 * cell_w, cy + cell_h, scale, o.contact_height);
+    DrawFigure(&svg, skeleton, j, v, t, cx + 0.5 * cell_w, cy + cell_h, scale, o.contact_height, local(t));
     std::snprintf(buf, sizeof buf, "frame %d, %.2f s", t, t * motion.frame_time);
     svg.Text(cx + 0.5 * cell_w, cy + cell_h + 15, buf, 11, "middle");
   }
@@ -170,6 +174,7 @@ std::string MotionGrid(const std::vector<GridCell>& cells, const MotionGridOptio
       const int frames = cell.motion->num_frames();
       const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(*cell.skeleton, *cell.motion);
       const View v = MakeView(j, frames);
+      const Eigen::VectorXd local = eval::LocalGround(*cell.skeleton, *cell.motion);
       const int n = std::min(o.figures, frames);
       const double first = Along(v, j.start, 0, 0), path = std::abs(Along(v, j.start, frames - 1, 0) - first);
       const double height_m = std::max(v.top - v.ground, 0.5);
@@ -180,7 +185,7 @@ std::string MotionGrid(const std::vector<GridCell>& cells, const MotionGridOptio
       svg.Line(x0 + 8, gy, x0 + o.cell_width - 8, gy, ground);
       for (int i = 0; i < n; ++i) {
         const int t = n == 1 ? 0 : static_cast<int>(std::lround(i * (frames - 1.0) / (n - 1)));
-        DrawFigure(&svg, *cell.skeleton, j, v, t, x0 + 0.22 * o.cell_height + scale * (Along(v, j.start, t, 0) - first), gy, scale, 0.05);
+        DrawFigure(&svg, *cell.skeleton, j, v, t, x0 + 0.22 * o.cell_height + scale * (Along(v, j.start, t, 0) - first), gy, scale, 0.05, local(t));
       }
     }
   }

@@ -129,5 +129,10 @@ mfgp_cli_test(synth-not-pose-model 2 "model error: the model has 4 output dimens
               ${SYNTH} generate --model ${FIX}/models/model_v1_cdm.json --subject a --gait walk --frames 10 --asf 02/02.asf -o @TMP@/out.bvh)
 mfgp_cli_test(synth-keeps-good-file 2 "no learned value" keep:out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 99 --gait walk --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-latent-bad-style 2 "model error: .*bad-style-report.json: styles.gait: needs \"first\": a list of 3 numbers" latent.svg
+              ${SYNTH} latent --model ${SYNTH_CDM} --styles ${CMAKE_CURRENT_SOURCE_DIR}/bad-style-report.json -o @TMP@/latent.svg)
+mfgp_cli_test(synth-negative-dtheta 1 "usage error: --dtheta: the step size must be positive" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --gait walk --dtheta -0.2 --frames 10 -o @TMP@/out.bvh)
+set_tests_properties(cli/synth-latent-bad-style cli/synth-negative-dtheta PROPERTIES FIXTURES_REQUIRED synth_models)
 set_tests_properties(cli/synth-unknown-subject cli/synth-bad-transition cli/synth-transition-order cli/synth-no-gait
                      cli/synth-exclusive cli/synth-keeps-good-file PROPERTIES FIXTURES_REQUIRED synth_models)

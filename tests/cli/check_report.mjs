@@ -13,7 +13,8 @@ const fail = [];
 if (r.frames !== Number(framesArg)) fail.push(`frames ${r.frames}, expected ${framesArg}`);
 if (!c.finite) fail.push('non-finite values');
 if (!(c.bone_length_error_m < 1e-9)) fail.push(`bone length error ${c.bone_length_error_m} m`);
-if (!(Math.abs(c.root_height_drift_m) < 0.03)) fail.push(`root height drift ${c.root_height_drift_m} m`);
+if (c.root_height_drift_m === null || !(Math.abs(c.root_height_drift_m) < 0.03)) fail.push(`root height drift ${c.root_height_drift_m} m`);
+if (!(r.checks.speed_m_per_s > 0)) fail.push(`speed ${r.checks.speed_m_per_s}`);
 if (freq === 'frequency') {
   const rel = Math.abs(c.frequency_hz - c.expected_frequency_hz) / c.expected_frequency_hz;
   if (!(rel < 0.02)) fail.push(`cycle ${c.frequency_hz} Hz, dtheta asks ${c.expected_frequency_hz} Hz`);

@@ -39,9 +39,15 @@ gen gpdm-35-walk 150 nofrequency -- --model "$out/gpdm.json" --subject 35 --gait
 grep -q 'real gait walk .* | real gait run ' "$out/walk-run.md" || fail "transition: reference columns of both gaits"
 grep -q 'dynamics started at the first content point of training clip 35_01' "$out/gpdm-35-walk.md" || fail "gpdm start clip"
 
-# 120 Hz: the same motion sampled 4x as often (frame time and the cycle in Hz).
+# 120 Hz: the same motion sampled 4x as often: frame time, and the same cycle and speed.
 grep -q 'Frame Time: 0.008333' "$out/02-walk-120hz.bvh" || fail "120 Hz frame time"
 grep -q 'Frame Time: 0.033333' "$out/02-walk.bvh" || fail "30 Hz frame time"
+ratio() {  # a.json b.json key -> a/b
+  node -e "const a=require(process.argv[1]).checks, b=require(process.argv[2]).checks; console.log(a[process.argv[3]]/b[process.argv[3]])" "$1" "$2" "$3"
+}
+within() { node -e "process.exit(Math.abs(Number(process.argv[1]) - Number(process.argv[2])) <= Number(process.argv[3]) ? 0 : 1)" "$@"; }
+within "$(ratio "$out/02-walk-120hz.json" "$out/02-walk.json" speed_m_per_s)" 1 0.02 || fail "120 Hz changes the speed"
+within "$(ratio "$out/02-walk-120hz.json" "$out/02-walk.json" frequency_hz)" 1 0.01 || fail "120 Hz changes the cycle"
 # Options change the output: the seed, the skeleton, the speed.
 ! cmp -s "$out/sampled-1.bvh" "$out/sampled-2.bvh" || fail "--seed does not change the motion"
 "$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --asf 35/35.asf -o "$out/02-on-35.bvh" --log-level warn >/dev/null
@@ -50,6 +56,14 @@ grep -q 'Frame Time: 0.033333' "$out/02-walk.bvh" || fail "30 Hz frame time"
   --report "$out/fast.json" --log-level warn >/dev/null
 node -e "const r=require('$out/fast.json'); const f=r.checks.expected_frequency_hz; if (Math.abs(f-0.3/(2*Math.PI)*30)>1e-9) process.exit(1)" \
   || fail "--dtheta not used"
+# --dtheta sets the cadence, and at the same stride the speed: both scale with |dtheta|.
+step=$(node -e "console.log(Math.abs(require('$out/02-stride.json').dtheta_first))")
+within "$(ratio "$out/fast.json" "$out/02-stride.json" speed_m_per_s)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the speed"
+within "$(ratio "$out/fast.json" "$out/02-stride.json" frequency_hz)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the cycle"
+# --dtheta sets the cadence, and at the same stride the speed: both scale with |dtheta|.
+step=$(node -e "console.log(Math.abs(require('$out/02-stride.json').dtheta_first))")
+within "$(ratio "$out/fast.json" "$out/02-stride.json" speed_m_per_s)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the speed"
+within "$(ratio "$out/fast.json" "$out/02-stride.json" frequency_hz)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the cycle"
 "$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 -o "$out/02-stride.amc" --log-level warn >/dev/null
 grep -q ':DEGREES' "$out/02-stride.amc" || fail "AMC output"
 # The latent-space picture, with the sampled styles drawn in.

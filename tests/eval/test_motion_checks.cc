@@ -6,6 +6,7 @@
 #include "eval/motion_checks.h"
 #include "mocap/amc.h"
 #include "mocap/kinematics.h"
+#include "mocap/motion.h"
 #include "support/test_paths.h"
 
 using namespace mfgp;
@@ -69,22 +70,38 @@ TEST_CASE("foot skate: a planted pose has none, a sliding one skates at its spee
   CHECK(slide.contact_frames == 39);
   CHECK(std::abs(slide.mean_speed - 0.7) < 1e-9);
   CHECK(std::abs(slide.median_speed - 0.7) < 1e-9);
-  // Lifted above the contact height on every other frame: those frames do not count.
-  const SkateReport hop = FootSkate(s, Sliding(s, 40, 0.7, [](int t) { return t % 2 ? 0.2 : 0.0; }));
-  CHECK(hop.contact_frames == 20);
+  // Lifted above the contact height on frames 10..19: pairs touching them do not count.
+  const SkateReport hop = FootSkate(s, Sliding(s, 40, 0.7, [](int t) { return t >= 10 && t < 20 ? 0.2 : 0.0; }));
+  CHECK(hop.contact_frames == 9 + 19);
+  CHECK(std::abs(hop.mean_speed - 0.7) < 1e-9);
+  // The speed is measured over 1/30 s whatever the frame rate.
+  mocap::Motion fast = Sliding(s, 160, 0.7, [](int) { return 0.0; });
+  fast.frame_time = 1.0 / 120;
+  fast.values.col(Channel(s, "root", mocap::Dof::kTx)) /= 4;
+  const SkateReport at120 = FootSkate(s, fast);
+  CHECK(at120.contact_frames == 160 - 4);
+  CHECK(std::abs(at120.mean_speed - 0.7) < 1e-9);
   CHECK(std::abs(hop.ground - FootSkate(s, Sliding(s, 40, 0.0, [](int) { return 0.0; })).ground) < 1e-12);
   const SkateReport pooled = PoolSkate({still, slide});
   CHECK(pooled.contact_frames == 78);
   CHECK(std::abs(pooled.mean_speed - 0.35) < 1e-9);
 }
 
-TEST_CASE("PlaceOnGround puts the lowest foot point at the given height", "[checks]") {
+TEST_CASE("PlaceOnGround puts the local ground at the given height", "[checks]") {
   const mocap::Skeleton s = Cmu02();
-  mocap::Motion m = Sliding(s, 10, 0.5, [](int t) { return 0.3 + 0.01 * t; });
+  mocap::Motion m = Sliding(s, 10, 0.5, [](int) { return 0.3; });
   PlaceOnGround(s, 0.0, &m);
   CHECK(std::abs(FootSkate(s, m).ground) < 1e-12);
   PlaceOnGround(s, 0.25, &m);
   CHECK(std::abs(FootSkate(s, m).ground - 0.25) < 1e-12);
+  // A motion that rises 10 cm after 1 s (as a transition to a gait with longer legs): placed
+  // frame by frame, both ends are on the floor; one global shift would leave the end floating.
+  mocap::Motion step = Sliding(s, 150, 0.5, [](int t) { return t < 30 ? 0.3 : 0.4; });
+  PlaceOnGround(s, 0.0, &step);
+  const Eigen::VectorXd ground = LocalGround(s, step);
+  CHECK(std::abs(ground(0)) < 1e-12);
+  CHECK(std::abs(ground(149)) < 1e-12);
+  CHECK(ground.cwiseAbs().maxCoeff() < 0.1);
 }
 
 TEST_CASE("checks of a real walk: constant bones, low skate, a cycle near 1 Hz", "[checks]") {

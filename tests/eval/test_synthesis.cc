@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -7,6 +8,7 @@
 
 #include "core/error.h"
 #include "eval/conditional.h"
+#include "eval/motion_checks.h"
 #include "eval/synthesis.h"
 #include "model/predict.h"
 #include "model/train.h"
@@ -112,19 +114,28 @@ TEST_CASE("CDM synthesis: learned styles, bilinear dtheta, phase steps at the ou
   // The training clip of (a, run) has its own learned dtheta; the bilinear fit reproduces it
   // (4 clips, 9 unknowns: exact).
   CHECK(std::abs(s.dtheta(0) - m.phases[1].dtheta) < 1e-10);
-  for (int j = 0; j < 39; ++j) {
-    CHECK(std::abs(AngleDifference(Angle(s.content, j), (j + 1) * s.dtheta(0))) < 1e-12);
+  for (int j = 0; j < 39; ++j) {  // row 0 at theta0, as in a training clip
+    CHECK(std::abs(AngleDifference(Angle(s.content, j), j * s.dtheta(0))) < 1e-12);
   }
   CHECK(s.nearest.at("subject") == "a");
   CHECK(s.nearest.at("gait") == "run");
 
+  // --dtheta is a magnitude in the learned direction; twice the step doubles the cadence, and at
+  // the same stride the velocities: row 0 (same phase) has the same pose, twice the velocity.
+  SynthesisRequest quick = Learned("a", "run", 40);
+  quick.dtheta = 2 * std::abs(s.dtheta(0));
+  const Synthesis q = Synthesise(m, quick);
+  CHECK(std::abs(q.dtheta(0) - 2 * s.dtheta(0)) < 1e-14);
+  CHECK((q.features.row(0).head(mocap::kNumAngleFeatures) - s.features.row(0).head(mocap::kNumAngleFeatures)).norm() < 1e-12);
+  CHECK((q.features.row(0).tail(46).head(44) - 2 * s.features.row(0).tail(46).head(44)).norm() < 1e-9);
+
   // At 4x the model's rate the phase steps by dtheta / 4 and the velocities are per output
-  // frame: output frame 4 (k + 1) is model frame k + 1.
+  // frame: output row 4 k is model row k.
   SynthesisRequest fast = Learned("a", "run", 4 * 39 + 1);
   fast.frame_time = s.model_frame_time / 4;
   const Synthesis f = Synthesise(m, fast);
   for (int k = 0; k < 39; k += 5) {
-    const int row = 4 * (k + 1) - 1;
+    const int row = 4 * k;
     CHECK(std::abs(AngleDifference(Angle(f.content, row), Angle(s.content, k))) < 1e-10);
     CHECK((f.features.row(row).head(mocap::kNumAngleFeatures) - s.features.row(k).head(mocap::kNumAngleFeatures)).norm() < 1e-9);
     CHECK((4 * f.features.row(row).tail(46) - s.features.row(k).tail(46)).norm() < 1e-9);
@@ -149,6 +160,43 @@ TEST_CASE("CDM synthesis: the removed vertical drift leaves no net rise over who
   CHECK(model::PredictAt(m, inputs, false).variance.size() == 0);
   // Everything but the vertical velocity is untouched.
   CHECK((kept.features.leftCols(kVy) - removed.features.leftCols(kVy)).norm() == 0.0);
+}
+
+TEST_CASE("drift removal: per row the cycle mean at that row's style (CDM), a moving average (GPDM)", "[synthesis]") {
+  constexpr int kVy = 2 * mocap::kNumAngleFeatures + 1;
+  const model::Model m = Trained("cdm-style");
+  SynthesisRequest r = Learned("a", "walk", 41);
+  r.styles["gait"] = {StyleChoice::Kind::kTransition, "walk", "run", 10, 30};
+  r.frame_time = model::ModelFrameTime(m) / 2;  // velocities per output frame: half
+  SynthesisRequest k = r;
+  k.remove_vertical_drift = false;
+  const Synthesis removed = Synthesise(m, r), kept = Synthesise(m, k);
+  const VectorXd correction = kept.features.col(kVy) - removed.features.col(kVy);
+  for (int j : {0, 15, 20, 39}) {
+    std::vector<MatrixXd> cycle(3);
+    cycle[2].resize(64, 2);
+    for (int p = 0; p < 64; ++p) cycle[2].row(p) << std::cos(2 * kPi * p / 64), std::sin(2 * kPi * p / 64);
+    cycle[0] = kept.style[0].row(j).replicate(64, 1);
+    cycle[1] = kept.style[1].row(j).replicate(64, 1);
+    const double mean_vy = m.data.normalisation.Undo(model::PredictAt(m, cycle).mean).col(kVy).mean();
+    INFO("row " << j);
+    CHECK(std::abs(correction(j) - 0.5 * mean_vy) < 1e-12);
+  }
+  CHECK(std::abs(correction(0) - correction(39)) > 1e-9);  // walk and run differ
+
+  const model::Model g = Trained("gpdm-style");
+  SynthesisRequest gr = Learned("b", "walk", 60);
+  SynthesisRequest gk = gr;
+  gk.remove_vertical_drift = false;
+  const Synthesis gremoved = Synthesise(g, gr), gkept = Synthesise(g, gk);
+  const VectorXd gcorr = gkept.features.col(kVy) - gremoved.features.col(kVy);
+  const double period = CyclePeriod(gkept.content);
+  const int w = std::isfinite(period) ? static_cast<int>(std::lround(period)) : 59;
+  INFO("period " << period);
+  for (int j : {0, 30, 58}) {
+    const int begin = std::clamp(j - w / 2, 0, 59 - w);
+    CHECK(std::abs(gcorr(j) - gkept.features.col(kVy).segment(begin, w).mean()) < 1e-12);
+  }
 }
 
 TEST_CASE("transitions interpolate the gait linearly over the frame span", "[synthesis]") {
@@ -190,19 +238,18 @@ TEST_CASE("GPDM synthesis runs the mean dynamics from a training clip's first po
   const GpdmConditional dynamics(m);
   const MatrixXd& latent = m.factors[2].latent;
   Eigen::RowVectorXd x = latent.row(m.data.clips[2].start);
-  for (int j = 0; j < 7; ++j) {
-    x = dynamics.MeanStep(x);
+  for (int j = 0; j < 7; ++j) {  // row 0: the start point, as in its clip
     CHECK((s.content.row(j) - x).norm() < 1e-12);
+    x = dynamics.MeanStep(x);
   }
-  // At twice the model's rate: frame 2(k+1) is model frame k+1, frame 2k+1 halfway between.
+  // At twice the model's rate: row 2k is model row k, row 2k+1 halfway to row k+1.
   SynthesisRequest fast = r;
-  fast.frames = 15;
+  fast.frames = 13;
   fast.frame_time = s.model_frame_time / 2;
   const Synthesis f = Synthesise(m, fast);
-  for (int k = 0; k < 7; ++k) {
-    CHECK((f.content.row(2 * k + 1) - s.content.row(k)).norm() < 1e-12);
-    const Eigen::RowVectorXd before = k == 0 ? Eigen::RowVectorXd(latent.row(m.data.clips[2].start)) : Eigen::RowVectorXd(s.content.row(k - 1));
-    CHECK((f.content.row(2 * k) - 0.5 * (before + s.content.row(k))).norm() < 1e-12);
+  for (int k = 0; k < 6; ++k) {
+    CHECK((f.content.row(2 * k) - s.content.row(k)).norm() < 1e-12);
+    CHECK((f.content.row(2 * k + 1) - 0.5 * (s.content.row(k) + s.content.row(k + 1))).norm() < 1e-12);
   }
   r.start_clip = "clip0";
   CHECK(Synthesise(m, r).start_clip == "clip0");
@@ -230,4 +277,9 @@ TEST_CASE("synthesis requests are checked", "[synthesis]") {
   r = Learned("a", "walk", 10);
   r.dtheta = 0.1;
   CHECK_THROWS_WITH(Synthesise(gpdm, r), Catch::Contains("only for CDM"));
+  r.dtheta = -0.1;
+  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("must be positive"));
+  r = Learned("a", "walk", 10);
+  r.styles["gait"] = {StyleChoice::Kind::kTransition, "walk", "run", 9, 20};
+  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("START 9 is not before the last frame 9"));
 }
