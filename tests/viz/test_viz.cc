@@ -1,4 +1,3 @@
-#include <regex>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -15,6 +14,9 @@
 using namespace mfgp;
 
 namespace {
+
+// (No std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized in the sanitizer build.)
+constexpr const char* kHead = "stroke=\"#333333\" stroke-width=\"1.50\" fill=\"none\"/>";
 
 int Count(const std::string& text, const std::string& what) {
   int n = 0;
@@ -44,10 +46,8 @@ TEST_CASE("contact sheet of a real clip: one figure per sample in the strip and 
   o.title = "02_01 <walk>";
   const std::string svg = viz::ContactSheet(s, m, o);
   CHECK(svg.find("02_01 &lt;walk&gt;") != std::string::npos);
-  // Heads are circles of radius 0.09 m; each sampled frame is drawn twice (strip and cell).
-  const std::regex head("<circle [^>]*stroke=\"#333333\"");
-  const auto heads = std::distance(std::sregex_iterator(svg.begin(), svg.end(), head), std::sregex_iterator());
-  CHECK(heads == 20);
+  // Heads are the circles drawn in #333333; each sampled frame is drawn twice (strip and cell).
+  CHECK(Count(svg, kHead) == 20);
   CHECK(Count(svg, "frame 0, 0.00 s") == 1);
   CHECK(Count(svg, "<rect") == 1 + 10);  // background + cells
   CHECK(viz::ContactSheet(s, m, o) == svg);  // deterministic
@@ -84,8 +84,7 @@ TEST_CASE("motion grid: one cell per pair, highlighted cells framed, sizes check
   std::vector<viz::GridCell> cells = {{&s, &m, "a", false}, {&s, &m, "b", true}, {nullptr, nullptr, "empty", false}, {&s, &m, "d", false}};
   const std::string svg = viz::MotionGrid(cells, o);
   CHECK(Count(svg, "stroke=\"#ff7f0e\"") == 1);
-  const std::regex head("<circle [^>]*stroke=\"#333333\"");
-  CHECK(std::distance(std::sregex_iterator(svg.begin(), svg.end(), head), std::sregex_iterator()) == 3 * 4);
+  CHECK(Count(svg, kHead) == 3 * 4);
   CHECK(svg.find(">empty<") != std::string::npos);
   cells.pop_back();
   CHECK_THROWS_AS(viz::MotionGrid(cells, o), Error);
