@@ -4,7 +4,7 @@
 // back where it started after whole cycles (|drift| < 0.03 m). `frequency`: the cycle frequency
 // measured from the output within 2% of dtheta / (2 pi model frame time). `skate`: the mean foot
 // skate at most three times that of the real training clips of the gait (the fitted model, and so
-// the figure, varies with the build: 2.2x for 08 run in the sanitizer build, 1.0x in Release).
+// the figure, varies with the build: 2.2x for 08 run in the sanitizer build, 0.5-1.5x in Release).
 import { readFileSync } from 'node:fs';
 
 const [file, framesArg, freq, skate] = process.argv.slice(2);
