@@ -266,7 +266,7 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
   // Poses: the posterior mean at (style_j, x_j) [WFH07 eq. 6], in chunks of rows.
   const model::Predictor predictor(model);
   out.features.resize(rows, model.data.num_dims());
-  constexpr int kPoseChunk = 4096;
+  constexpr int kPoseChunk = 256;
   for (int begin = 0; begin < rows; begin += kPoseChunk) {
     const int n = std::min(kPoseChunk, rows - begin);
     std::vector<MatrixXd> inputs(c.factors.size());
@@ -283,7 +283,7 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
   if (c.dynamics.type == DynamicsType::kCdm) {
     // Rows whose style differs from the previous row's get the cycle mean at their style: 64
     // phases each, evaluated in chunks of rows (one factorisation per chunk).
-    constexpr int kPhases = 64, kChunk = 64;
+    constexpr int kPhases = 64, kChunk = 4;  // small chunks: their matrices stay in the cache (and off mmap)
     MatrixXd circle(kPhases, 2);
     for (int k = 0; k < kPhases; ++k) circle.row(k) << std::cos(2 * kPi * k / kPhases), std::sin(2 * kPi * k / kPhases);
     std::vector<int> fresh;
