@@ -162,7 +162,6 @@ std::vector<eval::ReferenceFigures> References(const model::Model& model, const 
 int Generate(const GenerateOptions& o) {
   const model::Model model = io::LoadModel(o.model);
   const eval::SynthesisRequest request = MakeRequest(o);
-  request.Validate(model);
   // The skeleton: --asf, else the ASF of the (nearest) subject's first training clip.
   const bool asf_as_given = !o.asf.empty() && std::filesystem::exists(o.asf);
   std::optional<std::string> root;
@@ -240,6 +239,8 @@ int Grid(const GridOptions& o) {
   std::vector<mocap::Motion> motions;
   std::vector<viz::GridCell> cells;
   motions.reserve(subjects.size() * gaits.size());
+  const bool cdm = model.config.dynamics.type == model::DynamicsType::kCdm;
+  const std::optional<eval::BilinearStepModel> step = cdm ? std::optional(eval::FitStepModel(model)) : std::nullopt;
   for (const std::string& s : subjects) {
     skeletons.emplace(s, mocap::LoadSkeleton(io::ResolveInputPath(eval::DefaultSkeletonAsf(model, s), root)));
     for (const std::string& g : gaits) {
@@ -247,9 +248,9 @@ int Grid(const GridOptions& o) {
       r.styles["subject"] = {eval::StyleChoice::Kind::kLearned, s, "", 0, 0};
       r.styles["gait"] = {eval::StyleChoice::Kind::kLearned, g, "", 0, 0};
       r.frames = o.frames > 0 ? o.frames : 36;
-      if (o.frames == 0 && model.config.dynamics.type == model::DynamicsType::kCdm) {
-        const double dtheta = eval::FitStepModel(model).Predict(model::LearnedValue(model, sf, s), model::LearnedValue(model, gf, g));
-        r.frames = std::clamp(static_cast<int>(std::lround(2 * 3.14159265358979323846 / std::abs(dtheta))) + 1, 2, 400);
+      if (o.frames == 0 && step) {  // one cycle: 2 pi / |dtheta| frames
+        const double dtheta = step->Predict(model::LearnedValue(model, sf, s), model::LearnedValue(model, gf, g));
+        r.frames = std::clamp(static_cast<int>(std::lround(2 * M_PI / std::abs(dtheta))) + 1, 2, 400);
       }
       motions.push_back(eval::GenerateMotion(model, skeletons.at(s), eval::Synthesise(model, r)).motion);
       bool trained = false;

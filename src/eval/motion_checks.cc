@@ -69,6 +69,35 @@ Eigen::VectorXd LocalGroundOf(const Eigen::VectorXd& lowest, int w) {
   return ground;
 }
 
+// Mean and median of the contact speeds.
+void Summarise(SkateReport* r) {
+  r->contact_frames = static_cast<int>(r->speeds.size());
+  double sum = 0;
+  for (double v : r->speeds) sum += v;
+  r->mean_speed = r->speeds.empty() ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(r->speeds.size());
+  r->median_speed = Median(r->speeds);
+}
+
+SkateReport FootSkateOf(const mocap::JointTrajectories& j, const std::vector<int>& feet, double frame_time, const SkateOptions& options) {
+  const Lowest low = LowestFoot(j, feet);
+  const Eigen::VectorXd ground = LocalGroundOf(low.height, Frames(options.ground_window, frame_time));
+  SkateReport r;
+  r.ground = low.height.minCoeff();
+  const int k = Frames(options.interval, frame_time);
+  const int pairs = static_cast<int>(j.end.rows()) - k;
+  for (int t = 0; t < pairs; ++t) {
+    const int b = low.bone[static_cast<std::size_t>(t)];
+    if (j.end(t, 3 * b + 1) - ground(t) >= options.contact_height) continue;
+    if (j.end(t + k, 3 * b + 1) - ground(t + k) >= options.contact_height) continue;
+    const double dx = j.end(t + k, 3 * b) - j.end(t, 3 * b);
+    const double dz = j.end(t + k, 3 * b + 2) - j.end(t, 3 * b + 2);
+    r.speeds.push_back(std::hypot(dx, dz) / (k * frame_time));
+  }
+  Summarise(&r);
+  r.contact_fraction = pairs > 0 ? static_cast<double>(r.contact_frames) / pairs : 0.0;
+  return r;
+}
+
 }  // namespace
 
 Eigen::VectorXd LocalGround(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
@@ -77,29 +106,7 @@ Eigen::VectorXd LocalGround(const mocap::Skeleton& skeleton, const mocap::Motion
 }
 
 SkateReport FootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
-  const std::vector<int> feet = FootBones(skeleton, options);
-  const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, motion);
-  const Lowest low = LowestFoot(j, feet);
-  const Eigen::VectorXd ground = LocalGroundOf(low.height, Frames(options.ground_window, motion.frame_time));
-  SkateReport r;
-  r.ground = low.height.minCoeff();
-  const int k = Frames(options.interval, motion.frame_time);
-  const int pairs = motion.num_frames() - k;
-  for (int t = 0; t < pairs; ++t) {
-    const int b = low.bone[static_cast<std::size_t>(t)];
-    if (j.end(t, 3 * b + 1) - ground(t) >= options.contact_height) continue;
-    if (j.end(t + k, 3 * b + 1) - ground(t + k) >= options.contact_height) continue;
-    const double dx = j.end(t + k, 3 * b) - j.end(t, 3 * b);
-    const double dz = j.end(t + k, 3 * b + 2) - j.end(t, 3 * b + 2);
-    r.speeds.push_back(std::hypot(dx, dz) / (k * motion.frame_time));
-  }
-  r.contact_frames = static_cast<int>(r.speeds.size());
-  r.contact_fraction = pairs > 0 ? static_cast<double>(r.contact_frames) / pairs : 0.0;
-  double sum = 0;
-  for (double s : r.speeds) sum += s;
-  r.mean_speed = r.speeds.empty() ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(r.speeds.size());
-  r.median_speed = Median(r.speeds);
-  return r;
+  return FootSkateOf(mocap::ComputeJointTrajectories(skeleton, motion), FootBones(skeleton, options), motion.frame_time, options);
 }
 
 SkateReport PoolSkate(const std::vector<SkateReport>& reports) {
@@ -109,12 +116,8 @@ SkateReport PoolSkate(const std::vector<SkateReport>& reports) {
     pooled.speeds.insert(pooled.speeds.end(), r.speeds.begin(), r.speeds.end());
     fraction += r.contact_fraction;
   }
-  pooled.contact_frames = static_cast<int>(pooled.speeds.size());
+  Summarise(&pooled);
   pooled.contact_fraction = reports.empty() ? 0.0 : fraction / static_cast<double>(reports.size());
-  double sum = 0;
-  for (double s : pooled.speeds) sum += s;
-  pooled.mean_speed = pooled.speeds.empty() ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(pooled.speeds.size());
-  pooled.median_speed = Median(pooled.speeds);
   return pooled;
 }
 
@@ -159,7 +162,7 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
       report.bone_length_error = std::max(report.bone_length_error, std::abs(d - length));
     }
   }
-  report.skate = FootSkate(skeleton, motion, options);
+  report.skate = FootSkateOf(j, FootBones(skeleton, options), motion.frame_time, options);
   const Eigen::MatrixXd features = mocap::EncodeFeatures(skeleton, motion).features;
   report.period_frames = CyclePeriod(features.middleCols(21, mocap::kNumAngleFeatures - 21));
   report.frequency_hz = 1.0 / (report.period_frames * motion.frame_time);

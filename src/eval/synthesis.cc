@@ -279,7 +279,7 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
   out.features.rightCols(mocap::kNumFeatures - mocap::kNumAngleFeatures).array().colwise() *= velocity_scale.array();
 
   constexpr int kRootVy = 2 * mocap::kNumAngleFeatures + 1;  // vertical root velocity (features.h)
-  VectorXd drift = VectorXd::Constant(rows, out.features.col(kRootVy).mean());
+  VectorXd drift(rows);  // per row, set below for both dynamics types (Validate refuses "none")
   if (c.dynamics.type == DynamicsType::kCdm) {
     // Rows whose style differs from the previous row's get the cycle mean at their style: 64
     // phases each, evaluated in chunks of rows (one factorisation per chunk).

@@ -69,7 +69,7 @@ void DrawFigure(Svg* svg, const mocap::Skeleton& s, const mocap::JointTrajectori
     svg->Circle(px(j.end, head), py(j.end, head), 0.09 * scale, style);
   }
   int low = -1;
-  for (const char* name : {"lfoot", "ltoes", "rfoot", "rtoes"}) {
+  for (const std::string& name : eval::SkateOptions{}.feet) {
     const int b = s.BoneIndex(name);
     if (b >= 0 && (low < 0 || j.end(t, 3 * b + 1) < j.end(t, 3 * low + 1))) low = b;
   }

@@ -21,12 +21,10 @@ using mfgp::testing::SyntheticData;
 
 namespace {
 
-const char* const kVariants[] = {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"};
+using mfgp::testing::kPaperVariants;
 
 Model Trained(const std::string& variant, int frames = 10, int iterations = 40) {
-  TrainOptions options;
-  options.max_iterations = iterations;
-  return Train(PaperVariant(variant), SyntheticData(frames, 4), std::vector<std::string>(4, "f"), options, {}).model;
+  return mfgp::testing::TrainedVariant(variant, frames, 4, iterations);
 }
 
 // A state away from the starts: perturbed.
@@ -42,7 +40,7 @@ InferredClip Perturbed(const InferenceObjective& o, unsigned seed) {
 
 TEST_CASE("inference objective = augmented training objective minus the training part", "[inference]") {
   const MatrixXd y_new = SyntheticData(12, 4, 9).y.middleRows(24, 6);  // 6 frames of another draw
-  for (const char* variant : kVariants) {
+  for (const char* variant : kPaperVariants) {
     const Model m = Trained(variant);
     const InferenceObjective o(m, y_new, {});
     const InferredClip s = Perturbed(o, 3);
@@ -106,7 +104,7 @@ TEST_CASE("inference objective = augmented training objective minus the training
 
 TEST_CASE("inference gradient matches central differences (all variants, fixed and free style)", "[grad][inference]") {
   const MatrixXd y_new = SyntheticData(12, 4, 9).y.middleRows(24, 6);
-  for (const char* variant : kVariants) {
+  for (const char* variant : kPaperVariants) {
     const Model m = Trained(variant);
     for (bool fix : {false, true}) {
       InferenceOptions options;

@@ -26,11 +26,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Synthetic clips with 89 outputs (so the velocity columns exist) and a short fit.
 model::Model Trained(const std::string& variant, int dims = mocap::kNumFeatures) {
-  model::TrainOptions options;
-  options.max_iterations = 30;
-  return model::Train(PaperVariant(variant), SyntheticData(12, dims), std::vector<std::string>(static_cast<std::size_t>(dims), "f"),
-                      options, {})
-      .model;
+  return mfgp::testing::TrainedVariant(variant, 12, dims, 30);
 }
 
 SynthesisRequest Learned(const std::string& subject, const std::string& gait, int frames) {

@@ -9,15 +9,13 @@ using mfgp::testing::CheckGradient;
 using mfgp::testing::PaperVariant;
 using mfgp::testing::SyntheticData;
 
-namespace {
-const char* const kVariants[] = {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"};
-}
+using mfgp::testing::kPaperVariants;
 
 TEST_CASE("whole objective: analytic gradient matches central differences for all five variants",
           "[grad][objective]") {
   const TrainingData data = SyntheticData(8, 4);
   const std::vector<std::string> names(4, "f");
-  for (const char* variant : kVariants) {
+  for (const char* variant : kPaperVariants) {
     ModelConfig config = PaperVariant(variant);
     config.init.noise = 0.3;  // random points away from the symmetric start
     for (unsigned seed = 1; seed <= 3; ++seed) {

@@ -7,6 +7,7 @@
 
 #include "model/config.h"
 #include "model/data.h"
+#include "model/train.h"
 
 namespace mfgp::testing {
 
@@ -58,6 +59,18 @@ inline model::ModelConfig PaperVariant(const std::string& name) {
     c.dynamics.learn_alpha = true;
   }
   return c;
+}
+
+// The five variants' names, in the order of the paper's Table 1.
+inline constexpr const char* kPaperVariants[] = {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"};
+
+// A paper variant briefly trained on SyntheticData(frames, dims).
+inline model::Model TrainedVariant(const std::string& name, int frames, int dims, int iterations) {
+  model::TrainOptions options;
+  options.max_iterations = iterations;
+  return model::Train(PaperVariant(name), SyntheticData(frames, dims), std::vector<std::string>(static_cast<std::size_t>(dims), "f"),
+                      options, {})
+      .model;
 }
 
 }  // namespace mfgp::testing

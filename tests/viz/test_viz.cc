@@ -4,7 +4,6 @@
 
 #include "core/error.h"
 #include "mocap/amc.h"
-#include "model/train.h"
 #include "support/synthetic.h"
 #include "support/test_paths.h"
 #include "viz/contact_sheet.h"
@@ -56,12 +55,8 @@ TEST_CASE("contact sheet of a real clip: one figure per sample in the strip and 
 }
 
 TEST_CASE("latent plot names every clip and every learned style value", "[viz]") {
-  model::TrainOptions options;
-  options.max_iterations = 10;
   for (const char* variant : {"cdm-style", "gpdm-style"}) {
-    const model::Model m = model::Train(testing::PaperVariant(variant), testing::SyntheticData(10, 4),
-                                        std::vector<std::string>(4, "f"), options, {})
-                               .model;
+    const model::Model m = testing::TrainedVariant(variant, 10, 4, 10);
     viz::LatentPlotOptions o;
     o.extra["gait"].emplace_back("sampled-1", Eigen::VectorXd::Ones(3));
     const std::string svg = viz::LatentPlot(m, o);
