@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "eval/experiment.h"
 #include "eval/extrapolate.h"
+#include "eval/synthesis.h"
 #include "io/clip_list.h"
 #include "io/csv.h"
 #include "io/data_root.h"
@@ -38,21 +39,24 @@ struct Common {
   std::string data;
   std::vector<std::string> fix;
   int max_iterations = 300, starts = 0;
-  bool optimise_dynamics = false;
+  std::string condition = "given";
+  std::string future = "dynamics";
 };
 
-eval::InferenceOptions Inference(const Common& c) {
-  eval::InferenceOptions o;
-  o.fixed = ParseFixed(c.fix);
-  o.max_iterations = c.max_iterations;
-  o.starts = c.starts;
-  o.optimise_dynamics = c.optimise_dynamics;
+eval::PredictionOptions Prediction(const Common& c) {
+  eval::PredictionOptions o;
+  o.inference.fixed = ParseFixed(c.fix);
+  o.inference.max_iterations = c.max_iterations;
+  o.inference.starts = c.starts;
+  o.extrapolation.max_iterations = c.max_iterations;
+  eval::ParseConditioning(c.condition, &o.extrapolation.condition);  // values checked by CLI11
+  eval::ParseFutureContent(c.future, &o.extrapolation.future);
   return o;
 }
 
 int Table(const std::vector<std::string>& model_paths, const std::string& clips_path, eval::TableOptions options,
-          const Common& common, const std::string& out_dir) {
-  options.inference = Inference(common);
+          const Common& common, const std::string& out_dir, bool calibration) {
+  options.prediction = Prediction(common);
   std::vector<model::Model> models;
   for (const std::string& p : model_paths) models.push_back(io::LoadModel(p));
   const io::ClipList list = io::LoadClipList(clips_path);
@@ -74,7 +78,7 @@ int Table(const std::vector<std::string>& model_paths, const std::string& clips_
     clips.push_back(std::move(t));
   }
   const eval::Table table = eval::RunTable(models, clips, options, [](const std::string& line) { spdlog::info("{}", line); });
-  std::cout << eval::FormatMarkdown(table);
+  std::cout << eval::FormatMarkdown(table, calibration);
   std::filesystem::create_directories(out_dir);
   WriteFileAtomically(out_dir + "/table.csv", eval::FormatCsv(table));
   WriteFileAtomically(out_dir + "/table.json", eval::TableToJson(table).dump(1) + "\n");
@@ -91,15 +95,15 @@ int Clip(const std::string& model_path, const std::string& asf, const std::strin
   const int ds = downsample > 0 ? downsample : m.provenance.downsample;
   const mocap::Motion motion = mocap::Downsample(mocap::LoadMotion(io::ResolveInputPath(amc, root), skeleton), ds);
   const Eigen::MatrixXd y = m.data.normalisation.Apply(mocap::EncodeFeatures(skeleton, motion).features);
-  const eval::CaseResult r = eval::RunCase(m, y, {start, given, predict}, eval::Method::kModel, Inference(common));
+  const eval::CaseResult r = eval::RunCase(m, y, {start, given, predict}, eval::Method::kModel, Prediction(common));
   io::FeatureBlock block;
   block.clip = std::filesystem::path(amc).stem().string();
-  std::vector<std::string> names;
+  std::vector<std::string> names = {"rms", "latent_distance"};
   for (const char* kind : {"pred.", "true.", "var."}) {
     for (const std::string& n : m.feature_names) names.push_back(kind + n);
   }
-  block.values.resize(predict, 3 * m.data.num_dims());
-  block.values << m.data.normalisation.Undo(r.predicted), m.data.normalisation.Undo(r.truth),
+  block.values.resize(predict, 2 + 3 * m.data.num_dims());
+  block.values << r.frame_rms, r.latent_distance, m.data.normalisation.Undo(r.predicted), m.data.normalisation.Undo(r.truth),
       (r.variance.array().rowwise() * m.data.normalisation.std.transpose().array().square()).matrix();
   for (int t = 0; t < predict; ++t) {
     block.frames.push_back(start + given + t + 1);
@@ -107,10 +111,30 @@ int Clip(const std::string& model_path, const std::string& asf, const std::strin
   }
   WriteFileAtomically(output, io::FormatFeatureCsv(names, block.values.rows() ? std::vector<io::FeatureBlock>{block}
                                                                                : std::vector<io::FeatureBlock>{}));
-  std::printf("| model | clip | given | predicted | RMS (normalised) | RMS (degrees) |\n| --- | --- | ---: | ---: | ---: | ---: |\n"
-              "| %s | %s | %d | %d | %.3f | %.2f |\n",
-              m.config.name.c_str(), block.clip.c_str(), given, predict, r.rms, r.rms_deg);
-  spdlog::info("wrote {} (predicted, true and variance of every feature, raw units)", output);
+  std::printf("| model | clip | given | predicted | RMS (normalised) | RMS (degrees) | within 2 sd | NLPD |\n"
+              "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n"
+              "| %s | %s | %d | %d | %.3f | %.2f | %.3f | %.3f |\n",
+              m.config.name.c_str(), block.clip.c_str(), given, predict, r.rms, r.rms_deg, r.calibration.coverage2,
+              r.calibration.nlpd);
+  const eval::InferenceSummary& is = r.inferred.summary;
+  spdlog::debug("inference: {} starts (best {}), {} iterations, {} evaluations, objective {:.6g}, {}; jitter {} times (max {:.1e})",
+                is.starts, is.best_start + 1, is.iterations, is.evaluations, is.objective, is.termination, is.jitter.events,
+                is.jitter.max_relative_jitter);
+  for (std::size_t f = 0; f < m.config.factors.size(); ++f) {
+    const Eigen::VectorXd& v = r.inferred.factor_vectors[f];
+    if (v.size() == 0) continue;
+    std::string text;
+    for (Eigen::Index k = 0; k < v.size(); ++k) text += (k ? ", " : "") + std::to_string(v[k]);
+    spdlog::debug("inferred {}: [{}] (norm {:.3f}; nearest learned value {})", m.config.factors[f].name, text, v.norm(),
+                  eval::NearestValue(m, static_cast<int>(f), v));
+  }
+  if (m.config.dynamics.type == model::DynamicsType::kCdm) {
+    spdlog::debug("inferred phase: theta0 {:.4f}, dtheta {:.4f}", r.inferred.theta0, r.inferred.dtheta);
+  }
+  const eval::ExtrapolationSummary& es = r.extrapolation;
+  spdlog::debug("extrapolation: content {}, conditioned on {}, {} iterations, {}; jitter {} times",
+                es.content, es.conditioned, es.iterations, es.termination.empty() ? "-" : es.termination, es.jitter.events);
+  spdlog::info("wrote {} (per frame: RMS, latent distance to the training content; predicted, true and predictive variance of every feature, raw units)", output);
   return apps::kExitOk;
 }
 
@@ -118,8 +142,13 @@ void AddInference(CLI::App* cmd, Common* c) {
   apps::AddDataOption(cmd, &c->data);
   cmd->add_option("--fix", c->fix, "hold a style factor at a learned value, FACTOR=VALUE (e.g. subject=08); repeatable");
   cmd->add_option("--max-iterations", c->max_iterations, "L-BFGS iterations per inference start")->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_flag("--optimise-dynamics", c->optimise_dynamics,
-                "GPDM variants: optimise the future content under the joint dynamics distribution (the paper's method) instead of mean prediction");
+  cmd->add_option("--condition", c->condition,
+                  "what the posterior conditions on: given (training + the given frames) or training (training frames only)")
+      ->check(CLI::IsMember({"given", "training"}))->capture_default_str();
+  cmd->add_option("--gpdm-future", c->future,
+                  "GPDM variants' future content: mean (dynamics mean prediction), dynamics (optimised under the dynamics), "
+                  "joint (optimised under dynamics and mapping)")
+      ->check(CLI::IsMember({"mean", "dynamics", "joint"}))->capture_default_str();
   cmd->add_option("--starts", c->starts, "inference starts (0: one per training clip)")->check(CLI::Range(0, 1000))->capture_default_str();
 }
 
@@ -146,8 +175,9 @@ int main(int argc, char** argv) {
   table->add_option("--seed", topt.seed, "short protocol: seed of the start frames")->capture_default_str();
   table->add_option("--given", topt.given, "frames given (0: the protocol's)")->check(CLI::Range(0, 100000));
   table->add_option("--predict", topt.predict, "frames predicted (0: the protocol's)")->check(CLI::Range(0, 100000));
-  bool no_baselines = false;
+  bool no_baselines = false, calibration = false;
   table->add_flag("--no-baselines", no_baselines, "leave out the mean-pose, given-mean and nearest-neighbour columns");
+  table->add_flag("--calibration", calibration, "print the calibration table too (within 2 sd, NLPD; always in table.json/csv)");
   AddInference(table, &tc);
 
   Common cc;
@@ -170,7 +200,7 @@ int main(int argc, char** argv) {
     Eigen::setNbThreads(threads);
     if (table->parsed()) {
       topt.baselines = !no_baselines;
-      return Table(models, clips, topt, tc, out_dir);
+      return Table(models, clips, topt, tc, out_dir, calibration);
     }
     return Clip(model, asf, amc, start, given, predict, downsample, cc, output);
   });

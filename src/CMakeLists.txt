@@ -27,8 +27,7 @@ add_library(mfgp_core
   model/dynamics.cc
   model/objective.cc
   model/train.cc
-  model/predict.cc
-  eval/conditional.cc
+  model/posterior.cc
   eval/inference.cc
   eval/extrapolate.cc
   eval/protocol.cc

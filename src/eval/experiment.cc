@@ -6,9 +6,41 @@
 
 namespace mfgp::eval {
 
+namespace {
+
+nlohmann::ordered_json JitterJson(const model::JitterLog& j) {
+  return {{"events", j.events}, {"max_relative", j.max_relative_jitter}};
+}
+
+// What inference and extrapolation did for one case (table.json, "details").
+nlohmann::ordered_json CaseDetails(const CaseSpec& c, const CaseResult& r) {
+  const InferenceSummary& i = r.inferred.summary;
+  const ExtrapolationSummary& e = r.extrapolation;
+  nlohmann::ordered_json j;
+  j["start"] = c.start;
+  j["given"] = c.given;
+  j["predict"] = c.predict;
+  j["rms"] = r.rms;
+  j["inference"] = {{"starts", i.starts},           {"best_start", i.best_start}, {"iterations", i.iterations},
+                    {"evaluations", i.evaluations}, {"objective", i.objective},   {"termination", i.termination},
+                    {"failed_starts", i.failed_starts}, {"jitter", JitterJson(i.jitter)}};
+  j["extrapolation"] = {{"content", e.content},         {"conditioned", e.conditioned}, {"iterations", e.iterations},
+                        {"objective", e.objective},     {"termination", e.termination}, {"jitter", JitterJson(e.jitter)}};
+  if (r.latent_distance.size() > 0) {
+    j["latent_distance_first"] = r.latent_distance[0];
+    j["latent_distance_last"] = r.latent_distance[r.latent_distance.size() - 1];
+  }
+  j["frame_rms_first"] = r.frame_rms[0];
+  j["frame_rms_last"] = r.frame_rms[r.frame_rms.size() - 1];
+  return j;
+}
+
+}  // namespace
+
 Table RunTable(const std::vector<model::Model>& models, const std::vector<TestClip>& clips, const TableOptions& o,
                const std::function<void(const std::string&)>& progress) {
   if (models.empty()) throw Error(ErrorKind::kUsage, "", "no models to evaluate");
+  o.prediction.Validate();
   if (o.protocol != "long" && o.protocol != "short") {
     throw Error(ErrorKind::kUsage, "", "protocol must be 'long' or 'short', got '" + o.protocol + "'");
   }
@@ -46,21 +78,23 @@ Table RunTable(const std::vector<model::Model>& models, const std::vector<TestCl
     }
     auto run_column = [&](const model::Model& m, Method method, const std::string& column) {
       const MatrixXd y = m.data.normalisation.Apply(clip.features);
-      std::vector<double> rms, deg;
-      for (const CaseSpec& c : cases) {
-        const CaseResult r = RunCase(m, y, c, method, o.inference);
-        rms.push_back(r.rms);
-        deg.push_back(r.rms_deg);
-      }
+      std::vector<double> rms;
       Cell cell;
-      double s = 0, sd = 0;
-      for (std::size_t i = 0; i < rms.size(); ++i) {
-        s += rms[i];
-        sd += deg[i];
+      double s = 0, sd = 0, cov = 0, nlpd = 0;
+      for (const CaseSpec& c : cases) {
+        const CaseResult r = RunCase(m, y, c, method, o.prediction);
+        rms.push_back(r.rms);
+        s += r.rms;
+        sd += r.rms_deg;
+        cov += r.calibration.coverage2;
+        nlpd += r.calibration.nlpd;
+        if (method == Method::kModel) cell.details.push_back(CaseDetails(c, r));
       }
       const double n = static_cast<double>(rms.size());
       cell.rms = s / n;
       cell.rms_deg = sd / n;
+      cell.coverage2 = cov / n;
+      cell.nlpd = nlpd / n;
       if (o.protocol == "short" && rms.size() > 1) {
         double v = 0;
         for (double x : rms) v += (x - cell.rms) * (x - cell.rms);

@@ -26,7 +26,7 @@ struct TableOptions {
   unsigned seed = 1;              // short protocol: seed of the start frames
   int given = 0, predict = 0;     // 0: the protocol's own lengths
   bool baselines = true;
-  InferenceOptions inference;
+  PredictionOptions prediction;
 };
 
 // Runs every model (and the baselines, on the first model's normalisation and training set) on

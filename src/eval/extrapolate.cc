@@ -7,92 +7,177 @@
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
 
+#include "core/error.h"
 
 namespace mfgp::eval {
 
 using model::DynamicsType;
 
-model::Posterior PosesAt(const model::Model& model, const InferredClip& clip, const MatrixXd& content) {
-  const int content_factor = model.config.ContentFactor();
-  std::vector<MatrixXd> inputs(model.config.factors.size());
-  for (std::size_t f = 0; f < inputs.size(); ++f) {
-    inputs[f] = static_cast<int>(f) == content_factor ? content
-                                                      : MatrixXd(clip.factor_vectors[f].transpose().replicate(content.rows(), 1));
+const char* ConditioningName(Conditioning c) { return c == Conditioning::kGiven ? "given" : "training"; }
+
+bool ParseConditioning(const std::string& text, Conditioning* c) {
+  if (text == "given") {
+    *c = Conditioning::kGiven;
+  } else if (text == "training") {
+    *c = Conditioning::kTraining;
+  } else {
+    return false;
   }
-  return model::PredictAt(model, inputs);
+  return true;
 }
 
-FutureDynamicsObjective::FutureDynamicsObjective(const model::Model& model, const MatrixXd& fixed_rows, int future_rows)
-    : dynamics_(model), fixed_(fixed_rows), future_(future_rows) {}
+const char* FutureContentName(FutureContent f) {
+  switch (f) {
+    case FutureContent::kMean: return "mean";
+    case FutureContent::kDynamics: return "dynamics";
+    case FutureContent::kJoint: return "joint";
+  }
+  return "mean";
+}
 
-MatrixXd FutureDynamicsObjective::Trajectory(const double* p) const {
-  MatrixXd x(fixed_.rows() + future_, fixed_.cols());
-  x.topRows(fixed_.rows()) = fixed_;
+bool ParseFutureContent(const std::string& text, FutureContent* f) {
+  for (FutureContent v : {FutureContent::kMean, FutureContent::kDynamics, FutureContent::kJoint}) {
+    if (text == FutureContentName(v)) {
+      *f = v;
+      return true;
+    }
+  }
+  return false;
+}
+
+void ExtrapolationOptions::Validate() const {
+  if (max_iterations < 1) {
+    throw Error(ErrorKind::kUsage, "ExtrapolationOptions.max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
+  }
+}
+
+FutureContentObjective::FutureContentObjective(const model::DynamicsPosterior& dynamics, double lambda,
+                                               const model::MappingPosterior* mapping, const model::Model& model,
+                                               const std::vector<VectorXd>& style, const MatrixXd& last_given,
+                                               int future_rows)
+    : dynamics_(dynamics), lambda_(lambda), mapping_(mapping), model_(model), style_(style), last_(last_given), future_(future_rows) {}
+
+MatrixXd FutureContentObjective::Future(const double* p) const {
+  MatrixXd x(future_, last_.cols());
   for (int t = 0; t < future_; ++t) {
-    for (Eigen::Index k = 0; k < fixed_.cols(); ++k) x(fixed_.rows() + t, k) = p[t * fixed_.cols() + k];
+    for (Eigen::Index k = 0; k < last_.cols(); ++k) x(t, k) = p[t * last_.cols() + k];
   }
   return x;
 }
 
-bool FutureDynamicsObjective::Evaluate(const double* p, double* cost, double* gradient) const {
+double FutureContentObjective::Evaluate(const MatrixXd& future, MatrixXd* d_future) const {
+  // Dynamics: transitions x_g -> f_1, f_1 -> f_2, ..., f_{P-1} -> f_P.
+  MatrixXd x_in(future_, last_.cols());
+  x_in << last_, future.topRows(future_ - 1);
+  MatrixXd d_in, d_out;
+  double value = lambda_ * dynamics_.TransitionNll(x_in, future, d_future ? &d_in : nullptr, d_future ? &d_out : nullptr, &jitter_);
+  if (d_future != nullptr) {
+    *d_future = lambda_ * d_out;
+    d_future->topRows(future_ - 1) += lambda_ * d_in.bottomRows(future_ - 1);
+  }
+  if (mapping_ == nullptr) return value;
+  // Mapping, frame by frame, each pose at its conditional mean: D/2 log sigma^2(x_t) - sum log w_d + const.
+  const std::size_t cf = static_cast<std::size_t>(model_.config.ContentFactor());
+  for (int t = 0; t < future_; ++t) {
+    const model::Inputs inputs = model::FrameInputs(model_, style_, future.row(t));
+    model::Inputs d_inputs;
+    value += mapping_->FramesNll(inputs, nullptr, d_future ? &d_inputs : nullptr, &jitter_);
+    if (d_future != nullptr) d_future->row(t) += d_inputs[cf];
+  }
+  return value;
+}
+
+bool FutureContentObjective::Evaluate(const double* p, double* cost, double* gradient) const {
   try {
-    MatrixXd dx;
-    *cost = dynamics_.Evaluate(Trajectory(p), gradient ? &dx : nullptr);
+    MatrixXd d;
+    *cost = Evaluate(Future(p), gradient ? &d : nullptr);
     if (gradient) {
       for (int t = 0; t < future_; ++t) {
-        for (Eigen::Index k = 0; k < fixed_.cols(); ++k) gradient[t * fixed_.cols() + k] = dx(fixed_.rows() + t, k);
+        for (Eigen::Index k = 0; k < last_.cols(); ++k) gradient[t * last_.cols() + k] = d(t, k);
       }
     }
+    if (!std::isfinite(*cost)) last_error_ = "the future-content objective is not finite";
     return std::isfinite(*cost);
-  } catch (const std::exception&) {
+  } catch (const std::exception& e) {
+    last_error_ = e.what();
     return false;
   }
 }
 
-Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, int given, int predict,
-                          bool optimise_dynamics, int max_iterations) {
+namespace {
+
+// Content of the given frames at the inferred inputs (CDM: the circle points).
+model::Inputs GivenInputs(const model::Model& model, const InferredClip& clip) {
+  return model::FrameInputs(model, clip.factor_vectors, clip.content);
+}
+
+}  // namespace
+
+Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, const MatrixXd& y_given, int predict,
+                          const ExtrapolationOptions& options) {
+  options.Validate();
+  if (predict < 1) throw Error(ErrorKind::kUsage, "", "nothing to predict");
+  if (y_given.rows() != clip.content.rows() || y_given.cols() != model.data.num_dims()) {
+    throw Error(ErrorKind::kUsage, "", "the given frames do not match the inferred clip");
+  }
   Extrapolation out;
+  ExtrapolationSummary& summary = out.summary;
+  const bool given = options.condition == Conditioning::kGiven;
+  summary.conditioned = given ? "training + given" : "training";
+  model::MappingPosterior mapping(model, &summary.jitter);
+  if (given) mapping.Condition(GivenInputs(model, clip), y_given, &summary.jitter);
+
   const model::ModelConfig& c = model.config;
+  const int frames = static_cast<int>(clip.content.rows());
   if (c.dynamics.type == DynamicsType::kCdm) {
+    summary.content = "phase steps";
     out.content.resize(predict, 2);
     for (int t = 0; t < predict; ++t) {
-      const double theta = clip.theta0 + (given + t) * clip.dtheta;  // [WFH07 sec. 3, CDM]
+      const double theta = clip.theta0 + (frames + t) * clip.dtheta;  // [WFH07 sec. 3, CDM]
       out.content(t, 0) = std::cos(theta);
       out.content(t, 1) = std::sin(theta);
     }
   } else if (c.dynamics.type == DynamicsType::kGpdm) {
-    // Mean prediction of the dynamics GP trained on the training transitions.
-    const GpdmConditional dynamics(model);
+    model::DynamicsPosterior dynamics(model, &summary.jitter);
+    if (given) dynamics.Condition(clip.content, &summary.jitter);
+    // Mean prediction [Wang et al. 2006]; also the start of the optimised trajectories.
     out.content.resize(predict, clip.content.cols());
-    Eigen::RowVectorXd current = clip.content.row(clip.content.rows() - 1);
+    Eigen::RowVectorXd current = clip.content.row(frames - 1);
     for (int t = 0; t < predict; ++t) {
       current = dynamics.MeanStep(current);
       out.content.row(t) = current;
     }
-    if (optimise_dynamics) {
-      // The joint dynamics distribution of the new trajectory, future rows free, from the mean
-      // prediction [WFH07 sec. 4.1; Wang et al. 2006].
-      const FutureDynamicsObjective objective(model, clip.content, predict);
+    summary.content = FutureContentName(options.future);
+    if (options.future != FutureContent::kMean) {
+      const FutureContentObjective objective(dynamics, model.DynamicsWeight(),
+                                             options.future == FutureContent::kJoint ? &mapping : nullptr, model,
+                                             clip.factor_vectors, clip.content.bottomRows(1), predict);
       std::vector<double> p(static_cast<std::size_t>(objective.NumParameters()));
       for (int t = 0; t < predict; ++t) {
-        for (Eigen::Index j = 0; j < out.content.cols(); ++j) {
-          p[static_cast<std::size_t>(t * out.content.cols() + j)] = out.content(t, j);
-        }
+        for (Eigen::Index j = 0; j < out.content.cols(); ++j) p[static_cast<std::size_t>(t * out.content.cols() + j)] = out.content(t, j);
       }
       ceres::GradientProblem problem(new BorrowedFunction(objective));
       ceres::GradientProblemSolver::Options solver;
-      solver.max_num_iterations = max_iterations;
+      solver.max_num_iterations = options.max_iterations;
       solver.logging_type = ceres::SILENT;
-      ceres::GradientProblemSolver::Summary summary;
-      ceres::Solve(solver, problem, p.data(), &summary);
-      if (std::isfinite(summary.final_cost)) out.content = objective.Trajectory(p.data()).bottomRows(predict);
+      ceres::GradientProblemSolver::Summary s;
+      ceres::Solve(solver, problem, p.data(), &s);
+      if (!std::isfinite(s.final_cost)) {
+        throw Error(ErrorKind::kNumeric, "", std::string("the future content could not be optimised (") + FutureContentName(options.future) +
+                                                 "): " + s.message + "; " + objective.last_error());
+      }
+      summary.iterations = static_cast<int>(s.iterations.size()) - 1;
+      summary.initial_objective = s.initial_cost;
+      summary.objective = s.final_cost;
+      summary.termination = ceres::TerminationTypeToString(s.termination_type) + std::string(": ") + s.message;
+      summary.jitter.Add(objective.jitter());
+      out.content = objective.Future(p.data());
     }
   } else {
-    out.content = clip.content.row(clip.content.rows() - 1).replicate(predict, 1);
+    summary.content = "held";
+    out.content = clip.content.row(frames - 1).replicate(predict, 1);
   }
-  const model::Posterior p = PosesAt(model, clip, out.content);
-  out.mean = p.mean;
-  out.variance = p.variance;
+  out.poses = mapping.At(model::FrameInputs(model, clip.factor_vectors, out.content));
   return out;
 }
 

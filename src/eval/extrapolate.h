@@ -1,46 +1,103 @@
 // Extrapolation of an inferred clip [WFH07 sec. 4.1]: the content continues by the model's
-// dynamics (GPDM / B-GPDM: mean prediction x_{t+1} = k_X(x_t)^T K_X^-1 X_out of the learned
-// dynamics GP [Wang et al. 2006]; CDM: linear steps in phase, theta_t = theta0 + t dtheta; no
-// dynamics: the last content held), with the style fixed; poses are the GP posterior mean at
-// (style, x_t), with the predictive variance. With InferenceOptions::optimise_dynamics the GPDM's
-// future content is then optimised under the joint dynamics distribution of the new trajectory
-// (given part held), starting from the mean prediction.
+// dynamics with the style fixed, and the poses are the posterior mean of the GP mapping at
+// (style, x_t), with the predictive variance.
+//
+// What the posterior conditions on (ExtrapolationOptions::condition):
+//   kGiven (default): the training frames and the clip's given frames at their inferred inputs
+//     ("the mean of the conditional Gaussian ... conditioned on the test sequence", [WFH07] sec.
+//     4.1); for the GPDM also the dynamics GP on the given transitions;
+//   kTraining: the training frames only (mfgp's behaviour before 0.2, kept for comparison).
+//
+// The future content (ExtrapolationOptions::future, GPDM variants only):
+//   kMean:     x_{t+1} = E[h(x_t)], the mean prediction of the dynamics GP [Wang et al. 2006];
+//   kDynamics: the future trajectory optimised under the joint dynamics distribution
+//              -log p(x_{g+1..g+P} | x_g, transitions) ([WFH07] sec. 4.1 after Wang et al. 2006),
+//              from the mean prediction;
+//   kJoint:    the future trajectory optimised under the dynamics and the mapping, each future
+//              pose at its conditional mean (its optimum), frame by frame:
+//                 L(X_f) = lambda L_X(X_f) + sum_t (D/2 log sigma^2(x_t) - sum_d log w_d) + const
+//              where sigma^2(x_t) is the posterior variance of frame t alone: the reconstruction
+//              variance pulls the trajectory to where the mapping has data. (With the joint
+//              covariance of all future frames instead, log|S_Y| rewards frames that coincide and
+//              the trajectory collapses to a point: measured on gpdm-style 07_02, steps of 0.005
+//              against 0.2 in the training clips.) From the mean prediction.
+// CDM: linear steps in phase, theta_t = theta0 + t dtheta [WFH07 sec. 3]; no dynamics: the last
+// content held.
 #pragma once
+
+#include <string>
 
 #include <ceres/first_order_function.h>
 
-#include "eval/conditional.h"
 #include "eval/inference.h"
-#include "model/predict.h"
+#include "model/posterior.h"
 
 namespace mfgp::eval {
 
-struct Extrapolation {
-  MatrixXd content;   // predict x dim: content of the predicted frames
-  MatrixXd mean;      // predict x D, normalised feature units
-  MatrixXd variance;  // predict x D
+enum class Conditioning { kGiven, kTraining };
+const char* ConditioningName(Conditioning c);  // "given", "training"
+bool ParseConditioning(const std::string& text, Conditioning* c);
+
+enum class FutureContent { kMean, kDynamics, kJoint };
+const char* FutureContentName(FutureContent f);  // "mean", "dynamics", "joint"
+bool ParseFutureContent(const std::string& text, FutureContent* f);
+
+struct ExtrapolationOptions {
+  Conditioning condition = Conditioning::kGiven;
+  FutureContent future = FutureContent::kDynamics;  // GPDM variants (the paper's)
+  int max_iterations = 300;                      // kDynamics / kJoint: L-BFGS iterations, >= 1
+  // Error(kUsage) naming the field.
+  void Validate() const;
 };
 
-// Frames given .. given + predict - 1 of a clip whose first `given` frames were inferred.
-Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, int given, int predict,
-                          bool optimise_dynamics = false, int max_iterations = 300);
+struct ExtrapolationSummary {
+  std::string content;      // how the future content was made: "phase steps", "mean", "dynamics", "joint", "held"
+  std::string conditioned;  // "training" or "training + given"
+  int iterations = 0;       // kDynamics / kJoint
+  double initial_objective = 0.0, objective = 0.0;
+  std::string termination;  // Ceres's, kDynamics / kJoint
+  model::JitterLog jitter;
+};
 
-// -log p(content of the whole new trajectory) with the first `fixed` rows held: the objective of
-// the joint-dynamics extrapolation, as a function of the remaining rows (row-major).
-class FutureDynamicsObjective : public ceres::FirstOrderFunction {
+struct Extrapolation {
+  MatrixXd content;        // predict x dim: content of the predicted frames
+  model::Posterior poses;  // mean, variance (of the latent function) and noise, normalised units
+  ExtrapolationSummary summary;
+};
+
+// Frames given .. given + predict - 1 of a clip whose first `given` frames (y_given, normalised,
+// given x D) were inferred as `clip`. Error(kNumeric) when a factorisation or the content solve
+// fails.
+Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, const MatrixXd& y_given, int predict,
+                          const ExtrapolationOptions& options);
+
+// The future-content objective of kDynamics (mapping null) and kJoint (mapping given), as a
+// function of the P future rows (row-major): lambda -log p(x_{g+1..g+P} | x_g, dynamics posterior)
+// [+ sum_t of the mapping's D/2 log sigma^2(x_t) - sum_d log w_d + const].
+class FutureContentObjective : public ceres::FirstOrderFunction {
  public:
-  FutureDynamicsObjective(const model::Model& model, const MatrixXd& fixed_rows, int future_rows);
+  // `last_given`: x_g (1 x q). The posteriors and the style must outlive the objective.
+  FutureContentObjective(const model::DynamicsPosterior& dynamics, double lambda, const model::MappingPosterior* mapping,
+                         const model::Model& model, const std::vector<VectorXd>& style, const MatrixXd& last_given,
+                         int future_rows);
   bool Evaluate(const double* p, double* cost, double* gradient) const override;
-  int NumParameters() const override { return future_ * static_cast<int>(fixed_.cols()); }
-  MatrixXd Trajectory(const double* p) const;
+  int NumParameters() const override { return future_ * static_cast<int>(last_.cols()); }
+  double Evaluate(const MatrixXd& future, MatrixXd* d_future) const;  // throws Error
+  MatrixXd Future(const double* p) const;
+
+  const std::string& last_error() const { return last_error_; }
+  const model::JitterLog& jitter() const { return jitter_; }
 
  private:
-  GpdmConditional dynamics_;
-  MatrixXd fixed_;
+  const model::DynamicsPosterior& dynamics_;
+  double lambda_;
+  const model::MappingPosterior* mapping_;
+  const model::Model& model_;
+  const std::vector<VectorXd>& style_;
+  MatrixXd last_;
   int future_;
+  mutable model::JitterLog jitter_;
+  mutable std::string last_error_;
 };
-
-// Poses at given content rows with the clip's style (the posterior mean of the reconstruction).
-model::Posterior PosesAt(const model::Model& model, const InferredClip& clip, const MatrixXd& content);
 
 }  // namespace mfgp::eval

@@ -9,32 +9,46 @@
 #include <ceres/gradient_problem_solver.h>
 
 #include "core/error.h"
-#include "eval/conditional.h"
 #include "model/dynamics.h"
-#include "model/kernels.h"
-#include "model/linalg.h"
-#include "model/predict.h"
 
 namespace mfgp::eval {
 
 using model::DynamicsType;
-using model::KernelType;
 
-InferenceObjective::InferenceObjective(const model::Model& model, const MatrixXd& y_new,
-                                       const InferenceOptions& options)
-    : model_(model), y_new_(y_new), options_(options) {
-  const model::ModelConfig& c = model.config;
+void InferenceOptions::Validate() const {
+  if (max_iterations < 1) throw Error(ErrorKind::kUsage, "InferenceOptions.max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
+  if (starts < 0) throw Error(ErrorKind::kUsage, "InferenceOptions.starts", "must be >= 0, got " + std::to_string(starts));
+  if (!(function_tolerance >= 0)) throw Error(ErrorKind::kUsage, "InferenceOptions.function_tolerance", "must be >= 0");
+}
+
+namespace {
+
+// The style and content dimensions the objective needs, checked before any factorisation.
+const model::Model& Checked(const model::Model& model, const MatrixXd& y_new, const InferenceOptions& options) {
+  options.Validate();
   if (y_new.cols() != model.data.num_dims()) {
     throw Error(ErrorKind::kModel, "", "the clip has " + std::to_string(y_new.cols()) +
                                            " feature dimensions, the model " + std::to_string(model.data.num_dims()));
   }
-  frames_ = static_cast<int>(y_new.rows());
-  if (frames_ < 2) throw Error(ErrorKind::kUsage, "", "inference needs at least 2 given frames");
+  if (y_new.rows() < 2) throw Error(ErrorKind::kUsage, "", "inference needs at least 2 given frames");
   for (const auto& [name, value] : options.fixed) {
     bool found = false;
-    for (const model::FactorConfig& f : c.factors) found = found || (f.name == name && f.tie != model::kTieFrame);
+    for (const model::FactorConfig& f : model.config.factors) found = found || (f.name == name && f.tie != model::kTieFrame);
     if (!found) throw Error(ErrorKind::kModel, "", "no style factor named '" + name + "' to fix");
   }
+  return model;
+}
+
+}  // namespace
+
+InferenceObjective::InferenceObjective(const model::Model& model, const MatrixXd& y_new,
+                                       const InferenceOptions& options)
+    : model_(Checked(model, y_new, options)),
+      y_new_(y_new),
+      options_(options),
+      mapping_(model, &setup_jitter_) {
+  const model::ModelConfig& c = model.config;
+  frames_ = static_cast<int>(y_new.rows());
   const int content = c.ContentFactor();
   free_offset_.assign(c.factors.size(), -1);
   fixed_value_.resize(c.factors.size());
@@ -50,32 +64,8 @@ InferenceObjective::InferenceObjective(const model::Model& model, const MatrixXd
   }
   content_offset_ = num_parameters_;
   num_parameters_ += c.dynamics.type == DynamicsType::kCdm ? 2 : frames_ * c.factors[static_cast<std::size_t>(content)].dim;
-
-  // Training factorisations, once.
-  train_points_ = model::TrainingInputs(model);
-  MatrixXd k = MatrixXd::Ones(model.data.num_points(), model.data.num_points());
-  for (std::size_t f = 0; f < c.factors.size(); ++f) {
-    k.array() *= model::CrossKernel(c.factors[f].kernel, model.hyper.gamma[f], train_points_[f], train_points_[f]).array();
-  }
-  k.diagonal().array() += 1.0 / model.hyper.beta;
-  model::FactoriseWithJitter(&k, nullptr);
-  model::InverseFromFactor(k, &kinv_);
-  z_ = kinv_ * model.data.y;
-  if (c.dynamics.type == DynamicsType::kGpdm) gpdm_ = std::make_shared<const GpdmConditional>(model);
-}
-
-std::vector<MatrixXd> InferenceObjective::NewPoints(const InferredClip& state) const {
-  const model::ModelConfig& c = model_.config;
-  std::vector<MatrixXd> points(c.factors.size());
-  const int content = c.ContentFactor();
-  for (std::size_t f = 0; f < c.factors.size(); ++f) {
-    if (static_cast<int>(f) == content) {
-      points[f] = state.content;
-    } else {
-      points[f] = state.factor_vectors[f].transpose().replicate(frames_, 1);
-    }
-  }
-  return points;
+  if (c.dynamics.type == DynamicsType::kGpdm) dynamics_.emplace(model, &setup_jitter_);
+  jitter_ = setup_jitter_;
 }
 
 VectorXd InferenceObjective::Pack(const InferredClip& s) const {
@@ -122,8 +112,10 @@ bool InferenceObjective::Evaluate(const double* parameters, double* cost, double
     VectorXd g;
     *cost = Evaluate(Eigen::Map<const VectorXd>(parameters, num_parameters_), gradient ? &g : nullptr);
     if (gradient) Eigen::Map<VectorXd>(gradient, num_parameters_) = g;
+    if (!std::isfinite(*cost)) last_error_ = "the inference objective is not finite";
     return std::isfinite(*cost);
-  } catch (const std::exception&) {
+  } catch (const std::exception& e) {
+    last_error_ = e.what();
     return false;
   }
 }
@@ -132,56 +124,24 @@ double InferenceObjective::Evaluate(const VectorXd& p, VectorXd* gradient) const
   const model::ModelConfig& c = model_.config;
   const std::size_t m = c.factors.size();
   const int content = c.ContentFactor();
+  ++evaluations_;
   const InferredClip state = Unpack(p);
-  const std::vector<MatrixXd> fresh = NewPoints(state);
-  // Mapping: B = prod_f B_f (N x k), C = prod_f C_f + beta^-1 I (k x k)  [WFH07 eq. 14]
-  std::vector<MatrixXd> bf(m), cf(m);
-  MatrixXd b = MatrixXd::Ones(model_.data.num_points(), frames_);
-  MatrixXd cc = MatrixXd::Ones(frames_, frames_);
-  for (std::size_t f = 0; f < m; ++f) {
-    bf[f] = model::CrossKernel(c.factors[f].kernel, model_.hyper.gamma[f], train_points_[f], fresh[f]);
-    cf[f] = model::CrossKernel(c.factors[f].kernel, model_.hyper.gamma[f], fresh[f], fresh[f]);
-    b.array() *= bf[f].array();
-    cc.array() *= cf[f].array();
-  }
-  cc.diagonal().array() += 1.0 / model_.hyper.beta;
-  ConditionalGradient cg;
-  double value = ConditionalTerm(kinv_, z_, b, cc, y_new_, model_.hyper.w, gradient ? &cg : nullptr);
-
+  const model::Inputs fresh = model::FrameInputs(model_, state.factor_vectors, state.content);
+  model::Inputs d_inputs;
+  double value = mapping_.FramesNll(fresh, &y_new_, gradient ? &d_inputs : nullptr, &jitter_);
   // GPDM: the new clip's transitions conditioned on the training transitions, plus x_1 ~ N(0, I).
   const bool gpdm = c.dynamics.type == DynamicsType::kGpdm;
   const double lambda = model_.DynamicsWeight();
   MatrixXd d_dyn;
-  const MatrixXd& x = state.content;
-  if (gpdm) value += lambda * gpdm_->Evaluate(x, gradient ? &d_dyn : nullptr);
+  if (gpdm) value += lambda * dynamics_->TrajectoryNll(state.content, gradient ? &d_dyn : nullptr, &jitter_);
   if (gradient == nullptr) return value;
 
   VectorXd& g = *gradient;
   g.setZero(num_parameters_);
-  MatrixXd d_content;
   for (std::size_t f = 0; f < m; ++f) {
-    if (free_offset_[f] < 0 && static_cast<int>(f) != content) continue;
-    MatrixXd hb = cg.d_b;
-    MatrixXd hc = cg.d_c;
-    for (std::size_t o = 0; o < m; ++o) {
-      if (o == f) continue;
-      hb.array() *= bf[o].array();
-      hc.array() *= cf[o].array();
-    }
-    MatrixXd d = CrossGradient(c.factors[f].kernel, model_.hyper.gamma[f], train_points_[f], fresh[f], bf[f], hb);
-    MatrixXd dc, scratch;
-    if (c.factors[f].kernel == KernelType::kLinear) {
-      model::LinearKernelGradient(fresh[f], hc, &dc);
-    } else {
-      model::RbfKernelGradient(fresh[f], model_.hyper.gamma[f], cf[f], hc, &scratch, &dc);
-    }
-    d += dc;
-    if (static_cast<int>(f) == content) {
-      d_content = d;
-    } else {
-      g.segment(free_offset_[f], c.factors[f].dim) = d.colwise().sum().transpose();
-    }
+    if (free_offset_[f] >= 0) g.segment(free_offset_[f], c.factors[f].dim) = d_inputs[f].colwise().sum().transpose();
   }
+  MatrixXd d_content = d_inputs[static_cast<std::size_t>(content)];
   if (gpdm) d_content += lambda * d_dyn;
   if (c.dynamics.type == DynamicsType::kCdm) {
     model::CircleBackprop({state.theta0}, {state.dtheta}, {{"new", {}, 0, frames_}}, d_content, g.data() + content_offset_);
@@ -224,7 +184,7 @@ std::vector<InferredClip> InferenceObjective::Starts() const {
       s.theta0 = ph.theta0 + nearest[0] * ph.dtheta;
       s.dtheta = ph.dtheta;
     } else {
-      const MatrixXd& x = train_points_[static_cast<std::size_t>(content)];
+      const MatrixXd& x = mapping_.gp().inputs()[static_cast<std::size_t>(content)];
       s.content.resize(frames_, x.cols());
       for (int t = 0; t < frames_; ++t) s.content.row(t) = x.row(clip.start + nearest[static_cast<std::size_t>(t)]);
     }
@@ -236,8 +196,11 @@ std::vector<InferredClip> InferenceObjective::Starts() const {
 InferredClip InferClip(const model::Model& model, const MatrixXd& y_new, const InferenceOptions& options) {
   const InferenceObjective objective(model, y_new, options);
   InferredClip best;
-  best.objective = std::numeric_limits<double>::infinity();
+  double best_cost = std::numeric_limits<double>::infinity();
   const std::vector<InferredClip> starts = objective.Starts();
+  InferenceSummary summary;
+  summary.starts = static_cast<int>(starts.size());
+  std::string last_failure;
   for (std::size_t k = 0; k < starts.size(); ++k) {
     VectorXd p = objective.Pack(starts[k]);
     ceres::GradientProblem problem(new BorrowedFunction(objective));
@@ -245,16 +208,27 @@ InferredClip InferClip(const model::Model& model, const MatrixXd& y_new, const I
     solver.max_num_iterations = options.max_iterations;
     solver.function_tolerance = options.function_tolerance;
     solver.logging_type = ceres::SILENT;
-    ceres::GradientProblemSolver::Summary summary;
-    ceres::Solve(solver, problem, p.data(), &summary);
-    if (std::isfinite(summary.final_cost) && summary.final_cost < best.objective) {
+    ceres::GradientProblemSolver::Summary s;
+    ceres::Solve(solver, problem, p.data(), &s);
+    if (!std::isfinite(s.final_cost) || s.termination_type == ceres::FAILURE) {
+      ++summary.failed_starts;
+      last_failure = s.message + (objective.last_error().empty() ? "" : " (" + objective.last_error() + ")");
+      if (!std::isfinite(s.final_cost)) continue;
+    }
+    if (s.final_cost < best_cost) {
+      best_cost = s.final_cost;
       best = objective.Unpack(p);
-      best.objective = summary.final_cost;
-      best.start_used = static_cast<int>(k);
-      best.iterations = static_cast<int>(summary.iterations.size()) - 1;
+      summary.best_start = static_cast<int>(k);
+      summary.iterations = static_cast<int>(s.iterations.size()) - 1;
+      summary.initial_objective = s.initial_cost;
+      summary.objective = s.final_cost;
+      summary.termination = ceres::TerminationTypeToString(s.termination_type) + std::string(": ") + s.message;
     }
   }
-  if (!std::isfinite(best.objective)) throw Error(ErrorKind::kNumeric, "", "inference failed from every start");
+  if (!std::isfinite(best_cost)) throw Error(ErrorKind::kNumeric, "", "inference failed from every start: " + last_failure);
+  summary.evaluations = objective.evaluations();
+  summary.jitter = objective.jitter();
+  best.summary = summary;
   return best;
 }
 

@@ -7,7 +7,7 @@
 //   -log p(Y*, X* | Y, X, theta) = L_Y([Y; Y*], [X; X*]) - L_Y(Y, X)
 //                                  + lambda (L_X(clips + new clip) - L_X(clips)),
 // i.e. the exact joint Gaussian conditional of the new frames (not frame by frame), evaluated in
-// O(N^2 k) per step from the training factorisation (conditional.h).
+// O(N^2 k) per step from the training posterior (model/posterior.h, GpPosterior::ConditionalNll).
 //
 // Unknowns: one vector per tied factor (new by default; a factor may be fixed to a learned value,
 // e.g. subject "08"), and the content: a latent trajectory (GPDM / no dynamics) or theta0, dtheta
@@ -16,13 +16,14 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <ceres/first_order_function.h>
 
-#include "eval/conditional.h"
 #include "model/model.h"
+#include "model/posterior.h"
 
 namespace mfgp::eval {
 
@@ -32,29 +33,39 @@ using model::VectorXd;
 struct InferenceOptions {
   // Factor name -> learned label value to hold that factor at (instead of estimating a new vector).
   std::map<std::string, std::string> fixed;
-  int max_iterations = 300;
-  int starts = 0;  // 0: one start per training clip (its style, its nearest content); else at most this many
-  double function_tolerance = 1e-9;
-  // GPDM variants: after the mean prediction, optimise the future content under the joint
-  // dynamics distribution of the whole new trajectory (the paper's choice, [WFH07] sec. 4.1 after
-  // Wang et al. 2006), instead of keeping the mean prediction.
-  bool optimise_dynamics = false;
+  int max_iterations = 300;        // L-BFGS iterations per start, >= 1
+  int starts = 0;                  // 0: one start per training clip (its style, its nearest content); else at most this many
+  double function_tolerance = 1e-9;  // >= 0
+  // Error(kUsage) naming the field ("InferenceOptions.max_iterations: must be >= 1").
+  void Validate() const;
+};
+
+struct InferenceSummary {
+  int starts = 0;          // starts run
+  int best_start = 0;      // 0-based index of the kept start
+  int iterations = 0;      // of the kept start
+  int evaluations = 0;     // objective evaluations over all starts
+  double initial_objective = 0.0;  // of the kept start
+  double objective = 0.0;          // final, of the kept start
+  std::string termination;         // Ceres's termination of the kept start
+  int failed_starts = 0;           // starts whose solve failed (non-finite objective)
+  model::JitterLog jitter;         // every factorisation of every evaluation
 };
 
 struct InferredClip {
   std::vector<VectorXd> factor_vectors;  // per factor (tied factors; empty for the content)
   MatrixXd content;                      // frames x dim (GPDM / none); CDM: the circle points
   double theta0 = 0.0, dtheta = 0.0;     // CDM
-  double objective = 0.0;
-  int start_used = 0;
-  int iterations = 0;
+  InferenceSummary summary;
 };
 
 class InferenceObjective : public ceres::FirstOrderFunction {
  public:
-  // y_new: frames x D in normalised units.
+  // y_new: frames x D in normalised units. The model must outlive the objective.
   InferenceObjective(const model::Model& model, const MatrixXd& y_new, const InferenceOptions& options);
+  InferenceObjective(model::Model&&, const MatrixXd&, const InferenceOptions&) = delete;
 
+  // Ceres interface: never throws; the reason of a failure is kept in last_error().
   bool Evaluate(const double* parameters, double* cost, double* gradient) const override;
   int NumParameters() const override { return num_parameters_; }
   double Evaluate(const VectorXd& p, VectorXd* gradient) const;  // throws Error
@@ -65,25 +76,29 @@ class InferenceObjective : public ceres::FirstOrderFunction {
   // Starting states (one per training clip, see InferenceOptions::starts).
   std::vector<InferredClip> Starts() const;
 
- private:
-  // New-point inputs of every factor (k x dim) from a state.
-  std::vector<MatrixXd> NewPoints(const InferredClip& state) const;
+  const std::string& last_error() const { return last_error_; }
+  const model::JitterLog& jitter() const { return jitter_; }
+  int evaluations() const { return evaluations_; }
 
+ private:
   const model::Model& model_;
   MatrixXd y_new_;
   InferenceOptions options_;
   std::vector<int> free_offset_;       // per factor: offset of its free vector, -1 if fixed / content
   std::vector<VectorXd> fixed_value_;  // per factor: the fixed learned vector
-  std::vector<MatrixXd> train_points_;
-  MatrixXd kinv_, z_;                  // mapping: K^-1, K^-1 Y
-  std::shared_ptr<const GpdmConditional> gpdm_;  // GPDM dynamics of the new clip
+  model::JitterLog setup_jitter_;
+  model::MappingPosterior mapping_;                   // conditioned on the training frames
+  std::optional<model::DynamicsPosterior> dynamics_;  // GPDM: on the training transitions
   int content_offset_ = 0;
   int num_parameters_ = 0;
   int frames_ = 0;
+  mutable model::JitterLog jitter_;
+  mutable std::string last_error_;
+  mutable int evaluations_ = 0;
 };
 
 // Several starts, L-BFGS each, the best kept. Error(kModel) when the features do not fit the model
-// (dimension) or a fixed label is unknown.
+// (dimension) or a fixed label is unknown; Error(kNumeric) when every start fails.
 InferredClip InferClip(const model::Model& model, const MatrixXd& y_new_normalised, const InferenceOptions& options);
 
 }  // namespace mfgp::eval

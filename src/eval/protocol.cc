@@ -49,6 +49,17 @@ std::vector<CaseSpec> ShortCases(int frames, int count, unsigned seed, int given
   return cases;
 }
 
+Calibration Calibrate(const MatrixXd& mean, const MatrixXd& variance, const MatrixXd& truth) {
+  Calibration c;
+  if (variance.size() != truth.size() || truth.size() == 0) return c;
+  constexpr double kLog2Pi = 1.8378770664093454836;
+  const Eigen::ArrayXXd e2 = (truth - mean).array().square();
+  const Eigen::ArrayXXd v = variance.array();
+  c.coverage2 = (e2 <= 4.0 * v).cast<double>().mean();
+  c.nlpd = (0.5 * (kLog2Pi + v.log()) + e2 / (2.0 * v)).mean();
+  return c;
+}
+
 double RmsNormalised(const MatrixXd& predicted, const MatrixXd& truth) {
   return std::sqrt((predicted - truth).squaredNorm() / static_cast<double>(truth.size()));
 }
@@ -100,34 +111,53 @@ MatrixXd NearestNeighbour(const model::Model& model, const MatrixXd& given, int 
 }  // namespace
 
 CaseResult RunCase(const model::Model& model, const MatrixXd& clip, const CaseSpec& c, Method method,
-                   const InferenceOptions& options) {
+                   const PredictionOptions& options) {
   if (c.start < 0 || c.start + c.given + c.predict > clip.rows()) {
     throw Error(ErrorKind::kConfig, "", "prediction case out of the clip's range");
   }
   const MatrixXd given = clip.middleRows(c.start, c.given);
   CaseResult r;
   r.truth = clip.middleRows(c.start + c.given, c.predict);
-  r.variance = MatrixXd::Zero(c.predict, clip.cols());
   switch (method) {
     case Method::kModel: {
-      r.inferred = InferClip(model, given, options);
-      const Extrapolation e = Extrapolate(model, r.inferred, c.given, c.predict, options.optimise_dynamics, options.max_iterations);
-      r.predicted = e.mean;
-      r.variance = e.variance;
+      r.inferred = InferClip(model, given, options.inference);
+      Extrapolation e = Extrapolate(model, r.inferred, given, c.predict, options.extrapolation);
+      r.predicted = e.poses.mean;
+      r.variance = e.poses.PredictiveVariance();
+      r.extrapolation = e.summary;
+      // Distance of each predicted content point to the nearest training content point.
+      const int cf = model.config.ContentFactor();
+      if (cf >= 0) {
+        const MatrixXd train = model.Points(cf);
+        r.latent_distance.resize(c.predict);
+        for (int t = 0; t < c.predict; ++t) {
+          r.latent_distance[t] = std::sqrt((train.rowwise() - e.content.row(t)).rowwise().squaredNorm().minCoeff());
+        }
+      }
       break;
     }
-    case Method::kTrainingMean:
+    case Method::kTrainingMean: {
       r.predicted = MatrixXd::Zero(c.predict, clip.cols());  // the mean pose in normalised units
+      const MatrixXd centred = model.data.y.rowwise() - model.data.y.colwise().mean();
+      const VectorXd var = centred.colwise().squaredNorm().transpose() / std::max<double>(1.0, static_cast<double>(model.data.y.rows() - 1));
+      r.variance = var.transpose().replicate(c.predict, 1);
       break;
-    case Method::kGivenMean:
+    }
+    case Method::kGivenMean: {
       r.predicted = given.colwise().mean().replicate(c.predict, 1);
+      const MatrixXd centred = given.rowwise() - given.colwise().mean();
+      const VectorXd var = (centred.colwise().squaredNorm().transpose() / std::max<double>(1.0, static_cast<double>(c.given - 1))).cwiseMax(1e-4);
+      r.variance = var.transpose().replicate(c.predict, 1);
       break;
+    }
     case Method::kNearestNeighbour:
       r.predicted = NearestNeighbour(model, given, c.predict);
       break;
   }
   r.rms = RmsNormalised(r.predicted, r.truth);
   r.rms_deg = RmsDegrees(model, r.predicted, r.truth);
+  r.calibration = Calibrate(r.predicted, r.variance, r.truth);
+  r.frame_rms = ((r.predicted - r.truth).rowwise().squaredNorm() / static_cast<double>(clip.cols())).cwiseSqrt();
   return r;
 }
 

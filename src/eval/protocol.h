@@ -7,11 +7,19 @@
 // Errors: RMS over all predicted frames and all D feature dimensions in the model's normalised
 // units (predicting the training mean pose scores about 1), and the RMS of the 43 joint angles in
 // degrees (raw feature units).
+// Calibration of a predictive N(m, v) per value (normalised units): the fraction of predicted
+// values within m +- 2 sqrt(v) (ideal 0.954 for a calibrated Gaussian), and the mean negative log
+// predictive density 1/2 log(2 pi v) + (y - m)^2 / (2 v). The model's v is the posterior predictive
+// variance (extrapolate.h); the training-mean baseline's is the training variance per dimension,
+// the given-mean baseline's the given frames' variance per dimension (floored at 1e-4); the
+// nearest neighbour has none.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "eval/extrapolate.h"
 #include "eval/inference.h"
 #include "model/model.h"
 
@@ -26,13 +34,36 @@ struct CaseSpec {
   int predict = 40;
 };
 
+struct PredictionOptions {
+  InferenceOptions inference;
+  ExtrapolationOptions extrapolation;
+  void Validate() const {
+    inference.Validate();
+    extrapolation.Validate();
+  }
+};
+
+struct Calibration {
+  double coverage2 = std::numeric_limits<double>::quiet_NaN();  // fraction within +- 2 sd
+  double nlpd = std::numeric_limits<double>::quiet_NaN();       // mean negative log predictive density
+  bool present() const { return coverage2 == coverage2; }
+};
+Calibration Calibrate(const MatrixXd& mean, const MatrixXd& variance, const MatrixXd& truth);
+
 struct CaseResult {
   double rms = 0.0;      // normalised units
   double rms_deg = 0.0;  // joint angles, degrees
+  Calibration calibration;
   MatrixXd predicted;    // predict x D, normalised
   MatrixXd truth;        // predict x D, normalised
-  MatrixXd variance;     // predict x D (model only; zeros for baselines)
-  InferredClip inferred;  // model only
+  MatrixXd variance;     // predict x D predictive variance, normalised (empty for the nearest neighbour)
+  VectorXd frame_rms;    // predict: RMS of each predicted frame (normalised)
+  // Model only: distance of each predicted frame's content to the nearest training content point
+  // (a prediction that leaves the training latents shows it growing), and what inference and
+  // extrapolation did.
+  VectorXd latent_distance;
+  InferredClip inferred;
+  ExtrapolationSummary extrapolation;
 };
 
 // The long-protocol case for a clip of `frames` feature rows (given / predict > 0 override the
@@ -43,7 +74,7 @@ std::vector<CaseSpec> ShortCases(int frames, int count, unsigned seed, int given
 
 // clip: all feature rows of the clip in the model's normalised units.
 CaseResult RunCase(const model::Model& model, const MatrixXd& clip, const CaseSpec& c, Method method,
-                   const InferenceOptions& options);
+                   const PredictionOptions& options);
 
 double RmsNormalised(const MatrixXd& predicted, const MatrixXd& truth);
 // RMS in degrees over the 43 angle features (columns 0..42 of the 89-D layout; all columns for

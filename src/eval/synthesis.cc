@@ -9,10 +9,9 @@
 #include <Eigen/QR>
 
 #include "core/error.h"
-#include "eval/conditional.h"
 #include "eval/motion_checks.h"
 #include "mocap/features.h"
-#include "model/predict.h"
+#include "model/posterior.h"
 
 namespace mfgp::eval {
 
@@ -252,7 +251,7 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
     const int steps = static_cast<int>(std::ceil(rows * r)) + 2;
     MatrixXd x(steps, latent.cols());
     x.row(0) = latent.row(model.data.clips[static_cast<std::size_t>(clip)].start);
-    const GpdmConditional dynamics(model);
+    const model::DynamicsPosterior dynamics(model, &out.jitter);
     for (int k = 1; k < steps; ++k) x.row(k) = dynamics.MeanStep(x.row(k - 1));  // [Wang et al. 2006]
     out.content.resize(rows, latent.cols());
     for (int j = 0; j < rows; ++j) {
@@ -264,7 +263,7 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
   }
 
   // Poses: the posterior mean at (style_j, x_j) [WFH07 eq. 6], in chunks of rows.
-  const model::Predictor predictor(model);
+  const model::MappingPosterior predictor(model, &out.jitter);
   out.features.resize(rows, model.data.num_dims());
   constexpr int kPoseChunk = 256;
   for (int begin = 0; begin < rows; begin += kPoseChunk) {

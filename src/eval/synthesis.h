@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include "model/linalg.h"
 #include "model/model.h"
 
 namespace mfgp::eval {
@@ -96,6 +97,7 @@ struct Synthesis {
   // it removed over the whole motion, in metres:
   double vertical_drift = 0;
   bool vertical_drift_removed = false;
+  model::JitterLog jitter;  // factorisations of the mapping and dynamics posteriors
 };
 
 // The motion's feature rows; decoding them (mocap::DecodeFeatures) gives `frames` frames.

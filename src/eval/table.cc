@@ -74,25 +74,29 @@ void Table::ComputeAverage() {
   std::vector<std::string> columns = models;
   columns.insert(columns.end(), baselines.begin(), baselines.end());
   for (const std::string& col : columns) {
-    double sum = 0, sum_deg = 0;
+    double sum = 0, sum_deg = 0, sum_cov = 0, sum_nlpd = 0;
     int n = 0;
     for (const TableRow& r : rows) {
       const auto it = r.cells.find(col);
       if (r.missing || it == r.cells.end() || !it->second.present()) continue;
       sum += it->second.rms;
       sum_deg += it->second.rms_deg;
+      sum_cov += it->second.coverage2;
+      sum_nlpd += it->second.nlpd;
       ++n;
     }
     if (n > 0) {
       Cell c;
       c.rms = sum / n;
       c.rms_deg = sum_deg / n;
+      c.coverage2 = sum_cov / n;
+      c.nlpd = sum_nlpd / n;
       average[col] = c;
     }
   }
 }
 
-std::string FormatMarkdown(const Table& t) {
+std::string FormatMarkdown(const Table& t, bool calibration) {
   std::vector<std::string> columns = t.models;
   columns.insert(columns.end(), t.baselines.begin(), t.baselines.end());
   std::string out = "RMS, normalised feature units (" + t.protocol + " prediction); the paper's value in parentheses\n\n| clip |";
@@ -145,13 +149,35 @@ std::string FormatMarkdown(const Table& t) {
     const auto it = t.average.find(c);
     out += " " + (it == t.average.end() ? std::string() : Num(it->second.rms_deg, 1)) + " |";
   }
+  out += "\n";
+  if (!calibration) return out;
+  out += "\nCalibration: fraction of predicted values within +-2 predictive sd (ideal 0.95) / mean negative log "
+         "predictive density (normalised units; lower is better)\n\n| clip |";
+  for (const std::string& c : columns) out += " " + c + " |";
+  out += "\n" + sep + "\n";
+  auto calib = [](const Cell& cell) {
+    return cell.coverage2 == cell.coverage2 ? Num(cell.coverage2) + " / " + Num(cell.nlpd) : std::string();
+  };
+  for (const TableRow& r : t.rows) {
+    out += "| " + r.clip + (r.missing ? " (missing)" : "") + " |";
+    for (const std::string& c : columns) {
+      const auto it = r.cells.find(c);
+      out += " " + (it == r.cells.end() ? std::string() : calib(it->second)) + " |";
+    }
+    out += "\n";
+  }
+  out += "| average |";
+  for (const std::string& c : columns) {
+    const auto it = t.average.find(c);
+    out += " " + (it == t.average.end() ? std::string() : calib(it->second)) + " |";
+  }
   return out + "\n";
 }
 
 std::string FormatCsv(const Table& t) {
   std::vector<std::string> columns = t.models;
   columns.insert(columns.end(), t.baselines.begin(), t.baselines.end());
-  std::string out = "protocol,clip,missing,column,rms,rms_deg,stderr,paper_rms,paper_stderr\n";
+  std::string out = "protocol,clip,missing,column,rms,rms_deg,stderr,coverage2,nlpd,paper_rms,paper_stderr\n";
   char buf[256];
   for (const TableRow& r : t.rows) {
     for (const std::string& c : columns) {
@@ -159,8 +185,9 @@ std::string FormatCsv(const Table& t) {
       const Cell cell = it == r.cells.end() ? Cell() : it->second;
       double paper = kNa, paper_se = kNa;
       PaperValue(t.protocol, r.paper_key, c, &paper, &paper_se);
-      std::snprintf(buf, sizeof buf, "%s,%s,%d,%s,%s,%s,%s,%s,%s\n", t.protocol.c_str(), r.clip.c_str(), r.missing ? 1 : 0,
-                    c.c_str(), Num(cell.rms, 6).c_str(), Num(cell.rms_deg, 6).c_str(), Num(cell.stderr_rms, 6).c_str(),
+      std::snprintf(buf, sizeof buf, "%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s\n", t.protocol.c_str(), r.clip.c_str(),
+                    r.missing ? 1 : 0, c.c_str(), Num(cell.rms, 6).c_str(), Num(cell.rms_deg, 6).c_str(),
+                    Num(cell.stderr_rms, 6).c_str(), Num(cell.coverage2, 6).c_str(), Num(cell.nlpd, 6).c_str(),
                     Num(paper, 3).c_str(), Num(paper_se, 3).c_str());
       out += buf;
     }
@@ -183,13 +210,15 @@ ordered_json TableToJson(const Table& t) {
     row["paper_clip"] = r.paper_key;
     row["missing"] = r.missing;
     ordered_json rms = ordered_json::object(), deg = ordered_json::object(), se = ordered_json::object(),
-                 paper = ordered_json::object();
+                 paper = ordered_json::object(), calibration = ordered_json::object(), details = ordered_json::object();
     for (const std::string& c : columns) {
       const auto it = r.cells.find(c);
       if (it == r.cells.end()) continue;
       rms[c] = num(it->second.rms);
       deg[c] = num(it->second.rms_deg);
       if (t.protocol == "short") se[c] = num(it->second.stderr_rms);
+      calibration[c] = {{"coverage2", num(it->second.coverage2)}, {"nlpd", num(it->second.nlpd)}};
+      if (!it->second.details.empty()) details[c] = it->second.details;
       double p, ps;
       if (PaperValue(t.protocol, r.paper_key, c, &p, &ps)) paper[c] = num(p);
     }
@@ -197,16 +226,20 @@ ordered_json TableToJson(const Table& t) {
     row["rms_deg"] = deg;
     row["stderr"] = se;
     row["paper_rms"] = paper;
+    row["calibration"] = calibration;
+    row["details"] = details;
     rows.push_back(row);
   }
   j["rows"] = rows;
-  ordered_json avg = ordered_json::object(), avg_deg = ordered_json::object();
+  ordered_json avg = ordered_json::object(), avg_deg = ordered_json::object(), avg_cal = ordered_json::object();
   for (const auto& [c, cell] : t.average) {
     avg[c] = num(cell.rms);
     avg_deg[c] = num(cell.rms_deg);
+    avg_cal[c] = {{"coverage2", num(cell.coverage2)}, {"nlpd", num(cell.nlpd)}};
   }
   j["average"] = avg;
   j["average_deg"] = avg_deg;
+  j["average_calibration"] = avg_cal;
   return j;
 }
 

@@ -16,6 +16,12 @@ struct Cell {
   double rms = std::numeric_limits<double>::quiet_NaN();
   double rms_deg = std::numeric_limits<double>::quiet_NaN();
   double stderr_rms = std::numeric_limits<double>::quiet_NaN();  // short protocol
+  // Calibration of the predictive distribution (protocol.h): fraction of predicted values within
+  // +- 2 sd, and the mean negative log predictive density; NaN where the column has no variance.
+  double coverage2 = std::numeric_limits<double>::quiet_NaN();
+  double nlpd = std::numeric_limits<double>::quiet_NaN();
+  // Model columns: one entry per case with what inference and extrapolation did (table.json).
+  nlohmann::ordered_json details = nlohmann::ordered_json::array();
   bool present() const { return rms == rms; }
 };
 
@@ -40,7 +46,8 @@ struct Table {
 bool PaperValue(const std::string& protocol, const std::string& clip, const std::string& model, double* rms,
                 double* stderr_rms);
 
-std::string FormatMarkdown(const Table& table);
+// With `calibration`, a third section gives each column's coverage and NLPD.
+std::string FormatMarkdown(const Table& table, bool calibration = false);
 std::string FormatCsv(const Table& table);
 nlohmann::ordered_json TableToJson(const Table& table);
 

@@ -124,8 +124,8 @@ void ValidateConfig(const model::ModelConfig& c, const std::string& file) {
   }
   if (!(c.beta > 0)) r.Fail("noise.beta", "must be positive");
   if (!(c.std_floor >= 0 && c.std_floor < 1)) r.Fail("std_floor", "must be in [0, 1)");
-  if (c.init.content != "pca" && c.init.content != "pca_clip_centred") {
-    r.Fail("init.content", "expected \"pca\" or \"pca_clip_centred\"");
+  if (c.init.content != "pca" && c.init.content != "pca_clip_centred" && c.init.content != "phase") {
+    r.Fail("init.content", "expected \"pca\", \"pca_clip_centred\" or \"phase\"");
   }
   if (c.init.style != "orthogonal" && c.init.style != "svd") r.Fail("init.style", "expected \"orthogonal\" or \"svd\"");
   if (!(c.init.noise >= 0)) r.Fail("init.noise", "must be >= 0");

@@ -29,6 +29,14 @@ MatrixXd CrossKernel(KernelType kernel, double gamma, const MatrixXd& a, const M
   return (-0.5 * gamma * d2.cwiseMax(0.0).array()).exp().matrix();  // [WFH07 eq. 4]
 }
 
+MatrixXd CrossGradient(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b, const MatrixXd& k,
+                       const MatrixXd& h) {
+  if (kernel == KernelType::kLinear) return h.transpose() * a;
+  const MatrixXd w = h.cwiseProduct(k);
+  const VectorXd col = w.colwise().sum().transpose();
+  return gamma * (w.transpose() * a - (b.array().colwise() * col.array()).matrix());
+}
+
 void SquaredDistances(const MatrixXd& x, MatrixXd* d2) {
   const VectorXd sq = x.rowwise().squaredNorm();
   d2->noalias() = -2.0 * (x * x.transpose());

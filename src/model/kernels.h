@@ -37,6 +37,11 @@ double RbfKernelGradient(const MatrixXd& x, double gamma, const MatrixXd& k, con
 // exp(-gamma/2 |a_i - b_j|^2) [WFH07 eq. 4]; n x m.
 MatrixXd CrossKernel(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b);
 
+// dL/d(b) through a cross kernel B = k(a_i, b_j) (n x m) with upstream H = dL/dB: linear H^T A;
+// RBF gamma (A'^T A - diag(colsum A') B) with A' = H o B  [WFH07 eq. 4]. `k` is B itself (RBF only).
+MatrixXd CrossGradient(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b, const MatrixXd& k,
+                       const MatrixXd& h);
+
 // Squared distances |x_i - x_j|^2 (clamped at 0 against rounding).
 void SquaredDistances(const MatrixXd& x, MatrixXd* d2);
 

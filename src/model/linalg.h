@@ -14,6 +14,10 @@ namespace mfgp::model {
 struct JitterLog {
   int events = 0;
   double max_relative_jitter = 0.0;
+  void Add(const JitterLog& other) {
+    events += other.events;
+    if (other.max_relative_jitter > max_relative_jitter) max_relative_jitter = other.max_relative_jitter;
+  }
 };
 
 // Factorises `k` in place (lower triangle holds L on return). Returns the jitter added.

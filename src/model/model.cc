@@ -141,6 +141,12 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data,
       if (config.dynamics.type == DynamicsType::kCdm) {
         m.phases = EstimatePhases(data);
         s.latent = CircleContent(m.phases, data.clips);
+      } else if (config.init.content == "phase") {
+        // Every clip on one shared unit circle at its estimated phase (the CDM's estimate), the
+        // other dimensions 0: corresponding poses of different clips start at the same content.
+        const MatrixXd circle = CircleContent(EstimatePhases(data), data.clips);
+        s.latent = MatrixXd::Zero(n, fc.dim);
+        s.latent.leftCols(std::min(2, fc.dim)) = circle.leftCols(std::min(2, fc.dim));
       } else {
         const MatrixXd source = config.init.content == "pca_clip_centred" ? ClipCentred(data) : data.y;
         s.latent = PrincipalProjections(source, fc.dim);

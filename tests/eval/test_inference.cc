@@ -151,43 +151,112 @@ TEST_CASE("inference recovers the generating process: held-out continuation near
   }
   const MatrixXd clip = m.data.normalisation.Apply(raw);
   const InferredClip inferred = InferClip(m, clip.topRows(10), {});
-  const Extrapolation e = Extrapolate(m, inferred, 10, 10);
-  const double rms = std::sqrt((e.mean - clip.bottomRows(10)).squaredNorm() / 50.0);
+  const Extrapolation e = Extrapolate(m, inferred, clip.topRows(10), 10, {});
+  const double rms = std::sqrt((e.poses.mean - clip.bottomRows(10)).squaredNorm() / 50.0);
   const double mean_rms = std::sqrt(clip.bottomRows(10).squaredNorm() / 50.0);
   INFO("RMS " << rms << " (predicting the mean: " << mean_rms << ")");
   CHECK(rms < 0.2 * mean_rms);
-  CHECK(e.variance.allFinite());
-  CHECK((e.variance.array() >= 0).all());
+  CHECK(e.poses.variance.allFinite());
+  CHECK((e.poses.variance.array() >= 0).all());
+  CHECK(e.summary.conditioned == "training + given");
+  CHECK(e.summary.content == "phase steps");
+  CHECK(inferred.summary.starts == 4);
+  CHECK(inferred.summary.iterations > 0);
+  CHECK_THAT(inferred.summary.termination, Catch::Matchers::StartsWith("CONVERGENCE") || Catch::Matchers::StartsWith("NO_CONVERGENCE"));
 }
 
-TEST_CASE("joint-dynamics extrapolation: gradient, and it lowers the dynamics objective", "[grad][inference]") {
+TEST_CASE("a held-out style: conditioning on the given frames predicts the continuation better than training only",
+          "[inference][condition]") {
+  // Training: the synthetic process's subjects a (amplitude 1) and b (1.5). The new clip is a
+  // subject the model never saw, amplitude 2.2 with its own harmonic mix: only its given frames
+  // show how it moves.
+  const TrainingData data = SyntheticData(30, 5, 3, 0.02);
+  TrainOptions options;
+  options.max_iterations = 2000;
+  const Model m = Train(PaperVariant("cdm-style"), data, std::vector<std::string>(5, "f"), options, {}).model;
+  MatrixXd raw(35, 5);
+  for (int t = 0; t < 35; ++t) {
+    const double th = 0.7 + 0.3 * t;  // walk rate
+    for (int d = 0; d < 5; ++d) raw(t, d) = 2.2 * std::sin(th + 0.7 * d) + 0.6 * d * std::cos(2 * th) + 0.4 * std::sin(3 * th);
+  }
+  const MatrixXd clip = m.data.normalisation.Apply(raw);
+  // 15 given frames: 4.5 rad of phase, 72% of a cycle; the rest of the cycle is new.
+  const MatrixXd given = clip.topRows(15), truth = clip.bottomRows(20);
+  const InferredClip inferred = InferClip(m, given, {});
+  ExtrapolationOptions with_given, training_only;
+  training_only.condition = Conditioning::kTraining;
+  const Extrapolation a = Extrapolate(m, inferred, given, 20, with_given);
+  const Extrapolation b = Extrapolate(m, inferred, given, 20, training_only);
+  const double rms_given = std::sqrt((a.poses.mean - truth).squaredNorm() / 100.0);
+  const double rms_training = std::sqrt((b.poses.mean - truth).squaredNorm() / 100.0);
+  INFO("RMS conditioned on training + given " << rms_given << ", on training only " << rms_training);
+  CHECK(rms_given < 0.5 * rms_training);
+  CHECK(b.summary.conditioned == "training");
+  // The content is the same; only the posterior differs.
+  CHECK((a.content - b.content).norm() == 0.0);
+}
+
+TEST_CASE("future-content objectives: gradients, and the optimised trajectories lower them", "[grad][inference]") {
   for (const char* variant : {"gpdm-style", "bgpdm"}) {
     const Model m = Trained(variant, 12, 60);
     const MatrixXd y_new = SyntheticData(12, 4, 9).y.middleRows(24, 6);
     InferenceOptions options;
     options.max_iterations = 50;
     const InferredClip inferred = InferClip(m, y_new, options);
-    const Extrapolation mean = Extrapolate(m, inferred, 6, 5, false);
-    const Extrapolation joint = Extrapolate(m, inferred, 6, 5, true);
-    const FutureDynamicsObjective o(m, inferred.content, 5);
-    auto value = [&](const MatrixXd& future) {
-      VectorXd p(future.size());
-      for (Eigen::Index t = 0; t < future.rows(); ++t) p.segment(t * future.cols(), future.cols()) = future.row(t).transpose();
-      double c;
-      o.Evaluate(p.data(), &c, nullptr);
-      return c;
-    };
-    INFO(variant);
-    CHECK(value(joint.content) <= value(mean.content) + 1e-9);
-    CHECK(joint.mean.allFinite());
-    VectorXd p(mean.content.size());
-    for (Eigen::Index t = 0; t < 5; ++t) p.segment(t * mean.content.cols(), mean.content.cols()) = mean.content.row(t).transpose();
-    p.array() += 0.05;
-    VectorXd g(p.size());
-    double c;
-    o.Evaluate(p.data(), &c, g.data());
-    const auto r = CheckGradient([&](const VectorXd& x) { double v; o.Evaluate(x.data(), &v, nullptr); return v; }, p, g, 1e-4);
-    INFO(r.report);
-    CHECK(r.max_relative_error < 5e-4);
+    ExtrapolationOptions mean_options, dynamics_options, joint_options;
+    mean_options.future = FutureContent::kMean;
+    joint_options.future = FutureContent::kJoint;
+    const Extrapolation mean = Extrapolate(m, inferred, y_new, 5, mean_options);
+    const Extrapolation dynamics = Extrapolate(m, inferred, y_new, 5, dynamics_options);
+    const Extrapolation joint = Extrapolate(m, inferred, y_new, 5, joint_options);
+    CHECK(mean.summary.content == "mean");
+    CHECK(dynamics.summary.content == "dynamics");
+    CHECK(joint.summary.content == "joint");
+    CHECK(dynamics.summary.iterations > 0);
+    // The objectives as Extrapolate builds them (conditioned on training + given).
+    JitterLog jitter;
+    DynamicsPosterior dyn(m, &jitter);
+    dyn.Condition(inferred.content, &jitter);
+    MappingPosterior map(m, &jitter);
+    map.Condition(FrameInputs(m, inferred.factor_vectors, inferred.content), y_new, &jitter);
+    for (bool with_mapping : {false, true}) {
+      const FutureContentObjective o(dyn, m.DynamicsWeight(), with_mapping ? &map : nullptr, m, inferred.factor_vectors,
+                                     inferred.content.bottomRows(1), 5);
+      INFO(variant << (with_mapping ? " joint" : " dynamics"));
+      const MatrixXd& optimised = with_mapping ? joint.content : dynamics.content;
+      CHECK(o.Evaluate(optimised, nullptr) <= o.Evaluate(mean.content, nullptr) + 1e-9);
+      MatrixXd future = mean.content.array() + 0.05;
+      MatrixXd d;
+      o.Evaluate(future, &d);
+      Eigen::VectorXd p(future.size()), g(future.size());
+      for (Eigen::Index t = 0; t < 5; ++t) {
+        p.segment(t * future.cols(), future.cols()) = future.row(t).transpose();
+        g.segment(t * future.cols(), future.cols()) = d.row(t).transpose();
+      }
+      const auto r = CheckGradient([&](const VectorXd& x) { return o.Evaluate(o.Future(x.data()), nullptr); }, p, g, 1e-4);
+      INFO(r.report);
+      CHECK(r.max_relative_error < 5e-4);
+    }
   }
+}
+
+TEST_CASE("inference and extrapolation options are validated, naming the field", "[inference][bad]") {
+  const Model m = Trained("cdm-style", 10, 5);
+  InferenceOptions i;
+  i.max_iterations = 0;
+  CHECK_THROWS_WITH(InferClip(m, MatrixXd::Zero(5, 4), i), Catch::Matchers::Contains("InferenceOptions.max_iterations: must be >= 1"));
+  i = InferenceOptions();
+  i.starts = -1;
+  CHECK_THROWS_WITH(InferClip(m, MatrixXd::Zero(5, 4), i), Catch::Matchers::Contains("InferenceOptions.starts"));
+  ExtrapolationOptions e;
+  e.max_iterations = 0;
+  CHECK_THROWS_WITH(e.Validate(), Catch::Matchers::Contains("ExtrapolationOptions.max_iterations"));
+  Conditioning c;
+  CHECK(ParseConditioning("training", &c));
+  CHECK(c == Conditioning::kTraining);
+  CHECK_FALSE(ParseConditioning("both", &c));
+  FutureContent f;
+  CHECK(ParseFutureContent("joint", &f));
+  CHECK(f == FutureContent::kJoint);
+  CHECK_FALSE(ParseFutureContent("sampled", &f));
 }

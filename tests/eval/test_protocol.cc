@@ -1,4 +1,5 @@
 #include <cmath>
+#include <random>
 
 #include <catch2/catch.hpp>
 
@@ -59,6 +60,36 @@ TEST_CASE("error measures and baselines", "[protocol]") {
   const CaseResult model = RunCase(m, clip, c, Method::kModel, {});
   CHECK(std::isfinite(model.rms));
   CHECK(model.predicted.rows() == 15);
+  CHECK(model.latent_distance.size() == 15);
+  CHECK(model.frame_rms.size() == 15);
+  CHECK(model.frame_rms.norm() / std::sqrt(15.0) == Approx(model.rms));
+  CHECK(model.calibration.present());
+  CHECK_FALSE(nn.calibration.present());  // no predictive variance
+  // The training-mean baseline's variance is the training variance (1 in normalised units, or
+  // less for floored dimensions).
+  CHECK(mean.variance.maxCoeff() <= 1.0 + 1e-9);
+}
+
+TEST_CASE("calibration: coverage of +-2 sd and the mean negative log predictive density", "[protocol][calibration]") {
+  // Truth exactly at the mean: all covered, NLPD = 1/2 log(2 pi v).
+  const MatrixXd m = MatrixXd::Zero(4, 3), v = MatrixXd::Constant(4, 3, 0.25);
+  Calibration c = Calibrate(m, v, m);
+  CHECK(c.coverage2 == 1.0);
+  CHECK(c.nlpd == Approx(0.5 * std::log(2 * M_PI * 0.25)));
+  // Errors of 0.9 and 1.1 with sd 0.5: half inside 2 sd, half outside.
+  MatrixXd t(2, 1);
+  t << 0.9, 1.1;
+  c = Calibrate(MatrixXd::Zero(2, 1), MatrixXd::Constant(2, 1, 0.25), t);
+  CHECK(c.coverage2 == 0.5);
+  CHECK(c.nlpd == Approx(0.5 * std::log(2 * M_PI * 0.25) + (0.81 + 1.21) / 2 / (2 * 0.25)));
+  // A calibrated Gaussian covers about 95%.
+  std::mt19937 rng(1);
+  std::normal_distribution<double> n(0.0, 1.0);
+  MatrixXd truth(1000, 5);
+  for (Eigen::Index i = 0; i < truth.size(); ++i) truth.data()[i] = 0.3 * n(rng);
+  c = Calibrate(MatrixXd::Zero(1000, 5), MatrixXd::Constant(1000, 5, 0.09), truth);
+  CHECK(c.coverage2 == Approx(0.954).margin(0.01));
+  CHECK_FALSE(Calibrate(m, MatrixXd(), m).present());
 }
 
 TEST_CASE("tables: averages over present rows, paper values, JSON layout", "[table]") {
@@ -97,7 +128,7 @@ TEST_CASE("tables: averages over present rows, paper values, JSON layout", "[tab
   CHECK(j["rows"][1]["rms"]["cdm-style"] == 0.7);
   CHECK(j["rows"][0]["rms_deg"]["given-mean"] == 20.0);
   CHECK(j["average"]["cdm-style"].get<double>() == Approx(0.6));
-  CHECK_THAT(FormatCsv(t), Catch::Matchers::Contains("long,07_02,0,cdm-style,0.500000,10.000000,,0.380,"));
+  CHECK_THAT(FormatCsv(t), Catch::Matchers::Contains("long,07_02,0,cdm-style,0.500000,10.000000,,,,0.380,"));
 }
 
 TEST_CASE("RunTable: one row per listed clip, missing rows kept, feature layouts must agree", "[table]") {
@@ -110,8 +141,8 @@ TEST_CASE("RunTable: one row per listed clip, missing rows kept, feature layouts
   TestClip run{"c1", "c1", "run", false, m.data.normalisation.Undo(data.y.middleRows(40, 40))};
   TestClip absent{"c2", "c2", "walk", true, MatrixXd()};
   TableOptions o;
-  o.inference.max_iterations = 20;
-  o.inference.starts = 1;
+  o.prediction.inference.max_iterations = 20;
+  o.prediction.inference.starts = 1;
   o.given = 10;
   o.predict = 20;
   const Table t = RunTable({m}, {present, run, absent}, o, nullptr);
@@ -119,6 +150,17 @@ TEST_CASE("RunTable: one row per listed clip, missing rows kept, feature layouts
   CHECK(t.rows[2].missing);
   CHECK(t.rows[0].cells.at("cdm-style").present());
   CHECK(t.rows[0].cells.size() == 4);  // the model and three baselines
+  const Cell& cell = t.rows[0].cells.at("cdm-style");
+  REQUIRE(cell.details.size() == 1);  // one case
+  CHECK(cell.details[0]["inference"]["starts"] == 1);
+  CHECK(cell.details[0]["extrapolation"]["conditioned"] == "training + given");
+  CHECK(cell.coverage2 >= 0.0);
+  CHECK(cell.coverage2 <= 1.0);
+  const auto json = TableToJson(t);
+  CHECK(json["rows"][0]["calibration"]["cdm-style"]["nlpd"].is_number());
+  CHECK(json["rows"][0]["calibration"]["nearest-neighbour"]["nlpd"].is_null());
+  CHECK(json["rows"][0]["details"]["cdm-style"][0]["inference"].contains("termination"));
+  CHECK_THAT(FormatMarkdown(t, true), Catch::Matchers::Contains("Calibration: fraction of predicted values within +-2"));
   o.protocol = "short";
   o.short_count = 3;
   const Table s = RunTable({m}, {present}, o, nullptr);

@@ -7,10 +7,9 @@
 #include <catch2/catch.hpp>
 
 #include "core/error.h"
-#include "eval/conditional.h"
 #include "eval/motion_checks.h"
 #include "eval/synthesis.h"
-#include "model/predict.h"
+#include "model/posterior.h"
 #include "model/train.h"
 #include "mocap/features.h"
 #include "support/synthetic.h"
@@ -231,7 +230,8 @@ TEST_CASE("GPDM synthesis runs the mean dynamics from a training clip's first po
   SynthesisRequest r = Learned("b", "walk", 8);
   const Synthesis s = Synthesise(m, r);
   CHECK(s.start_clip == "clip2");  // the (b, walk) clip
-  const GpdmConditional dynamics(m);
+  model::JitterLog jitter;
+  const model::DynamicsPosterior dynamics(m, &jitter);
   const MatrixXd& latent = m.factors[2].latent;
   Eigen::RowVectorXd x = latent.row(m.data.clips[2].start);
   for (int j = 0; j < 7; ++j) {  // row 0: the start point, as in its clip

@@ -6,7 +6,7 @@
 #include "core/error.h"
 #include "io/config_json.h"
 #include "io/model_json.h"
-#include "model/predict.h"
+#include "model/posterior.h"
 #include "model/train.h"
 #include "support/synthetic.h"
 #include "support/test_paths.h"

@@ -5,7 +5,7 @@
 
 #include "core/error.h"
 #include "model/objective.h"
-#include "model/predict.h"
+#include "model/posterior.h"
 #include "model/train.h"
 #include "support/synthetic.h"
 
