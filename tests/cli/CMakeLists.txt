@@ -102,8 +102,13 @@ mfgp_cli_test(predict-unknown-label 2 "model error: factor 'subject' has no lear
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --fix subject=zz -o @TMP@/pred.csv)
 mfgp_cli_test(predict-bad-fix 1 "usage error: --fix: expected FACTOR=VALUE" pred.csv
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --fix subject -o @TMP@/pred.csv)
+mfgp_cli_test(predict-bad-condition 1 "usage error: --condition: both not in {given,training}" pred.csv
+              ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --condition both -o @TMP@/pred.csv)
+mfgp_cli_test(predict-bad-future 1 "usage error: --gpdm-future: sampled not in {mean,dynamics,joint}" pred.csv
+              ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --gpdm-future sampled -o @TMP@/pred.csv)
 set_tests_properties(cli/train-cdm-style PROPERTIES FIXTURES_SETUP cdm_model)
-set_tests_properties(cli/predict-unknown-label cli/predict-bad-fix PROPERTIES FIXTURES_REQUIRED cdm_model)
+set_tests_properties(cli/predict-unknown-label cli/predict-bad-fix cli/predict-bad-condition cli/predict-bad-future
+                     PROPERTIES FIXTURES_REQUIRED cdm_model)
 mfgp_cli_test(predict-bad-model-file 2 "parse error: .*cliplist_bad_json.json: invalid JSON" pred.csv
               ${PREDICT} clip --model ${FIX}/bad/cliplist_bad_json.json --asf 07/07.asf --amc 07/07_02.amc -o @TMP@/pred.csv)
 add_test(NAME cli/train-interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_train.sh ${TRAIN}

@@ -29,5 +29,20 @@ grep -q '"stderr": {' "$out/short/table.json" || fail "short table.json lacks st
   --max-iterations 10 --starts 1 -o "$out/pred.csv" >"$out/clip.md" 2>/dev/null
 cat "$out/clip.md"
 [ "$(wc -l <"$out/pred.csv")" = 41 ] || fail "pred.csv should hold a header and 40 rows"
-head -1 "$out/pred.csv" | grep -q 'pred.root.exp_x.*true.root.exp_x.*var.root.exp_x' || fail "pred.csv header"
-echo "4 passed, 0 failed"
+head -1 "$out/pred.csv" | grep -q '^clip,frame,source_frame,rms,latent_distance,pred.root.exp_x.*true.root.exp_x.*var.root.exp_x' \
+  || fail "pred.csv header"
+grep -q '| within 2 sd | NLPD |' "$out/clip.md" || fail "clip summary lacks calibration"
+# --condition training keeps the old behaviour: the same content, another posterior, another error.
+"$predict" clip --model "$out/m.json" --asf 07/07.asf --amc 07/07_02.amc --given 25 --predict 40 \
+  --max-iterations 10 --starts 1 --condition training -o "$out/pred-training.csv" >"$out/clip-training.md" 2>/dev/null
+cmp -s "$out/pred.csv" "$out/pred-training.csv" && fail "--condition training changed nothing"
+rms_given=$(awk -F'|' '/cdm-style/{print $6}' "$out/clip.md"); rms_training=$(awk -F'|' '/cdm-style/{print $6}' "$out/clip-training.md")
+echo "RMS conditioned on training + given:$rms_given, on training only:$rms_training"
+# Calibration in the table: the Markdown section with --calibration, and table.json always.
+"$predict" table --models "$out/m.json" --clips "$src/tests/cli/predict-list.json" --protocol long \
+  --max-iterations 10 --starts 1 --calibration -o "$out/calib" >"$out/calib.md" 2>/dev/null
+grep -q '^Calibration: fraction of predicted values within' "$out/calib.md" || fail "no calibration section"
+grep -q '^| 07_02 | [0-9.]* / [0-9.-]* |' "$out/calib.md" || fail "calibration row of 07_02"
+grep -q '"calibration": {' "$out/calib/table.json" || fail "table.json lacks calibration"
+grep -q '"conditioned": "training + given"' "$out/calib/table.json" || fail "table.json lacks the extrapolation details"
+echo "6 passed, 0 failed"
