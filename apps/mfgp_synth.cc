@@ -29,6 +29,7 @@
 #include "mocap/bvh.h"
 #include "mocap/features.h"
 #include "mocap/rotation.h"
+#include "core/constants.h"
 
 namespace {
 
@@ -250,7 +251,7 @@ int Grid(const GridOptions& o) {
       r.frames = o.frames > 0 ? o.frames : 36;
       if (o.frames == 0 && step) {  // one cycle: 2 pi / |dtheta| frames
         const double dtheta = step->Predict(model::LearnedValue(model, sf, s), model::LearnedValue(model, gf, g));
-        r.frames = std::clamp(static_cast<int>(std::lround(2 * M_PI / std::abs(dtheta))) + 1, 2, 400);
+        r.frames = std::clamp(static_cast<int>(std::lround(kTwoPi / std::abs(dtheta))) + 1, 2, 400);
       }
       motions.push_back(eval::GenerateMotion(model, skeletons.at(s), eval::Synthesise(model, r)).motion);
       bool trained = false;

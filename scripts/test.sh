@@ -17,8 +17,10 @@ echo "== Tests"
 echo "== Sanitizer build (address, undefined)"
 mkdir -p build-asan
 ln -sfn ../build/node build-asan/node
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMFGP_WERROR=ON \
-  -DMFGP_SANITIZE="address;undefined" >/dev/null
+# -O1 -g1 (line tables for the reports): ASan's recommended level, and half the compile time of
+# -O2 -g; the benchmark program is not built (nothing tests it).
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DMFGP_WERROR=ON -DMFGP_BUILD_BENCH=OFF -DMFGP_SANITIZE="address;undefined" >/dev/null
 cmake --build build-asan -j"$jobs"
 echo "== Tests under the sanitizers"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -7,12 +7,9 @@
 
 #include "core/error.h"
 #include "mocap/features.h"
+#include "core/constants.h"
 
 namespace mfgp::eval {
-
-namespace {
-constexpr double kTwoPi = 6.28318530717958647692;
-}  // namespace
 
 GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton& skeleton, Synthesis synthesis) {
   if (model.data.num_dims() != mocap::kNumFeatures) {

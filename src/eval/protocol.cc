@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "eval/extrapolate.h"
+#include "core/constants.h"
 
 namespace mfgp::eval {
 
@@ -52,7 +53,6 @@ std::vector<CaseSpec> ShortCases(int frames, int count, unsigned seed, int given
 Calibration Calibrate(const MatrixXd& mean, const MatrixXd& variance, const MatrixXd& truth) {
   Calibration c;
   if (variance.size() != truth.size() || truth.size() == 0) return c;
-  constexpr double kLog2Pi = 1.8378770664093454836;
   const Eigen::ArrayXXd e2 = (truth - mean).array().square();
   const Eigen::ArrayXXd v = variance.array();
   c.coverage2 = (e2 <= 4.0 * v).cast<double>().mean();
@@ -69,7 +69,7 @@ double RmsDegrees(const model::Model& model, const MatrixXd& predicted, const Ma
   const MatrixXd t = model.data.normalisation.Undo(truth);
   const Eigen::Index cols = model.data.num_dims() == 89 ? 43 : model.data.num_dims();
   const double rad = std::sqrt((p.leftCols(cols) - t.leftCols(cols)).squaredNorm() / static_cast<double>(t.rows() * cols));
-  return rad * 180.0 / 3.14159265358979323846;
+  return rad * 180.0 / kPi;
 }
 
 namespace {

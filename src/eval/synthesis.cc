@@ -12,12 +12,12 @@
 #include "eval/motion_checks.h"
 #include "mocap/features.h"
 #include "model/posterior.h"
+#include "core/constants.h"
 
 namespace mfgp::eval {
 
 using model::DynamicsType;
 
-constexpr double kPi = 3.14159265358979323846;
 
 namespace {
 

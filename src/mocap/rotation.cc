@@ -4,13 +4,9 @@
 #include <cmath>
 
 #include <Eigen/Geometry>
+#include "core/constants.h"
 
 namespace mfgp::mocap {
-
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
-}  // namespace
 
 Matrix3d AxisRotation(int axis, double angle) {
   const double c = std::cos(angle);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <Eigen/Core>
+#include "core/constants.h"
 
 namespace mfgp::mocap {
 
@@ -43,7 +44,7 @@ double HeadingY(const Matrix3d& r);
 // `angle` + 2 pi k closest to `prev`.
 double Unwrap(double angle, double prev);
 
-inline double DegToRad(double d) { return d * (3.14159265358979323846 / 180.0); }
-inline double RadToDeg(double r) { return r * (180.0 / 3.14159265358979323846); }
+inline double DegToRad(double d) { return d * (kPi / 180.0); }
+inline double RadToDeg(double r) { return r * (180.0 / kPi); }
 
 }  // namespace mfgp::mocap

@@ -3,12 +3,9 @@
 #include <cmath>
 
 #include "model/kernels.h"
+#include "core/constants.h"
 
 namespace mfgp::model {
-
-namespace {
-constexpr double kLog2Pi = 1.8378770664093454836;
-}
 
 double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips,
                           const double alpha[4], MatrixXd* dx, double d_log_alpha[4],

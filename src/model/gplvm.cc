@@ -1,12 +1,9 @@
 #include "model/gplvm.h"
 
 #include <cmath>
+#include "core/constants.h"
 
 namespace mfgp::model {
-
-namespace {
-constexpr double kLog2Pi = 1.8378770664093454836;
-}
 
 double MappingTerm::Evaluate(const MatrixXd& y, const std::vector<MatrixXd>& points,
                              const std::vector<KernelType>& kernels,

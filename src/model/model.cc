@@ -7,12 +7,11 @@
 
 #include "core/error.h"
 #include "mocap/motion.h"
+#include "core/constants.h"
 
 namespace mfgp::model {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Top `q` principal directions of the rows of `y` (centred); returns the projections.
 MatrixXd PrincipalProjections(const MatrixXd& y, int q) {

@@ -4,12 +4,9 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/constants.h"
 
 namespace mfgp::model {
-
-namespace {
-constexpr double kLog2Pi = 1.8378770664093454836;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Covariances

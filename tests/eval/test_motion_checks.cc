@@ -3,18 +3,20 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/constants.h"
+
 #include "eval/motion_checks.h"
 #include "mocap/amc.h"
 #include "mocap/kinematics.h"
 #include "mocap/motion.h"
 #include "support/test_paths.h"
 
+using mfgp::kPi;
 using namespace mfgp;
 using namespace mfgp::eval;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 mocap::Skeleton Cmu02() { return mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf"); }
 

@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/constants.h"
 #include "core/error.h"
 #include "eval/experiment.h"
 #include "eval/protocol.h"
@@ -10,6 +11,7 @@
 #include "model/train.h"
 #include "support/synthetic.h"
 
+using mfgp::kPi;
 using namespace mfgp;
 using namespace mfgp::eval;
 using namespace mfgp::model;
@@ -51,7 +53,7 @@ TEST_CASE("error measures and baselines", "[protocol]") {
   CHECK(mean.rms == Approx(std::sqrt(clip.middleRows(12, 15).squaredNorm() / (15.0 * 89))));
   // Degrees: 43 angle columns, raw units.
   const MatrixXd raw_p = m.data.normalisation.Undo(mean.predicted), raw_t = m.data.normalisation.Undo(mean.truth);
-  CHECK(mean.rms_deg == Approx(std::sqrt((raw_p.leftCols(43) - raw_t.leftCols(43)).squaredNorm() / (15.0 * 43)) * 180 / M_PI));
+  CHECK(mean.rms_deg == Approx(std::sqrt((raw_p.leftCols(43) - raw_t.leftCols(43)).squaredNorm() / (15.0 * 43)) * 180 / kPi));
   const CaseResult given = RunCase(m, clip, c, Method::kGivenMean, {});
   CHECK((given.predicted.row(0) - clip.middleRows(2, 10).colwise().mean()).norm() < 1e-12);
   // Nearest neighbour on a training clip finds the clip itself and continues it exactly.
@@ -75,13 +77,13 @@ TEST_CASE("calibration: coverage of +-2 sd and the mean negative log predictive 
   const MatrixXd m = MatrixXd::Zero(4, 3), v = MatrixXd::Constant(4, 3, 0.25);
   Calibration c = Calibrate(m, v, m);
   CHECK(c.coverage2 == 1.0);
-  CHECK(c.nlpd == Approx(0.5 * std::log(2 * M_PI * 0.25)));
+  CHECK(c.nlpd == Approx(0.5 * std::log(2 * kPi * 0.25)));
   // Errors of 0.9 and 1.1 with sd 0.5: half inside 2 sd, half outside.
   MatrixXd t(2, 1);
   t << 0.9, 1.1;
   c = Calibrate(MatrixXd::Zero(2, 1), MatrixXd::Constant(2, 1, 0.25), t);
   CHECK(c.coverage2 == 0.5);
-  CHECK(c.nlpd == Approx(0.5 * std::log(2 * M_PI * 0.25) + (0.81 + 1.21) / 2 / (2 * 0.25)));
+  CHECK(c.nlpd == Approx(0.5 * std::log(2 * kPi * 0.25) + (0.81 + 1.21) / 2 / (2 * 0.25)));
   // A calibrated Gaussian covers about 95%.
   std::mt19937 rng(1);
   std::normal_distribution<double> n(0.0, 1.0);

@@ -6,6 +6,8 @@
 #include <Eigen/QR>
 #include <catch2/catch.hpp>
 
+#include "core/constants.h"
+
 #include "core/error.h"
 #include "eval/motion_checks.h"
 #include "eval/synthesis.h"
@@ -14,6 +16,7 @@
 #include "mocap/features.h"
 #include "support/synthetic.h"
 
+using mfgp::kPi;
 using namespace mfgp;
 using namespace mfgp::eval;
 using mfgp::testing::PaperVariant;
@@ -21,10 +24,9 @@ using mfgp::testing::SyntheticData;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Synthetic clips with 89 outputs (so the velocity columns exist) and a short fit.
-model::Model Trained(const std::string& variant, int dims = mocap::kNumFeatures) {
+model::Model SynthesisModel(const std::string& variant, int dims = mocap::kNumFeatures) {
   return mfgp::testing::TrainedVariant(variant, 12, dims, 30);
 }
 
@@ -97,7 +99,7 @@ TEST_CASE("style Gaussian: moments of seeded samples, samples stay in the span o
 }
 
 TEST_CASE("CDM synthesis: learned styles, bilinear dtheta, phase steps at the output rate", "[synthesis]") {
-  const model::Model m = Trained("cdm-style");
+  const model::Model m = SynthesisModel("cdm-style");
   const Synthesis s = Synthesise(m, Learned("a", "run", 40));
   REQUIRE(s.features.rows() == 39);
   REQUIRE(s.features.cols() == mocap::kNumFeatures);
@@ -138,7 +140,7 @@ TEST_CASE("CDM synthesis: learned styles, bilinear dtheta, phase steps at the ou
 }
 
 TEST_CASE("CDM synthesis: the removed vertical drift leaves no net rise over whole cycles", "[synthesis]") {
-  const model::Model m = Trained("cdm-style");
+  const model::Model m = SynthesisModel("cdm-style");
   constexpr int kVy = 2 * mocap::kNumAngleFeatures + 1;
   SynthesisRequest r = Learned("b", "walk", 2 * 64 + 1);
   r.dtheta = 2 * kPi / 64;  // exactly two cycles over the 128 rows
@@ -159,7 +161,7 @@ TEST_CASE("CDM synthesis: the removed vertical drift leaves no net rise over who
 
 TEST_CASE("drift removal: per row the cycle mean at that row's style (CDM), a moving average (GPDM)", "[synthesis]") {
   constexpr int kVy = 2 * mocap::kNumAngleFeatures + 1;
-  const model::Model m = Trained("cdm-style");
+  const model::Model m = SynthesisModel("cdm-style");
   SynthesisRequest r = Learned("a", "walk", 41);
   r.styles["gait"] = {StyleChoice::Kind::kTransition, "walk", "run", 10, 30};
   r.frame_time = model::ModelFrameTime(m) / 2;  // velocities per output frame: half
@@ -179,7 +181,7 @@ TEST_CASE("drift removal: per row the cycle mean at that row's style (CDM), a mo
   }
   CHECK(std::abs(correction(0) - correction(39)) > 1e-9);  // walk and run differ
 
-  const model::Model g = Trained("gpdm-style");
+  const model::Model g = SynthesisModel("gpdm-style");
   SynthesisRequest gr = Learned("b", "walk", 60);
   SynthesisRequest gk = gr;
   gk.remove_vertical_drift = false;
@@ -195,7 +197,7 @@ TEST_CASE("drift removal: per row the cycle mean at that row's style (CDM), a mo
 }
 
 TEST_CASE("transitions interpolate the gait linearly over the frame span", "[synthesis]") {
-  const model::Model m = Trained("cdm-style");
+  const model::Model m = SynthesisModel("cdm-style");
   SynthesisRequest r = Learned("a", "walk", 61);
   r.styles["gait"] = {StyleChoice::Kind::kTransition, "walk", "stride", 20, 40};
   const Synthesis s = Synthesise(m, r);
@@ -212,7 +214,7 @@ TEST_CASE("transitions interpolate the gait linearly over the frame span", "[syn
 }
 
 TEST_CASE("sampled styles are seeded and recorded with their nearest learned value", "[synthesis]") {
-  const model::Model m = Trained("cdm-style");
+  const model::Model m = SynthesisModel("cdm-style");
   SynthesisRequest r = Learned("a", "walk", 10);
   r.styles["subject"].kind = StyleChoice::Kind::kSampled;
   r.styles["gait"].kind = StyleChoice::Kind::kSampled;
@@ -226,7 +228,7 @@ TEST_CASE("sampled styles are seeded and recorded with their nearest learned val
 }
 
 TEST_CASE("GPDM synthesis runs the mean dynamics from a training clip's first point", "[synthesis]") {
-  const model::Model m = Trained("gpdm-style");
+  const model::Model m = SynthesisModel("gpdm-style");
   SynthesisRequest r = Learned("b", "walk", 8);
   const Synthesis s = Synthesise(m, r);
   CHECK(s.start_clip == "clip2");  // the (b, walk) clip
@@ -254,7 +256,7 @@ TEST_CASE("GPDM synthesis runs the mean dynamics from a training clip's first po
 }
 
 TEST_CASE("synthesis requests are checked", "[synthesis]") {
-  const model::Model m = Trained("cdm-style", 4);
+  const model::Model m = SynthesisModel("cdm-style", 4);
   SynthesisRequest r = Learned("a", "walk", 10);
   r.styles.erase("gait");
   CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("choose a value for the model's style factor 'gait'"));
@@ -268,7 +270,7 @@ TEST_CASE("synthesis requests are checked", "[synthesis]") {
   r = Learned("a", "walk", 10);
   r.styles["gait"] = {StyleChoice::Kind::kTransition, "walk", "run", 5, 5};
   CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("0 <= START < END"));
-  const model::Model gpdm = Trained("gpdm-style", 4);
+  const model::Model gpdm = SynthesisModel("gpdm-style", 4);
   CHECK_THROWS_WITH(FitStepModel(gpdm), Catch::Contains("needs a CDM model with two style factors (this model: gpdm dynamics"));
   r = Learned("a", "walk", 10);
   r.dtheta = 0.1;

@@ -3,12 +3,14 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/constants.h"
+
 #include "mocap/rotation.h"
 
+using mfgp::kPi;
 using namespace mfgp::mocap;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 const std::array<std::array<int, 3>, 6> kOrders = {
     {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
 

@@ -8,19 +8,14 @@
 #include "model/kernels.h"
 #include "model/linalg.h"
 #include "support/fd_check.h"
+#include "support/random.h"
 
 using namespace mfgp;
 using namespace mfgp::model;
 using mfgp::testing::CheckGradient;
+using mfgp::testing::RandomMatrix;
 
 namespace {
-
-MatrixXd RandomMatrix(int r, int c, std::mt19937& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  MatrixXd m(r, c);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-  return m;
-}
 
 MatrixXd RandomSymmetric(int n, std::mt19937& rng) {
   const MatrixXd a = RandomMatrix(n, n, rng);

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "model/posterior.h"
 #include "support/fd_check.h"
+#include "support/random.h"
 #include "support/synthetic.h"
 
 using namespace mfgp;
@@ -20,12 +21,7 @@ using mfgp::testing::TrainedVariant;
 
 namespace {
 
-MatrixXd Random(int r, int c, std::mt19937* rng, double scale = 1.0) {
-  std::normal_distribution<double> n(0.0, scale);
-  MatrixXd m(r, c);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(*rng);
-  return m;
-}
+MatrixXd Random(int r, int c, std::mt19937* rng, double scale = 1.0) { return mfgp::testing::RandomMatrix(r, c, *rng, scale); }
 
 // k new frames of a model: random style vectors near the learned ones and random content.
 Inputs RandomFrames(const Model& m, int k, std::mt19937* rng) {

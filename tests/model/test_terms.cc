@@ -6,18 +6,12 @@
 #include "model/gplvm.h"
 #include "model/model.h"
 #include "support/fd_check.h"
+#include "support/random.h"
 
 using namespace mfgp::model;
 using mfgp::testing::CheckGradient;
 
-namespace {
-MatrixXd RandomMatrix(int r, int c, std::mt19937& rng, double scale = 1.0) {
-  std::normal_distribution<double> n(0.0, scale);
-  MatrixXd m(r, c);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-  return m;
-}
-}  // namespace
+using mfgp::testing::RandomMatrix;
 
 TEST_CASE("GPLVM mapping term: gradient of every input matches central differences", "[grad][gplvm]") {
   std::mt19937 rng(21);
