@@ -11,7 +11,7 @@
 #include "core/error.h"
 #include "eval/experiment.h"
 #include "eval/extrapolate.h"
-#include "eval/synthesis.h"
+#include "synth/synthesis.h"
 #include "io/clip_list.h"
 #include "io/csv.h"
 #include "io/data_root.h"
@@ -126,7 +126,7 @@ int Clip(const std::string& model_path, const std::string& asf, const std::strin
     std::string text;
     for (Eigen::Index k = 0; k < v.size(); ++k) text += (k ? ", " : "") + std::to_string(v[k]);
     spdlog::debug("inferred {}: [{}] (norm {:.3f}; nearest learned value {})", m.config.factors[f].name, text, v.norm(),
-                  eval::NearestValue(m, static_cast<int>(f), v));
+                  synth::NearestValue(m, static_cast<int>(f), v));
   }
   if (m.config.dynamics.type == model::DynamicsType::kCdm) {
     spdlog::debug("inferred phase: theta0 {:.4f}, dtheta {:.4f}", r.inferred.theta0, r.inferred.dtheta);

@@ -22,7 +22,7 @@
 #include "io/data_root.h"
 #include "io/model_json.h"
 #include "io/training_set.h"
-#include "eval/generate.h"
+#include "synth/generate.h"
 #include "viz/contact_sheet.h"
 #include "viz/latent_plot.h"
 #include "mocap/amc.h"
@@ -106,14 +106,14 @@ struct GenerateOptions {
 };
 
 // "walk:run:40:80" -> a transition choice.
-eval::StyleChoice ParseTransition(const std::string& text) {
+synth::StyleChoice ParseTransition(const std::string& text) {
   std::vector<std::string> parts;
   std::size_t begin = 0;
   for (std::size_t i = 0; i <= text.size(); ++i) {
     if (i == text.size() || text[i] == ':') parts.push_back(text.substr(begin, i - begin)), begin = i + 1;
   }
-  eval::StyleChoice c;
-  c.kind = eval::StyleChoice::Kind::kTransition;
+  synth::StyleChoice c;
+  c.kind = synth::StyleChoice::Kind::kTransition;
   try {
     if (parts.size() != 4 || parts[0].empty() || parts[1].empty()) throw std::invalid_argument("parts");
     std::size_t used = 0;
@@ -129,8 +129,8 @@ eval::StyleChoice ParseTransition(const std::string& text) {
   return c;
 }
 
-eval::SynthesisRequest MakeRequest(const GenerateOptions& o) {
-  eval::SynthesisRequest r;
+synth::SynthesisRequest MakeRequest(const GenerateOptions& o) {
+  synth::SynthesisRequest r;
   r.frames = o.frames;
   r.frame_time = o.fps > 0 ? 1.0 / o.fps : 0.0;
   r.seed = o.seed;
@@ -138,7 +138,7 @@ eval::SynthesisRequest MakeRequest(const GenerateOptions& o) {
   r.theta0 = o.theta0;
   r.start_clip = o.start_clip;
   r.remove_vertical_drift = !o.keep_drift;
-  using Kind = eval::StyleChoice::Kind;
+  using Kind = synth::StyleChoice::Kind;
   if (!o.subject.empty()) r.styles["subject"] = {Kind::kLearned, o.subject, "", 0, 0};
   if (o.sample_subject) r.styles["subject"] = {Kind::kSampled, "", "", 0, 0};
   if (!o.gait.empty()) r.styles["gait"] = {Kind::kLearned, o.gait, "", 0, 0};
@@ -148,21 +148,21 @@ eval::SynthesisRequest MakeRequest(const GenerateOptions& o) {
 }
 
 // The training clips of each gait in `gaits`, measured as the generated motion's reference.
-std::vector<eval::ReferenceFigures> References(const model::Model& model, const std::string& root,
+std::vector<synth::ReferenceFigures> References(const model::Model& model, const std::string& root,
                                                const std::vector<std::string>& gaits) {
-  std::vector<eval::ReferenceFigures> out;
+  std::vector<synth::ReferenceFigures> out;
   for (const std::string& gait : gaits) {
     const io::LoadedClips loaded = io::LoadTrainingClips(model, root, "gait", gait);
-    std::vector<eval::ReferenceClip> clips;
+    std::vector<synth::ReferenceClip> clips;
     for (const io::LoadedClip& c : loaded.clips) clips.push_back({c.spec.DisplayName(), c.skeleton.get(), &c.motion});
-    if (!clips.empty()) out.push_back(eval::MeasureReference("gait " + gait, clips));
+    if (!clips.empty()) out.push_back(synth::MeasureReference("gait " + gait, clips));
   }
   return out;
 }
 
 int Generate(const GenerateOptions& o) {
   const model::Model model = io::LoadModel(o.model);
-  const eval::SynthesisRequest request = MakeRequest(o);
+  const synth::SynthesisRequest request = MakeRequest(o);
   // The skeleton: --asf, else the ASF of the (nearest) subject's first training clip.
   const bool asf_as_given = !o.asf.empty() && std::filesystem::exists(o.asf);
   std::optional<std::string> root;
@@ -170,19 +170,19 @@ int Generate(const GenerateOptions& o) {
     if (!root) root = apps::DataRootFrom(o.data);
     return *root;
   };
-  eval::Synthesis synthesis = eval::Synthesise(model, request);
+  synth::Synthesis synthesis = synth::Synthesise(model, request);
   for (const std::string& w : synthesis.warnings) spdlog::warn("{}", w);
   const auto subject = synthesis.nearest.find("subject");
   const std::string asf = asf_as_given ? o.asf
-                                       : io::ResolveInputPath(o.asf.empty() ? eval::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second) : o.asf, data_root());
+                                       : io::ResolveInputPath(o.asf.empty() ? synth::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second) : o.asf, data_root());
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(asf);
-  const eval::GeneratedMotion g = eval::GenerateMotion(model, skeleton, std::move(synthesis));
+  const synth::GeneratedMotion g = synth::GenerateMotion(model, skeleton, std::move(synthesis));
 
-  std::vector<eval::ReferenceFigures> references;
+  std::vector<synth::ReferenceFigures> references;
   if (!o.no_reference && model::FindFactor(model.config, "gait") >= 0) {
     std::vector<std::string> gaits;
     const auto& gait = request.styles.at("gait");
-    if (gait.kind == eval::StyleChoice::Kind::kTransition) {
+    if (gait.kind == synth::StyleChoice::Kind::kTransition) {
       gaits = {gait.value, gait.to};
     } else {
       gaits = {g.synthesis.nearest.at("gait")};
@@ -201,7 +201,7 @@ int Generate(const GenerateOptions& o) {
   }
   std::vector<std::string> written = {o.output};
   if (!o.amc.empty()) mocap::WriteAmc(o.amc, skeleton, g.motion), written.push_back(o.amc);
-  const std::string report = eval::FormatGenerationReport(model, g, references);
+  const std::string report = synth::FormatGenerationReport(model, g, references);
   if (!o.sheet.empty()) {
     viz::ContactSheetOptions sheet;
     sheet.title = "mfgp-synth generate: " + std::filesystem::path(o.output).filename().string() + " (model " + model.config.name +
@@ -215,7 +215,7 @@ int Generate(const GenerateOptions& o) {
     written.push_back(o.sheet);
   }
   if (!o.report.empty()) {
-    WriteFileAtomically(o.report, eval::GenerationReportJson(model, g, references).dump(2) + "\n");
+    WriteFileAtomically(o.report, synth::GenerationReportJson(model, g, references).dump(2) + "\n");
     written.push_back(o.report);
   }
   std::cout << report << std::flush;
@@ -241,19 +241,19 @@ int Grid(const GridOptions& o) {
   std::vector<viz::GridCell> cells;
   motions.reserve(subjects.size() * gaits.size());
   const bool cdm = model.config.dynamics.type == model::DynamicsType::kCdm;
-  const std::optional<eval::BilinearStepModel> step = cdm ? std::optional(eval::FitStepModel(model)) : std::nullopt;
+  const std::optional<synth::BilinearStepModel> step = cdm ? std::optional(synth::FitStepModel(model)) : std::nullopt;
   for (const std::string& s : subjects) {
-    skeletons.emplace(s, mocap::LoadSkeleton(io::ResolveInputPath(eval::DefaultSkeletonAsf(model, s), root)));
+    skeletons.emplace(s, mocap::LoadSkeleton(io::ResolveInputPath(synth::DefaultSkeletonAsf(model, s), root)));
     for (const std::string& g : gaits) {
-      eval::SynthesisRequest r;
-      r.styles["subject"] = {eval::StyleChoice::Kind::kLearned, s, "", 0, 0};
-      r.styles["gait"] = {eval::StyleChoice::Kind::kLearned, g, "", 0, 0};
+      synth::SynthesisRequest r;
+      r.styles["subject"] = {synth::StyleChoice::Kind::kLearned, s, "", 0, 0};
+      r.styles["gait"] = {synth::StyleChoice::Kind::kLearned, g, "", 0, 0};
       r.frames = o.frames > 0 ? o.frames : 36;
       if (o.frames == 0 && step) {  // one cycle: 2 pi / |dtheta| frames
         const double dtheta = step->Predict(model::LearnedValue(model, sf, s), model::LearnedValue(model, gf, g));
         r.frames = std::clamp(static_cast<int>(std::lround(kTwoPi / std::abs(dtheta))) + 1, 2, 400);
       }
-      motions.push_back(eval::GenerateMotion(model, skeletons.at(s), eval::Synthesise(model, r)).motion);
+      motions.push_back(synth::GenerateMotion(model, skeletons.at(s), synth::Synthesise(model, r)).motion);
       bool trained = false;
       for (const model::ClipRows& c : model.data.clips) {
         trained = trained || (c.labels.count("subject") && c.labels.at("subject") == s && c.labels.count("gait") && c.labels.at("gait") == g);
@@ -286,7 +286,7 @@ int Sheet(const SheetOptions& o) {
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(io::ResolveInputPath(o.asf, root));
   const mocap::Motion motion =
       mocap::FrameRange(mocap::Downsample(mocap::LoadMotion(io::ResolveInputPath(o.amc, root), skeleton), o.downsample), o.first, o.last);
-  const eval::MotionReport m = eval::CheckMotion(skeleton, motion);
+  const analysis::MotionReport m = analysis::CheckMotion(skeleton, motion);
   viz::ContactSheetOptions sheet;
   sheet.title = o.title.empty() ? std::filesystem::path(o.amc).stem().string() + " (skeleton " + std::filesystem::path(o.asf).filename().string() + ")" : o.title;
   sheet.figures = o.figures;

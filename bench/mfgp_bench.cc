@@ -26,7 +26,7 @@
 #include "io/data_root.h"
 #include "io/training_set.h"
 #include "mocap/amc.h"
-#include "eval/generate.h"
+#include "synth/generate.h"
 #include "mocap/features.h"
 #include "model/objective.h"
 #include "model/train.h"
@@ -238,17 +238,17 @@ std::vector<ordered_json> RunSynth(const std::string& root, const Rates& rates, 
   const double n = m.data.num_points(), d = m.data.num_dims();
   for (const bool transition : {false, true}) {
     for (const int frames : {1000, 10000}) {
-      eval::SynthesisRequest r;
-      r.styles["subject"] = {eval::StyleChoice::Kind::kLearned, "02", "", 0, 0};
-      r.styles["gait"] = transition ? eval::StyleChoice{eval::StyleChoice::Kind::kTransition, "walk", "run", 0, frames}
-                                    : eval::StyleChoice{eval::StyleChoice::Kind::kLearned, "stride", "", 0, 0};
+      synth::SynthesisRequest r;
+      r.styles["subject"] = {synth::StyleChoice::Kind::kLearned, "02", "", 0, 0};
+      r.styles["gait"] = transition ? synth::StyleChoice{synth::StyleChoice::Kind::kTransition, "walk", "run", 0, frames}
+                                    : synth::StyleChoice{synth::StyleChoice::Kind::kLearned, "stride", "", 0, 0};
       r.frames = frames;
       std::vector<double> synth, decode;
       for (int k = 0; k < repeats; ++k) {
         const auto t0 = Clock::now();
-        eval::Synthesis s = eval::Synthesise(m, r);
+        synth::Synthesis s = synth::Synthesise(m, r);
         const auto t1 = Clock::now();
-        const eval::GeneratedMotion g = eval::GenerateMotion(m, skeleton, std::move(s));
+        const synth::GeneratedMotion g = synth::GenerateMotion(m, skeleton, std::move(s));
         synth.push_back(Seconds(t0, t1) * 1e3);
         decode.push_back(Seconds(t1, Clock::now()) * 1e3);
       }

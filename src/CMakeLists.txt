@@ -33,9 +33,9 @@ add_library(mfgp_core
   eval/protocol.cc
   eval/table.cc
   eval/experiment.cc
-  eval/synthesis.cc
-  eval/generate.cc
-  eval/motion_checks.cc
+  analysis/motion_checks.cc
+  synth/synthesis.cc
+  synth/generate.cc
   viz/svg.cc
   viz/contact_sheet.cc
   viz/latent_plot.cc

@@ -34,9 +34,11 @@ mfgp_unit_test(test_model model
   model/test_posterior.cc)
 mfgp_unit_test(test_eval eval
   eval/test_inference.cc
-  eval/test_protocol.cc
-  eval/test_synthesis.cc
-  eval/test_motion_checks.cc)
+  eval/test_protocol.cc)
+mfgp_unit_test(test_synth synth
+  synth/test_synthesis.cc)
+mfgp_unit_test(test_analysis analysis
+  analysis/test_motion_checks.cc)
 mfgp_unit_test(test_viz viz
   viz/test_viz.cc)
 mfgp_unit_test(test_io io

@@ -1,5 +1,5 @@
 // Acclaim ASF skeleton files -> RawSkeleton: the file's content as written, with line numbers for
-// later checks. Lexing follows FORMATS.md: '#' comments, commas and parentheses are white space,
+// later checks. Lexing follows docs/formats.md: '#' comments, commas and parentheses are white space,
 // CRLF accepted, `:hierachy` accepted as `:hierarchy`. Structural checks (unique names, a tree
 // rooted at `root`, dof/limit counts) happen in BuildSkeleton (skeleton.h).
 #pragma once

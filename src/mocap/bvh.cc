@@ -47,7 +47,7 @@ class BvhWriter {
               scale_ * (skeleton_.root_position() + RootTranslation(bone, frame));
           for (int i = 0; i < 3; ++i) Number(p[i], &line);
         }
-        // Local rotation L = C M C^T  [FORMATS.md, Rotations; BVH]
+        // Local rotation L = C M C^T  [docs/formats.md, Rotations; BVH]
         const Eigen::Matrix3d local = bone.axis * DofRotation(bone, frame) * bone.axis.transpose();
         Eigen::Vector3d e = EulerFromMatrix(local, options_.rotation_order);
         for (int i = 0; i < 3; ++i) {

@@ -1,4 +1,4 @@
-// BVH export of an ASF skeleton and motion (FORMATS.md, BVH).
+// BVH export of an ASF skeleton and motion (docs/formats.md, BVH).
 //
 // One joint per ASF bone, named after it and placed at the bone's start; OFFSET = the parent
 // bone's direction * length (children of the root: 0); leaves get an End Site at their own

@@ -171,7 +171,7 @@ EncodedClip EncodeFeatures(const Skeleton& skeleton, const Motion& motion) {
     for (std::size_t i = 0; i < kEulerEntries.size(); ++i) {
       a[kEulerOffset + static_cast<int>(i)] = frame[res.euler_channels[i]];
     }
-    if (f > 0) {  // continuity over time [FORMATS.md, 89-D feature]
+    if (f > 0) {  // continuity over time [docs/formats.md, 89-D feature]
       for (int j = 0; j < kEulerOffset; j += 3) {
         a.segment<3>(j) = ClosestEquivalentExpMap(a.segment<3>(j), angles.row(f - 1).segment<3>(j).transpose());
       }

@@ -1,4 +1,4 @@
-// The 89-D pose feature of [WFH07 sec. 3] (FORMATS.md, "The 89-D pose feature"), both directions.
+// The 89-D pose feature of [WFH07 sec. 3] (docs/formats.md, "The 89-D pose feature"), both directions.
 //
 // Layout (FeatureNames() gives one name per column):
 //   0..2    root orientation, exponential map, after removing the clip's initial heading

@@ -10,7 +10,7 @@ Eigen::Matrix3d DofRotation(const Bone& bone, const double* frame) {
   for (std::size_t k = 0; k < bone.dofs.size(); ++k) {
     const Dof d = bone.dofs[k];
     if (!IsRotation(d)) continue;
-    // First listed acts first: M <- R(axis, value) M.  [FORMATS.md, Rotations]
+    // First listed acts first: M <- R(axis, value) M.  [docs/formats.md, Rotations]
     m = AxisRotation(DofAxis(d), frame[bone.first_channel + static_cast<int>(k)]) * m;
   }
   return m;

@@ -1,4 +1,4 @@
-// Forward kinematics of an ASF skeleton (FORMATS.md, Rotations):
+// Forward kinematics of an ASF skeleton (docs/formats.md, Rotations):
 //   M = rotation of the bone's DOFs, first-listed acting first (dof rx ry rz: Rz Ry Rx);
 //   L(b) = C M C^T;  R(b) = R(parent) L(b);  end(b) = start(b) + R(b) direction length;
 //   start(b) = end(parent); root: R = C M C^T, position = position + (TX, TY, TZ).

@@ -21,7 +21,7 @@ Matrix3d AxisRotation(int axis, double angle);
 Matrix3d EulerToMatrix(const Vector3d& angles, const std::array<int, 3>& axes);
 
 // Inverse of EulerToMatrix for a rotation matrix R: angles with the middle one in [-pi/2, pi/2].
-// At gimbal lock (|middle| = pi/2) the last angle is set to 0. Generalises FORMATS.md's ZYX / ZXY
+// At gimbal lock (|middle| = pi/2) the last angle is set to 0. Generalises docs/formats.md's ZYX / ZXY
 // formulas: with s = +1 for cyclic (i, j, k) and -1 otherwise,
 //   b = asin(s R[i][k]), a = atan2(-s R[j][k], R[k][k]), c = atan2(-s R[i][j], R[i][i]).
 Vector3d EulerFromMatrix(const Matrix3d& r, const std::array<int, 3>& axes);
@@ -35,7 +35,7 @@ Matrix3d ExpMap(const Vector3d& r);
 // Log map with |r| in [0, pi] (via the quaternion, accurate near 0 and near pi).
 Vector3d LogMap(const Matrix3d& r);
 // Among the vectors equivalent to `r` (r + 2 pi k r/|r|, k integer), the one closest to `prev`:
-// keeps exponential maps continuous over time (FORMATS.md, "Keep it continuous over time").
+// keeps exponential maps continuous over time (docs/formats.md, "Keep it continuous over time").
 Vector3d ClosestEquivalentExpMap(const Vector3d& r, const Vector3d& prev);
 
 // Rotation about the vertical axis Y whose forward (+Z) direction matches R's: atan2(R02, R22).

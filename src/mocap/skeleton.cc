@@ -38,7 +38,7 @@ Dof ParseDof(const std::string& token) {
 }
 
 // C = R(order[2]) R(order[1]) R(order[0]) for `axis ax ay az ORDER`: "rotations about fixed axes,
-// first-listed acting first" (FORMATS.md, Rotations). `angles` are indexed by axis (x, y, z).
+// first-listed acting first" (docs/formats.md, Rotations). `angles` are indexed by axis (x, y, z).
 Eigen::Matrix3d AxisMatrix(const Eigen::Vector3d& angles, const std::array<int, 3>& order) {
   return AxisRotation(order[2], angles[order[2]]) * AxisRotation(order[1], angles[order[1]]) *
          AxisRotation(order[0], angles[order[0]]);

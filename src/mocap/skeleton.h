@@ -38,7 +38,7 @@ struct Bone {
   double length = 0.0;                                  // file units
   Eigen::Vector3d axis_angles = Eigen::Vector3d::Zero();  // radians, in axis_order
   std::array<int, 3> axis_order = {0, 1, 2};
-  Eigen::Matrix3d axis = Eigen::Matrix3d::Identity();  // C of FORMATS.md
+  Eigen::Matrix3d axis = Eigen::Matrix3d::Identity();  // C of docs/formats.md
   std::vector<Dof> dofs;
   std::vector<std::pair<double, double>> limits;  // radians (rotations) or file units
   int first_channel = 0;

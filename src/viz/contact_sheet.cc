@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "core/error.h"
-#include "eval/motion_checks.h"
+#include "analysis/motion_checks.h"
 #include "mocap/kinematics.h"
 #include "viz/svg.h"
 
@@ -69,7 +69,7 @@ void DrawFigure(Svg* svg, const mocap::Skeleton& s, const mocap::JointTrajectori
     svg->Circle(px(j.end, head), py(j.end, head), 0.09 * scale, style);
   }
   int low = -1;
-  for (const std::string& name : eval::SkateOptions{}.feet) {
+  for (const std::string& name : analysis::SkateOptions{}.feet) {
     const int b = s.BoneIndex(name);
     if (b >= 0 && (low < 0 || j.end(t, 3 * b + 1) < j.end(t, 3 * low + 1))) low = b;
   }
@@ -89,9 +89,9 @@ std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& m
   const int frames = motion.num_frames();
   const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, motion);
   const View v = MakeView(j, frames);
-  eval::SkateOptions skate;
+  analysis::SkateOptions skate;
   skate.contact_height = o.contact_height;
-  const Eigen::VectorXd local = eval::LocalGround(skeleton, motion, skate);
+  const Eigen::VectorXd local = analysis::LocalGround(skeleton, motion, skate);
   const int n = std::min(o.figures, frames);
   std::vector<int> sampled;
   for (int i = 0; i < n; ++i) sampled.push_back(n == 1 ? 0 : static_cast<int>(std::lround(i * (frames - 1.0) / (n - 1))));
@@ -174,7 +174,7 @@ std::string MotionGrid(const std::vector<GridCell>& cells, const MotionGridOptio
       const int frames = cell.motion->num_frames();
       const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(*cell.skeleton, *cell.motion);
       const View v = MakeView(j, frames);
-      const Eigen::VectorXd local = eval::LocalGround(*cell.skeleton, *cell.motion);
+      const Eigen::VectorXd local = analysis::LocalGround(*cell.skeleton, *cell.motion);
       const int n = std::min(o.figures, frames);
       const double first = Along(v, j.start, 0, 0), path = std::abs(Along(v, j.start, frames - 1, 0) - first);
       const double height_m = std::max(v.top - v.ground, 0.5);

@@ -53,7 +53,7 @@ TEST_CASE("Euler decomposition at and near gimbal lock", "[rotation]") {
   }
 }
 
-TEST_CASE("FORMATS.md ZYX formulas agree with the general decomposition", "[rotation]") {
+TEST_CASE("docs/formats.md ZYX formulas agree with the general decomposition", "[rotation]") {
   const Vector3d zyx(0.4, -0.2, 1.1);  // z, y, x
   const Matrix3d r = EulerToMatrix(zyx, {2, 1, 0});
   CHECK(std::abs(-std::asin(r(2, 0)) - zyx[1]) < 1e-14);

@@ -128,7 +128,7 @@ TEST_CASE("CDM circle: chain rule from content to phases matches central differe
 }
 
 TEST_CASE("scale gauge of linear factors: the likelihood cannot tell c s, c w, beta / c^2 apart", "[gauge]") {
-  // The degenerate direction the gauge removes [EXPERIMENTS.md, Degenerate directions]: scaling a
+  // The degenerate direction the gauge removes [docs/model.md, Degenerate directions]: scaling a
   // linear factor by c, w by c and the noise variance by c^2 leaves L_Y unchanged, so fixing the
   // factor's norm loses no fit.
   std::mt19937 rng(24);

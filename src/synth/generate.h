@@ -9,17 +9,17 @@
 
 #include <nlohmann/json.hpp>
 
-#include "eval/motion_checks.h"
-#include "eval/synthesis.h"
+#include "analysis/motion_checks.h"
+#include "synth/synthesis.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
 
-namespace mfgp::eval {
+namespace mfgp::synth {
 
 struct GeneratedMotion {
   Synthesis synthesis;
   mocap::Motion motion;
-  MotionReport report;
+  analysis::MotionReport report;
   // Cycle frequency the model asks for, dtheta / (2 pi model frame time), when dtheta is constant
   // over the motion (CDM); NaN otherwise.
   double expected_frequency_hz = 0;
@@ -45,7 +45,7 @@ struct ReferenceClip {
 struct ReferenceFigures {
   std::string label;               // e.g. "gait walk"
   std::vector<std::string> clips;
-  SkateReport skate;
+  analysis::SkateReport skate;
   double frequency_hz = 0;         // mean of the clips' measured frequencies
   double speed = 0;                // m/s: total horizontal root path over total time
 };
@@ -58,4 +58,4 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
 nlohmann::ordered_json GenerationReportJson(const model::Model& model, const GeneratedMotion& motion,
                                             const std::vector<ReferenceFigures>& references);
 
-}  // namespace mfgp::eval
+}  // namespace mfgp::synth

@@ -10,7 +10,7 @@
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
 
-namespace mfgp::eval {
+namespace mfgp::analysis {
 
 // Foot skate: at every frame t, the lowest of the foot points (ends of `feet`); when it is within
 // `contact_height` of the local ground both at t and at t + k (k frames = `interval` seconds, so
@@ -64,4 +64,4 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
 // metres (for a periodic motion: one shift, the lowest foot point of the motion on the floor).
 void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion* motion, const SkateOptions& options = {});
 
-}  // namespace mfgp::eval
+}  // namespace mfgp::analysis

@@ -1,4 +1,4 @@
-#include "eval/generate.h"
+#include "synth/generate.h"
 
 #include <cmath>
 #include <cstdio>
@@ -9,7 +9,7 @@
 #include "mocap/features.h"
 #include "core/constants.h"
 
-namespace mfgp::eval {
+namespace mfgp::synth {
 
 GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton& skeleton, Synthesis synthesis) {
   if (model.data.num_dims() != mocap::kNumFeatures) {
@@ -22,8 +22,8 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
   if (!g.synthesis.features.allFinite()) throw Error(ErrorKind::kNumeric, "", "the synthesised features have non-finite values");
   g.motion = mocap::DecodeFeatures(skeleton, g.synthesis.features, mocap::StartState{}, g.synthesis.frame_time);
   if (!g.motion.values.allFinite()) throw Error(ErrorKind::kNumeric, "", "the decoded motion has non-finite values");
-  PlaceOnGround(skeleton, 0.0, &g.motion);
-  g.report = CheckMotion(skeleton, g.motion);
+  analysis::PlaceOnGround(skeleton, 0.0, &g.motion);
+  g.report = analysis::CheckMotion(skeleton, g.motion);
   const VectorXd& d = g.synthesis.dtheta;
   g.expected_frequency_hz = d.size() > 0 && d.maxCoeff() - d.minCoeff() <= 1e-12 * std::abs(d(0))
                                 ? std::abs(d(0)) / (kTwoPi * g.synthesis.model_frame_time)
@@ -42,9 +42,9 @@ std::string DefaultSkeletonAsf(const model::Model& model, const std::string& sub
   return model.provenance.clips.front().asf;
 }
 
-}  // namespace mfgp::eval
+}  // namespace mfgp::synth
 
-namespace mfgp::eval {
+namespace mfgp::synth {
 
 namespace {
 
@@ -78,11 +78,11 @@ double FirstLastDtheta(const GeneratedMotion& g, bool last) {
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips) {
   ReferenceFigures r;
   r.label = label;
-  std::vector<SkateReport> skates;
+  std::vector<analysis::SkateReport> skates;
   double sum = 0, distance = 0, seconds = 0;
   int n = 0;
   for (const ReferenceClip& c : clips) {
-    const MotionReport m = CheckMotion(*c.skeleton, *c.motion);
+    const analysis::MotionReport m = analysis::CheckMotion(*c.skeleton, *c.motion);
     r.clips.push_back(c.name);
     skates.push_back(m.skate);
     if (std::isfinite(m.frequency_hz)) sum += m.frequency_hz, ++n;
@@ -90,7 +90,7 @@ ReferenceFigures MeasureReference(const std::string& label, const std::vector<Re
     seconds += (c.motion->num_frames() - 1) * c.motion->frame_time;
   }
   r.speed = seconds > 0 ? distance / seconds : std::numeric_limits<double>::quiet_NaN();
-  r.skate = PoolSkate(skates);
+  r.skate = analysis::PoolSkate(skates);
   r.frequency_hz = n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
   return r;
 }
@@ -122,7 +122,7 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
   out += "- " + std::to_string(g.motion.num_frames()) + " frames at " + Fixed(1.0 / s.frame_time, 2) + " Hz (model: " +
          Fixed(1.0 / s.model_frame_time, 2) + " Hz), " + Fixed((g.motion.num_frames() - 1) * s.frame_time, 2) + " s\n\n";
 
-  const MotionReport& m = g.report;
+  const analysis::MotionReport& m = g.report;
   out += "| check | generated";
   for (const ReferenceFigures& r : references) {
     out += " | real " + r.label + " (" + std::to_string(r.clips.size()) + (r.clips.size() == 1 ? " clip)" : " clips)");
@@ -154,7 +154,7 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
 nlohmann::ordered_json GenerationReportJson(const model::Model& model, const GeneratedMotion& g,
                                             const std::vector<ReferenceFigures>& references) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
-  auto skate = [&](const SkateReport& s) {
+  auto skate = [&](const analysis::SkateReport& s) {
     return nlohmann::ordered_json{{"mean_m_per_s", num(s.mean_speed)}, {"median_m_per_s", num(s.median_speed)},
                                   {"contact_fraction", s.contact_fraction}, {"contact_frames", s.contact_frames}};
   };
@@ -176,7 +176,7 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
   j["dtheta_first"] = num(FirstLastDtheta(g, false));
   j["dtheta_last"] = num(FirstLastDtheta(g, true));
   j["start_clip"] = g.synthesis.start_clip;
-  const MotionReport& m = g.report;
+  const analysis::MotionReport& m = g.report;
   j["checks"] = {{"finite", m.finite},
                  {"bone_length_error_m", m.bone_length_error},
                  {"skate", skate(m.skate)},
@@ -198,4 +198,4 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
   return j;
 }
 
-}  // namespace mfgp::eval
+}  // namespace mfgp::synth

@@ -5,7 +5,7 @@
 
 #include "core/constants.h"
 
-#include "eval/motion_checks.h"
+#include "analysis/motion_checks.h"
 #include "mocap/amc.h"
 #include "mocap/kinematics.h"
 #include "mocap/motion.h"
@@ -13,7 +13,7 @@
 
 using mfgp::kPi;
 using namespace mfgp;
-using namespace mfgp::eval;
+using namespace mfgp::analysis;
 
 namespace {
 

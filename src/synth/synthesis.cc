@@ -1,4 +1,4 @@
-#include "eval/synthesis.h"
+#include "synth/synthesis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,12 +9,12 @@
 #include <Eigen/QR>
 
 #include "core/error.h"
-#include "eval/motion_checks.h"
+#include "analysis/motion_checks.h"
 #include "mocap/features.h"
 #include "model/posterior.h"
 #include "core/constants.h"
 
-namespace mfgp::eval {
+namespace mfgp::synth {
 
 using model::DynamicsType;
 
@@ -316,7 +316,7 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
   if (c.dynamics.type == DynamicsType::kGpdm) {
     // The local cycle mean: a moving average over one period of the content (in output frames),
     // the window kept inside the motion.
-    const double period = CyclePeriod(out.content);
+    const double period = analysis::CyclePeriod(out.content);
     const int w = std::isfinite(period) ? std::clamp(static_cast<int>(std::lround(period)), 1, rows) : rows;
     const VectorXd v = out.features.col(kRootVy);
     for (int j = 0; j < rows; ++j) {
@@ -330,4 +330,4 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
   return out;
 }
 
-}  // namespace mfgp::eval
+}  // namespace mfgp::synth

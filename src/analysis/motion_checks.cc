@@ -1,4 +1,4 @@
-#include "eval/motion_checks.h"
+#include "analysis/motion_checks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "mocap/features.h"
 #include "mocap/kinematics.h"
 
-namespace mfgp::eval {
+namespace mfgp::analysis {
 
 namespace {
 
@@ -195,4 +195,4 @@ void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion
   motion->values.col(ty).array() += (ground - local.array()) / skeleton.metres_per_unit();
 }
 
-}  // namespace mfgp::eval
+}  // namespace mfgp::analysis

@@ -9,8 +9,8 @@
 #include "core/constants.h"
 
 #include "core/error.h"
-#include "eval/motion_checks.h"
-#include "eval/synthesis.h"
+#include "analysis/motion_checks.h"
+#include "synth/synthesis.h"
 #include "model/posterior.h"
 #include "model/train.h"
 #include "mocap/features.h"
@@ -18,7 +18,8 @@
 
 using mfgp::kPi;
 using namespace mfgp;
-using namespace mfgp::eval;
+using namespace mfgp::synth;
+using namespace mfgp::analysis;
 using mfgp::testing::PaperVariant;
 using mfgp::testing::SyntheticData;
 

@@ -25,7 +25,7 @@
 #include "model/linalg.h"
 #include "model/model.h"
 
-namespace mfgp::eval {
+namespace mfgp::synth {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -93,7 +93,7 @@ struct Synthesis {
   // a gait cycle is not exactly 0 (GP regression error), so the figure would rise or sink.
   // Removed (request.remove_vertical_drift): CDM subtracts the cycle mean of the vertical velocity
   // at each row's style (64 phases); GPDM subtracts its moving average over one cycle of the content
-  // (eval::CyclePeriod; the whole motion when no cycle is found). The height change
+  // (analysis::CyclePeriod; the whole motion when no cycle is found). The height change
   // it removed over the whole motion, in metres:
   double vertical_drift = 0;
   bool vertical_drift_removed = false;
@@ -106,4 +106,4 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
 // Nearest learned value of factor f to vector v (Euclidean).
 std::string NearestValue(const model::Model& model, int factor, const VectorXd& v);
 
-}  // namespace mfgp::eval
+}  // namespace mfgp::synth
