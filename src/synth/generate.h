@@ -1,7 +1,7 @@
 // From a synthesis request to a motion on a skeleton: the synthesised 89-D rows decoded into joint
 // rotations and a root trajectory (integrating the heading-frame root velocity from the origin,
 // heading 0), placed so that the lowest foot point is on the floor (y = 0), and checked
-// (eval/motion_checks.h).
+// (analysis/motion_checks.h).
 #pragma once
 
 #include <string>

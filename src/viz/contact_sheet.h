@@ -2,7 +2,7 @@
 // sampled evenly in time. The top strip draws them at their true places along the direction of
 // travel; the grid below draws each in its own cell with its frame and time. Left limbs blue,
 // right limbs red; a green dot marks the foot point in contact with the local ground
-// (eval/motion_checks.h).
+// (analysis/motion_checks.h).
 #pragma once
 
 #include <string>
