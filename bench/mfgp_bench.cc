@@ -26,6 +26,7 @@
 #include "io/data_root.h"
 #include "io/training_set.h"
 #include "mocap/amc.h"
+#include "mocap/features.h"
 #include "synth/generate.h"
 #include "mocap/features.h"
 #include "model/objective.h"
@@ -182,8 +183,8 @@ Flops EvalFlops(const model::Model& m) {
 }
 
 ordered_json RunEval(int n, const std::string& name, const Rates& rates, int repeats) {
-  const model::TrainingData data = SyntheticData(n, 89);
-  const model::Model m = model::InitialModel(BenchModel(name), data, std::vector<std::string>(89, "f"), 1);
+  const model::TrainingData data = SyntheticData(n, mocap::kNumFeatures);
+  const model::Model m = model::InitialModel(BenchModel(name), data, std::vector<std::string>(mocap::kNumFeatures, "f"), 1);
   const model::MfgpObjective objective(m);
   const Eigen::VectorXd p = objective.layout().Pack(m);
   Eigen::VectorXd g;
@@ -198,7 +199,7 @@ ordered_json RunEval(int n, const std::string& name, const Rates& rates, int rep
   const Flops f = EvalFlops(m);
   const double floor_ms = (f.cholesky / (rates.chol_gflops * 1e9) + f.other / (rates.gemm_gflops * 1e9)) * 1e3;
   const double ms = times[times.size() / 2];
-  return {{"benchmark", "eval"}, {"N", n}, {"D", 89}, {"model", name}, {"parameters", objective.NumParameters()},
+  return {{"benchmark", "eval"}, {"N", n}, {"D", mocap::kNumFeatures}, {"model", name}, {"parameters", objective.NumParameters()},
           {"ms_per_eval", ms}, {"floor_ms", floor_ms}, {"ratio_to_floor", ms / floor_ms},
           {"gflop", (f.cholesky + f.other) / 1e9}};
 }

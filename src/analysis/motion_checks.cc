@@ -19,7 +19,11 @@ std::vector<int> FootBones(const mocap::Skeleton& skeleton, const SkateOptions& 
     const int b = skeleton.BoneIndex(name);
     if (b >= 0) feet.push_back(b);
   }
-  if (feet.empty()) throw Error(ErrorKind::kModel, skeleton.source(), "the skeleton has none of the foot bones (lfoot, ltoes, rfoot, rtoes)");
+  if (feet.empty()) {
+    std::string names;
+    for (const std::string& name : options.feet) names += (names.empty() ? "" : ", ") + name;
+    throw Error(ErrorKind::kModel, skeleton.source(), "the skeleton has none of the foot bones (" + names + ")");
+  }
   return feet;
 }
 
@@ -164,7 +168,7 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
   }
   report.skate = FootSkateOf(j, FootBones(skeleton, options), motion.frame_time, options);
   const Eigen::MatrixXd features = mocap::EncodeFeatures(skeleton, motion).features;
-  report.period_frames = CyclePeriod(features.middleCols(21, mocap::kNumAngleFeatures - 21));
+  report.period_frames = CyclePeriod(features.middleCols(mocap::kFirstLimbAngle, mocap::kNumAngleFeatures - mocap::kFirstLimbAngle));
   report.frequency_hz = 1.0 / (report.period_frames * motion.frame_time);
   // Root height drift: mean over the last period minus mean over the first.
   const int root = 0;

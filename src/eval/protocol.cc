@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "eval/extrapolate.h"
+#include "mocap/features.h"
 #include "core/constants.h"
 
 namespace mfgp::eval {
@@ -67,7 +68,7 @@ double RmsNormalised(const MatrixXd& predicted, const MatrixXd& truth) {
 double RmsDegrees(const model::Model& model, const MatrixXd& predicted, const MatrixXd& truth) {
   const MatrixXd p = model.data.normalisation.Undo(predicted);
   const MatrixXd t = model.data.normalisation.Undo(truth);
-  const Eigen::Index cols = model.data.num_dims() == 89 ? 43 : model.data.num_dims();
+  const Eigen::Index cols = model.data.num_dims() == mocap::kNumFeatures ? mocap::kNumAngleFeatures : model.data.num_dims();
   const double rad = std::sqrt((p.leftCols(cols) - t.leftCols(cols)).squaredNorm() / static_cast<double>(t.rows() * cols));
   return rad * 180.0 / kPi;
 }

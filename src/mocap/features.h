@@ -29,8 +29,10 @@
 
 namespace mfgp::mocap {
 
-inline constexpr int kNumAngleFeatures = 43;
-inline constexpr int kNumFeatures = 89;
+inline constexpr int kNumAngleFeatures = 43;  // columns 0..42: the angles
+inline constexpr int kNumFeatures = 89;       // angles, their velocities (43..85), root velocity (86..88)
+inline constexpr int kFirstLimbAngle = 21;    // columns 21..42: humeri, femurs, radii, wrists, tibias, feet
+inline constexpr int kRootVerticalVelocity = 2 * kNumAngleFeatures + 1;  // column 87: the root's vertical velocity
 
 const std::vector<std::string>& FeatureNames();
 

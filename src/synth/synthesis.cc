@@ -181,110 +181,121 @@ void SynthesisRequest::Validate(const model::Model& model) const {
   }
 }
 
-Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request) {
-  request.Validate(model);
-  const model::ModelConfig& c = model.config;
-  const int rows = request.frames - 1;
-  const int content_factor = c.ContentFactor();
-  Synthesis out;
-  out.model_frame_time = model::ModelFrameTime(model);
-  out.frame_time = request.frame_time > 0 ? request.frame_time : out.model_frame_time;
-  const double r = out.frame_time / out.model_frame_time;  // model frames per output frame
+namespace {
 
+// Step 1: each tied factor's vector per output row, and its nearest learned value at row 0.
+void StyleTracks(const model::Model& model, const SynthesisRequest& request, int rows, Synthesis* out) {
+  const model::ModelConfig& c = model.config;
   std::mt19937_64 rng(request.seed);
-  out.style.resize(c.factors.size());
+  out->style.resize(c.factors.size());
   for (int f : TiedFactors(c)) {
     const std::string& name = c.factors[static_cast<std::size_t>(f)].name;
-    out.style[static_cast<std::size_t>(f)] = StyleTrack(model, f, request.styles.at(name), rows, &rng);
-    out.nearest[name] = NearestValue(model, f, out.style[static_cast<std::size_t>(f)].row(0).transpose());
+    out->style[static_cast<std::size_t>(f)] = StyleTrack(model, f, request.styles.at(name), rows, &rng);
+    out->nearest[name] = NearestValue(model, f, out->style[static_cast<std::size_t>(f)].row(0).transpose());
   }
+}
 
-  // Velocity features are differences per model frame; per output frame they scale by r, and by
-  // the cadence ratio |dtheta| / |dtheta_step| when --dtheta overrides the step model.
+// Step 2 (CDM): the phase advances by r dtheta per output row, dtheta from the step model at the
+// row's style (or the request's); returns the per-row velocity scale (r, times the cadence ratio
+// when --dtheta overrides the step model).
+VectorXd CdmContent(const model::Model& model, const SynthesisRequest& request, int rows, double r, Synthesis* out) {
+  const model::ModelConfig& c = model.config;
   VectorXd velocity_scale = VectorXd::Constant(rows, r);
-  if (c.dynamics.type == DynamicsType::kCdm) {
-    const std::vector<int> tied = TiedFactors(c);
-    const bool have_step = tied.size() == 2;
-    if (have_step) {
-      out.step_model = FitStepModel(model);
-    } else if (!request.dtheta) {
-      throw Error(ErrorKind::kModel, "", "this CDM has no two style factors for the bilinear step model (style factors: " + FactorNames(c) + "): give --dtheta");
-    }
-    // The learned direction of the phase (a gauge: all clips share it) and range of |dtheta|.
-    double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
-    for (const model::ClipPhase& p : model.phases) sum += p.dtheta, lo = std::min(lo, std::abs(p.dtheta)), hi = std::max(hi, std::abs(p.dtheta));
-    const double sign = sum < 0 ? -1.0 : 1.0;
-    const double mean_abs = model.phases.empty() ? 1.0 : std::abs(sum) / static_cast<double>(model.phases.size());
-    out.dtheta.resize(rows);
-    out.content.resize(rows, 2);
-    double theta = request.theta0, slowest = std::numeric_limits<double>::infinity(), fastest = -slowest;
-    for (int j = 0; j < rows; ++j) {
-      const double step = have_step ? out.step_model->Predict(out.style[static_cast<std::size_t>(tied[0])].row(j).transpose(),
-                                                              out.style[static_cast<std::size_t>(tied[1])].row(j).transpose())
-                                    : sign * mean_abs;
-      slowest = std::min(slowest, step * sign);
-      fastest = std::max(fastest, step * sign);
-      out.dtheta(j) = request.dtheta ? sign * *request.dtheta : step;
-      if (request.dtheta && std::abs(step) > 1e-12) velocity_scale(j) *= *request.dtheta / std::abs(step);
-      // Row j describes frame j + 1 and sits at theta0 + j r dtheta, as row 0 of a training clip
-      // sits at its theta0 [WFH07 sec. 3, CDM].
-      out.content(j, 0) = std::cos(theta);
-      out.content(j, 1) = std::sin(theta);
-      theta += r * out.dtheta(j);
-    }
-    // The bilinear model extrapolates freely; say so when it leaves the learned range far behind.
-    char buf[200];
-    if (!request.dtheta && slowest <= 0.5 * lo) {
-      std::snprintf(buf, sizeof buf, "dtheta %.4f from the bilinear model is far below the learned %.4f .. %.4f: the cycle will look frozen%s",
-                    sign * slowest, sign * lo, sign * hi, slowest <= 0 ? " or reversed" : "");
-      out.warnings.push_back(buf);
-    }
-    if (!request.dtheta && fastest >= 1.5 * hi) {
-      std::snprintf(buf, sizeof buf, "dtheta %.4f from the bilinear model is far above the learned %.4f .. %.4f: the cycle will look hurried",
-                    sign * fastest, sign * lo, sign * hi);
-      out.warnings.push_back(buf);
-    }
-  } else {
-    const int clip = ChooseStartClip(model, request, out.nearest);
-    out.start_clip = model.data.clips[static_cast<std::size_t>(clip)].name;
-    const MatrixXd& latent = model.factors[static_cast<std::size_t>(content_factor)].latent;
-    const int steps = static_cast<int>(std::ceil(rows * r)) + 2;
-    MatrixXd x(steps, latent.cols());
-    x.row(0) = latent.row(model.data.clips[static_cast<std::size_t>(clip)].start);
-    const model::DynamicsPosterior dynamics(model, &out.jitter);
-    for (int k = 1; k < steps; ++k) x.row(k) = dynamics.MeanStep(x.row(k - 1));  // [Wang et al. 2006]
-    out.content.resize(rows, latent.cols());
-    for (int j = 0; j < rows; ++j) {
-      const double t = j * r;  // model frames after the start point (row 0, as in its clip)
-      const int k = std::min(static_cast<int>(std::floor(t)), steps - 2);
-      const double a = t - k;
-      out.content.row(j) = (1 - a) * x.row(k) + a * x.row(k + 1);
-    }
+  const std::vector<int> tied = TiedFactors(c);
+  const bool have_step = tied.size() == 2;
+  if (have_step) {
+    out->step_model = FitStepModel(model);
+  } else if (!request.dtheta) {
+    throw Error(ErrorKind::kModel, "", "this CDM has no two style factors for the bilinear step model (style factors: " + FactorNames(c) +
+                                           "): give a step size (SynthesisRequest.dtheta)");
   }
+  // The learned direction of the phase (a gauge: all clips share it) and range of |dtheta|.
+  double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (const model::ClipPhase& p : model.phases) sum += p.dtheta, lo = std::min(lo, std::abs(p.dtheta)), hi = std::max(hi, std::abs(p.dtheta));
+  const double sign = sum < 0 ? -1.0 : 1.0;
+  const double mean_abs = model.phases.empty() ? 1.0 : std::abs(sum) / static_cast<double>(model.phases.size());
+  out->dtheta.resize(rows);
+  out->content.resize(rows, 2);
+  double theta = request.theta0, slowest = std::numeric_limits<double>::infinity(), fastest = -slowest;
+  for (int j = 0; j < rows; ++j) {
+    const double step = have_step ? out->step_model->Predict(out->style[static_cast<std::size_t>(tied[0])].row(j).transpose(),
+                                                             out->style[static_cast<std::size_t>(tied[1])].row(j).transpose())
+                                  : sign * mean_abs;
+    slowest = std::min(slowest, step * sign);
+    fastest = std::max(fastest, step * sign);
+    out->dtheta(j) = request.dtheta ? sign * *request.dtheta : step;
+    if (request.dtheta && std::abs(step) > 1e-12) velocity_scale(j) *= *request.dtheta / std::abs(step);
+    // Row j describes frame j + 1 and sits at theta0 + j r dtheta, as row 0 of a training clip
+    // sits at its theta0 [WFH07 sec. 3, CDM].
+    out->content(j, 0) = std::cos(theta);
+    out->content(j, 1) = std::sin(theta);
+    theta += r * out->dtheta(j);
+  }
+  // The bilinear model extrapolates freely; say so when it leaves the learned range far behind.
+  char buf[200];
+  if (!request.dtheta && slowest <= 0.5 * lo) {
+    std::snprintf(buf, sizeof buf, "dtheta %.4f from the bilinear model is far below the learned %.4f .. %.4f: the cycle will look frozen%s",
+                  sign * slowest, sign * lo, sign * hi, slowest <= 0 ? " or reversed" : "");
+    out->warnings.push_back(buf);
+  }
+  if (!request.dtheta && fastest >= 1.5 * hi) {
+    std::snprintf(buf, sizeof buf, "dtheta %.4f from the bilinear model is far above the learned %.4f .. %.4f: the cycle will look hurried",
+                  sign * fastest, sign * lo, sign * hi);
+    out->warnings.push_back(buf);
+  }
+  return velocity_scale;
+}
 
-  // Poses: the posterior mean at (style_j, x_j) [WFH07 eq. 6], in chunks of rows.
-  const model::MappingPosterior predictor(model, &out.jitter);
-  out.features.resize(rows, model.data.num_dims());
+// Step 2 (GPDM): mean prediction of the dynamics from a training clip's first content point at the
+// model's rate, sampled at the output rate by linear interpolation.
+void GpdmContent(const model::Model& model, const SynthesisRequest& request, int rows, double r, Synthesis* out) {
+  const int clip = ChooseStartClip(model, request, out->nearest);
+  out->start_clip = model.data.clips[static_cast<std::size_t>(clip)].name;
+  const MatrixXd& latent = model.factors[static_cast<std::size_t>(model.config.ContentFactor())].latent;
+  const int steps = static_cast<int>(std::ceil(rows * r)) + 2;
+  MatrixXd x(steps, latent.cols());
+  x.row(0) = latent.row(model.data.clips[static_cast<std::size_t>(clip)].start);
+  const model::DynamicsPosterior dynamics(model, &out->jitter);
+  for (int k = 1; k < steps; ++k) x.row(k) = dynamics.MeanStep(x.row(k - 1));  // [Wang et al. 2006]
+  out->content.resize(rows, latent.cols());
+  for (int j = 0; j < rows; ++j) {
+    const double t = j * r;  // model frames after the start point (row 0, as in its clip)
+    const int k = std::min(static_cast<int>(std::floor(t)), steps - 2);
+    const double a = t - k;
+    out->content.row(j) = (1 - a) * x.row(k) + a * x.row(k + 1);
+  }
+}
+
+// Step 3: the posterior mean at (style_j, x_j) [WFH07 eq. 6], in chunks of rows (their matrices
+// stay in the cache), un-normalised.
+void Poses(const model::Model& model, const model::MappingPosterior& posterior, int rows, Synthesis* out) {
+  const model::ModelConfig& c = model.config;
+  const int content_factor = c.ContentFactor();
+  out->features.resize(rows, model.data.num_dims());
   constexpr int kPoseChunk = 256;
   for (int begin = 0; begin < rows; begin += kPoseChunk) {
     const int n = std::min(kPoseChunk, rows - begin);
-    std::vector<MatrixXd> inputs(c.factors.size());
+    model::Inputs inputs(c.factors.size());
     for (std::size_t f = 0; f < c.factors.size(); ++f) {
-      inputs[f] = static_cast<int>(f) == content_factor ? MatrixXd(out.content.middleRows(begin, n)) : MatrixXd(out.style[f].middleRows(begin, n));
+      inputs[f] = static_cast<int>(f) == content_factor ? MatrixXd(out->content.middleRows(begin, n)) : MatrixXd(out->style[f].middleRows(begin, n));
     }
-    out.features.middleRows(begin, n) = model.data.normalisation.Undo(predictor.At(inputs, false).mean);
+    out->features.middleRows(begin, n) = model.data.normalisation.Undo(posterior.At(inputs, false).mean);
   }
-  if (out.features.cols() != mocap::kNumFeatures) return out;
-  out.features.rightCols(mocap::kNumFeatures - mocap::kNumAngleFeatures).array().colwise() *= velocity_scale.array();
+}
 
-  constexpr int kRootVy = 2 * mocap::kNumAngleFeatures + 1;  // vertical root velocity (features.h)
-  VectorXd drift(rows);  // per row, set below for both dynamics types (Validate refuses "none")
+// Step 4: the vertical velocity's drift per row (see Synthesis::vertical_drift).
+VectorXd VerticalDrift(const model::Model& model, const model::MappingPosterior& posterior, const VectorXd& velocity_scale,
+                       const Synthesis& out) {
+  const model::ModelConfig& c = model.config;
+  const int rows = static_cast<int>(out.features.rows());
+  const int content_factor = c.ContentFactor();
+  VectorXd drift(rows);
   if (c.dynamics.type == DynamicsType::kCdm) {
     // Rows whose style differs from the previous row's get the cycle mean at their style: 64
-    // phases each, evaluated in chunks of rows (one factorisation per chunk).
+    // phases each, evaluated in chunks of rows.
     constexpr int kPhases = 64, kChunk = 4;  // small chunks: their matrices stay in the cache (and off mmap)
     MatrixXd circle(kPhases, 2);
-    for (int k = 0; k < kPhases; ++k) circle.row(k) << std::cos(2 * kPi * k / kPhases), std::sin(2 * kPi * k / kPhases);
+    for (int k = 0; k < kPhases; ++k) circle.row(k) << std::cos(kTwoPi * k / kPhases), std::sin(kTwoPi * k / kPhases);
     std::vector<int> fresh;
     for (int j = 0; j < rows; ++j) {
       bool same = j > 0;
@@ -293,7 +304,7 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
     }
     for (std::size_t begin = 0; begin < fresh.size(); begin += kChunk) {
       const int n = static_cast<int>(std::min<std::size_t>(kChunk, fresh.size() - begin));
-      std::vector<MatrixXd> cycle(c.factors.size());
+      model::Inputs cycle(c.factors.size());
       for (std::size_t f = 0; f < c.factors.size(); ++f) {
         cycle[f].resize(n * kPhases, static_cast<int>(f) == content_factor ? 2 : out.style[f].cols());
         for (int i = 0; i < n; ++i) {
@@ -302,8 +313,9 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
         }
       }
       // Un-normalised vertical velocity y = mean + std * y_n of the one column needed.
-      const VectorXd vy = (model.data.normalisation.std(kRootVy) * predictor.At(cycle, false, kRootVy).mean.col(0)).array() +
-                          model.data.normalisation.mean(kRootVy);
+      const VectorXd vy = (model.data.normalisation.std(mocap::kRootVerticalVelocity) *
+                           posterior.At(cycle, false, mocap::kRootVerticalVelocity).mean.col(0)).array() +
+                          model.data.normalisation.mean(mocap::kRootVerticalVelocity);
       for (int i = 0; i < n; ++i) {
         const int j = fresh[begin + static_cast<std::size_t>(i)];
         drift(j) = velocity_scale(j) * vy.segment(i * kPhases, kPhases).mean();
@@ -312,21 +324,45 @@ Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request)
     for (int j = 1; j < rows; ++j) {
       if (!std::binary_search(fresh.begin(), fresh.end(), j)) drift(j) = drift(j - 1);
     }
-  }
-  if (c.dynamics.type == DynamicsType::kGpdm) {
-    // The local cycle mean: a moving average over one period of the content (in output frames),
-    // the window kept inside the motion.
+  } else {
+    // GPDM: the local cycle mean, a moving average over one period of the content (in output
+    // frames), the window kept inside the motion.
     const double period = analysis::CyclePeriod(out.content);
     const int w = std::isfinite(period) ? std::clamp(static_cast<int>(std::lround(period)), 1, rows) : rows;
-    const VectorXd v = out.features.col(kRootVy);
+    const VectorXd v = out.features.col(mocap::kRootVerticalVelocity);
     for (int j = 0; j < rows; ++j) {
       const int begin = std::clamp(j - w / 2, 0, rows - w);
       drift(j) = v.segment(begin, w).mean();
     }
   }
+  return drift;
+}
+
+}  // namespace
+
+Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request) {
+  request.Validate(model);
+  const int rows = request.frames - 1;
+  Synthesis out;
+  out.model_frame_time = model::ModelFrameTime(model);
+  out.frame_time = request.frame_time > 0 ? request.frame_time : out.model_frame_time;
+  const double r = out.frame_time / out.model_frame_time;  // model frames per output frame
+  StyleTracks(model, request, rows, &out);
+  // Velocity features are differences per model frame; per output frame they scale by r.
+  VectorXd velocity_scale = VectorXd::Constant(rows, r);
+  if (model.config.dynamics.type == DynamicsType::kCdm) {
+    velocity_scale = CdmContent(model, request, rows, r, &out);
+  } else {
+    GpdmContent(model, request, rows, r, &out);  // Validate refuses dynamics "none"
+  }
+  const model::MappingPosterior posterior(model, &out.jitter);
+  Poses(model, posterior, rows, &out);
+  if (out.features.cols() != mocap::kNumFeatures) return out;
+  out.features.rightCols(mocap::kNumFeatures - mocap::kNumAngleFeatures).array().colwise() *= velocity_scale.array();
+  const VectorXd drift = VerticalDrift(model, posterior, velocity_scale, out);
   out.vertical_drift = drift.sum();
   out.vertical_drift_removed = request.remove_vertical_drift;
-  if (request.remove_vertical_drift) out.features.col(kRootVy) -= drift;
+  if (request.remove_vertical_drift) out.features.col(mocap::kRootVerticalVelocity) -= drift;
   return out;
 }
 
