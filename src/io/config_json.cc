@@ -95,40 +95,11 @@ model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
 }
 
 void ValidateConfig(const model::ModelConfig& c, const std::string& file) {
-  const JsonReader r(file, ErrorKind::kConfig);
-  if (c.factors.empty()) r.Fail("factors", "a model needs at least one factor");
-  int content = -1;
-  for (std::size_t i = 0; i < c.factors.size(); ++i) {
-    const model::FactorConfig& f = c.factors[i];
-    const std::string path = JsonReader::Index("factors", i);
-    for (std::size_t k = 0; k < i; ++k) {
-      if (c.factors[k].name == f.name) r.Fail(path + ".name", "factor name '" + f.name + "' used twice");
-    }
-    if (f.dim < 1) r.Fail(path + ".dim", "must be >= 1");
-    if (!(f.gamma > 0)) r.Fail(path + ".gamma", "must be positive");
-    if (f.tie == model::kTieFrame) {
-      if (content >= 0) r.Fail(path + ".tie", "only one factor may be tied to \"frame\" (the content)");
-      content = static_cast<int>(i);
-    }
+  try {
+    model::ValidateConfig(c);
+  } catch (const Error& e) {
+    throw Error(e.kind(), file.empty() ? e.context() : file + ": " + e.context(), e.message());
   }
-  if (content < 0) r.Fail("factors", "one factor must be tied to \"frame\" (the content)");
-  const model::FactorConfig& cf = c.factors[static_cast<std::size_t>(content)];
-  const std::string cpath = JsonReader::Index("factors", static_cast<std::size_t>(content));
-  if (c.dynamics.type == model::DynamicsType::kCdm) {
-    if (cf.kernel != model::KernelType::kRbf) r.Fail(cpath + ".kernel", "CDM content needs an rbf kernel");
-    if (cf.dim != 2) r.Fail(cpath + ".dim", "CDM content lies on a circle: dim must be 2");
-  }
-  if (!(c.dynamics.weight > 0)) r.Fail("dynamics.weight", "must be positive");
-  for (int k = 0; k < 4; ++k) {
-    if (!(c.dynamics.alpha[k] > 0)) r.Fail("dynamics.alpha[" + std::to_string(k) + "]", "must be positive");
-  }
-  if (!(c.beta > 0)) r.Fail("noise.beta", "must be positive");
-  if (!(c.std_floor >= 0 && c.std_floor < 1)) r.Fail("std_floor", "must be in [0, 1)");
-  if (c.init.content != "pca" && c.init.content != "pca_clip_centred" && c.init.content != "phase") {
-    r.Fail("init.content", "expected \"pca\", \"pca_clip_centred\" or \"phase\"");
-  }
-  if (c.init.style != "orthogonal" && c.init.style != "svd") r.Fail("init.style", "expected \"orthogonal\" or \"svd\"");
-  if (!(c.init.noise >= 0)) r.Fail("init.noise", "must be >= 0");
 }
 
 ConfigFile ParseConfig(const std::string& text, const std::string& file) {
@@ -162,6 +133,11 @@ ConfigFile ParseConfig(const std::string& text, const std::string& file) {
     if (t.contains("function_tolerance")) out.train.function_tolerance = r.Number(t, "train", "function_tolerance");
     if (t.contains("gradient_tolerance")) out.train.gradient_tolerance = r.Number(t, "train", "gradient_tolerance");
     if (t.contains("parameter_tolerance")) out.train.parameter_tolerance = r.Number(t, "train", "parameter_tolerance");
+  }
+  try {
+    model::ValidateTrainOptions(out.train);
+  } catch (const Error& e) {
+    throw Error(e.kind(), file + ": " + e.context(), e.message());
   }
   return out;
 }

@@ -1,5 +1,11 @@
 #include "model/config.h"
 
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "core/error.h"
+
 namespace mfgp::model {
 
 const char* DynamicsName(DynamicsType type) {
@@ -16,6 +22,69 @@ int ModelConfig::ContentFactor() const {
     if (factors[f].tie == kTieFrame) return static_cast<int>(f);
   }
   return -1;
+}
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& key, const std::string& why) { throw Error(ErrorKind::kConfig, key, why); }
+
+std::string Factor(std::size_t i, const char* field) { return "factors[" + std::to_string(i) + "]." + field; }
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// Finite and within [lo, hi].
+void Range(const std::string& key, double v, double lo, double hi) {
+  if (!(std::isfinite(v) && v >= lo && v <= hi)) Fail(key, "must be in " + Num(lo) + ".." + Num(hi) + ", got " + Num(v));
+}
+
+}  // namespace
+
+void ValidateConfig(const ModelConfig& c) {
+  if (c.factors.empty()) Fail("factors", "a model needs at least one factor");
+  int content = -1;
+  for (std::size_t i = 0; i < c.factors.size(); ++i) {
+    const FactorConfig& f = c.factors[i];
+    for (std::size_t k = 0; k < i; ++k) {
+      if (c.factors[k].name == f.name) Fail(Factor(i, "name"), "factor name '" + f.name + "' used twice");
+    }
+    if (f.name.empty()) Fail(Factor(i, "name"), "must not be empty");
+    if (f.dim < 1 || f.dim > 100) Fail(Factor(i, "dim"), "must be 1..100, got " + std::to_string(f.dim));
+    if (!(f.gamma > 0) || !std::isfinite(f.gamma)) Fail(Factor(i, "gamma"), "must be positive and finite, got " + Num(f.gamma));
+    Range(Factor(i, "gamma"), f.gamma, 1e-8, 1e8);
+    if (f.tie == kTieFrame) {
+      if (content >= 0) Fail(Factor(i, "tie"), "only one factor may be tied to \"frame\" (the content)");
+      content = static_cast<int>(i);
+    }
+  }
+  if (content < 0) Fail("factors", "one factor must be tied to \"frame\" (the content)");
+  const FactorConfig& cf = c.factors[static_cast<std::size_t>(content)];
+  if (c.dynamics.type == DynamicsType::kCdm) {
+    if (cf.kernel != KernelType::kRbf) Fail(Factor(static_cast<std::size_t>(content), "kernel"), "CDM content needs an rbf kernel");
+    if (cf.dim != 2) Fail(Factor(static_cast<std::size_t>(content), "dim"), "CDM content lies on a circle: dim must be 2");
+  }
+  Range("dynamics.weight", c.dynamics.weight, 1e-8, 1e8);
+  for (int k = 0; k < 4; ++k) Range("dynamics.alpha[" + std::to_string(k) + "]", c.dynamics.alpha[k], 1e-8, 1e8);
+  Range("noise.beta", c.beta, 1e-8, 1e12);
+  if (!(c.std_floor >= 0 && c.std_floor < 1)) Fail("std_floor", "must be in [0, 1), got " + Num(c.std_floor));
+  if (c.init.content != "pca" && c.init.content != "pca_clip_centred" && c.init.content != "phase") {
+    Fail("init.content", "expected \"pca\", \"pca_clip_centred\" or \"phase\", got \"" + c.init.content + "\"");
+  }
+  if (c.init.style != "orthogonal" && c.init.style != "svd") Fail("init.style", "expected \"orthogonal\" or \"svd\", got \"" + c.init.style + "\"");
+  Range("init.noise", c.init.noise, 0.0, 10.0);
+}
+
+void ValidateTrainOptions(const TrainOptions& o) {
+  if (o.max_iterations < 1) Fail("train.max_iterations", "must be >= 1, got " + std::to_string(o.max_iterations));
+  if (o.restarts < 1) Fail("train.restarts", "must be >= 1, got " + std::to_string(o.restarts));
+  if (o.threads < 1) Fail("train.threads", "must be >= 1, got " + std::to_string(o.threads));
+  if (o.progress_every < 1) Fail("train.progress_every", "must be >= 1, got " + std::to_string(o.progress_every));
+  Range("train.function_tolerance", o.function_tolerance, 0.0, 1.0);
+  Range("train.gradient_tolerance", o.gradient_tolerance, 0.0, 1e6);
+  Range("train.parameter_tolerance", o.parameter_tolerance, 0.0, 1.0);
 }
 
 }  // namespace mfgp::model

@@ -1,6 +1,7 @@
 // The configuration of a multifactor GP model: which factors, which kernels, which dynamics, and
 // how learning starts and stops. Read from JSON by io/config_json.h; every field has a documented
-// default, and Validate() names the offending key.
+// default, and ValidateConfig / ValidateTrainOptions name the offending key by its path in the
+// configuration format (e.g. "factors[0].dim", "noise.beta", "train.gradient_tolerance").
 #pragma once
 
 #include <string>
@@ -73,5 +74,10 @@ struct TrainOptions {
   double parameter_tolerance = 1e-10;
   int progress_every = 50;  // iterations between progress reports
 };
+
+// Error(kConfig) with the key's path as context when a value is out of range or inconsistent
+// (finite, positive where it must be, one content factor, CDM content rbf of dim 2, ...).
+void ValidateConfig(const ModelConfig& config);
+void ValidateTrainOptions(const TrainOptions& options);
 
 }  // namespace mfgp::model

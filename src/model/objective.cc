@@ -7,7 +7,7 @@
 namespace mfgp::model {
 
 MfgpObjective::MfgpObjective(const Model& model)
-    : structure_(model), layout_(model), work_(model) {}
+    : layout_(model), work_(model) {}
 
 bool MfgpObjective::Evaluate(const double* parameters, double* cost, double* gradient) const {
   try {

@@ -43,13 +43,11 @@ class MfgpObjective : public ceres::FirstOrderFunction {
   double Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradient, ObjectiveTerms* terms) const;
 
   const ParameterLayout& layout() const { return layout_; }
-  const Model& model_at_last_evaluation() const { return work_; }
   const std::string& last_error() const { return last_error_; }
   const JitterLog& jitter() const { return jitter_; }
   int evaluations() const { return evaluations_; }
 
  private:
-  Model structure_;
   ParameterLayout layout_;
   mutable Model work_;
   mutable MappingTerm mapping_;

@@ -29,7 +29,6 @@ class Callback : public ceres::IterationCallback {
     r.objective = s.cost;
     r.gradient_norm = s.gradient_max_norm;
     r.seconds = std::chrono::duration<double>(Clock::now() - start_).count();
-    last_ = r;
     if (callbacks_.progress && s.iteration % options_.progress_every == 0) callbacks_.progress(r);
     if (callbacks_.should_stop && callbacks_.should_stop()) {
       interrupted_ = true;
@@ -38,35 +37,21 @@ class Callback : public ceres::IterationCallback {
     return ceres::SOLVER_CONTINUE;
   }
   bool interrupted() const { return interrupted_; }
-  const ProgressReport& last() const { return last_; }
 
  private:
   const TrainCallbacks& callbacks_;
   const TrainOptions& options_;
   ProgressReport base_;
-  ProgressReport last_;
   Clock::time_point start_;
   bool interrupted_ = false;
 };
 
 }  // namespace
 
-void ValidateTrainOptions(const TrainOptions& o) {
-  auto fail = [](const std::string& key, const std::string& why) {
-    throw Error(ErrorKind::kConfig, key, why);
-  };
-  if (o.max_iterations < 1) fail("max_iterations", "must be >= 1");
-  if (o.restarts < 1) fail("restarts", "must be >= 1");
-  if (o.threads < 1) fail("threads", "must be >= 1");
-  if (o.progress_every < 1) fail("progress_every", "must be >= 1");
-  if (!(o.function_tolerance >= 0)) fail("function_tolerance", "must be >= 0");
-  if (!(o.gradient_tolerance >= 0)) fail("gradient_tolerance", "must be >= 0");
-  if (!(o.parameter_tolerance >= 0)) fail("parameter_tolerance", "must be >= 0");
-}
-
 TrainResult Train(const ModelConfig& config, const TrainingData& data,
                   const std::vector<std::string>& feature_names, const TrainOptions& options,
                   const TrainCallbacks& callbacks) {
+  ValidateConfig(config);
   ValidateTrainOptions(options);
   const auto start = Clock::now();
   TrainResult result;
@@ -119,7 +104,6 @@ TrainResult Train(const ModelConfig& config, const TrainingData& data,
     }
     objective->layout().Unpack(p, &model);
     result.restarts.push_back(s);
-    if (callbacks.restart_done) callbacks.restart_done(callback.last(), s);
     if (!have_best || s.final_objective < result.model.summary.final_objective) {
       model.summary = s;
       result.model = std::move(model);

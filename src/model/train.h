@@ -22,7 +22,6 @@ struct ProgressReport {
 
 struct TrainCallbacks {
   std::function<void(const ProgressReport&)> progress;  // every options.progress_every iterations
-  std::function<void(const ProgressReport&, const TrainSummary&)> restart_done;
   std::function<bool()> should_stop;  // polled every iteration (Ctrl-C); stops at the current iterate
 };
 
@@ -31,12 +30,11 @@ struct TrainResult {
   std::vector<TrainSummary> restarts;
 };
 
-// Validates options (Error(kConfig) naming the option) and trains. Error(kNumeric) when the
-// objective is not finite at the start; Error(kConfig) for labels the data lacks.
+// Validates the configuration and options (model/config.h; Error(kConfig) naming the key) and
+// trains. Error(kNumeric) when the objective is not finite at the start; Error(kConfig) for labels
+// the data lacks.
 TrainResult Train(const ModelConfig& config, const TrainingData& data,
                   const std::vector<std::string>& feature_names, const TrainOptions& options,
                   const TrainCallbacks& callbacks);
-
-void ValidateTrainOptions(const TrainOptions& options);
 
 }  // namespace mfgp::model

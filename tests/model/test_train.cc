@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <catch2/catch.hpp>
@@ -165,16 +166,37 @@ TEST_CASE("should_stop ends training at the current iterate, marked interrupted"
 }
 
 TEST_CASE("numerical failure at the start is a clear Numeric error", "[train]") {
-  const TrainingData data = SyntheticData(8, 4);
-  ModelConfig config = PaperVariant("gpdm");
-  config.beta = 1e-320;  // noise variance overflows to inf
+  TrainingData data = SyntheticData(8, 4);
+  data.y(3, 1) = std::numeric_limits<double>::infinity();  // a non-finite feature: the objective is not finite
   try {
-    Train(config, data, std::vector<std::string>(4, "f"), TrainOptions(), {});
+    Train(PaperVariant("gpdm"), data, std::vector<std::string>(4, "f"), TrainOptions(), {});
     FAIL("no error");
   } catch (const Error& e) {
     CHECK(e.kind() == ErrorKind::kNumeric);
     CHECK_THAT(e.message(), Catch::Matchers::Contains("initial point"));
   }
+}
+
+TEST_CASE("Train validates the configuration and options first, naming the key", "[train][config]") {
+  const TrainingData data = SyntheticData(8, 4);
+  ModelConfig config = PaperVariant("gpdm");
+  config.beta = 1e-320;  // its noise variance would overflow to inf
+  CHECK_THROWS_WITH(Train(config, data, std::vector<std::string>(4, "f"), TrainOptions(), {}),
+                    Catch::Matchers::Contains("must be in 1e-08..1e+12, got 9.99989e-321"));
+  try {
+    Train(config, data, std::vector<std::string>(4, "f"), TrainOptions(), {});
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::kConfig);
+    CHECK(e.context() == "noise.beta");
+  }
+  TrainOptions options;
+  options.gradient_tolerance = -1;
+  CHECK_THROWS_WITH(Train(PaperVariant("gpdm"), data, std::vector<std::string>(4, "f"), options, {}),
+                    Catch::Matchers::Contains("must be in 0..1e+06, got -1"));
+  options = TrainOptions();
+  options.function_tolerance = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(Train(PaperVariant("gpdm"), data, std::vector<std::string>(4, "f"), options, {}),
+                    Catch::Matchers::Contains("got nan"));
 }
 
 TEST_CASE("a factor tied to a label the clips lack is refused, naming the key", "[train][config]") {
