@@ -40,7 +40,8 @@ struct Common {
   std::vector<std::string> fix;
   int max_iterations = 300, starts = 0;
   std::string condition = "given";
-  std::string future = "dynamics";
+  std::string future = "joint";
+  std::string likelihood = "auto";
 };
 
 eval::PredictionOptions Prediction(const Common& c) {
@@ -48,6 +49,8 @@ eval::PredictionOptions Prediction(const Common& c) {
   o.inference.fixed = ParseFixed(c.fix);
   o.inference.max_iterations = c.max_iterations;
   o.inference.starts = c.starts;
+  eval::FramesLikelihood likelihood;
+  if (eval::ParseFramesLikelihood(c.likelihood, &likelihood)) o.inference.likelihood = likelihood;  // "auto": the model's default
   o.extrapolation.max_iterations = c.max_iterations;
   eval::ParseConditioning(c.condition, &o.extrapolation.condition);  // values checked by CLI11
   eval::ParseFutureContent(c.future, &o.extrapolation.future);
@@ -149,6 +152,10 @@ void AddInference(CLI::App* cmd, Common* c) {
                   "GPDM variants' future content: mean (dynamics mean prediction), dynamics (optimised under the dynamics), "
                   "joint (optimised under dynamics and mapping)")
       ->check(CLI::IsMember({"mean", "dynamics", "joint"}))->capture_default_str();
+  cmd->add_option("--likelihood", c->likelihood,
+                  "inference's likelihood of the given frames: joint (their joint conditional given the training set), "
+                  "frames (each frame's own predictive density given the training set), auto (frames for the GPDM family, joint for the CDM)")
+      ->check(CLI::IsMember({"auto", "joint", "frames"}))->capture_default_str();
   cmd->add_option("--starts", c->starts, "inference starts (0: one per training clip)")->check(CLI::Range(0, 1000))->capture_default_str();
 }
 

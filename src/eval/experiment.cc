@@ -22,7 +22,7 @@ nlohmann::ordered_json CaseDetails(const CaseSpec& c, const CaseResult& r) {
   j["predict"] = c.predict;
   j["rms"] = r.rms;
   j["inference"] = {{"starts", i.starts},           {"best_start", i.best_start}, {"iterations", i.iterations},
-                    {"evaluations", i.evaluations}, {"objective", i.objective},   {"termination", i.termination},
+                    {"evaluations", i.evaluations}, {"objective", i.objective},   {"termination", i.termination}, {"likelihood", i.likelihood},
                     {"failed_starts", i.failed_starts}, {"jitter", JitterJson(i.jitter)}};
   j["extrapolation"] = {{"content", e.content},         {"conditioned", e.conditioned}, {"iterations", e.iterations},
                         {"objective", e.objective},     {"termination", e.termination}, {"jitter", JitterJson(e.jitter)}};

@@ -77,13 +77,10 @@ double FutureContentObjective::Evaluate(const MatrixXd& future, MatrixXd* d_futu
   }
   if (mapping_ == nullptr) return value;
   // Mapping, frame by frame, each pose at its conditional mean: D/2 log sigma^2(x_t) - sum log w_d + const.
-  const std::size_t cf = static_cast<std::size_t>(model_.config.ContentFactor());
-  for (int t = 0; t < future_; ++t) {
-    const model::Inputs inputs = model::FrameInputs(model_, style_, future.row(t));
-    model::Inputs d_inputs;
-    value += mapping_->FramesNll(inputs, nullptr, d_future ? &d_inputs : nullptr, &jitter_);
-    if (d_future != nullptr) d_future->row(t) += d_inputs[cf];
-  }
+  const model::Inputs inputs = model::FrameInputs(model_, style_, future);
+  model::Inputs d_inputs;
+  value += mapping_->IndependentFramesNll(inputs, nullptr, d_future ? &d_inputs : nullptr, &jitter_);
+  if (d_future != nullptr) *d_future += d_inputs[static_cast<std::size_t>(model_.config.ContentFactor())];
   return value;
 }
 

@@ -44,7 +44,7 @@ bool ParseFutureContent(const std::string& text, FutureContent* f);
 
 struct ExtrapolationOptions {
   Conditioning condition = Conditioning::kGiven;
-  FutureContent future = FutureContent::kDynamics;  // GPDM variants (the paper's)
+  FutureContent future = FutureContent::kJoint;  // GPDM variants (docs/results.md: measured against kDynamics, the paper's)
   int max_iterations = 300;                      // kDynamics / kJoint: L-BFGS iterations, >= 1
   // Error(kUsage) naming the field.
   void Validate() const;

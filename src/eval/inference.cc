@@ -15,6 +15,23 @@ namespace mfgp::eval {
 
 using model::DynamicsType;
 
+const char* FramesLikelihoodName(FramesLikelihood l) { return l == FramesLikelihood::kJoint ? "joint" : "frames"; }
+
+bool ParseFramesLikelihood(const std::string& text, FramesLikelihood* l) {
+  if (text == "joint") {
+    *l = FramesLikelihood::kJoint;
+  } else if (text == "frames") {
+    *l = FramesLikelihood::kFrames;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+FramesLikelihood DefaultFramesLikelihood(const model::Model& model) {
+  return model.config.dynamics.type == DynamicsType::kGpdm ? FramesLikelihood::kFrames : FramesLikelihood::kJoint;
+}
+
 void InferenceOptions::Validate() const {
   if (max_iterations < 1) throw Error(ErrorKind::kUsage, "InferenceOptions.max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
   if (starts < 0) throw Error(ErrorKind::kUsage, "InferenceOptions.starts", "must be >= 0, got " + std::to_string(starts));
@@ -48,6 +65,7 @@ InferenceObjective::InferenceObjective(const model::Model& model, const MatrixXd
       options_(options),
       mapping_(model, &setup_jitter_) {
   const model::ModelConfig& c = model.config;
+  likelihood_ = options.likelihood ? *options.likelihood : DefaultFramesLikelihood(model);
   frames_ = static_cast<int>(y_new.rows());
   const int content = c.ContentFactor();
   free_offset_.assign(c.factors.size(), -1);
@@ -128,7 +146,13 @@ double InferenceObjective::Evaluate(const VectorXd& p, VectorXd* gradient) const
   const InferredClip state = Unpack(p);
   const model::Inputs fresh = model::FrameInputs(model_, state.factor_vectors, state.content);
   model::Inputs d_inputs;
-  double value = mapping_.FramesNll(fresh, &y_new_, gradient ? &d_inputs : nullptr, &jitter_);
+  double value = 0.0;
+  if (likelihood_ == FramesLikelihood::kJoint) {
+    value = mapping_.FramesNll(fresh, &y_new_, gradient ? &d_inputs : nullptr, &jitter_);
+  } else {
+    // prod_t p(y_t | x_t, style, training): each given frame on its own [Lawrence 2005, sec. 6].
+    value = mapping_.IndependentFramesNll(fresh, &y_new_, gradient ? &d_inputs : nullptr, &jitter_);
+  }
   // GPDM: the new clip's transitions conditioned on the training transitions, plus x_1 ~ N(0, I).
   const bool gpdm = c.dynamics.type == DynamicsType::kGpdm;
   const double lambda = model_.DynamicsWeight();
@@ -228,6 +252,7 @@ InferredClip InferClip(const model::Model& model, const MatrixXd& y_new, const I
   if (!std::isfinite(best_cost)) throw Error(ErrorKind::kNumeric, "", "inference failed from every start: " + last_failure);
   summary.evaluations = objective.evaluations();
   summary.jitter = objective.jitter();
+  summary.likelihood = FramesLikelihoodName(options.likelihood ? *options.likelihood : DefaultFramesLikelihood(model));
   best.summary = summary;
   return best;
 }

@@ -30,7 +30,24 @@ namespace mfgp::eval {
 using model::MatrixXd;
 using model::VectorXd;
 
+// How the given frames' mapping likelihood is formed (InferenceOptions::likelihood).
+//   kJoint:  the exact joint Gaussian conditional of all given frames given the training set
+//            (GpPosterior::ConditionalNll), cross-covariances of the new frames included;
+//   kFrames: the product of each frame's own predictive density given the training set,
+//            prod_t N(y_t; mu(x_t, s, g), sigma^2(x_t, s, g) W^-2 + noise), the likelihood GPLVM
+//            inference and GPDM tracking maximise for new poses [Lawrence 2005, sec. 6; Urtasun et
+//            al. 2006a, eq. 6; Wang et al. 2008, sec. 5]. The new frames must then be explained
+//            by the training poses through the style, not by a new function of their own: under
+//            kJoint a style a little outside the training styles makes the new clip's mapping a
+//            fresh GP that fits its given frames by itself (measured: ~700-1300 nats better than
+//            any training style on every test clip), and its extrapolation overshoots.
+enum class FramesLikelihood { kJoint, kFrames };
+const char* FramesLikelihoodName(FramesLikelihood l);  // "joint", "frames"
+bool ParseFramesLikelihood(const std::string& text, FramesLikelihood* l);
+
 struct InferenceOptions {
+  // Unset: kFrames for the GPDM family, kJoint for the CDM (Table 1 measured both ways, docs/results.md).
+  std::optional<FramesLikelihood> likelihood;
   // Factor name -> learned label value to hold that factor at (instead of estimating a new vector).
   std::map<std::string, std::string> fixed;
   int max_iterations = 300;        // L-BFGS iterations per start, >= 1
@@ -47,6 +64,7 @@ struct InferenceSummary {
   int evaluations = 0;     // objective evaluations over all starts
   double initial_objective = 0.0;  // of the kept start
   double objective = 0.0;          // final, of the kept start
+  std::string likelihood;          // "joint" or "frames"
   std::string termination;         // Ceres's termination of the kept start
   int failed_starts = 0;           // starts whose solve failed (non-finite objective)
   model::JitterLog jitter;         // every factorisation of every evaluation
@@ -84,6 +102,7 @@ class InferenceObjective : public ceres::FirstOrderFunction {
   const model::Model& model_;
   MatrixXd y_new_;
   InferenceOptions options_;
+  FramesLikelihood likelihood_ = FramesLikelihood::kJoint;  // options_.likelihood or the model's default
   std::vector<int> free_offset_;       // per factor: offset of its free vector, -1 if fixed / content
   std::vector<VectorXd> fixed_value_;  // per factor: the fixed learned vector
   model::JitterLog setup_jitter_;
@@ -96,6 +115,9 @@ class InferenceObjective : public ceres::FirstOrderFunction {
   mutable std::string last_error_;
   mutable int evaluations_ = 0;
 };
+
+// The likelihood inference uses for `model` when InferenceOptions::likelihood is unset.
+FramesLikelihood DefaultFramesLikelihood(const model::Model& model);
 
 // Several starts, L-BFGS each, the best kept. Error(kModel) when the features do not fit the model
 // (dimension) or a fixed label is unknown; Error(kNumeric) when every start fails.

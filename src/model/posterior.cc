@@ -244,12 +244,19 @@ double MappingPosterior::FramesNll(const Inputs& inputs, const MatrixXd* y, Inpu
   const MatrixXd at_mean = y == nullptr ? MatrixXd(b.transpose() * gp_.weights()) : MatrixXd();
   ConditionalGradient g;
   const double value = gp_.ConditionalNll(b, c, y ? *y : at_mean, w_, d_inputs ? &g : nullptr, jitter);
-  if (d_inputs == nullptr) return value;
+  if (d_inputs != nullptr) InputGradients(inputs, bf, cf, g.d_b, g.d_c, d_inputs);
+  return value;
+}
+
+void MappingPosterior::InputGradients(const Inputs& inputs, const std::vector<MatrixXd>& bf, const std::vector<MatrixXd>& cf,
+                                      const MatrixXd& d_b, const MatrixXd& d_c, Inputs* d_inputs) const {
+  const std::size_t m = covariance_->factors();
+  const Inputs& observed = gp_.inputs();
   // Product rule through B and C: factor f sees the upstream times every other factor's matrix.
   d_inputs->assign(m, MatrixXd());
   for (std::size_t f = 0; f < m; ++f) {
-    MatrixXd hb = g.d_b;
-    MatrixXd hc = g.d_c;
+    MatrixXd hb = d_b;
+    MatrixXd hc = d_c;
     for (std::size_t o = 0; o < m; ++o) {
       if (o == f) continue;
       hb.array() *= bf[o].array();
@@ -264,6 +271,45 @@ double MappingPosterior::FramesNll(const Inputs& inputs, const MatrixXd* y, Inpu
     }
     (*d_inputs)[f] = d + dc;
   }
+}
+
+double MappingPosterior::IndependentFramesNll(const Inputs& inputs, const MatrixXd* y, Inputs* d_inputs, JitterLog* jitter) const {
+  CheckShape(inputs);
+  const std::size_t m = covariance_->factors();
+  const Eigen::Index k = inputs[0].rows();
+  const Eigen::Index d = w_.size();
+  const Inputs& observed = gp_.inputs();
+  std::vector<MatrixXd> bf(m), cf(m);
+  MatrixXd b = MatrixXd::Ones(gp_.size(), k);
+  VectorXd c = VectorXd::Ones(k);  // diag of C: prod_f k_f(x_t, x_t) + beta^-1
+  for (std::size_t f = 0; f < m; ++f) {
+    bf[f] = covariance_->FactorCross(f, observed[f], inputs[f]);
+    b.array() *= bf[f].array();
+    if (d_inputs != nullptr) cf[f] = covariance_->FactorCross(f, inputs[f], inputs[f]);
+    const VectorXd diag = covariance_->kernel(f) == KernelType::kLinear ? VectorXd(inputs[f].rowwise().squaredNorm()) : VectorXd::Ones(k);
+    c.array() *= diag.array();
+  }
+  c.array() += 1.0 / beta_;
+  const MatrixXd a = gp_.Solve(b);  // K^-1 B
+  VectorXd s = c - b.cwiseProduct(a).colwise().sum().transpose();
+  // s_t >= beta^-1 in exact arithmetic; a rounding error below that floor is clamped and logged.
+  for (Eigen::Index t = 0; t < k; ++t) {
+    if (s[t] < 0.5 / beta_) {
+      s[t] = 0.5 / beta_;
+      if (jitter != nullptr) ++jitter->events;
+    }
+  }
+  const MatrixXd r = y != nullptr ? MatrixXd(*y - b.transpose() * gp_.weights()) : MatrixXd::Zero(k, d);
+  const VectorXd w2 = w_.array().square();
+  const VectorXd q = r.array().square().matrix() * w2;  // sum_d w_d^2 r_td^2
+  const double value = 0.5 * static_cast<double>(d) * s.array().log().sum() + 0.5 * (q.array() / s.array()).sum() -
+                       static_cast<double>(k) * w_.array().log().sum() + 0.5 * static_cast<double>(k * d) * kLog2Pi;
+  if (d_inputs == nullptr) return value;
+  const VectorXd g_s = (0.5 * static_cast<double>(d) / s.array() - 0.5 * q.array() / s.array().square()).matrix();
+  const MatrixXd d_r = (r.array().rowwise() * w2.transpose().array()).colwise() / s.array();  // k x D
+  const MatrixXd d_b = -gp_.weights() * d_r.transpose() - 2.0 * a * g_s.asDiagonal();
+  const MatrixXd d_c = g_s.asDiagonal();
+  InputGradients(inputs, bf, cf, d_b, d_c, d_inputs);
   return value;
 }
 

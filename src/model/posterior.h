@@ -159,10 +159,24 @@ class MappingPosterior {
   // d_inputs, when non-null, receives dL/d(inputs) per factor (k x dim_f).
   double FramesNll(const Inputs& inputs, const MatrixXd* y, Inputs* d_inputs, JitterLog* jitter) const;
 
+  // The same frames each on their own: sum_t -log p(y'_t | x'_t, observed), every frame's
+  // predictive density without the others' (the likelihood GPLVM inference and GPDM tracking
+  // maximise for new poses [Lawrence 2005, sec. 6; Urtasun et al. 2006a]). Equal to the sum of
+  // FramesNll over single frames, in one pass: for frame t, s_t = c_tt - b_t^T K^-1 b_t and
+  // r_t = y_t - b_t^T K^-1 Y,
+  //   L_t = D/2 log s_t + sum_d w_d^2 r_td^2 / (2 s_t) - sum_d log w_d + D/2 log 2 pi,
+  //   dL/ds_t = D / (2 s_t) - sum_d w_d^2 r_td^2 / (2 s_t^2),   dL/dr_t = W^2 r_t / s_t,
+  //   dL/db_t = -K^-1 Y (dL/dr_t)^T - 2 (dL/ds_t) K^-1 b_t,     dL/dc_tt = dL/ds_t.
+  double IndependentFramesNll(const Inputs& inputs, const MatrixXd* y, Inputs* d_inputs, JitterLog* jitter) const;
+
   const GpPosterior& gp() const { return gp_; }
   const VectorXd& w() const { return w_; }
 
  private:
+  // Upstream gradients with respect to B and C pushed through the product kernel to every factor's
+  // inputs (product rule).
+  void InputGradients(const Inputs& inputs, const std::vector<MatrixXd>& bf, const std::vector<MatrixXd>& cf,
+                      const MatrixXd& d_b, const MatrixXd& d_c, Inputs* d_inputs) const;
   void CheckShape(const Inputs& inputs) const;
 
   std::shared_ptr<const ProductCovariance> covariance_;

@@ -42,7 +42,9 @@ TEST_CASE("inference objective = augmented training objective minus the training
   const MatrixXd y_new = SyntheticData(12, 4, 9).y.middleRows(24, 6);  // 6 frames of another draw
   for (const char* variant : kPaperVariants) {
     const Model m = Trained(variant);
-    const InferenceObjective o(m, y_new, {});
+    InferenceOptions joint;
+    joint.likelihood = FramesLikelihood::kJoint;  // the identity holds for the joint conditional
+    const InferenceObjective o(m, y_new, joint);
     const InferredClip s = Perturbed(o, 3);
     const double conditional = o.Evaluate(o.Pack(s), nullptr);
     // The same number from the training code on the augmented set.
@@ -102,12 +104,14 @@ TEST_CASE("inference objective = augmented training objective minus the training
   }
 }
 
-TEST_CASE("inference gradient matches central differences (all variants, fixed and free style)", "[grad][inference]") {
+TEST_CASE("inference gradient matches central differences (all variants, fixed and free style, both likelihoods)", "[grad][inference]") {
   const MatrixXd y_new = SyntheticData(12, 4, 9).y.middleRows(24, 6);
   for (const char* variant : kPaperVariants) {
     const Model m = Trained(variant);
-    for (bool fix : {false, true}) {
+    for (int mode = 0; mode < 4; ++mode) {
+      const bool fix = mode % 2 == 1;
       InferenceOptions options;
+      options.likelihood = mode < 2 ? FramesLikelihood::kJoint : FramesLikelihood::kFrames;
       if (fix && m.config.factors.size() > 1) options.fixed["subject"] = "a";
       const InferenceObjective o(m, y_new, options);
       for (unsigned seed = 1; seed <= 3; ++seed) {
@@ -118,7 +122,8 @@ TEST_CASE("inference gradient matches central differences (all variants, fixed a
         // The GPDM conditional S_X = C_X - B_X^T K_X^-1 B_X cancels to ~1/a4: its values carry
         // roundoff far above machine precision, so here the FD bound is 5e-4 (the exact check is
         // the identity with the training gradient below).
-        INFO(variant << (fix ? " (subject fixed)" : "") << " seed " << seed << "\n" << r.report);
+        INFO(variant << (fix ? " (subject fixed)" : "") << " likelihood " << FramesLikelihoodName(*options.likelihood) << " seed " << seed
+                     << "\n" << r.report);
         CHECK(r.max_relative_error < 5e-4);
       }
     }
@@ -205,6 +210,7 @@ TEST_CASE("future-content objectives: gradients, and the optimised trajectories 
     const InferredClip inferred = InferClip(m, y_new, options);
     ExtrapolationOptions mean_options, dynamics_options, joint_options;
     mean_options.future = FutureContent::kMean;
+    dynamics_options.future = FutureContent::kDynamics;
     joint_options.future = FutureContent::kJoint;
     const Extrapolation mean = Extrapolate(m, inferred, y_new, 5, mean_options);
     const Extrapolation dynamics = Extrapolate(m, inferred, y_new, 5, dynamics_options);

@@ -174,6 +174,39 @@ TEST_CASE("FramesNll gradient wrt every factor's inputs matches central differen
   }
 }
 
+TEST_CASE("IndependentFramesNll: the sum of single-frame FramesNll, and its gradient", "[grad][posterior]") {
+  std::mt19937 rng(19);
+  for (const char* variant : {"cdm-style", "gpdm-style", "bgpdm"}) {
+    const Model m = TrainedVariant(variant, 10, 4, 20);
+    JitterLog jitter;
+    MappingPosterior post(m, &jitter);
+    post.Condition(RandomFrames(m, 3, &rng), Random(3, 4, &rng), &jitter);
+    for (int trial = 0; trial < 3; ++trial) {
+      const Inputs x = RandomFrames(m, 5, &rng);
+      const MatrixXd y = Random(5, 4, &rng);
+      for (bool at_mean : {false, true}) {
+        double sum = 0.0;
+        for (int t = 0; t < 5; ++t) {
+          Inputs one;
+          for (const MatrixXd& f : x) one.push_back(f.row(t));
+          const MatrixXd yt = y.row(t);
+          sum += post.FramesNll(one, at_mean ? nullptr : &yt, nullptr, &jitter);
+        }
+        Inputs d;
+        const double value = post.IndependentFramesNll(x, at_mean ? nullptr : &y, &d, &jitter);
+        INFO(variant << (at_mean ? " (poses at their mean)" : " (given poses)") << " trial " << trial);
+        CHECK(value == Approx(sum).epsilon(1e-10));
+        const auto r = CheckGradient(
+            [&](const Eigen::VectorXd& v) { return post.IndependentFramesNll(Unflat(v, x), at_mean ? nullptr : &y, nullptr, &jitter); },
+            Flat(x), Flat(d), 1e-5);
+        INFO(r.report);
+        CHECK(r.max_relative_error < 1e-5);
+      }
+    }
+    CHECK(jitter.events == 0);
+  }
+}
+
 TEST_CASE("dynamics posterior: extension, mean step and transition gradient", "[grad][posterior]") {
   std::mt19937 rng(13);
   const Model m = TrainedVariant("gpdm-style", 10, 4, 20);
