@@ -38,6 +38,9 @@ int main(int argc, char** argv) {
   app.add_option("--progress-every", progress_every, "iterations between progress lines")->check(CLI::Range(1, 1000000));
 
   return apps::RunMain(&app, argc, argv, common, [&] {
+    // Installed before anything is loaded: a Ctrl-C at any point stops at the current iterate (or
+    // at the start, if training has not begun) and writes the model marked interrupted.
+    std::signal(SIGINT, OnSigint);
     Eigen::setNbThreads(threads);
     io::ConfigFile config = io::LoadConfig(config_path);
     if (seed >= 0) config.train.seed = static_cast<unsigned>(seed);
@@ -59,9 +62,7 @@ int main(int argc, char** argv) {
                    r.restarts, r.iteration, r.objective, r.gradient_norm, r.seconds);
     };
     callbacks.should_stop = [] { return g_interrupted.load(); };
-    std::signal(SIGINT, OnSigint);
     model::TrainResult result = model::Train(config.model, training, mocap::FeatureNames(), config.train, callbacks);
-    std::signal(SIGINT, SIG_DFL);
     result.model.provenance = set.provenance;
 
     std::cout << "| start | seed | iterations | evaluations | initial objective | final objective | seconds | termination |\n"

@@ -57,12 +57,12 @@ echo
 echo "## Table 1: long prediction ([WFH07] sec. 4.1; walk 25 given / 40 predicted, run 13 / 20)"
 echo
 "$bin/mfgp-predict" table --models "$m/gpdm.json,$m/gpdm-style.json,$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json" \
-  --clips configs/paper-test.json --protocol long -o "$out/table1" --log-level warn "${data_args[@]}"
+  --clips configs/paper-test.json --protocol long --calibration -o "$out/table1" --log-level warn "${data_args[@]}"
 echo
 echo "## Table 2: short prediction (10 given / 20 predicted, 24 random starts, seed 1; mean ± standard error)"
 echo
 "$bin/mfgp-predict" table --models "$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json" \
-  --clips configs/paper-test-short.json --protocol short -o "$out/table2" --log-level warn "${data_args[@]}"
+  --clips configs/paper-test-short.json --protocol short --calibration -o "$out/table2" --log-level warn "${data_args[@]}"
 echo
 echo "## Synthesis ([WFH07] sec. 4.2): mfgp-synth generate on the stylistic CDM"
 syn=$out/synth

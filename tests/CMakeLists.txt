@@ -16,8 +16,17 @@ function(mfgp_unit_test name module)
     MFGP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     MFGP_TEST_TMP_DIR="${MFGP_TEST_TMP_DIR}")
   mfgp_target_settings(${name})
-  # One label per module (Catch2 2.13 cannot pass a label list through catch_discover_tests).
-  catch_discover_tests(${name} TEST_PREFIX "${module}/" PROPERTIES LABELS "${module}")
+  # Test cases tagged [cmu] read the CMU clips (../shared/cmu or $MFGP_DATA): they get the labels
+  # "<module>" and "cmu", so `ctest -LE cmu` runs everything that needs no data folder.
+  # (Catch2 2.13's catch_discover_tests cannot pass a label list, so a script run after its own
+  # sets the second label on the tests it lists.)
+  catch_discover_tests(${name} TEST_SPEC "~[cmu]" TEST_PREFIX "${module}/" PROPERTIES LABELS "${module}")
+  catch_discover_tests(${name} TEST_SPEC "[cmu]" TEST_PREFIX "${module}/" PROPERTIES LABELS "${module}"
+                       TEST_LIST ${name}_cmu_tests)
+  set(labels_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_cmu_labels.cmake")
+  file(WRITE "${labels_script}"
+       "foreach(t IN LISTS ${name}_cmu_tests)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${module};cmu\")\nendforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_script}")
 endfunction()
 
 mfgp_unit_test(test_mocap mocap

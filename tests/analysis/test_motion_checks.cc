@@ -63,7 +63,7 @@ TEST_CASE("cycle period of a noisy multichannel periodic signal", "[checks]") {
   CHECK(std::isnan(CyclePeriod(Eigen::MatrixXd::Ones(50, 2))));
 }
 
-TEST_CASE("foot skate: a planted pose has none, a sliding one skates at its speed", "[checks]") {
+TEST_CASE("foot skate: a planted pose has none, a sliding one skates at its speed", "[cmu][checks]") {
   const mocap::Skeleton s = Cmu02();
   const SkateReport still = FootSkate(s, Sliding(s, 40, 0.0, [](int) { return 0.0; }));
   CHECK(still.contact_fraction == 1.0);
@@ -89,7 +89,7 @@ TEST_CASE("foot skate: a planted pose has none, a sliding one skates at its spee
   CHECK(std::abs(pooled.mean_speed - 0.35) < 1e-9);
 }
 
-TEST_CASE("PlaceOnGround puts the local ground at the given height", "[checks]") {
+TEST_CASE("PlaceOnGround puts the local ground at the given height", "[cmu][checks]") {
   const mocap::Skeleton s = Cmu02();
   mocap::Motion m = Sliding(s, 10, 0.5, [](int) { return 0.3; });
   PlaceOnGround(s, 0.0, &m);
@@ -106,7 +106,7 @@ TEST_CASE("PlaceOnGround puts the local ground at the given height", "[checks]")
   CHECK(ground.cwiseAbs().maxCoeff() < 0.1);
 }
 
-TEST_CASE("checks of a real walk: constant bones, low skate, a cycle near 1 Hz", "[checks]") {
+TEST_CASE("checks of a real walk: constant bones, low skate, a cycle near 1 Hz", "[cmu][checks]") {
   const mocap::Skeleton s = Cmu02();
   const mocap::Motion m = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
   const MotionReport r = CheckMotion(s, m);

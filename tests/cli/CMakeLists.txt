@@ -6,9 +6,16 @@ set(SYNTH $<TARGET_FILE:mfgp-synth>)
 set(TRAIN $<TARGET_FILE:mfgp-train>)
 set(PREDICT $<TARGET_FILE:mfgp-predict>)
 
+# Label "cli", and "cmu" when the command reads the CMU clips (a paper clip list, an SS/SS_TT path, or
+# one of the lists here that name CMU clips).
 function(mfgp_cli_test name rc regex absent)
   add_test(NAME cli/${name} COMMAND bash ${RUN} ${name} ${rc} ${regex} ${absent} -- ${ARGN})
-  set_tests_properties(cli/${name} PROPERTIES LABELS "cli")
+  set(labels "cli")
+  string(REGEX MATCH "configs/paper-|[0-9][0-9]/[0-9][0-9]|nolabel-list|predict-list|bad-style-report" reads_cmu "${ARGN}")
+  if(reads_cmu)
+    list(APPEND labels "cmu")
+  endif()
+  set_tests_properties(cli/${name} PROPERTIES LABELS "${labels}")
 endfunction()
 
 # Each malformed skeleton: exit 2, one line naming file:line, no BVH written.
@@ -79,7 +86,7 @@ foreach(variant IN ITEMS gpdm gpdm-style bgpdm bgpdm-style cdm-style)
   add_test(NAME cli/train-${variant} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_variant.sh ${TRAIN}
            ${CMAKE_SOURCE_DIR}/configs/${variant}.json ${CMAKE_SOURCE_DIR}/configs/paper-train.json
            ${CMAKE_BINARY_DIR}/test-tmp/cli/train-${variant} $<TARGET_FILE:mfgp-test-model>)
-  set_tests_properties(cli/train-${variant} PROPERTIES LABELS "cli" TIMEOUT 300)
+  set_tests_properties(cli/train-${variant} PROPERTIES LABELS "cli;cmu" TIMEOUT 300)
 endforeach()
 # Bad configurations name their key; nothing is written.
 mfgp_cli_test(config-unknown-label 2 "config error: .*bad-config-label.json: factors\\[1\\]\\.tie: clip 02_02 has no label 'speed'" model.json
@@ -94,7 +101,7 @@ mfgp_cli_test(train-keeps-good-model 2 "factors\\[0\\]\\.dim" keep:model.json
 # mfgp-predict end to end on real clips, and its error messages.
 add_test(NAME cli/predict-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/predict_e2e.sh ${TRAIN} ${PREDICT}
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/predict-e2e)
-set_tests_properties(cli/predict-e2e PROPERTIES LABELS "cli" TIMEOUT 600)
+set_tests_properties(cli/predict-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 600)
 mfgp_cli_test(predict-other-layout 2 "model error: the clip has 89 feature dimensions, the model 4" pred.csv
               ${PREDICT} clip --model ${FIX}/models/model_v1_cdm.json --asf 07/07.asf --amc 07/07_02.amc -o @TMP@/pred.csv)
 set(CDM_MODEL ${CMAKE_BINARY_DIR}/test-tmp/cli/train-cdm-style/model.json)  # from cli/train-cdm-style
@@ -113,12 +120,12 @@ mfgp_cli_test(predict-bad-model-file 2 "parse error: .*cliplist_bad_json.json: i
               ${PREDICT} clip --model ${FIX}/bad/cliplist_bad_json.json --asf 07/07.asf --amc 07/07_02.amc -o @TMP@/pred.csv)
 add_test(NAME cli/train-interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_train.sh ${TRAIN}
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/train-interrupted $<TARGET_FILE:mfgp-test-model>)
-set_tests_properties(cli/train-interrupted PROPERTIES LABELS "cli" TIMEOUT 120)
+set_tests_properties(cli/train-interrupted PROPERTIES LABELS "cli;cmu" TIMEOUT 120)
 
 # mfgp-synth generate end to end on models trained on the real clips (tests/cli/synth_e2e.sh).
 add_test(NAME cli/synth-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/synth_e2e.sh ${TRAIN} ${SYNTH}
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e)
-set_tests_properties(cli/synth-e2e PROPERTIES LABELS "cli" TIMEOUT 900 FIXTURES_SETUP synth_models)
+set_tests_properties(cli/synth-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 900 FIXTURES_SETUP synth_models)
 set(SYNTH_CDM ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e/cdm.json)
 mfgp_cli_test(synth-unknown-subject 2 "model error: factor 'subject' has no learned value '99' \\(learned: 02, 35, 08\\)" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 99 --gait walk --frames 10 -o @TMP@/out.bvh)
@@ -141,3 +148,14 @@ mfgp_cli_test(synth-negative-dtheta 1 "usage error: --dtheta: the step size must
 set_tests_properties(cli/synth-latent-bad-style cli/synth-negative-dtheta PROPERTIES FIXTURES_REQUIRED synth_models)
 set_tests_properties(cli/synth-unknown-subject cli/synth-bad-transition cli/synth-transition-order cli/synth-no-gait
                      cli/synth-exclusive cli/synth-keeps-good-file PROPERTIES FIXTURES_REQUIRED synth_models)
+
+# Tests on models trained from the CMU clips need the data folder too.
+foreach(fixture IN ITEMS cdm_model synth_models)
+  get_property(all_tests DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS all_tests)
+    get_test_property(${t} FIXTURES_REQUIRED required)
+    if(required AND "${fixture}" IN_LIST required)
+      set_property(TEST ${t} APPEND PROPERTY LABELS "cmu")
+    endif()
+  endforeach()
+endforeach()

@@ -60,10 +60,6 @@ node -e "const r=require('$out/fast.json'); const f=r.checks.expected_frequency_
 step=$(node -e "console.log(Math.abs(require('$out/02-stride.json').dtheta_first))")
 within "$(ratio "$out/fast.json" "$out/02-stride.json" speed_m_per_s)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the speed"
 within "$(ratio "$out/fast.json" "$out/02-stride.json" frequency_hz)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the cycle"
-# --dtheta sets the cadence, and at the same stride the speed: both scale with |dtheta|.
-step=$(node -e "console.log(Math.abs(require('$out/02-stride.json').dtheta_first))")
-within "$(ratio "$out/fast.json" "$out/02-stride.json" speed_m_per_s)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the speed"
-within "$(ratio "$out/fast.json" "$out/02-stride.json" frequency_hz)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the cycle"
 "$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 -o "$out/02-stride.amc" --log-level warn >/dev/null
 grep -q ':DEGREES' "$out/02-stride.amc" || fail "AMC output"
 # The latent-space picture, with the sampled styles drawn in.

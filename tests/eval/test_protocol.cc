@@ -26,7 +26,7 @@ TEST_CASE("protocol lengths follow the paper: walk 25/40, run 13/20, short 10/20
   CHECK(run.given == 13);
   CHECK(run.predict == 20);
   CHECK(run.start == 3);
-  CHECK_THROWS_AS(LongCase("walk", 60, 0), Error);
+  CHECK_THROWS_WITH(LongCase("walk", 60, 0), Catch::Matchers::Contains("the clip has 60 frames; the long protocol needs 65 from frame 0"));
   const auto a = ShortCases(100, 24, 5);
   const auto b = ShortCases(100, 24, 5);
   REQUIRE(a.size() == 24);
@@ -39,7 +39,7 @@ TEST_CASE("protocol lengths follow the paper: walk 25/40, run 13/20, short 10/20
   }
   CHECK(differ);
   CHECK(ShortCases(100, 24, 6)[0].start != a[0].start);  // seed matters (for this pair of seeds)
-  CHECK_THROWS_AS(ShortCases(20, 24, 1), Error);
+  CHECK_THROWS_WITH(ShortCases(20, 24, 1), Catch::Matchers::Contains("the clip has 20 frames; the short protocol needs 30"));
 }
 
 TEST_CASE("error measures and baselines", "[protocol]") {

@@ -23,11 +23,11 @@ TEST_CASE("atomic write: a failing writer leaves the good file as it was", "[io]
   const std::string dir = mfgp::testing::TempDir("atomic_fail");
   const std::string path = dir + "/model.json";
   WriteFileAtomically(path, std::string("good"));
-  CHECK_THROWS_AS(WriteFileAtomically(path, [](std::ostream& os) {
+  CHECK_THROWS_WITH(WriteFileAtomically(path, [](std::ostream& os) {
                     os << "half";
                     throw std::runtime_error("crash while writing");
                   }),
-                  std::runtime_error);
+                  Catch::Matchers::Contains("crash while writing"));
   CHECK(ReadFile(path) == "good");
   CHECK(mfgp::testing::ListDir(dir) == std::vector<std::string>{"model.json"});
 }
@@ -41,5 +41,5 @@ TEST_CASE("atomic write into a missing folder is an i/o error naming the file", 
     CHECK(e.kind() == ErrorKind::kIo);
     CHECK(e.context() == path);
   }
-  CHECK_THROWS_AS(ReadFile(path), Error);
+  CHECK_THROWS_WITH(ReadFile(path), Catch::Matchers::Contains("cannot open for reading"));
 }

@@ -121,7 +121,7 @@ TEST_CASE("write the schema fixtures", "[.generate]") {
   io::SaveModel(FixturePath("models/model_v1_gpdm.json"), SmallModel("gpdm-style", 30));
 }
 
-TEST_CASE("the five paper configurations load; bad configurations name their key", "[io][config]") {
+TEST_CASE("the five paper configurations load - bad configurations name their key", "[io][config]") {
   for (const char* name : {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"}) {
     const io::ConfigFile c = io::LoadConfig(std::string(MFGP_SOURCE_DIR) + "/configs/" + name + ".json");
     CHECK(c.model.name == name);

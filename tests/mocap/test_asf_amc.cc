@@ -15,7 +15,7 @@ using namespace mfgp::mocap;
 using mfgp::testing::CmuRoot;
 using mfgp::testing::FixturePath;
 
-TEST_CASE("every CMU skeleton and clip parses; frame counts equal MANIFEST.tsv", "[cmu]") {
+TEST_CASE("every CMU skeleton and clip parses - frame counts equal MANIFEST.tsv", "[cmu]") {
   const auto manifest = mfgp::testing::ReadManifest();
   std::map<std::string, Skeleton> skeletons;
   int clips = 0;
@@ -44,7 +44,7 @@ TEST_CASE("every CMU skeleton and clip parses; frame counts equal MANIFEST.tsv",
   CHECK(clips == 73);
 }
 
-TEST_CASE("skeleton structure: root first, parents before children, DOFs and units", "[asf]") {
+TEST_CASE("skeleton structure: root first, parents before children, DOFs and units", "[cmu][asf]") {
   const Skeleton s = LoadSkeleton(CmuRoot() + "/35/35.asf");
   REQUIRE(s.bone(0).name == "root");
   for (int b = 1; b < s.num_bones(); ++b) {
@@ -88,7 +88,7 @@ TEST_CASE("tiny fixture: degrees become radians, CRLF and any bone order are acc
   CHECK((m2.values - m.values).norm() == 0.0);
 }
 
-TEST_CASE("AMC write -> read reproduces the clip", "[amc]") {
+TEST_CASE("AMC write -> read reproduces the clip", "[cmu][amc]") {
   const Skeleton s = LoadSkeleton(CmuRoot() + "/02/02.asf");
   const Motion m = LoadMotion(CmuRoot() + "/02/02_01.amc", s);
   const Motion back = ParseAmc(FormatAmc(s, m), "written.amc", s);
@@ -160,6 +160,6 @@ TEST_CASE("frame range and downsampling count frames after downsampling", "[moti
   REQUIRE(r.num_frames() == 2);
   CHECK(r.SourceFrame(0) == 5);
   CHECK(r.SourceFrame(1) == 9);
-  CHECK_THROWS_AS(FrameRange(d, 0, 3), Error);
-  CHECK_THROWS_AS(Downsample(m, 0), Error);
+  CHECK_THROWS_WITH(FrameRange(d, 0, 3), Catch::Matchers::Contains("frame range [0, 3] does not fit a clip of 3 frames"));
+  CHECK_THROWS_WITH(Downsample(m, 0), Catch::Matchers::Contains("downsampling factor must be >= 1, got 0"));
 }

@@ -128,7 +128,7 @@ TEST_CASE("features are skeleton-independent in layout: decode onto another subj
   CHECK((again.features.rightCols(3) - enc.features.rightCols(3)).cwiseAbs().maxCoeff() < 1e-12);
 }
 
-TEST_CASE("a skeleton without the feature's bones is refused by name", "[features]") {
+TEST_CASE("a skeleton without the feature's bones is refused by name", "[cmu][features]") {
   const Skeleton tiny = LoadSkeleton(FixturePath("tiny.asf"));
   const Motion m = LoadMotion(FixturePath("tiny.amc"), tiny);
   try {
@@ -139,5 +139,5 @@ TEST_CASE("a skeleton without the feature's bones is refused by name", "[feature
     CHECK_THAT(e.message(), Catch::Matchers::Contains("lowerback"));
   }
   const Skeleton s = LoadSkeleton(CmuRoot() + "/07/07.asf");
-  CHECK_THROWS_AS(DecodeFeatures(s, Eigen::MatrixXd::Zero(3, 88), StartState(), 1.0 / 30), Error);
+  CHECK_THROWS_WITH(DecodeFeatures(s, Eigen::MatrixXd::Zero(3, 88), StartState(), 1.0 / 30), Catch::Matchers::Contains("features have 88 columns, expected 89"));
 }

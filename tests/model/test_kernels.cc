@@ -114,8 +114,8 @@ TEST_CASE("jitter escalates on a singular matrix, and fails clearly on an indefi
   CHECK(log.max_relative_jitter >= 1e-8);
   CHECK(log.max_relative_jitter <= 1e-3);
   MatrixXd bad = -MatrixXd::Identity(4, 4);
-  CHECK_THROWS_AS(FactoriseWithJitter(&bad, &log), Error);
+  CHECK_THROWS_WITH(FactoriseWithJitter(&bad, &log), Catch::Matchers::Contains("Cholesky factorisation failed even with jitter 1e-3"));
   MatrixXd nan = MatrixXd::Identity(3, 3);
   nan(1, 1) = std::nan("");
-  CHECK_THROWS_AS(FactoriseWithJitter(&nan, &log), Error);
+  CHECK_THROWS_WITH(FactoriseWithJitter(&nan, &log), Catch::Matchers::Contains("kernel matrix is not finite"));
 }

@@ -9,7 +9,7 @@ add_test(NAME reader/threejs-bvh
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_readers.sh $<TARGET_FILE:mfgp-synth>
           $<TARGET_FILE:mfgp-test-fk> ${MFGP_THREE_DIR} ${MFGP_DEFAULT_DATA_ROOT}
           ${CMAKE_BINARY_DIR}/test-tmp/readers)
-set_tests_properties(reader/threejs-bvh PROPERTIES LABELS "reader" TIMEOUT 600)
+set_tests_properties(reader/threejs-bvh PROPERTIES LABELS "reader;cmu" TIMEOUT 600)
 
 add_executable(mfgp-test-model model_check.cc)
 target_link_libraries(mfgp-test-model PRIVATE mfgp::core)
@@ -19,4 +19,4 @@ add_test(NAME reader/threejs-generated
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.sh $<TARGET_FILE:mfgp-synth>
           $<TARGET_FILE:mfgp-test-fk> ${MFGP_THREE_DIR} ${MFGP_DEFAULT_DATA_ROOT}
           ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e/cdm.json ${CMAKE_BINARY_DIR}/test-tmp/readers-generated)
-set_tests_properties(reader/threejs-generated PROPERTIES LABELS "reader" TIMEOUT 600 FIXTURES_REQUIRED synth_models)
+set_tests_properties(reader/threejs-generated PROPERTIES LABELS "reader;cmu" TIMEOUT 600 FIXTURES_REQUIRED synth_models)

@@ -36,7 +36,7 @@ TEST_CASE("SVG text: escaped, fixed precision, well-formed ends", "[viz]") {
   CHECK(s.substr(s.size() - 7) == "</svg>\n");
 }
 
-TEST_CASE("contact sheet of a real clip: one figure per sample in the strip and the grid", "[viz]") {
+TEST_CASE("contact sheet of a real clip: one figure per sample in the strip and the grid", "[cmu][viz]") {
   const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
   const mocap::Motion m = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
   viz::ContactSheetOptions o;
@@ -51,7 +51,7 @@ TEST_CASE("contact sheet of a real clip: one figure per sample in the strip and 
   CHECK(Count(svg, "<rect") == 1 + 10);  // background + cells
   CHECK(viz::ContactSheet(s, m, o) == svg);  // deterministic
   o.figures = 0;
-  CHECK_THROWS_AS(viz::ContactSheet(s, m, o), Error);
+  CHECK_THROWS_WITH(viz::ContactSheet(s, m, o), Catch::Matchers::Contains("at least one figure and one column"));
 }
 
 TEST_CASE("latent plot names every clip and every learned style value", "[viz]") {
@@ -69,7 +69,7 @@ TEST_CASE("latent plot names every clip and every learned style value", "[viz]")
   }
 }
 
-TEST_CASE("motion grid: one cell per pair, highlighted cells framed, sizes checked", "[viz]") {
+TEST_CASE("motion grid: one cell per pair, highlighted cells framed, sizes checked", "[cmu][viz]") {
   const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
   const mocap::Motion m = mocap::FrameRange(mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4), 0, 30);
   viz::MotionGridOptions o;
@@ -82,5 +82,5 @@ TEST_CASE("motion grid: one cell per pair, highlighted cells framed, sizes check
   CHECK(Count(svg, kHead) == 3 * 4);
   CHECK(svg.find(">empty<") != std::string::npos);
   cells.pop_back();
-  CHECK_THROWS_AS(viz::MotionGrid(cells, o), Error);
+  CHECK_THROWS_WITH(viz::MotionGrid(cells, o), Catch::Matchers::Contains("rows x columns cells"));
 }
