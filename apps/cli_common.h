@@ -1,6 +1,6 @@
 // What the three apps share: the error-to-exit-code contract, logging set-up, common options.
 //
-// Exit codes (README, "Exit codes"):
+// Exit codes (README and docs/cli.md, "Exit codes"):
 //   0 success; 1 usage error (bad or missing command-line arguments); 2 bad input (malformed or
 //   inconsistent file, missing data); 3 numerical failure; 4 i/o failure (cannot write output);
 //   130 interrupted by Ctrl-C (the output written holds the state at the interruption).

@@ -363,7 +363,7 @@ int main(int argc, char** argv) {
   generate->add_option("--dtheta", gen.dtheta, "CDM: |step in phase| per model frame instead of the bilinear model's; sets the cadence and, at the same stride, the speed");
   generate->add_option("--theta0", gen.theta0, "CDM: start phase (radians)")->capture_default_str();
   generate->add_option("--start-clip", gen.start_clip, "GPDM: run the dynamics from this training clip's first content point");
-  generate->add_flag("--keep-vertical-drift", gen.keep_drift, "do not remove the drift of the root height (README, \"Synthesis\")");
+  generate->add_flag("--keep-vertical-drift", gen.keep_drift, "do not remove the drift of the root height (docs/synthesis.md)");
   generate->add_flag("--no-reference", gen.no_reference, "skip the real training clips' reference figures");
   apps::AddDataOption(generate, &gen.data);
 

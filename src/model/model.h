@@ -108,7 +108,7 @@ VectorXd LearnedValue(const Model& model, int factor, const std::string& value);
 // Seconds between the model's frames: CMU's 1/120 s times the training clips' downsampling.
 double ModelFrameTime(const Model& model);
 
-// Gauge of a linear factor (README, "Scale gauge"): rows rescaled so that their mean squared norm
+// Gauge of a linear factor (docs/model.md, "Scale gauge"): rows rescaled so that their mean squared norm
 // is 1, s = sqrt(V) z / ||z||_F. Returns the scale applied.
 double NormaliseGauge(MatrixXd* latent);
 

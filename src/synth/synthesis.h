@@ -10,7 +10,7 @@
 //   GPDM: x_{k+1} = k_X(x_k, X_in)^T K_X^-1 X_out (mean prediction of the dynamics GP [Wang et al.
 //         2006]) from the first content point of a training clip, at the model's rate; output
 //         frames take the content linearly interpolated at their time.
-// Poses are the GP posterior mean at (style_j, x_j) [WFH07 eq. 5], un-normalised; velocity
+// Poses are the GP posterior mean at (style_j, x_j) [WFH07 eq. 6], un-normalised; velocity
 // features (per model frame) are rescaled to per output frame by r.
 #pragma once
 
