@@ -1,5 +1,7 @@
 #include "cli_common.h"
 
+#include <filesystem>
+
 #include <cstdlib>
 #include <iostream>
 
@@ -29,6 +31,12 @@ std::string DataRootFrom(const std::string& data_option) {
   const io::DataRoot root = io::ResolveDataRoot(data_option, std::getenv("MFGP_DATA"));
   spdlog::debug("data root {} (from {})", root.path, root.origin);
   return root.path;
+}
+
+std::string DataRootFor(const std::vector<std::string>& paths, const std::string& data_option) {
+  bool as_given = data_option.empty();
+  for (const std::string& p : paths) as_given = as_given && std::filesystem::exists(p);
+  return as_given ? std::string() : DataRootFrom(data_option);
 }
 
 namespace {

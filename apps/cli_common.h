@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -36,5 +37,9 @@ int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options,
 void AddDataOption(CLI::App* app, std::string* data);
 // Resolves the data root from --data, $MFGP_DATA and the default; logs which one is used.
 std::string DataRootFrom(const std::string& data_option);
+// The data root for input paths that may be given as they are: "" when every path exists as given
+// and --data was not given (the data folder is then not needed), else DataRootFrom. Resolve each
+// path with io::ResolveInputPath.
+std::string DataRootFor(const std::vector<std::string>& paths, const std::string& data_option);
 
 }  // namespace mfgp::apps

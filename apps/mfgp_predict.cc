@@ -92,8 +92,7 @@ int Table(const std::vector<std::string>& model_paths, const std::string& clips_
 int Clip(const std::string& model_path, const std::string& asf, const std::string& amc, int start, int given,
          int predict, int downsample, const Common& common, const std::string& output) {
   const model::Model m = io::LoadModel(model_path);
-  const bool as_given = std::filesystem::exists(asf) && std::filesystem::exists(amc);
-  const std::string root = as_given && common.data.empty() ? std::string() : apps::DataRootFrom(common.data);
+  const std::string root = apps::DataRootFor({asf, amc}, common.data);
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(io::ResolveInputPath(asf, root));
   const int ds = downsample > 0 ? downsample : m.provenance.downsample;
   const mocap::Motion motion = mocap::Downsample(mocap::LoadMotion(io::ResolveInputPath(amc, root), skeleton), ds);
@@ -174,7 +173,8 @@ int main(int argc, char** argv) {
   CLI::App* table = app.add_subcommand("table", "The paper's prediction table over models and clips (Markdown; table.csv, table.json)");
   table->add_option("--models", models, "model files, comma-separated")->required()->delimiter(',')->check(CLI::ExistingFile);
   table->add_option("--clips", clips, "test clip list (JSON)")->required()->check(CLI::ExistingFile);
-  table->add_option("--protocol", topt.protocol, "long: 25/40 (run 13/20) from --start; short: 10/20 from --count random starts")
+  std::string protocol = "long";
+  table->add_option("--protocol", protocol, "long: 25/40 (run 13/20) from --start; short: 10/20 from --count random starts")
       ->check(CLI::IsMember({"long", "short"}))->capture_default_str();
   table->add_option("-o,--output", out_dir, "folder for table.csv and table.json")->capture_default_str();
   table->add_option("--start", topt.start, "long protocol: first given frame")->check(CLI::Range(0, 1000000))->capture_default_str();
@@ -207,6 +207,7 @@ int main(int argc, char** argv) {
     Eigen::setNbThreads(threads);
     if (table->parsed()) {
       topt.baselines = !no_baselines;
+      eval::ParseProtocol(protocol, &topt.protocol);  // values checked by CLI11
       return Table(models, clips, topt, tc, out_dir, calibration);
     }
     return Clip(model, asf, amc, start, given, predict, downsample, cc, output);

@@ -23,6 +23,8 @@
 #include "io/model_json.h"
 #include "io/training_set.h"
 #include "synth/generate.h"
+#include "synth/grid.h"
+#include "synth/report.h"
 #include "viz/contact_sheet.h"
 #include "viz/latent_plot.h"
 #include "mocap/amc.h"
@@ -42,9 +44,7 @@ struct ConvertOptions {
 };
 
 int Convert(const ConvertOptions& o) {
-  // The data folder is needed only for paths that do not exist as given.
-  const bool as_given = std::filesystem::exists(o.asf) && std::filesystem::exists(o.amc);
-  const std::string root = as_given && o.data.empty() ? std::string() : apps::DataRootFrom(o.data);
+  const std::string root = apps::DataRootFor({o.asf, o.amc}, o.data);
   const std::string asf = io::ResolveInputPath(o.asf, root);
   const std::string amc = io::ResolveInputPath(o.amc, root);
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(asf);
@@ -160,21 +160,45 @@ std::vector<synth::ReferenceFigures> References(const model::Model& model, const
   return out;
 }
 
+// The library names its own fields (SynthesisRequest.frames, ...); the user typed flags.
+[[noreturn]] void RethrowWithFlags(const Error& e) {
+  static const std::map<std::string, std::string> kFlags = {
+      {"SynthesisRequest.frames", "--frames"}, {"SynthesisRequest.frame_time", "--fps"},
+      {"SynthesisRequest.dtheta", "--dtheta"}, {"SynthesisRequest.start_clip", "--start-clip"},
+      {"SynthesisRequest.styles.gait", "--transition"}, {"provenance.clips", "--asf"}};
+  const std::string prefix = "SynthesisRequest.styles.";
+  if (e.message().rfind("choose a value for the model's style factor", 0) == 0 && e.context().rfind(prefix, 0) == 0) {
+    const std::string factor = e.context().substr(prefix.size());
+    throw Error(e.kind(), "", e.message() + " (--" + factor + " or --sample-" + factor + ")");
+  }
+  const auto it = kFlags.find(e.context());
+  throw Error(e.kind(), it == kFlags.end() ? e.context() : it->second, e.message());
+}
+
+int GenerateUnmapped(const GenerateOptions& o);
+
 int Generate(const GenerateOptions& o) {
+  try {
+    return GenerateUnmapped(o);
+  } catch (const Error& e) {
+    RethrowWithFlags(e);
+  }
+}
+
+int GenerateUnmapped(const GenerateOptions& o) {
   const model::Model model = io::LoadModel(o.model);
   const synth::SynthesisRequest request = MakeRequest(o);
-  // The skeleton: --asf, else the ASF of the (nearest) subject's first training clip.
-  const bool asf_as_given = !o.asf.empty() && std::filesystem::exists(o.asf);
-  std::optional<std::string> root;
+  std::optional<std::string> root;  // the data folder, only when something needs it
   auto data_root = [&] {
     if (!root) root = apps::DataRootFrom(o.data);
     return *root;
   };
   synth::Synthesis synthesis = synth::Synthesise(model, request);
   for (const std::string& w : synthesis.warnings) spdlog::warn("{}", w);
+  // The skeleton: --asf, else the ASF of the (nearest) subject's first training clip.
   const auto subject = synthesis.nearest.find("subject");
-  const std::string asf = asf_as_given ? o.asf
-                                       : io::ResolveInputPath(o.asf.empty() ? synth::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second) : o.asf, data_root());
+  const std::string asf_arg = !o.asf.empty() ? o.asf : synth::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second);
+  const std::string asf = io::ResolveInputPath(asf_arg, apps::DataRootFor({asf_arg}, o.data));
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(asf);
   const synth::GeneratedMotion g = synth::GenerateMotion(model, skeleton, std::move(synthesis));
 
@@ -231,47 +255,28 @@ struct GridOptions {
 // Every learned subject x gait pair of a model (the paper's Figure 2), one cycle each.
 int Grid(const GridOptions& o) {
   const model::Model model = io::LoadModel(o.model);
-  const int sf = model::FindFactor(model.config, "subject"), gf = model::FindFactor(model.config, "gait");
-  if (sf < 0 || gf < 0) throw Error(ErrorKind::kModel, o.model, "a grid needs style factors named 'subject' and 'gait'");
-  const std::vector<std::string>& subjects = model.factors[static_cast<std::size_t>(sf)].values;
-  const std::vector<std::string>& gaits = model.factors[static_cast<std::size_t>(gf)].values;
+  const synth::GridPlan plan = synth::PlanGrid(model, o.frames);
   const std::string root = apps::DataRootFrom(o.data);
   std::map<std::string, mocap::Skeleton> skeletons;
-  std::vector<mocap::Motion> motions;
-  std::vector<viz::GridCell> cells;
-  motions.reserve(subjects.size() * gaits.size());
-  const bool cdm = model.config.dynamics.type == model::DynamicsType::kCdm;
-  const std::optional<synth::BilinearStepModel> step = cdm ? std::optional(synth::FitStepModel(model)) : std::nullopt;
-  for (const std::string& s : subjects) {
+  for (const std::string& s : plan.subjects) {
     skeletons.emplace(s, mocap::LoadSkeleton(io::ResolveInputPath(synth::DefaultSkeletonAsf(model, s), root)));
-    for (const std::string& g : gaits) {
-      synth::SynthesisRequest r;
-      r.styles["subject"] = {synth::StyleChoice::Kind::kLearned, s, "", 0, 0};
-      r.styles["gait"] = {synth::StyleChoice::Kind::kLearned, g, "", 0, 0};
-      r.frames = o.frames > 0 ? o.frames : 36;
-      if (o.frames == 0 && step) {  // one cycle: 2 pi / |dtheta| frames
-        const double dtheta = step->Predict(model::LearnedValue(model, sf, s), model::LearnedValue(model, gf, g));
-        r.frames = std::clamp(static_cast<int>(std::lround(kTwoPi / std::abs(dtheta))) + 1, 2, 400);
-      }
-      motions.push_back(synth::GenerateMotion(model, skeletons.at(s), synth::Synthesise(model, r)).motion);
-      bool trained = false;
-      for (const model::ClipRows& c : model.data.clips) {
-        trained = trained || (c.labels.count("subject") && c.labels.at("subject") == s && c.labels.count("gait") && c.labels.at("gait") == g);
-      }
-      char buf[120];
-      std::snprintf(buf, sizeof buf, "%s %s: %s (%d frames, %.2f s)", s.c_str(), g.c_str(), trained ? "in training" : "NEW, not in training",
-                    motions.back().num_frames(), (motions.back().num_frames() - 1) * motions.back().frame_time);
-      cells.push_back({&skeletons.at(s), &motions.back(), buf, !trained});
-    }
+  }
+  std::vector<mocap::Motion> motions;
+  motions.reserve(plan.pairs.size());
+  std::vector<viz::GridCell> cells;
+  for (const synth::GridPair& pair : plan.pairs) {
+    motions.push_back(synth::GenerateMotion(model, skeletons.at(pair.subject), synth::Synthesise(model, pair.request)).motion);
+    cells.push_back({&skeletons.at(pair.subject), &motions.back(),
+                     synth::GridLabel(pair, motions.back().num_frames(), motions.back().frame_time), !pair.in_training});
   }
   viz::MotionGridOptions options;
   options.title = "every subject x gait of " + model.config.name + " (" + std::filesystem::path(o.model).filename().string() + "), as [WFH07] Figure 2";
   options.notes = {"one cycle of each pair, generated by the model; orange: pairs absent from the training data"};
-  options.row_labels = subjects;
-  options.column_labels = gaits;
+  options.row_labels = plan.subjects;
+  options.column_labels = plan.gaits;
   options.figures = o.figures;
   WriteFileAtomically(o.output, viz::MotionGrid(cells, options));
-  spdlog::info("wrote {} ({} subjects x {} gaits)", o.output, subjects.size(), gaits.size());
+  spdlog::info("wrote {} ({} subjects x {} gaits)", o.output, plan.subjects.size(), plan.gaits.size());
   return apps::kExitOk;
 }
 
@@ -281,8 +286,7 @@ struct SheetOptions {
 };
 
 int Sheet(const SheetOptions& o) {
-  const bool as_given = std::filesystem::exists(o.asf) && std::filesystem::exists(o.amc);
-  const std::string root = as_given && o.data.empty() ? std::string() : apps::DataRootFrom(o.data);
+  const std::string root = apps::DataRootFor({o.asf, o.amc}, o.data);
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(io::ResolveInputPath(o.asf, root));
   const mocap::Motion motion =
       mocap::FrameRange(mocap::Downsample(mocap::LoadMotion(io::ResolveInputPath(o.amc, root), skeleton), o.downsample), o.first, o.last);
@@ -306,25 +310,8 @@ int Latent(const std::string& model_path, const std::string& output, const std::
   options.title = "latent space of " + model.config.name + " (" + std::filesystem::path(model_path).filename().string() + ")";
   // Styles of generated motions (their --report files), drawn beside the learned ones.
   for (const std::string& path : reports) {
-    const nlohmann::json j = nlohmann::json::parse(ReadFile(path), nullptr, false);
-    if (j.is_discarded() || !j.contains("styles") || !j["styles"].is_object()) {
-      throw Error(ErrorKind::kParse, path, "not an mfgp-synth generate --report file (no \"styles\" object)");
-    }
-    for (const auto& [factor, style] : j["styles"].items()) {
-      const int f = model::FindFactor(model.config, factor);
-      const std::string where = path + ": styles." + factor;
-      if (f < 0) throw Error(ErrorKind::kModel, where, "the model has no factor '" + factor + "'");
-      const int dim = model.config.factors[static_cast<std::size_t>(f)].dim;
-      if (!style.contains("first") || !style["first"].is_array() || style["first"].size() != static_cast<std::size_t>(dim)) {
-        throw Error(ErrorKind::kModel, where, "needs \"first\": a list of " + std::to_string(dim) + " numbers (the factor's dimension)");
-      }
-      std::vector<double> v;
-      for (const auto& x : style["first"]) {
-        if (!x.is_number()) throw Error(ErrorKind::kModel, where + ".first", "expected numbers");
-        v.push_back(x.get<double>());
-      }
-      options.extra[factor].emplace_back(std::filesystem::path(path).stem().string(),
-                                         Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+    for (const auto& [factor, v] : synth::ReadReportStyles(path, model)) {
+      options.extra[factor].emplace_back(std::filesystem::path(path).stem().string(), v);
     }
   }
   WriteFileAtomically(output, viz::LatentPlot(model, options));

@@ -18,9 +18,11 @@ echo "== Sanitizer build (address, undefined)"
 mkdir -p build-asan
 ln -sfn ../build/node build-asan/node
 # -O1 -g1 (line tables for the reports): ASan's recommended level, and half the compile time of
-# -O2 -g; the benchmark program is not built (nothing tests it).
+# -O2 -g; the benchmark program is not built (nothing tests it); the end-to-end synthesis test
+# trains its models for 60 iterations and checks the contracts only (its quality bounds need a
+# converged model: the Release pass checks them).
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DMFGP_WERROR=ON -DMFGP_BUILD_BENCH=OFF -DMFGP_SANITIZE="address;undefined" >/dev/null
+  -DMFGP_WERROR=ON -DMFGP_BUILD_BENCH=OFF -DMFGP_SANITIZE="address;undefined" -DMFGP_E2E_ITERATIONS=60 >/dev/null
 cmake --build build-asan -j"$jobs"
 echo "== Tests under the sanitizers"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -36,6 +36,8 @@ add_library(mfgp_core
   analysis/motion_checks.cc
   synth/synthesis.cc
   synth/generate.cc
+  synth/report.cc
+  synth/grid.cc
   viz/svg.cc
   viz/contact_sheet.cc
   viz/latent_plot.cc

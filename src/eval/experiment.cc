@@ -41,9 +41,6 @@ Table RunTable(const std::vector<model::Model>& models, const std::vector<TestCl
                const std::function<void(const std::string&)>& progress) {
   if (models.empty()) throw Error(ErrorKind::kUsage, "", "no models to evaluate");
   o.prediction.Validate();
-  if (o.protocol != "long" && o.protocol != "short") {
-    throw Error(ErrorKind::kUsage, "", "protocol must be 'long' or 'short', got '" + o.protocol + "'");
-  }
   for (const model::Model& m : models) {
     if (m.feature_names != models[0].feature_names) {
       throw Error(ErrorKind::kModel, m.config.name, "uses another feature layout than " + models[0].config.name);
@@ -68,7 +65,7 @@ Table RunTable(const std::vector<model::Model>& models, const std::vector<TestCl
     const int frames = static_cast<int>(clip.features.rows());
     std::vector<CaseSpec> cases;
     try {
-    if (o.protocol == "long") {
+    if (o.protocol == Protocol::kLong) {
       cases.push_back(LongCase(clip.gait, frames, o.start, o.given, o.predict));
     } else {
       cases = ShortCases(frames, o.short_count, o.seed, o.given > 0 ? o.given : 10, o.predict > 0 ? o.predict : 20);
@@ -95,7 +92,7 @@ Table RunTable(const std::vector<model::Model>& models, const std::vector<TestCl
       cell.rms_deg = sd / n;
       cell.coverage2 = cov / n;
       cell.nlpd = nlpd / n;
-      if (o.protocol == "short" && rms.size() > 1) {
+      if (o.protocol == Protocol::kShort && rms.size() > 1) {
         double v = 0;
         for (double x : rms) v += (x - cell.rms) * (x - cell.rms);
         cell.stderr_rms = std::sqrt(v / (n - 1)) / std::sqrt(n);  // standard error of the mean

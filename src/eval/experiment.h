@@ -20,7 +20,7 @@ struct TestClip {
 };
 
 struct TableOptions {
-  std::string protocol = "long";  // "long" or "short"
+  Protocol protocol = Protocol::kLong;
   int start = 0;                  // long protocol: first given frame
   int short_count = 24;           // short protocol: random starts per clip
   unsigned seed = 1;              // short protocol: seed of the start frames

@@ -42,14 +42,27 @@ std::string Num(double v, int decimals = 2) {
 
 }  // namespace
 
-bool PaperValue(const std::string& protocol, const std::string& clip, const std::string& model, double* rms,
+const char* ProtocolName(Protocol p) { return p == Protocol::kLong ? "long" : "short"; }
+
+bool ParseProtocol(const std::string& text, Protocol* p) {
+  if (text == "long") {
+    *p = Protocol::kLong;
+  } else if (text == "short") {
+    *p = Protocol::kShort;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+bool PaperValue(Protocol protocol, const std::string& clip, const std::string& model, double* rms,
                 double* stderr_rms) {
   int m = -1;
   for (int k = 0; k < 5; ++k) {
     if (model == kPaperModels[k]) m = k;
   }
   if (m < 0) return false;
-  if (protocol == "long") {
+  if (protocol == Protocol::kLong) {
     for (const PaperRow& r : kTable1) {
       if (clip == r.clip) {
         *rms = r.values[m];
@@ -99,7 +112,7 @@ void Table::ComputeAverage() {
 std::string FormatMarkdown(const Table& t, bool calibration) {
   std::vector<std::string> columns = t.models;
   columns.insert(columns.end(), t.baselines.begin(), t.baselines.end());
-  std::string out = "RMS, normalised feature units (" + t.protocol + " prediction); the paper's value in parentheses\n\n| clip |";
+  std::string out = "RMS, normalised feature units (" + std::string(ProtocolName(t.protocol)) + " prediction); the paper's value in parentheses\n\n| clip |";
   std::string sep = "| --- |";
   for (const std::string& c : columns) {
     out += " " + c + " |";
@@ -131,7 +144,7 @@ std::string FormatMarkdown(const Table& t, bool calibration) {
   for (const std::string& c : columns) {
     const auto it = t.average.find(c);
     const Cell* cell = it == t.average.end() ? nullptr : &it->second;
-    out += " " + (t.protocol == "long" ? cell_text(nullptr, c, cell) : (cell ? Num(cell->rms) : std::string())) + " |";
+    out += " " + (t.protocol == Protocol::kLong ? cell_text(nullptr, c, cell) : (cell ? Num(cell->rms) : std::string())) + " |";
   }
   out += "\n\nJoint-angle RMS, degrees (43 angles)\n\n| clip |";
   for (const std::string& c : columns) out += " " + c + " |";
@@ -185,7 +198,7 @@ std::string FormatCsv(const Table& t) {
       const Cell cell = it == r.cells.end() ? Cell() : it->second;
       double paper = kNa, paper_se = kNa;
       PaperValue(t.protocol, r.paper_key, c, &paper, &paper_se);
-      std::snprintf(buf, sizeof buf, "%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s\n", t.protocol.c_str(), r.clip.c_str(),
+      std::snprintf(buf, sizeof buf, "%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s\n", ProtocolName(t.protocol), r.clip.c_str(),
                     r.missing ? 1 : 0, c.c_str(), Num(cell.rms, 6).c_str(), Num(cell.rms_deg, 6).c_str(),
                     Num(cell.stderr_rms, 6).c_str(), Num(cell.coverage2, 6).c_str(), Num(cell.nlpd, 6).c_str(),
                     Num(paper, 3).c_str(), Num(paper_se, 3).c_str());
@@ -198,7 +211,7 @@ std::string FormatCsv(const Table& t) {
 ordered_json TableToJson(const Table& t) {
   auto num = [](double v) { return v == v ? ordered_json(v) : ordered_json(); };
   ordered_json j;
-  j["protocol"] = t.protocol;
+  j["protocol"] = ProtocolName(t.protocol);
   j["models"] = t.models;
   j["baselines"] = t.baselines;
   std::vector<std::string> columns = t.models;
@@ -216,7 +229,7 @@ ordered_json TableToJson(const Table& t) {
       if (it == r.cells.end()) continue;
       rms[c] = num(it->second.rms);
       deg[c] = num(it->second.rms_deg);
-      if (t.protocol == "short") se[c] = num(it->second.stderr_rms);
+      if (t.protocol == Protocol::kShort) se[c] = num(it->second.stderr_rms);
       calibration[c] = {{"coverage2", num(it->second.coverage2)}, {"nlpd", num(it->second.nlpd)}};
       if (!it->second.details.empty()) details[c] = it->second.details;
       double p, ps;

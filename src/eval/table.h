@@ -12,6 +12,11 @@
 
 namespace mfgp::eval {
 
+// The prediction protocols of [WFH07] sec. 4.1 (protocol.h has their lengths).
+enum class Protocol { kLong, kShort };
+const char* ProtocolName(Protocol p);  // "long", "short"
+bool ParseProtocol(const std::string& text, Protocol* p);
+
 struct Cell {
   double rms = std::numeric_limits<double>::quiet_NaN();
   double rms_deg = std::numeric_limits<double>::quiet_NaN();
@@ -33,7 +38,7 @@ struct TableRow {
 };
 
 struct Table {
-  std::string protocol;  // "long" or "short"
+  Protocol protocol = Protocol::kLong;
   std::vector<std::string> models;     // model columns (their config names)
   std::vector<std::string> baselines;  // baseline columns
   std::vector<TableRow> rows;
@@ -43,7 +48,7 @@ struct Table {
 };
 
 // The paper's value for (protocol, clip, model config name), if it published one.
-bool PaperValue(const std::string& protocol, const std::string& clip, const std::string& model, double* rms,
+bool PaperValue(Protocol protocol, const std::string& clip, const std::string& model, double* rms,
                 double* stderr_rms);
 
 // With `calibration`, a third section gives each column's coverage and NLPD.

@@ -73,14 +73,14 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
   g.setZero(layout_.size());
   for (const Slice& s : layout_.slices()) {
     double* out = g.data() + s.offset;
-    if (s.name == "phase") {
+    if (s.kind == SliceKind::kPhase) {
       std::vector<double> theta0, dtheta;
       for (const ClipPhase& ph : work_.phases) {
         theta0.push_back(ph.theta0);
         dtheta.push_back(ph.dtheta);
       }
       CircleBackprop(theta0, dtheta, work_.data.clips, mg.d_points[static_cast<std::size_t>(s.factor)], out);
-    } else if (s.name.rfind("factor:", 0) == 0) {
+    } else if (s.kind == SliceKind::kFactor) {
       const std::size_t f = static_cast<std::size_t>(s.factor);
       MatrixXd d_points = mg.d_points[f];
       if (static_cast<int>(f) == content && c.dynamics.type == DynamicsType::kGpdm) d_points += lambda * d_content;
@@ -101,13 +101,13 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
       for (Eigen::Index r = 0; r < d_latent.rows(); ++r) {
         for (Eigen::Index k = 0; k < d_latent.cols(); ++k) *out++ = d_latent(r, k);
       }
-    } else if (s.name == "log_beta") {
+    } else if (s.kind == SliceKind::kLogBeta) {
       *out = mg.d_log_beta + 1.0;
-    } else if (s.name.rfind("log_gamma:", 0) == 0) {
+    } else if (s.kind == SliceKind::kLogGamma) {
       *out = mg.d_log_gamma[static_cast<std::size_t>(s.factor)] + 1.0;
-    } else if (s.name == "log_w") {
+    } else if (s.kind == SliceKind::kLogW) {
       for (Eigen::Index d = 0; d < mg.d_log_w.size(); ++d) out[d] = mg.d_log_w[d];
-    } else if (s.name == "log_alpha") {
+    } else if (s.kind == SliceKind::kLogAlpha) {
       for (int k = 0; k < 4; ++k) out[k] = lambda * d_log_alpha[k] + (alpha_prior ? 1.0 : 0.0);
     }
   }

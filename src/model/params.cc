@@ -6,26 +6,26 @@ namespace mfgp::model {
 
 ParameterLayout::ParameterLayout(const Model& model) {
   const ModelConfig& c = model.config;
-  auto add = [&](const std::string& name, int size, int factor) {
-    slices_.push_back({name, size_, size, factor});
+  auto add = [&](SliceKind kind, const std::string& name, int size, int factor) {
+    slices_.push_back({name, size_, size, factor, kind});
     size_ += size;
   };
   const int content = c.ContentFactor();
   for (std::size_t f = 0; f < c.factors.size(); ++f) {
     if (static_cast<int>(f) == content && c.dynamics.type == DynamicsType::kCdm) {
-      add("phase", 2 * static_cast<int>(model.phases.size()), static_cast<int>(f));
+      add(SliceKind::kPhase, "phase", 2 * static_cast<int>(model.phases.size()), static_cast<int>(f));
     } else {
-      add("factor:" + c.factors[f].name, static_cast<int>(model.factors[f].latent.size()), static_cast<int>(f));
+      add(SliceKind::kFactor, "factor:" + c.factors[f].name, static_cast<int>(model.factors[f].latent.size()), static_cast<int>(f));
     }
   }
-  if (c.learn_beta) add("log_beta", 1, -1);
+  if (c.learn_beta) add(SliceKind::kLogBeta, "log_beta", 1, -1);
   for (std::size_t f = 0; f < c.factors.size(); ++f) {
     if (c.factors[f].kernel == KernelType::kRbf && c.factors[f].learn_gamma) {
-      add("log_gamma:" + c.factors[f].name, 1, static_cast<int>(f));
+      add(SliceKind::kLogGamma, "log_gamma:" + c.factors[f].name, 1, static_cast<int>(f));
     }
   }
-  add("log_w", static_cast<int>(model.hyper.w.size()), -1);
-  if (c.dynamics.type == DynamicsType::kGpdm && c.dynamics.learn_alpha) add("log_alpha", 4, -1);
+  add(SliceKind::kLogW, "log_w", static_cast<int>(model.hyper.w.size()), -1);
+  if (c.dynamics.type == DynamicsType::kGpdm && c.dynamics.learn_alpha) add(SliceKind::kLogAlpha, "log_alpha", 4, -1);
 }
 
 const Slice& ParameterLayout::SliceAt(int i) const {
@@ -60,20 +60,20 @@ Eigen::VectorXd ParameterLayout::Pack(const Model& model) const {
   Eigen::VectorXd p(size_);
   for (const Slice& s : slices_) {
     double* out = p.data() + s.offset;
-    if (s.name == "phase") {
+    if (s.kind == SliceKind::kPhase) {
       for (const ClipPhase& ph : model.phases) {
         *out++ = ph.theta0;
         *out++ = ph.dtheta;
       }
-    } else if (s.name.rfind("factor:", 0) == 0) {
+    } else if (s.kind == SliceKind::kFactor) {
       ToFlat(model.factors[static_cast<std::size_t>(s.factor)].latent, out);
-    } else if (s.name == "log_beta") {
+    } else if (s.kind == SliceKind::kLogBeta) {
       *out = std::log(model.hyper.beta);
-    } else if (s.name.rfind("log_gamma:", 0) == 0) {
+    } else if (s.kind == SliceKind::kLogGamma) {
       *out = std::log(model.hyper.gamma[static_cast<std::size_t>(s.factor)]);
-    } else if (s.name == "log_w") {
+    } else if (s.kind == SliceKind::kLogW) {
       for (Eigen::Index d = 0; d < model.hyper.w.size(); ++d) out[d] = std::log(model.hyper.w[d]);
-    } else if (s.name == "log_alpha") {
+    } else if (s.kind == SliceKind::kLogAlpha) {
       for (int k = 0; k < 4; ++k) out[k] = std::log(model.hyper.alpha[k]);
     }
   }
@@ -83,24 +83,24 @@ Eigen::VectorXd ParameterLayout::Pack(const Model& model) const {
 void ParameterLayout::Unpack(const Eigen::VectorXd& p, Model* model) const {
   for (const Slice& s : slices_) {
     const double* in = p.data() + s.offset;
-    if (s.name == "phase") {
+    if (s.kind == SliceKind::kPhase) {
       for (ClipPhase& ph : model->phases) {
         ph.theta0 = *in++;
         ph.dtheta = *in++;
       }
-    } else if (s.name.rfind("factor:", 0) == 0) {
+    } else if (s.kind == SliceKind::kFactor) {
       FactorState& f = model->factors[static_cast<std::size_t>(s.factor)];
       FromFlat(in, &f.latent);
       if (model->config.factors[static_cast<std::size_t>(s.factor)].kernel == KernelType::kLinear) {
         NormaliseGauge(&f.latent);
       }
-    } else if (s.name == "log_beta") {
+    } else if (s.kind == SliceKind::kLogBeta) {
       model->hyper.beta = std::exp(*in);
-    } else if (s.name.rfind("log_gamma:", 0) == 0) {
+    } else if (s.kind == SliceKind::kLogGamma) {
       model->hyper.gamma[static_cast<std::size_t>(s.factor)] = std::exp(*in);
-    } else if (s.name == "log_w") {
+    } else if (s.kind == SliceKind::kLogW) {
       for (Eigen::Index d = 0; d < model->hyper.w.size(); ++d) model->hyper.w[d] = std::exp(in[d]);
-    } else if (s.name == "log_alpha") {
+    } else if (s.kind == SliceKind::kLogAlpha) {
       for (int k = 0; k < 4; ++k) model->hyper.alpha[k] = std::exp(in[k]);
     }
   }

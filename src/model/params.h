@@ -22,11 +22,14 @@
 
 namespace mfgp::model {
 
+enum class SliceKind { kFactor, kPhase, kLogBeta, kLogGamma, kLogW, kLogAlpha };
+
 struct Slice {
-  std::string name;
+  std::string name;  // as listed above, for reports
   int offset = 0;
   int size = 0;
   int factor = -1;  // factor index for factor/phase/gamma slices
+  SliceKind kind = SliceKind::kFactor;
 };
 
 class ParameterLayout {

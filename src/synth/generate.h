@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "analysis/motion_checks.h"
 #include "synth/synthesis.h"
 #include "mocap/motion.h"
@@ -50,12 +48,5 @@ struct ReferenceFigures {
   double speed = 0;                // m/s: total horizontal root path over total time
 };
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips);
-
-// Markdown: what was generated (styles, dtheta, frames, rate), then the checks table with the
-// reference columns beside the generated motion's figures.
-std::string FormatGenerationReport(const model::Model& model, const GeneratedMotion& motion,
-                                   const std::vector<ReferenceFigures>& references);
-nlohmann::ordered_json GenerationReportJson(const model::Model& model, const GeneratedMotion& motion,
-                                            const std::vector<ReferenceFigures>& references);
 
 }  // namespace mfgp::synth

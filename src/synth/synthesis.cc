@@ -69,7 +69,7 @@ int ChooseStartClip(const model::Model& model, const SynthesisRequest& request, 
       if (clips[c].name == request.start_clip) return static_cast<int>(c);
       names += (c ? ", " : "") + clips[c].name;
     }
-    throw Error(ErrorKind::kUsage, "--start-clip", "the model has no training clip '" + request.start_clip + "' (clips: " + names + ")");
+    throw Error(ErrorKind::kUsage, "SynthesisRequest.start_clip", "the model has no training clip '" + request.start_clip + "' (clips: " + names + ")");
   }
   int best = 0, best_score = -1;
   for (std::size_t c = 0; c < clips.size(); ++c) {
@@ -153,31 +153,31 @@ std::string NearestValue(const model::Model& model, int factor, const VectorXd& 
 
 void SynthesisRequest::Validate(const model::Model& model) const {
   const model::ModelConfig& c = model.config;
-  if (frames < 2) throw Error(ErrorKind::kUsage, "--frames", "need at least 2 frames, got " + std::to_string(frames));
-  if (!(frame_time >= 0) || !std::isfinite(frame_time)) throw Error(ErrorKind::kUsage, "--fps", "must be positive");
+  if (frames < 2) throw Error(ErrorKind::kUsage, "SynthesisRequest.frames", "need at least 2 frames, got " + std::to_string(frames));
+  if (!(frame_time >= 0) || !std::isfinite(frame_time)) throw Error(ErrorKind::kUsage, "SynthesisRequest.frame_time", "must be positive and finite");
   for (const auto& [name, choice] : styles) {
     const int f = model::FindFactor(c, name);
     if (f < 0 || c.factors[static_cast<std::size_t>(f)].tie == model::kTieFrame) {
       throw Error(ErrorKind::kUsage, "", "the model has no style factor '" + name + "' (style factors: " + FactorNames(c) + ")");
     }
     if (choice.kind == StyleChoice::Kind::kTransition && !(choice.start >= 0 && choice.end > choice.start)) {
-      throw Error(ErrorKind::kUsage, "--transition", "needs 0 <= START < END, got " + std::to_string(choice.start) + ":" + std::to_string(choice.end));
+      throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name, "a transition needs 0 <= START < END, got " + std::to_string(choice.start) + ":" + std::to_string(choice.end));
     }
     if (choice.kind == StyleChoice::Kind::kTransition && choice.start >= frames - 1) {
-      throw Error(ErrorKind::kUsage, "--transition", "START " + std::to_string(choice.start) + " is not before the last frame " +
+      throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name, "START " + std::to_string(choice.start) + " is not before the last frame " +
                                                          std::to_string(frames - 1) + ": the transition would never begin");
     }
   }
   for (int f : TiedFactors(c)) {
     const std::string& name = c.factors[static_cast<std::size_t>(f)].name;
-    if (!styles.count(name)) throw Error(ErrorKind::kUsage, "", "choose a value for the model's style factor '" + name + "' (--" + name + " or --sample-" + name + ")");
+    if (!styles.count(name)) throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name, "choose a value for the model's style factor '" + name + "'");
   }
   if (c.dynamics.type == DynamicsType::kNone) {
     throw Error(ErrorKind::kModel, "", "the model has no dynamics (dynamics.type none): nothing to run forward");
   }
-  if (dtheta && c.dynamics.type != DynamicsType::kCdm) throw Error(ErrorKind::kUsage, "--dtheta", "only for CDM models");
+  if (dtheta && c.dynamics.type != DynamicsType::kCdm) throw Error(ErrorKind::kUsage, "SynthesisRequest.dtheta", "only for CDM models");
   if (dtheta && !(*dtheta > 0 && std::isfinite(*dtheta))) {
-    throw Error(ErrorKind::kUsage, "--dtheta", "the step size must be positive (radians per model frame; the direction is the model's)");
+    throw Error(ErrorKind::kUsage, "SynthesisRequest.dtheta", "the step size must be positive (radians per model frame; the direction is the model's)");
   }
 }
 

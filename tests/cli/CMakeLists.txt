@@ -123,15 +123,18 @@ add_test(NAME cli/train-interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/int
 set_tests_properties(cli/train-interrupted PROPERTIES LABELS "cli;cmu" TIMEOUT 120)
 
 # mfgp-synth generate end to end on models trained on the real clips (tests/cli/synth_e2e.sh).
+# MFGP_E2E_ITERATIONS > 0 (the sanitizer pass): train the end-to-end models for at most that many
+# iterations and check only the contracts there.
+set(MFGP_E2E_ITERATIONS 0 CACHE STRING "Iteration cap of the end-to-end synthesis test's training (0: as configured)")
 add_test(NAME cli/synth-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/synth_e2e.sh ${TRAIN} ${SYNTH}
-         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e)
+         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e ${MFGP_E2E_ITERATIONS})
 set_tests_properties(cli/synth-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 900 FIXTURES_SETUP synth_models)
 set(SYNTH_CDM ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e/cdm.json)
 mfgp_cli_test(synth-unknown-subject 2 "model error: factor 'subject' has no learned value '99' \\(learned: 02, 35, 08\\)" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 99 --gait walk --frames 10 -o @TMP@/out.bvh)
 mfgp_cli_test(synth-bad-transition 1 "usage error: --transition: expected FROM:TO:START:END \\(e.g. walk:run:40:80\\), got 'walk:run:40'" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --transition walk:run:40 --frames 10 -o @TMP@/out.bvh)
-mfgp_cli_test(synth-transition-order 1 "usage error: --transition: needs 0 <= START < END, got 50:40" out.bvh
+mfgp_cli_test(synth-transition-order 1 "usage error: --transition: a transition needs 0 <= START < END, got 50:40" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --transition walk:run:50:40 --frames 10 -o @TMP@/out.bvh)
 mfgp_cli_test(synth-no-gait 1 "usage error: choose a value for the model's style factor 'gait' \\(--gait or --sample-gait\\)" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --frames 10 -o @TMP@/out.bvh)

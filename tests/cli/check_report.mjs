@@ -1,7 +1,8 @@
 // Checks one `mfgp-synth generate --report` file.
-//   node check_report.mjs REPORT.json FRAMES [frequency|nofrequency] [skate]
-// Always: the frame count, all values finite, bone lengths constant (< 1e-9 m), the root height
-// back where it started after whole cycles (|drift| < 0.03 m). `frequency`: the cycle frequency
+//   node check_report.mjs REPORT.json FRAMES [frequency|nofrequency|contracts] [skate]
+// Always: the frame count, all values finite, bone lengths constant (< 1e-9 m). Unless
+// `contracts` (a model trained for a few iterations): the root height back where it started after
+// whole cycles (|drift| < 0.03 m) and a positive speed. `frequency`: the cycle frequency
 // measured from the output within 2% of dtheta / (2 pi model frame time). `skate`: the mean foot
 // skate at most three times that of the real training clips of the gait (the fitted model, and so
 // the figure, varies with the build: 2.2x for 08 run in the sanitizer build, 0.5-1.5x in Release).
@@ -14,8 +15,10 @@ const fail = [];
 if (r.frames !== Number(framesArg)) fail.push(`frames ${r.frames}, expected ${framesArg}`);
 if (!c.finite) fail.push('non-finite values');
 if (!(c.bone_length_error_m < 1e-9)) fail.push(`bone length error ${c.bone_length_error_m} m`);
-if (c.root_height_drift_m === null || !(Math.abs(c.root_height_drift_m) < 0.03)) fail.push(`root height drift ${c.root_height_drift_m} m`);
-if (!(r.checks.speed_m_per_s > 0)) fail.push(`speed ${r.checks.speed_m_per_s}`);
+if (freq !== 'contracts') {
+  if (c.root_height_drift_m === null || !(Math.abs(c.root_height_drift_m) < 0.03)) fail.push(`root height drift ${c.root_height_drift_m} m`);
+  if (!(r.checks.speed_m_per_s > 0)) fail.push(`speed ${r.checks.speed_m_per_s}`);
+}
 if (freq === 'frequency') {
   const rel = Math.abs(c.frequency_hz - c.expected_frequency_hz) / c.expected_frequency_hz;
   if (!(rel < 0.02)) fail.push(`cycle ${c.frequency_hz} Hz, dtheta asks ${c.expected_frequency_hz} Hz`);

@@ -3,15 +3,27 @@
 # training clips: the paper's missing combinations, sampled styles, a transition, resampling to
 # 120 Hz and a GPDM run; each motion's printed checks and JSON report are checked
 # (check_report.mjs), its contact sheet drawn, and the options shown to change the output.
-#   synth_e2e.sh TRAIN SYNTH SOURCE_DIR OUT_DIR
+#   synth_e2e.sh TRAIN SYNTH SOURCE_DIR OUT_DIR [ITERATIONS]
+# With ITERATIONS > 0 (the sanitizer pass) the models train for at most that many iterations and
+# only the contracts are checked (frames, finite values, bone lengths, files, options): the
+# quality bounds (cycle frequency, skate, drift) need a converged model and are checked in the
+# Release pass.
 set -euo pipefail
-train=$1 synth=$2 src=$3 out=$4
+train=$1 synth=$2 src=$3 out=$4 iterations=${5:-0}
 here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAIL: $*"; exit 1; }
-"$train" --config "$src/configs/cdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/cdm.json" --log-level warn >/dev/null
+quick=0
+cap=()
+if [ "$iterations" -gt 0 ]; then
+  quick=1
+  cap=(--max-iterations "$iterations")
+  echo "models trained for at most $iterations iterations: contracts only (quality bounds are checked in the Release pass)"
+fi
+"$train" --config "$src/configs/cdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/cdm.json" --log-level warn \
+  "${cap[@]}" >/dev/null
 "$train" --config "$src/configs/gpdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/gpdm.json" \
-  --max-iterations 300 --log-level warn >/dev/null
+  --max-iterations "$([ "$quick" = 1 ] && echo "$iterations" || echo 300)" --log-level warn >/dev/null
 
 gen() {  # name frames check... -- generate args
   local name=$1 frames=$2; shift 2
@@ -23,6 +35,7 @@ gen() {  # name frames check... -- generate args
   grep -q '^| foot skate, mean (m/s) | [0-9]' "$out/$name.md" || fail "$name: no skate row in the printed checks"
   grep -q '^| cycle frequency, measured (Hz) |' "$out/$name.md" || fail "$name: no frequency row"
   grep -q "^Frames: $frames\$" "$out/$name.bvh" || fail "$name: BVH does not hold $frames frames"
+  if [ "$quick" = 1 ]; then checks=(contracts); fi
   node "$here/check_report.mjs" "$out/$name.json" "$frames" "${checks[@]}"
   [ "$(grep -c '<text[^>]*>frame [0-9]*, ' "$out/$name.svg")" = 12 ] || fail "$name: contact sheet should label 12 figures"
 }
@@ -42,12 +55,15 @@ grep -q 'dynamics started at the first content point of training clip 35_01' "$o
 # 120 Hz: the same motion sampled 4x as often: frame time, and the same cycle and speed.
 grep -q 'Frame Time: 0.008333' "$out/02-walk-120hz.bvh" || fail "120 Hz frame time"
 grep -q 'Frame Time: 0.033333' "$out/02-walk.bvh" || fail "30 Hz frame time"
+quality() { [ "$quick" = 0 ]; }  # the checks below that need a converged model
 ratio() {  # a.json b.json key -> a/b
   node -e "const a=require(process.argv[1]).checks, b=require(process.argv[2]).checks; console.log(a[process.argv[3]]/b[process.argv[3]])" "$1" "$2" "$3"
 }
 within() { node -e "process.exit(Math.abs(Number(process.argv[1]) - Number(process.argv[2])) <= Number(process.argv[3]) ? 0 : 1)" "$@"; }
-within "$(ratio "$out/02-walk-120hz.json" "$out/02-walk.json" speed_m_per_s)" 1 0.02 || fail "120 Hz changes the speed"
-within "$(ratio "$out/02-walk-120hz.json" "$out/02-walk.json" frequency_hz)" 1 0.01 || fail "120 Hz changes the cycle"
+if quality; then
+  within "$(ratio "$out/02-walk-120hz.json" "$out/02-walk.json" speed_m_per_s)" 1 0.02 || fail "120 Hz changes the speed"
+  within "$(ratio "$out/02-walk-120hz.json" "$out/02-walk.json" frequency_hz)" 1 0.01 || fail "120 Hz changes the cycle"
+fi
 # Options change the output: the seed, the skeleton, the speed.
 ! cmp -s "$out/sampled-1.bvh" "$out/sampled-2.bvh" || fail "--seed does not change the motion"
 "$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --asf 35/35.asf -o "$out/02-on-35.bvh" --log-level warn >/dev/null
@@ -59,7 +75,9 @@ node -e "const r=require('$out/fast.json'); const f=r.checks.expected_frequency_
 # --dtheta sets the cadence, and at the same stride the speed: both scale with |dtheta|.
 step=$(node -e "console.log(Math.abs(require('$out/02-stride.json').dtheta_first))")
 within "$(ratio "$out/fast.json" "$out/02-stride.json" speed_m_per_s)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the speed"
-within "$(ratio "$out/fast.json" "$out/02-stride.json" frequency_hz)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the cycle"
+if quality; then
+  within "$(ratio "$out/fast.json" "$out/02-stride.json" frequency_hz)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the cycle"
+fi
 "$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 -o "$out/02-stride.amc" --log-level warn >/dev/null
 grep -q ':DEGREES' "$out/02-stride.amc" || fail "AMC output"
 # The latent-space picture, with the sampled styles drawn in.
@@ -76,4 +94,4 @@ done
 # A real clip's contact sheet.
 "$synth" sheet --asf 02/02.asf --amc 02/02_01.amc -o "$out/02_01.svg" --figures 8 --log-level warn
 [ "$(grep -c '<text[^>]*>frame [0-9]*, ' "$out/02_01.svg")" = 8 ] || fail "real clip sheet should label 8 figures"
-echo "synth e2e: all passed"
+if [ "$quick" = 1 ]; then echo "synth e2e: contracts passed (quality bounds not checked in this pass)"; else echo "synth e2e: all passed"; fi

@@ -96,7 +96,7 @@ TEST_CASE("calibration: coverage of +-2 sd and the mean negative log predictive 
 
 TEST_CASE("tables: averages over present rows, paper values, JSON layout", "[table]") {
   Table t;
-  t.protocol = "long";
+  t.protocol = Protocol::kLong;
   t.models = {"cdm-style"};
   t.baselines = {"given-mean"};
   TableRow a{"07_02", "07_02", false, {}};
@@ -113,12 +113,12 @@ TEST_CASE("tables: averages over present rows, paper values, JSON layout", "[tab
   CHECK(t.average["cdm-style"].rms == Approx(0.6));
   CHECK(t.average["given-mean"].rms == Approx(1.0));
   double p, se;
-  REQUIRE(PaperValue("long", "07_04", "cdm-style", &p, &se));
+  REQUIRE(PaperValue(Protocol::kLong, "07_04", "cdm-style", &p, &se));
   CHECK(p == 0.72);
-  REQUIRE(PaperValue("short", "37_01", "bgpdm-style", &p, &se));
+  REQUIRE(PaperValue(Protocol::kShort, "37_01", "bgpdm-style", &p, &se));
   CHECK(p == 0.70);
   CHECK(se == 0.013);
-  CHECK_FALSE(PaperValue("short", "37_01", "gpdm", &p, &se));
+  CHECK_FALSE(PaperValue(Protocol::kShort, "37_01", "gpdm", &p, &se));
   const std::string md = FormatMarkdown(t);
   CHECK_THAT(md, Catch::Matchers::Contains("| 07_02 | 0.50 (0.38) | 1.00 |"));
   CHECK_THAT(md, Catch::Matchers::Contains("| 07_12 (missing) | — (0.57) |"));
@@ -163,7 +163,7 @@ TEST_CASE("RunTable: one row per listed clip, missing rows kept, feature layouts
   CHECK(json["rows"][0]["calibration"]["nearest-neighbour"]["nlpd"].is_null());
   CHECK(json["rows"][0]["details"]["cdm-style"][0]["inference"].contains("termination"));
   CHECK_THAT(FormatMarkdown(t, true), Catch::Matchers::Contains("Calibration: fraction of predicted values within +-2"));
-  o.protocol = "short";
+  o.protocol = Protocol::kShort;
   o.short_count = 3;
   const Table s = RunTable({m}, {present}, o, nullptr);
   o.given = 30;  // 30 + 20 > 40 frames: the clip is named

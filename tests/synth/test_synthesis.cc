@@ -281,4 +281,20 @@ TEST_CASE("synthesis requests are checked", "[synthesis]") {
   r = Learned("a", "walk", 10);
   r.styles["gait"] = {StyleChoice::Kind::kTransition, "walk", "run", 9, 20};
   CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("START 9 is not before the last frame 9"));
+  // The library names its own fields, not command-line flags.
+  r = Learned("a", "walk", 1);
+  try {
+    Synthesise(m, r);
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(e.context() == "SynthesisRequest.frames");
+  }
+  r = Learned("a", "walk", 10);
+  r.dtheta = -0.1;
+  try {
+    Synthesise(m, r);
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(e.context() == "SynthesisRequest.dtheta");
+  }
 }
