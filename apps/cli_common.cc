@@ -1,12 +1,11 @@
 #include "cli_common.h"
 
-#include <filesystem>
-
-#include <cstdlib>
-#include <iostream>
-
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
 
 #include "core/error.h"
 #include "io/data_root.h"
@@ -42,19 +41,22 @@ std::string DataRootFor(const std::vector<std::string>& paths, const std::string
 namespace {
 int ExitCodeFor(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::kUsage: return kExitUsage;
+    case ErrorKind::kUsage:
+      return kExitUsage;
     case ErrorKind::kParse:
     case ErrorKind::kConfig:
-    case ErrorKind::kModel: return kExitBadInput;
-    case ErrorKind::kNumeric: return kExitNumeric;
-    case ErrorKind::kIo: return kExitIo;
+    case ErrorKind::kModel:
+      return kExitBadInput;
+    case ErrorKind::kNumeric:
+      return kExitNumeric;
+    case ErrorKind::kIo:
+      return kExitIo;
   }
   return kExitBadInput;
 }
 }  // namespace
 
-int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options,
-            const std::function<int()>& body) {
+int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options, const std::function<int()>& body) {
   const std::string program = app->get_name();
   auto logger = spdlog::stderr_color_mt(program);
   logger->set_pattern("%n: %^%l%$: %v");

@@ -6,11 +6,10 @@
 //   130 interrupted by Ctrl-C (the output written holds the state at the interruption).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 namespace mfgp::apps {
 
@@ -30,8 +29,7 @@ void AddCommonOptions(CLI::App* app, CommonOptions* options);
 
 // Parses the command line and runs `body`; turns every mfgp::Error and CLI11 error into one line
 // on stderr ("program: kind: context: message") and its exit code.
-int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options,
-            const std::function<int()>& body);
+int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options, const std::function<int()>& body);
 
 // --data DIR option (the data root, see io/data_root.h).
 void AddDataOption(CLI::App* app, std::string* data);

@@ -7,14 +7,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <optional>
 
 #include "cli_common.h"
 #include "core/atomic_file.h"
+#include "core/constants.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "io/clip_list.h"
@@ -22,16 +23,15 @@
 #include "io/data_root.h"
 #include "io/model_json.h"
 #include "io/training_set.h"
+#include "mocap/amc.h"
+#include "mocap/bvh.h"
+#include "mocap/features.h"
+#include "mocap/rotation.h"
 #include "synth/generate.h"
 #include "synth/grid.h"
 #include "synth/report.h"
 #include "viz/contact_sheet.h"
 #include "viz/latent_plot.h"
-#include "mocap/amc.h"
-#include "mocap/bvh.h"
-#include "mocap/features.h"
-#include "mocap/rotation.h"
-#include "core/constants.h"
 
 namespace {
 
@@ -67,8 +67,8 @@ int Convert(const ConvertOptions& o) {
     bvh.metres = o.units == "metres";
     mocap::WriteBvh(o.output, skeleton, motion, bvh);
   }
-  spdlog::info("wrote {} ({} frames at {:.4g} Hz, {} bones)", o.output, motion.num_frames(),
-               1.0 / motion.frame_time, skeleton.num_bones());
+  spdlog::info("wrote {} ({} frames at {:.4g} Hz, {} bones)", o.output, motion.num_frames(), 1.0 / motion.frame_time,
+               skeleton.num_bones());
   return apps::kExitOk;
 }
 
@@ -96,7 +96,6 @@ int Features(const std::string& clips_path, const std::string& output, const std
   return apps::kExitOk;
 }
 
-
 struct GenerateOptions {
   std::string model, output, amc, sheet, report, asf, data, subject, gait, transition, start_clip;
   bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false;
@@ -122,7 +121,8 @@ synth::StyleChoice ParseTransition(const std::string& text) {
     c.end = std::stoi(parts[3], &used);
     if (used != parts[3].size()) throw std::invalid_argument("end");
   } catch (const std::exception&) {
-    throw Error(ErrorKind::kUsage, "--transition", "expected FROM:TO:START:END (e.g. walk:run:40:80), got '" + text + "'");
+    throw Error(ErrorKind::kUsage, "--transition",
+                "expected FROM:TO:START:END (e.g. walk:run:40:80), got '" + text + "'");
   }
   c.value = parts[0];
   c.to = parts[1];
@@ -149,7 +149,7 @@ synth::SynthesisRequest MakeRequest(const GenerateOptions& o) {
 
 // The training clips of each gait in `gaits`, measured as the generated motion's reference.
 std::vector<synth::ReferenceFigures> References(const model::Model& model, const std::string& root,
-                                               const std::vector<std::string>& gaits) {
+                                                const std::vector<std::string>& gaits) {
   std::vector<synth::ReferenceFigures> out;
   for (const std::string& gait : gaits) {
     const io::LoadedClips loaded = io::LoadTrainingClips(model, root, "gait", gait);
@@ -163,8 +163,8 @@ std::vector<synth::ReferenceFigures> References(const model::Model& model, const
 // The library names its own fields (SynthesisRequest.frames, ...); the user typed flags.
 [[noreturn]] void RethrowWithFlags(const Error& e) {
   static const std::map<std::string, std::string> kFlags = {
-      {"SynthesisRequest.frames", "--frames"}, {"SynthesisRequest.frame_time", "--fps"},
-      {"SynthesisRequest.dtheta", "--dtheta"}, {"SynthesisRequest.start_clip", "--start-clip"},
+      {"SynthesisRequest.frames", "--frames"},          {"SynthesisRequest.frame_time", "--fps"},
+      {"SynthesisRequest.dtheta", "--dtheta"},          {"SynthesisRequest.start_clip", "--start-clip"},
       {"SynthesisRequest.styles.gait", "--transition"}, {"provenance.clips", "--asf"}};
   const std::string prefix = "SynthesisRequest.styles.";
   if (e.message().rfind("choose a value for the model's style factor", 0) == 0 && e.context().rfind(prefix, 0) == 0) {
@@ -197,7 +197,9 @@ int GenerateUnmapped(const GenerateOptions& o) {
   for (const std::string& w : synthesis.warnings) spdlog::warn("{}", w);
   // The skeleton: --asf, else the ASF of the (nearest) subject's first training clip.
   const auto subject = synthesis.nearest.find("subject");
-  const std::string asf_arg = !o.asf.empty() ? o.asf : synth::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second);
+  const std::string asf_arg =
+      !o.asf.empty() ? o.asf
+                     : synth::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second);
   const std::string asf = io::ResolveInputPath(asf_arg, apps::DataRootFor({asf_arg}, o.data));
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(asf);
   const synth::GeneratedMotion g = synth::GenerateMotion(model, skeleton, std::move(synthesis));
@@ -228,12 +230,14 @@ int GenerateUnmapped(const GenerateOptions& o) {
   const std::string report = synth::FormatGenerationReport(model, g, references);
   if (!o.sheet.empty()) {
     viz::ContactSheetOptions sheet;
-    sheet.title = "mfgp-synth generate: " + std::filesystem::path(o.output).filename().string() + " (model " + model.config.name +
-                  ", skeleton " + std::filesystem::path(asf).filename().string() + ")";
+    sheet.title = "mfgp-synth generate: " + std::filesystem::path(o.output).filename().string() + " (model " +
+                  model.config.name + ", skeleton " + std::filesystem::path(asf).filename().string() + ")";
     std::string line;
     for (char c : report.substr(0, report.find("\n\n"))) {
-      if (c == '\n') sheet.notes.push_back(line), line.clear();
-      else line += c;
+      if (c == '\n')
+        sheet.notes.push_back(line), line.clear();
+      else
+        line += c;
     }
     WriteFileAtomically(o.sheet, viz::ContactSheet(skeleton, g.motion, sheet));
     written.push_back(o.sheet);
@@ -265,12 +269,15 @@ int Grid(const GridOptions& o) {
   motions.reserve(plan.pairs.size());
   std::vector<viz::GridCell> cells;
   for (const synth::GridPair& pair : plan.pairs) {
-    motions.push_back(synth::GenerateMotion(model, skeletons.at(pair.subject), synth::Synthesise(model, pair.request)).motion);
+    motions.push_back(
+        synth::GenerateMotion(model, skeletons.at(pair.subject), synth::Synthesise(model, pair.request)).motion);
     cells.push_back({&skeletons.at(pair.subject), &motions.back(),
-                     synth::GridLabel(pair, motions.back().num_frames(), motions.back().frame_time), !pair.in_training});
+                     synth::GridLabel(pair, motions.back().num_frames(), motions.back().frame_time),
+                     !pair.in_training});
   }
   viz::MotionGridOptions options;
-  options.title = "every subject x gait of " + model.config.name + " (" + std::filesystem::path(o.model).filename().string() + "), as [WFH07] Figure 2";
+  options.title = "every subject x gait of " + model.config.name + " (" +
+                  std::filesystem::path(o.model).filename().string() + "), as [WFH07] Figure 2";
   options.notes = {"one cycle of each pair, generated by the model; orange: pairs absent from the training data"};
   options.row_labels = plan.subjects;
   options.column_labels = plan.gaits;
@@ -288,16 +295,18 @@ struct SheetOptions {
 int Sheet(const SheetOptions& o) {
   const std::string root = apps::DataRootFor({o.asf, o.amc}, o.data);
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(io::ResolveInputPath(o.asf, root));
-  const mocap::Motion motion =
-      mocap::FrameRange(mocap::Downsample(mocap::LoadMotion(io::ResolveInputPath(o.amc, root), skeleton), o.downsample), o.first, o.last);
+  const mocap::Motion motion = mocap::FrameRange(
+      mocap::Downsample(mocap::LoadMotion(io::ResolveInputPath(o.amc, root), skeleton), o.downsample), o.first, o.last);
   const analysis::MotionReport m = analysis::CheckMotion(skeleton, motion);
   viz::ContactSheetOptions sheet;
-  sheet.title = o.title.empty() ? std::filesystem::path(o.amc).stem().string() + " (skeleton " + std::filesystem::path(o.asf).filename().string() + ")" : o.title;
+  sheet.title = o.title.empty() ? std::filesystem::path(o.amc).stem().string() + " (skeleton " +
+                                      std::filesystem::path(o.asf).filename().string() + ")"
+                                : o.title;
   sheet.figures = o.figures;
   sheet.columns = o.columns;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%d frames at %.2f Hz; foot skate %.3f m/s mean, %.3f m/s median; cycle %.3f Hz", motion.num_frames(),
-                1.0 / motion.frame_time, m.skate.mean_speed, m.skate.median_speed, m.frequency_hz);
+  std::snprintf(buf, sizeof buf, "%d frames at %.2f Hz; foot skate %.3f m/s mean, %.3f m/s median; cycle %.3f Hz",
+                motion.num_frames(), 1.0 / motion.frame_time, m.skate.mean_speed, m.skate.median_speed, m.frequency_hz);
   sheet.notes.push_back(buf);
   WriteFileAtomically(o.output, viz::ContactSheet(skeleton, motion, sheet));
   spdlog::info("wrote {} ({})", o.output, buf);
@@ -307,7 +316,8 @@ int Sheet(const SheetOptions& o) {
 int Latent(const std::string& model_path, const std::string& output, const std::vector<std::string>& reports) {
   const model::Model model = io::LoadModel(model_path);
   viz::LatentPlotOptions options;
-  options.title = "latent space of " + model.config.name + " (" + std::filesystem::path(model_path).filename().string() + ")";
+  options.title =
+      "latent space of " + model.config.name + " (" + std::filesystem::path(model_path).filename().string() + ")";
   // Styles of generated motions (their --report files), drawn beside the learned ones.
   for (const std::string& path : reports) {
     for (const auto& [factor, v] : synth::ReadReportStyles(path, model)) {
@@ -322,19 +332,26 @@ int Latent(const std::string& model_path, const std::string& output, const std::
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"mfgp-synth: motions out of mfgp (new motions, contact sheets, latent plots, BVH and AMC export, 89-D features)", "mfgp-synth"};
+  CLI::App app{
+      "mfgp-synth: motions out of mfgp (new motions, contact sheets, latent plots, BVH and AMC export, 89-D features)",
+      "mfgp-synth"};
   apps::CommonOptions common;
   apps::AddCommonOptions(&app, &common);
   app.require_subcommand(1);
 
   GenerateOptions gen;
-  CLI::App* generate = app.add_subcommand("generate", "A new motion from a trained model [WFH07 sec. 4.2], as BVH (or AMC)");
+  CLI::App* generate =
+      app.add_subcommand("generate", "A new motion from a trained model [WFH07 sec. 4.2], as BVH (or AMC)");
   generate->add_option("--model", gen.model, "trained model (JSON)")->required()->check(CLI::ExistingFile);
   auto* subject = generate->add_option("--subject", gen.subject, "a learned subject (e.g. 02)");
-  auto* sample_subject = generate->add_flag("--sample-subject", gen.sample_subject, "a subject sampled from the Gaussian of the learned ones");
+  auto* sample_subject = generate->add_flag("--sample-subject", gen.sample_subject,
+                                            "a subject sampled from the Gaussian of the learned ones");
   auto* gait = generate->add_option("--gait", gen.gait, "a learned gait (e.g. stride)");
-  auto* sample_gait = generate->add_flag("--sample-gait", gen.sample_gait, "a gait sampled from the Gaussian of the learned ones");
-  auto* transition = generate->add_option("--transition", gen.transition, "FROM:TO:START:END, e.g. walk:run:40:80: the gait moves linearly from FROM to TO over output frames START..END");
+  auto* sample_gait =
+      generate->add_flag("--sample-gait", gen.sample_gait, "a gait sampled from the Gaussian of the learned ones");
+  auto* transition = generate->add_option(
+      "--transition", gen.transition,
+      "FROM:TO:START:END, e.g. walk:run:40:80: the gait moves linearly from FROM to TO over output frames START..END");
   subject->excludes(sample_subject);
   gait->excludes(sample_gait)->excludes(transition);
   sample_gait->excludes(transition);
@@ -344,13 +361,20 @@ int main(int argc, char** argv) {
   generate->add_option("--sheet", gen.sheet, "also write a contact sheet (SVG)");
   generate->add_option("--report", gen.report, "also write the report and checks as JSON");
   generate->add_option("--seed", gen.seed, "seed of the sampled styles")->capture_default_str();
-  generate->add_option("--asf", gen.asf, "skeleton to show the motion on (default: the subject's, or the nearest learned subject's)");
-  generate->add_option("--fps", gen.fps, "output frame rate (default: the model's, e.g. 30; 120 resamples the model's continuous phase)")
+  generate->add_option("--asf", gen.asf,
+                       "skeleton to show the motion on (default: the subject's, or the nearest learned subject's)");
+  generate
+      ->add_option("--fps", gen.fps,
+                   "output frame rate (default: the model's, e.g. 30; 120 resamples the model's continuous phase)")
       ->check(CLI::Range(1.0, 1000.0));
-  generate->add_option("--dtheta", gen.dtheta, "CDM: |step in phase| per model frame instead of the bilinear model's; sets the cadence and, at the same stride, the speed");
+  generate->add_option("--dtheta", gen.dtheta,
+                       "CDM: |step in phase| per model frame instead of the bilinear model's; sets the cadence and, at "
+                       "the same stride, the speed");
   generate->add_option("--theta0", gen.theta0, "CDM: start phase (radians)")->capture_default_str();
-  generate->add_option("--start-clip", gen.start_clip, "GPDM: run the dynamics from this training clip's first content point");
-  generate->add_flag("--keep-vertical-drift", gen.keep_drift, "do not remove the drift of the root height (docs/synthesis.md)");
+  generate->add_option("--start-clip", gen.start_clip,
+                       "GPDM: run the dynamics from this training clip's first content point");
+  generate->add_flag("--keep-vertical-drift", gen.keep_drift,
+                     "do not remove the drift of the root height (docs/synthesis.md)");
   generate->add_flag("--no-reference", gen.no_reference, "skip the real training clips' reference figures");
   apps::AddDataOption(generate, &gen.data);
 
@@ -359,26 +383,36 @@ int main(int argc, char** argv) {
   sheet->add_option("--asf", sh.asf, "skeleton (.asf); a path, or relative to the data folder")->required();
   sheet->add_option("--amc", sh.amc, "motion (.amc); a path, or relative to the data folder")->required();
   sheet->add_option("-o,--output", sh.output, "output SVG (written atomically)")->required();
-  sheet->add_option("--downsample", sh.downsample, "keep every N-th frame")->check(CLI::Range(1, 1000))->capture_default_str();
+  sheet->add_option("--downsample", sh.downsample, "keep every N-th frame")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   sheet->add_option("--first", sh.first, "first frame (after downsampling)")->capture_default_str();
   sheet->add_option("--last", sh.last, "last frame (after downsampling; -1 = the end)")->capture_default_str();
-  sheet->add_option("--figures", sh.figures, "stick figures on the sheet")->check(CLI::Range(1, 200))->capture_default_str();
+  sheet->add_option("--figures", sh.figures, "stick figures on the sheet")
+      ->check(CLI::Range(1, 200))
+      ->capture_default_str();
   sheet->add_option("--columns", sh.columns, "figures per row")->check(CLI::Range(1, 50))->capture_default_str();
   sheet->add_option("--title", sh.title, "title (default: the clip and skeleton)");
   apps::AddDataOption(sheet, &sh.data);
 
   std::string latent_model, latent_output;
   std::vector<std::string> latent_reports;
-  CLI::App* latent = app.add_subcommand("latent", "Picture (SVG) of a model's latent space: content per clip, style vectors");
+  CLI::App* latent =
+      app.add_subcommand("latent", "Picture (SVG) of a model's latent space: content per clip, style vectors");
   latent->add_option("--model", latent_model, "trained model (JSON)")->required()->check(CLI::ExistingFile);
   latent->add_option("-o,--output", latent_output, "output SVG (written atomically)")->required();
-  latent->add_option("--styles", latent_reports, "generate --report files whose styles to draw too")->check(CLI::ExistingFile);
+  latent->add_option("--styles", latent_reports, "generate --report files whose styles to draw too")
+      ->check(CLI::ExistingFile);
 
   GridOptions gr;
-  CLI::App* grid = app.add_subcommand("grid", "Picture (SVG) of every learned subject x gait pair, one cycle each ([WFH07] Figure 2)");
-  grid->add_option("--model", gr.model, "trained model (JSON) with subject and gait factors")->required()->check(CLI::ExistingFile);
+  CLI::App* grid = app.add_subcommand(
+      "grid", "Picture (SVG) of every learned subject x gait pair, one cycle each ([WFH07] Figure 2)");
+  grid->add_option("--model", gr.model, "trained model (JSON) with subject and gait factors")
+      ->required()
+      ->check(CLI::ExistingFile);
   grid->add_option("-o,--output", gr.output, "output SVG (written atomically)")->required();
-  grid->add_option("--frames", gr.frames, "frames per pair (default: one cycle for a CDM, 36 otherwise)")->check(CLI::Range(0, 10000));
+  grid->add_option("--frames", gr.frames, "frames per pair (default: one cycle for a CDM, 36 otherwise)")
+      ->check(CLI::Range(0, 10000));
   grid->add_option("--figures", gr.figures, "stick figures per pair")->check(CLI::Range(1, 50))->capture_default_str();
   apps::AddDataOption(grid, &gr.data);
 
@@ -389,11 +423,14 @@ int main(int argc, char** argv) {
   convert->add_option("-o,--output", conv.output, "output .bvh or .amc (written atomically)")->required();
   convert->add_flag("--via-features", conv.via_features, "encode to the 89-D features and decode back before writing");
   convert->add_option("--downsample", conv.downsample, "keep every N-th frame (the paper uses 4)")
-      ->check(CLI::Range(1, 1000))->capture_default_str();
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   convert->add_option("--rotation-order", conv.order, "BVH rotation channel order")
-      ->check(CLI::IsMember({"ZYX", "ZXY", "YXZ", "YZX", "XYZ", "XZY"}))->capture_default_str();
+      ->check(CLI::IsMember({"ZYX", "ZXY", "YXZ", "YZX", "XYZ", "XZY"}))
+      ->capture_default_str();
   convert->add_option("--units", conv.units, "BVH lengths: metres, or the ASF file's own units")
-      ->check(CLI::IsMember({"metres", "asf"}))->capture_default_str();
+      ->check(CLI::IsMember({"metres", "asf"}))
+      ->capture_default_str();
   apps::AddDataOption(convert, &conv.data);
 
   std::string clips, output, data;

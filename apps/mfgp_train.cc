@@ -1,7 +1,7 @@
 // mfgp-train: learns a multifactor GP model [WFH07] from a clip list and writes it as JSON.
-#include <Eigen/Core>
 #include <spdlog/spdlog.h>
 
+#include <Eigen/Core>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -27,15 +27,22 @@ int main(int argc, char** argv) {
   apps::AddCommonOptions(&app, &common);
   std::string config_path, clips_path, output, data;
   int seed = -1, restarts = 0, max_iterations = 0, threads = 1, progress_every = 0;
-  app.add_option("--config", config_path, "model configuration (JSON, e.g. configs/cdm-style.json)")->required()->check(CLI::ExistingFile);
+  app.add_option("--config", config_path, "model configuration (JSON, e.g. configs/cdm-style.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--clips", clips_path, "training clip list (JSON)")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--output", output, "model file to write (JSON, atomically)")->required();
   apps::AddDataOption(&app, &data);
-  app.add_option("--seed", seed, "random seed of the first start (default: the config's train.seed)")->check(CLI::Range(0, 2147483647));
-  app.add_option("--restarts", restarts, "starts from seeds seed, seed+1, ...; the best is kept")->check(CLI::Range(1, 1000));
+  app.add_option("--seed", seed, "random seed of the first start (default: the config's train.seed)")
+      ->check(CLI::Range(0, 2147483647));
+  app.add_option("--restarts", restarts, "starts from seeds seed, seed+1, ...; the best is kept")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--max-iterations", max_iterations, "L-BFGS iteration cap per start")->check(CLI::Range(1, 100000000));
-  app.add_option("--threads", threads, "threads for dense linear algebra (Eigen/OpenMP)")->check(CLI::Range(1, 256))->capture_default_str();
-  app.add_option("--progress-every", progress_every, "iterations between progress lines")->check(CLI::Range(1, 1000000));
+  app.add_option("--threads", threads, "threads for dense linear algebra (Eigen/OpenMP)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_option("--progress-every", progress_every, "iterations between progress lines")
+      ->check(CLI::Range(1, 1000000));
 
   return apps::RunMain(&app, argc, argv, common, [&] {
     // Installed before anything is loaded: a Ctrl-C at any point stops at the current iterate (or
@@ -65,8 +72,9 @@ int main(int argc, char** argv) {
     model::TrainResult result = model::Train(config.model, training, mocap::FeatureNames(), config.train, callbacks);
     result.model.provenance = set.provenance;
 
-    std::cout << "| start | seed | iterations | evaluations | initial objective | final objective | seconds | termination |\n"
-              << "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n";
+    std::cout
+        << "| start | seed | iterations | evaluations | initial objective | final objective | seconds | termination |\n"
+        << "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n";
     for (std::size_t r = 0; r < result.restarts.size(); ++r) {
       const model::TrainSummary& s = result.restarts[r];
       char line[512];

@@ -5,6 +5,8 @@
 //           floor = flops the evaluation needs / the measured rates
 //   train : the five paper variants trained on the paper's clips (iterations, objective, seconds)
 // `--json` prints every row as one JSON list.
+#include <CLI/CLI.hpp>
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,12 +14,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <Eigen/Cholesky>
-#include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -27,10 +26,9 @@
 #include "io/training_set.h"
 #include "mocap/amc.h"
 #include "mocap/features.h"
-#include "synth/generate.h"
-#include "mocap/features.h"
 #include "model/objective.h"
 #include "model/train.h"
+#include "synth/generate.h"
 
 namespace fs = std::filesystem;
 using namespace mfgp;
@@ -78,8 +76,9 @@ ordered_json RunParse(const std::string& root, int repeats) {
     const double total = read_s + parse_s + features_s;
     if (total < best) {
       best = total;
-      row = {{"benchmark", "parse"}, {"clips", clips}, {"frames", frames},
-             {"megabytes", static_cast<double>(bytes) / 1e6}, {"read_s", read_s}, {"parse_s", parse_s},
+      row = {{"benchmark", "parse"},     {"clips", clips},
+             {"frames", frames},         {"megabytes", static_cast<double>(bytes) / 1e6},
+             {"read_s", read_s},         {"parse_s", parse_s},
              {"features_s", features_s}, {"total_s", total}};
     }
   }
@@ -184,7 +183,8 @@ Flops EvalFlops(const model::Model& m) {
 
 ordered_json RunEval(int n, const std::string& name, const Rates& rates, int repeats) {
   const model::TrainingData data = SyntheticData(n, mocap::kNumFeatures);
-  const model::Model m = model::InitialModel(BenchModel(name), data, std::vector<std::string>(mocap::kNumFeatures, "f"), 1);
+  const model::Model m =
+      model::InitialModel(BenchModel(name), data, std::vector<std::string>(mocap::kNumFeatures, "f"), 1);
   const model::MfgpObjective objective(m);
   const Eigen::VectorXd p = objective.layout().Pack(m);
   Eigen::VectorXd g;
@@ -199,8 +199,14 @@ ordered_json RunEval(int n, const std::string& name, const Rates& rates, int rep
   const Flops f = EvalFlops(m);
   const double floor_ms = (f.cholesky / (rates.chol_gflops * 1e9) + f.other / (rates.gemm_gflops * 1e9)) * 1e3;
   const double ms = times[times.size() / 2];
-  return {{"benchmark", "eval"}, {"N", n}, {"D", mocap::kNumFeatures}, {"model", name}, {"parameters", objective.NumParameters()},
-          {"ms_per_eval", ms}, {"floor_ms", floor_ms}, {"ratio_to_floor", ms / floor_ms},
+  return {{"benchmark", "eval"},
+          {"N", n},
+          {"D", mocap::kNumFeatures},
+          {"model", name},
+          {"parameters", objective.NumParameters()},
+          {"ms_per_eval", ms},
+          {"floor_ms", floor_ms},
+          {"ratio_to_floor", ms / floor_ms},
           {"gflop", (f.cholesky + f.other) / 1e9}};
 }
 
@@ -215,9 +221,16 @@ ordered_json RunTrain(const std::string& root, const std::string& variant) {
   const model::TrainResult r = model::Train(config.model, data, mocap::FeatureNames(), config.train, {});
   const double s = Seconds(t0, Clock::now());
   const model::TrainSummary& sum = r.model.summary;
-  return {{"benchmark", "train"}, {"N", data.num_points()}, {"model", variant}, {"iterations", sum.iterations},
-          {"evaluations", sum.evaluations}, {"converged", sum.converged}, {"final_objective", sum.final_objective},
-          {"seconds", s}, {"ms_per_eval", 1e3 * s / std::max(1, sum.evaluations)}, {"termination", sum.termination}};
+  return {{"benchmark", "train"},
+          {"N", data.num_points()},
+          {"model", variant},
+          {"iterations", sum.iterations},
+          {"evaluations", sum.evaluations},
+          {"converged", sum.converged},
+          {"final_objective", sum.final_objective},
+          {"seconds", s},
+          {"ms_per_eval", 1e3 * s / std::max(1, sum.evaluations)},
+          {"termination", sum.termination}};
 }
 
 // ---- synth ---------------------------------------------------------------------------------
@@ -230,8 +243,8 @@ std::vector<ordered_json> RunSynth(const std::string& root, const Rates& rates, 
   const io::ClipList list = io::LoadClipList(std::string(MFGP_SOURCE_DIR) + "/configs/paper-train.json");
   const io::LoadedClips loaded = io::LoadClips(list, root, io::MissingClips::kError);
   const io::TrainingSet set = io::BuildTrainingSet(list, loaded);
-  model::Model m = model::Train(config.model, model::BuildTrainingData(set.clips, config.model.std_floor), mocap::FeatureNames(),
-                                config.train, {})
+  model::Model m = model::Train(config.model, model::BuildTrainingData(set.clips, config.model.std_floor),
+                                mocap::FeatureNames(), config.train, {})
                        .model;
   m.provenance = set.provenance;
   const mocap::Skeleton& skeleton = *loaded.clips.front().skeleton;
@@ -241,8 +254,9 @@ std::vector<ordered_json> RunSynth(const std::string& root, const Rates& rates, 
     for (const int frames : {1000, 10000}) {
       synth::SynthesisRequest r;
       r.styles["subject"] = {synth::StyleChoice::Kind::kLearned, "02", "", 0, 0};
-      r.styles["gait"] = transition ? synth::StyleChoice{synth::StyleChoice::Kind::kTransition, "walk", "run", 0, frames}
-                                    : synth::StyleChoice{synth::StyleChoice::Kind::kLearned, "stride", "", 0, 0};
+      r.styles["gait"] = transition
+                             ? synth::StyleChoice{synth::StyleChoice::Kind::kTransition, "walk", "run", 0, frames}
+                             : synth::StyleChoice{synth::StyleChoice::Kind::kLearned, "stride", "", 0, 0};
       r.frames = frames;
       std::vector<double> synth, decode;
       for (int k = 0; k < repeats; ++k) {
@@ -257,10 +271,16 @@ std::vector<ordered_json> RunSynth(const std::string& root, const Rates& rates, 
       std::sort(decode.begin(), decode.end());
       const double mrows = frames - 1.0;
       const double flops_other = 2 * n * n * d + 2 * mrows * n * d + (transition ? 2 * 64 * mrows * n : 0);
-      const double floor_ms = 1e3 * (n * n * n / 3 / (rates.chol_gflops * 1e9) + flops_other / (rates.gemm_gflops * 1e9));
-      rows.push_back({{"benchmark", "synth"}, {"N", m.data.num_points()}, {"style", transition ? "walk->run" : "02 stride"},
-                      {"frames", frames}, {"synth_ms", synth[synth.size() / 2]}, {"floor_ms", floor_ms},
-                      {"ratio_to_floor", synth[synth.size() / 2] / floor_ms}, {"decode_and_checks_ms", decode[decode.size() / 2]}});
+      const double floor_ms =
+          1e3 * (n * n * n / 3 / (rates.chol_gflops * 1e9) + flops_other / (rates.gemm_gflops * 1e9));
+      rows.push_back({{"benchmark", "synth"},
+                      {"N", m.data.num_points()},
+                      {"style", transition ? "walk->run" : "02 stride"},
+                      {"frames", frames},
+                      {"synth_ms", synth[synth.size() / 2]},
+                      {"floor_ms", floor_ms},
+                      {"ratio_to_floor", synth[synth.size() / 2] / floor_ms},
+                      {"decode_and_checks_ms", decode[decode.size() / 2]}});
     }
   }
   return rows;
@@ -271,7 +291,8 @@ void PrintTable(const std::vector<ordered_json>& rows, const std::string& kind) 
   for (const auto& r : rows) {
     if (r["benchmark"] != kind) continue;
     for (const auto& item : r.items()) {
-      if (item.key() != "benchmark" && std::find(keys.begin(), keys.end(), item.key()) == keys.end()) keys.push_back(item.key());
+      if (item.key() != "benchmark" && std::find(keys.begin(), keys.end(), item.key()) == keys.end())
+        keys.push_back(item.key());
     }
   }
   if (keys.empty()) return;
@@ -308,19 +329,26 @@ int main(int argc, char** argv) {
   std::vector<int> sizes = {314, 1000, 2000};
   app.add_option("--data", data, "CMU data folder (default $MFGP_DATA, else ../shared/cmu)");
   app.add_flag("--json", json, "print the figures as a JSON list");
-  app.add_option("--repeats", repeats, "runs of each timing (median reported; parse: best)")->check(CLI::Range(1, 1000));
+  app.add_option("--repeats", repeats, "runs of each timing (median reported; parse: best)")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--threads", threads, "threads for Eigen's dense algebra")->check(CLI::Range(1, 256));
   app.add_option("--only", only, "benchmarks to run: parse rates eval train synth (default: all)");
   app.add_option("--sizes", sizes, "N of the eval benchmark");
   CLI11_PARSE(app, argc, argv);
   Eigen::setNbThreads(threads);
-  auto wanted = [&](const std::string& b) { return only.empty() || std::find(only.begin(), only.end(), b) != only.end(); };
+  auto wanted = [&](const std::string& b) {
+    return only.empty() || std::find(only.begin(), only.end(), b) != only.end();
+  };
   try {
     std::vector<ordered_json> rows;
-    const std::string root = (wanted("parse") || wanted("train") || wanted("synth")) ? io::ResolveDataRoot(data, std::getenv("MFGP_DATA")).path : "";
+    const std::string root = (wanted("parse") || wanted("train") || wanted("synth"))
+                                 ? io::ResolveDataRoot(data, std::getenv("MFGP_DATA")).path
+                                 : "";
     if (wanted("parse")) rows.push_back(RunParse(root, repeats));
     const Rates rates = MeasureRates(1000);
-    rows.push_back({{"benchmark", "rates"}, {"threads", threads}, {"gemm_gflops", rates.gemm_gflops},
+    rows.push_back({{"benchmark", "rates"},
+                    {"threads", threads},
+                    {"gemm_gflops", rates.gemm_gflops},
                     {"cholesky_gflops", rates.chol_gflops}});
     if (wanted("eval")) {
       for (int n : sizes) {
@@ -330,7 +358,8 @@ int main(int argc, char** argv) {
       }
     }
     if (wanted("train")) {
-      for (const char* v : {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"}) rows.push_back(RunTrain(root, v));
+      for (const char* v : {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"})
+        rows.push_back(RunTrain(root, v));
     }
     if (wanted("synth")) {
       for (const ordered_json& r : RunSynth(root, rates, repeats)) rows.push_back(r);

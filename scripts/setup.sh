@@ -4,7 +4,7 @@
 #   scripts/setup.sh [--with-node BUILD_DIR]
 set -euo pipefail
 packages=(build-essential cmake git libeigen3-dev libceres-dev libcli11-dev nlohmann-json3-dev
-          libspdlog-dev catch2 libssl-dev assimp-utils nodejs npm)
+          libspdlog-dev catch2 libssl-dev clang-format assimp-utils nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

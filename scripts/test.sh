@@ -8,6 +8,12 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 scripts/setup.sh --with-node build
 
+echo "== Format (clang-format, .clang-format)"
+if ! git ls-files '*.cc' '*.h' | xargs clang-format --dry-run --Werror; then
+  echo "format check failed: run  git ls-files '*.cc' '*.h' | xargs clang-format -i" >&2
+  exit 1
+fi
+
 echo "== Release build (warnings are errors)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMFGP_WERROR=ON >/dev/null
 cmake --build build -j"$jobs"

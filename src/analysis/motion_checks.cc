@@ -50,7 +50,9 @@ Lowest LowestFoot(const mocap::JointTrajectories& j, const std::vector<int>& fee
   return low;
 }
 
-int Frames(double seconds, double frame_time) { return std::max(1, static_cast<int>(std::lround(seconds / frame_time))); }
+int Frames(double seconds, double frame_time) {
+  return std::max(1, static_cast<int>(std::lround(seconds / frame_time)));
+}
 
 // Window of w frames around t, kept inside [0, n).
 std::pair<int, int> Window(int t, int w, int n) {
@@ -78,11 +80,13 @@ void Summarise(SkateReport* r) {
   r->contact_frames = static_cast<int>(r->speeds.size());
   double sum = 0;
   for (double v : r->speeds) sum += v;
-  r->mean_speed = r->speeds.empty() ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(r->speeds.size());
+  r->mean_speed =
+      r->speeds.empty() ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(r->speeds.size());
   r->median_speed = Median(r->speeds);
 }
 
-SkateReport FootSkateOf(const mocap::JointTrajectories& j, const std::vector<int>& feet, double frame_time, const SkateOptions& options) {
+SkateReport FootSkateOf(const mocap::JointTrajectories& j, const std::vector<int>& feet, double frame_time,
+                        const SkateOptions& options) {
   const Lowest low = LowestFoot(j, feet);
   const Eigen::VectorXd ground = LocalGroundOf(low.height, Frames(options.ground_window, frame_time));
   SkateReport r;
@@ -110,7 +114,8 @@ Eigen::VectorXd LocalGround(const mocap::Skeleton& skeleton, const mocap::Motion
 }
 
 SkateReport FootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
-  return FootSkateOf(mocap::ComputeJointTrajectories(skeleton, motion), FootBones(skeleton, options), motion.frame_time, options);
+  return FootSkateOf(mocap::ComputeJointTrajectories(skeleton, motion), FootBones(skeleton, options), motion.frame_time,
+                     options);
 }
 
 SkateReport PoolSkate(const std::vector<SkateReport>& reports) {
@@ -149,7 +154,8 @@ double CyclePeriod(const Eigen::MatrixXd& signal) {
   }
   if (best < 0 || r[static_cast<std::size_t>(best)] < 0.2) return nan;
   // Vertex of the parabola through (best-1, best, best+1).
-  const double a = r[static_cast<std::size_t>(best - 1)], b = r[static_cast<std::size_t>(best)], c = r[static_cast<std::size_t>(best + 1)];
+  const double a = r[static_cast<std::size_t>(best - 1)], b = r[static_cast<std::size_t>(best)],
+               c = r[static_cast<std::size_t>(best + 1)];
   const double denom = a - 2 * b + c;
   return static_cast<double>(best) + (denom < 0 ? 0.5 * (a - c) / denom : 0.0);
 }
@@ -168,7 +174,8 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
   }
   report.skate = FootSkateOf(j, FootBones(skeleton, options), motion.frame_time, options);
   const Eigen::MatrixXd features = mocap::EncodeFeatures(skeleton, motion).features;
-  report.period_frames = CyclePeriod(features.middleCols(mocap::kFirstLimbAngle, mocap::kNumAngleFeatures - mocap::kFirstLimbAngle));
+  report.period_frames =
+      CyclePeriod(features.middleCols(mocap::kFirstLimbAngle, mocap::kNumAngleFeatures - mocap::kFirstLimbAngle));
   report.frequency_hz = 1.0 / (report.period_frames * motion.frame_time);
   // Root height drift: mean over the last period minus mean over the first.
   const int root = 0;
@@ -181,7 +188,8 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
     report.root_height_drift = y.tail(span).mean() - y.head(span).mean();
   }
   for (int t = 1; t < motion.num_frames(); ++t) {
-    report.distance += std::hypot(j.start(t, 3 * root) - j.start(t - 1, 3 * root), j.start(t, 3 * root + 2) - j.start(t - 1, 3 * root + 2));
+    report.distance += std::hypot(j.start(t, 3 * root) - j.start(t - 1, 3 * root),
+                                  j.start(t, 3 * root + 2) - j.start(t - 1, 3 * root + 2));
   }
   const double seconds = (motion.num_frames() - 1) * motion.frame_time;
   report.speed = seconds > 0 ? report.distance / seconds : std::numeric_limits<double>::quiet_NaN();
@@ -194,7 +202,8 @@ void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion
   for (std::size_t k = 0; k < root.dofs.size(); ++k) {
     if (root.dofs[k] == mocap::Dof::kTy) ty = root.first_channel + static_cast<int>(k);
   }
-  if (ty < 0) throw Error(ErrorKind::kModel, skeleton.source(), "the root has no TY channel to place the motion on the ground");
+  if (ty < 0)
+    throw Error(ErrorKind::kModel, skeleton.source(), "the root has no TY channel to place the motion on the ground");
   const Eigen::VectorXd local = LocalGround(skeleton, *motion, options);
   motion->values.col(ty).array() += (ground - local.array()) / skeleton.metres_per_unit();
 }

@@ -2,10 +2,9 @@
 // the gait-cycle frequency, all measured from the joint positions of the motion itself.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
@@ -18,9 +17,9 @@ namespace mfgp::analysis {
 // (k frame_time) counts as skate. A planted foot gives 0. The local ground (LocalGround) follows
 // floors that are not level and motions whose height changes (gait transitions).
 struct SkateOptions {
-  double contact_height = 0.05;       // metres above the local ground
-  double interval = 1.0 / 30.0;       // seconds between the two positions of a speed
-  double ground_window = 1.2;         // seconds (longer than a gait cycle)
+  double contact_height = 0.05;  // metres above the local ground
+  double interval = 1.0 / 30.0;  // seconds between the two positions of a speed
+  double ground_window = 1.2;    // seconds (longer than a gait cycle)
   std::vector<std::string> feet = {"lfoot", "ltoes", "rfoot", "rtoes"};
 };
 
@@ -29,8 +28,8 @@ struct SkateReport {
   double median_speed = 0;      // m/s
   double contact_fraction = 0;  // of frame pairs
   int contact_frames = 0;
-  double ground = 0;            // metres (world Y): the lowest foot height of the motion
-  std::vector<double> speeds;   // per contact frame, m/s
+  double ground = 0;           // metres (world Y): the lowest foot height of the motion
+  std::vector<double> speeds;  // per contact frame, m/s
 };
 // Error(kModel) when the skeleton has none of the feet.
 SkateReport FootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options = {});
@@ -46,7 +45,8 @@ double CyclePeriod(const Eigen::MatrixXd& signal);
 // Local ground per frame: the lowest foot height within a window of `ground_window` seconds
 // around the frame (kept inside the motion; the whole motion when it is shorter), then averaged
 // over the same window. Constant for a periodic motion.
-Eigen::VectorXd LocalGround(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options = {});
+Eigen::VectorXd LocalGround(const mocap::Skeleton& skeleton, const mocap::Motion& motion,
+                            const SkateOptions& options = {});
 
 struct MotionReport {
   bool finite = true;
@@ -58,10 +58,12 @@ struct MotionReport {
   double distance = 0;           // metres: length of the root's horizontal path
   double speed = 0;              // m/s: distance over duration
 };
-MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options = {});
+MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& motion,
+                         const SkateOptions& options = {});
 
 // Shifts the root translation vertically, frame by frame, so that the local ground is at `ground`
 // metres (for a periodic motion: one shift, the lowest foot point of the motion on the floor).
-void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion* motion, const SkateOptions& options = {});
+void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion* motion,
+                   const SkateOptions& options = {});
 
 }  // namespace mfgp::analysis

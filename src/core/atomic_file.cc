@@ -50,8 +50,7 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   std::string pattern = (folder / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
   const int fd = ::mkstemp(pattern.data());
   if (fd < 0) {
-    throw Error(ErrorKind::kIo, path, "cannot create a temporary file in '" + folder.string() +
-                                          "': " + ErrnoText());
+    throw Error(ErrorKind::kIo, path, "cannot create a temporary file in '" + folder.string() + "': " + ErrnoText());
   }
   const bool ok = WriteAll(fd, content.data(), content.size()) && ::fsync(fd) == 0;
   const std::string write_error = ok ? "" : ErrnoText();

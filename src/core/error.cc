@@ -6,12 +6,18 @@ namespace mfgp {
 
 const char* ErrorKindName(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::kUsage: return "usage error";
-    case ErrorKind::kParse: return "parse error";
-    case ErrorKind::kConfig: return "config error";
-    case ErrorKind::kModel: return "model error";
-    case ErrorKind::kNumeric: return "numerical error";
-    case ErrorKind::kIo: return "i/o error";
+    case ErrorKind::kUsage:
+      return "usage error";
+    case ErrorKind::kParse:
+      return "parse error";
+    case ErrorKind::kConfig:
+      return "config error";
+    case ErrorKind::kModel:
+      return "model error";
+    case ErrorKind::kNumeric:
+      return "numerical error";
+    case ErrorKind::kIo:
+      return "i/o error";
   }
   return "error";
 }
@@ -44,9 +50,7 @@ std::string Printable(const std::string& text, std::size_t max_length) {
   return out;
 }
 
-std::string FileLine(const std::string& file, int line) {
-  return file + ":" + std::to_string(line);
-}
+std::string FileLine(const std::string& file, int line) { return file + ":" + std::to_string(line); }
 
 std::string FileLineToken(const std::string& file, int line, const std::string& token) {
   return FileLine(file, line) + ": near '" + Printable(token) + "'";

@@ -17,12 +17,10 @@ bool LineCursor::Next(std::string_view* line) {
   return true;
 }
 
-void Tokenize(std::string_view line, std::vector<std::string_view>* tokens,
-              std::string_view extra_separators) {
+void Tokenize(std::string_view line, std::vector<std::string_view>* tokens, std::string_view extra_separators) {
   tokens->clear();
   auto is_sep = [&](char c) {
-    return c == ' ' || c == '\t' || c == '\v' || c == '\f' ||
-           extra_separators.find(c) != std::string_view::npos;
+    return c == ' ' || c == '\t' || c == '\v' || c == '\f' || extra_separators.find(c) != std::string_view::npos;
   };
   std::size_t i = 0;
   const std::size_t n = line.size();

@@ -23,8 +23,7 @@ class LineCursor {
 };
 
 // Splits on blanks (space, tab, and any characters in `extra_separators`). Empty tokens dropped.
-void Tokenize(std::string_view line, std::vector<std::string_view>* tokens,
-              std::string_view extra_separators = "");
+void Tokenize(std::string_view line, std::vector<std::string_view>* tokens, std::string_view extra_separators = "");
 
 // Strict number parsing: the whole token must be a number. Returns false otherwise. `inf`, `nan`
 // parse (callers decide whether a non-finite value is allowed).

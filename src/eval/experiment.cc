@@ -21,11 +21,12 @@ nlohmann::ordered_json CaseDetails(const CaseSpec& c, const CaseResult& r) {
   j["given"] = c.given;
   j["predict"] = c.predict;
   j["rms"] = r.rms;
-  j["inference"] = {{"starts", i.starts},           {"best_start", i.best_start}, {"iterations", i.iterations},
-                    {"evaluations", i.evaluations}, {"objective", i.objective},   {"termination", i.termination}, {"likelihood", i.likelihood},
-                    {"failed_starts", i.failed_starts}, {"jitter", JitterJson(i.jitter)}};
-  j["extrapolation"] = {{"content", e.content},         {"conditioned", e.conditioned}, {"iterations", e.iterations},
-                        {"objective", e.objective},     {"termination", e.termination}, {"jitter", JitterJson(e.jitter)}};
+  j["inference"] = {
+      {"starts", i.starts},           {"best_start", i.best_start},       {"iterations", i.iterations},
+      {"evaluations", i.evaluations}, {"objective", i.objective},         {"termination", i.termination},
+      {"likelihood", i.likelihood},   {"failed_starts", i.failed_starts}, {"jitter", JitterJson(i.jitter)}};
+  j["extrapolation"] = {{"content", e.content},     {"conditioned", e.conditioned}, {"iterations", e.iterations},
+                        {"objective", e.objective}, {"termination", e.termination}, {"jitter", JitterJson(e.jitter)}};
   if (r.latent_distance.size() > 0) {
     j["latent_distance_first"] = r.latent_distance[0];
     j["latent_distance_last"] = r.latent_distance[r.latent_distance.size() - 1];
@@ -65,11 +66,11 @@ Table RunTable(const std::vector<model::Model>& models, const std::vector<TestCl
     const int frames = static_cast<int>(clip.features.rows());
     std::vector<CaseSpec> cases;
     try {
-    if (o.protocol == Protocol::kLong) {
-      cases.push_back(LongCase(clip.gait, frames, o.start, o.given, o.predict));
-    } else {
-      cases = ShortCases(frames, o.short_count, o.seed, o.given > 0 ? o.given : 10, o.predict > 0 ? o.predict : 20);
-    }
+      if (o.protocol == Protocol::kLong) {
+        cases.push_back(LongCase(clip.gait, frames, o.start, o.given, o.predict));
+      } else {
+        cases = ShortCases(frames, o.short_count, o.seed, o.given > 0 ? o.given : 10, o.predict > 0 ? o.predict : 20);
+      }
     } catch (const Error& e) {
       throw Error(e.kind(), clip.name, e.message());
     }

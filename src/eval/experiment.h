@@ -16,15 +16,15 @@ struct TestClip {
   std::string paper_key;  // the clip the paper names
   std::string gait;       // "run" selects the running lengths of the long protocol
   bool missing = false;
-  MatrixXd features;      // raw 89-D features (frames x D)
+  MatrixXd features;  // raw 89-D features (frames x D)
 };
 
 struct TableOptions {
   Protocol protocol = Protocol::kLong;
-  int start = 0;                  // long protocol: first given frame
-  int short_count = 24;           // short protocol: random starts per clip
-  unsigned seed = 1;              // short protocol: seed of the start frames
-  int given = 0, predict = 0;     // 0: the protocol's own lengths
+  int start = 0;               // long protocol: first given frame
+  int short_count = 24;        // short protocol: random starts per clip
+  unsigned seed = 1;           // short protocol: seed of the start frames
+  int given = 0, predict = 0;  // 0: the protocol's own lengths
   bool baselines = true;
   PredictionOptions prediction;
 };

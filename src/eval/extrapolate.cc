@@ -1,13 +1,13 @@
-#include "eval/borrowed_function.h"
 #include "eval/extrapolate.h"
-
-#include <cmath>
-#include <vector>
 
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
 
+#include <cmath>
+#include <vector>
+
 #include "core/error.h"
+#include "eval/borrowed_function.h"
 
 namespace mfgp::eval {
 
@@ -28,9 +28,12 @@ bool ParseConditioning(const std::string& text, Conditioning* c) {
 
 const char* FutureContentName(FutureContent f) {
   switch (f) {
-    case FutureContent::kMean: return "mean";
-    case FutureContent::kDynamics: return "dynamics";
-    case FutureContent::kJoint: return "joint";
+    case FutureContent::kMean:
+      return "mean";
+    case FutureContent::kDynamics:
+      return "dynamics";
+    case FutureContent::kJoint:
+      return "joint";
   }
   return "mean";
 }
@@ -47,7 +50,8 @@ bool ParseFutureContent(const std::string& text, FutureContent* f) {
 
 void ExtrapolationOptions::Validate() const {
   if (max_iterations < 1) {
-    throw Error(ErrorKind::kUsage, "ExtrapolationOptions.max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
+    throw Error(ErrorKind::kUsage, "ExtrapolationOptions.max_iterations",
+                "must be >= 1, got " + std::to_string(max_iterations));
   }
 }
 
@@ -55,7 +59,13 @@ FutureContentObjective::FutureContentObjective(const model::DynamicsPosterior& d
                                                const model::MappingPosterior* mapping, const model::Model& model,
                                                const std::vector<VectorXd>& style, const MatrixXd& last_given,
                                                int future_rows)
-    : dynamics_(dynamics), lambda_(lambda), mapping_(mapping), model_(model), style_(style), last_(last_given), future_(future_rows) {}
+    : dynamics_(dynamics),
+      lambda_(lambda),
+      mapping_(mapping),
+      model_(model),
+      style_(style),
+      last_(last_given),
+      future_(future_rows) {}
 
 MatrixXd FutureContentObjective::Future(const double* p) const {
   MatrixXd x(future_, last_.cols());
@@ -70,7 +80,8 @@ double FutureContentObjective::Evaluate(const MatrixXd& future, MatrixXd* d_futu
   MatrixXd x_in(future_, last_.cols());
   x_in << last_, future.topRows(future_ - 1);
   MatrixXd d_in, d_out;
-  double value = lambda_ * dynamics_.TransitionNll(x_in, future, d_future ? &d_in : nullptr, d_future ? &d_out : nullptr, &jitter_);
+  double value = lambda_ * dynamics_.TransitionNll(x_in, future, d_future ? &d_in : nullptr,
+                                                   d_future ? &d_out : nullptr, &jitter_);
   if (d_future != nullptr) {
     *d_future = lambda_ * d_out;
     d_future->topRows(future_ - 1) += lambda_ * d_in.bottomRows(future_ - 1);
@@ -151,7 +162,8 @@ Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, c
                                              clip.factor_vectors, clip.content.bottomRows(1), predict);
       std::vector<double> p(static_cast<std::size_t>(objective.NumParameters()));
       for (int t = 0; t < predict; ++t) {
-        for (Eigen::Index j = 0; j < out.content.cols(); ++j) p[static_cast<std::size_t>(t * out.content.cols() + j)] = out.content(t, j);
+        for (Eigen::Index j = 0; j < out.content.cols(); ++j)
+          p[static_cast<std::size_t>(t * out.content.cols() + j)] = out.content(t, j);
       }
       ceres::GradientProblem problem(new BorrowedFunction(objective));
       ceres::GradientProblemSolver::Options solver;
@@ -160,8 +172,9 @@ Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, c
       ceres::GradientProblemSolver::Summary s;
       ceres::Solve(solver, problem, p.data(), &s);
       if (!std::isfinite(s.final_cost)) {
-        throw Error(ErrorKind::kNumeric, "", std::string("the future content could not be optimised (") + FutureContentName(options.future) +
-                                                 "): " + s.message + "; " + objective.last_error());
+        throw Error(ErrorKind::kNumeric, "",
+                    std::string("the future content could not be optimised (") + FutureContentName(options.future) +
+                        "): " + s.message + "; " + objective.last_error());
       }
       summary.iterations = static_cast<int>(s.iterations.size()) - 1;
       summary.initial_objective = s.initial_cost;

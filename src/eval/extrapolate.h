@@ -25,9 +25,9 @@
 // content held.
 #pragma once
 
-#include <string>
-
 #include <ceres/first_order_function.h>
+
+#include <string>
 
 #include "eval/inference.h"
 #include "model/posterior.h"
@@ -44,8 +44,9 @@ bool ParseFutureContent(const std::string& text, FutureContent* f);
 
 struct ExtrapolationOptions {
   Conditioning condition = Conditioning::kGiven;
-  FutureContent future = FutureContent::kJoint;  // GPDM variants (docs/results.md: measured against kDynamics, the paper's)
-  int max_iterations = 300;                      // kDynamics / kJoint: L-BFGS iterations, >= 1
+  FutureContent future =
+      FutureContent::kJoint;  // GPDM variants (docs/results.md: measured against kDynamics, the paper's)
+  int max_iterations = 300;   // kDynamics / kJoint: L-BFGS iterations, >= 1
   // Error(kUsage) naming the field.
   void Validate() const;
 };
@@ -77,9 +78,9 @@ Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, c
 class FutureContentObjective : public ceres::FirstOrderFunction {
  public:
   // `last_given`: x_g (1 x q). The posteriors and the style must outlive the objective.
-  FutureContentObjective(const model::DynamicsPosterior& dynamics, double lambda, const model::MappingPosterior* mapping,
-                         const model::Model& model, const std::vector<VectorXd>& style, const MatrixXd& last_given,
-                         int future_rows);
+  FutureContentObjective(const model::DynamicsPosterior& dynamics, double lambda,
+                         const model::MappingPosterior* mapping, const model::Model& model,
+                         const std::vector<VectorXd>& style, const MatrixXd& last_given, int future_rows);
   bool Evaluate(const double* p, double* cost, double* gradient) const override;
   int NumParameters() const override { return future_ * static_cast<int>(last_.cols()); }
   double Evaluate(const MatrixXd& future, MatrixXd* d_future) const;  // throws Error

@@ -1,14 +1,14 @@
-#include "eval/borrowed_function.h"
 #include "eval/inference.h"
+
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
 
 #include <cmath>
 #include <limits>
 #include <memory>
 
-#include <ceres/gradient_problem.h>
-#include <ceres/gradient_problem_solver.h>
-
 #include "core/error.h"
+#include "eval/borrowed_function.h"
 #include "model/dynamics.h"
 
 namespace mfgp::eval {
@@ -33,8 +33,11 @@ FramesLikelihood DefaultFramesLikelihood(const model::Model& model) {
 }
 
 void InferenceOptions::Validate() const {
-  if (max_iterations < 1) throw Error(ErrorKind::kUsage, "InferenceOptions.max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
-  if (starts < 0) throw Error(ErrorKind::kUsage, "InferenceOptions.starts", "must be >= 0, got " + std::to_string(starts));
+  if (max_iterations < 1)
+    throw Error(ErrorKind::kUsage, "InferenceOptions.max_iterations",
+                "must be >= 1, got " + std::to_string(max_iterations));
+  if (starts < 0)
+    throw Error(ErrorKind::kUsage, "InferenceOptions.starts", "must be >= 0, got " + std::to_string(starts));
   if (!(function_tolerance >= 0)) throw Error(ErrorKind::kUsage, "InferenceOptions.function_tolerance", "must be >= 0");
 }
 
@@ -44,13 +47,15 @@ namespace {
 const model::Model& Checked(const model::Model& model, const MatrixXd& y_new, const InferenceOptions& options) {
   options.Validate();
   if (y_new.cols() != model.data.num_dims()) {
-    throw Error(ErrorKind::kModel, "", "the clip has " + std::to_string(y_new.cols()) +
-                                           " feature dimensions, the model " + std::to_string(model.data.num_dims()));
+    throw Error(ErrorKind::kModel, "",
+                "the clip has " + std::to_string(y_new.cols()) + " feature dimensions, the model " +
+                    std::to_string(model.data.num_dims()));
   }
   if (y_new.rows() < 2) throw Error(ErrorKind::kUsage, "", "inference needs at least 2 given frames");
   for (const auto& [name, value] : options.fixed) {
     bool found = false;
-    for (const model::FactorConfig& f : model.config.factors) found = found || (f.name == name && f.tie != model::kTieFrame);
+    for (const model::FactorConfig& f : model.config.factors)
+      found = found || (f.name == name && f.tie != model::kTieFrame);
     if (!found) throw Error(ErrorKind::kModel, "", "no style factor named '" + name + "' to fix");
   }
   return model;
@@ -60,10 +65,7 @@ const model::Model& Checked(const model::Model& model, const MatrixXd& y_new, co
 
 InferenceObjective::InferenceObjective(const model::Model& model, const MatrixXd& y_new,
                                        const InferenceOptions& options)
-    : model_(Checked(model, y_new, options)),
-      y_new_(y_new),
-      options_(options),
-      mapping_(model, &setup_jitter_) {
+    : model_(Checked(model, y_new, options)), y_new_(y_new), options_(options), mapping_(model, &setup_jitter_) {
   const model::ModelConfig& c = model.config;
   likelihood_ = options.likelihood ? *options.likelihood : DefaultFramesLikelihood(model);
   frames_ = static_cast<int>(y_new.rows());
@@ -81,7 +83,8 @@ InferenceObjective::InferenceObjective(const model::Model& model, const MatrixXd
     fixed_value_[f] = model::LearnedValue(model, static_cast<int>(f), it->second);
   }
   content_offset_ = num_parameters_;
-  num_parameters_ += c.dynamics.type == DynamicsType::kCdm ? 2 : frames_ * c.factors[static_cast<std::size_t>(content)].dim;
+  num_parameters_ +=
+      c.dynamics.type == DynamicsType::kCdm ? 2 : frames_ * c.factors[static_cast<std::size_t>(content)].dim;
   if (c.dynamics.type == DynamicsType::kGpdm) dynamics_.emplace(model, &setup_jitter_);
   jitter_ = setup_jitter_;
 }
@@ -168,9 +171,11 @@ double InferenceObjective::Evaluate(const VectorXd& p, VectorXd* gradient) const
   MatrixXd d_content = d_inputs[static_cast<std::size_t>(content)];
   if (gpdm) d_content += lambda * d_dyn;
   if (c.dynamics.type == DynamicsType::kCdm) {
-    model::CircleBackprop({state.theta0}, {state.dtheta}, {{"new", {}, 0, frames_}}, d_content, g.data() + content_offset_);
+    model::CircleBackprop({state.theta0}, {state.dtheta}, {{"new", {}, 0, frames_}}, d_content,
+                          g.data() + content_offset_);
   } else {
-    for (int t = 0; t < frames_; ++t) g.segment(content_offset_ + t * d_content.cols(), d_content.cols()) = d_content.row(t).transpose();
+    for (int t = 0; t < frames_; ++t)
+      g.segment(content_offset_ + t * d_content.cols(), d_content.cols()) = d_content.row(t).transpose();
   }
   return value;
 }
@@ -188,8 +193,9 @@ std::vector<InferredClip> InferenceObjective::Starts() const {
     for (std::size_t f = 0; f < c.factors.size(); ++f) {
       if (static_cast<int>(f) == content) continue;
       const model::FactorState& fs = model_.factors[f];
-      s.factor_vectors[f] = free_offset_[f] >= 0 ? VectorXd(fs.latent.row(fs.index[static_cast<std::size_t>(clip.start)]).transpose())
-                                                 : fixed_value_[f];
+      s.factor_vectors[f] = free_offset_[f] >= 0
+                                ? VectorXd(fs.latent.row(fs.index[static_cast<std::size_t>(clip.start)]).transpose())
+                                : fixed_value_[f];
     }
     // Nearest frames of this training clip to each given frame.
     std::vector<int> nearest(static_cast<std::size_t>(frames_));
@@ -249,7 +255,8 @@ InferredClip InferClip(const model::Model& model, const MatrixXd& y_new, const I
       summary.termination = ceres::TerminationTypeToString(s.termination_type) + std::string(": ") + s.message;
     }
   }
-  if (!std::isfinite(best_cost)) throw Error(ErrorKind::kNumeric, "", "inference failed from every start: " + last_failure);
+  if (!std::isfinite(best_cost))
+    throw Error(ErrorKind::kNumeric, "", "inference failed from every start: " + last_failure);
   summary.evaluations = objective.evaluations();
   summary.jitter = objective.jitter();
   summary.likelihood = FramesLikelihoodName(options.likelihood ? *options.likelihood : DefaultFramesLikelihood(model));

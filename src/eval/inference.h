@@ -14,13 +14,13 @@
 // (CDM).
 #pragma once
 
+#include <ceres/first_order_function.h>
+
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <ceres/first_order_function.h>
 
 #include "model/model.h"
 #include "model/posterior.h"
@@ -50,18 +50,18 @@ struct InferenceOptions {
   std::optional<FramesLikelihood> likelihood;
   // Factor name -> learned label value to hold that factor at (instead of estimating a new vector).
   std::map<std::string, std::string> fixed;
-  int max_iterations = 300;        // L-BFGS iterations per start, >= 1
-  int starts = 0;                  // 0: one start per training clip (its style, its nearest content); else at most this many
+  int max_iterations = 300;  // L-BFGS iterations per start, >= 1
+  int starts = 0;            // 0: one start per training clip (its style, its nearest content); else at most this many
   double function_tolerance = 1e-9;  // >= 0
   // Error(kUsage) naming the field ("InferenceOptions.max_iterations: must be >= 1").
   void Validate() const;
 };
 
 struct InferenceSummary {
-  int starts = 0;          // starts run
-  int best_start = 0;      // 0-based index of the kept start
-  int iterations = 0;      // of the kept start
-  int evaluations = 0;     // objective evaluations over all starts
+  int starts = 0;                  // starts run
+  int best_start = 0;              // 0-based index of the kept start
+  int iterations = 0;              // of the kept start
+  int evaluations = 0;             // objective evaluations over all starts
   double initial_objective = 0.0;  // of the kept start
   double objective = 0.0;          // final, of the kept start
   std::string likelihood;          // "joint" or "frames"

@@ -5,19 +5,23 @@
 #include <limits>
 #include <random>
 
+#include "core/constants.h"
 #include "core/error.h"
 #include "eval/extrapolate.h"
 #include "mocap/features.h"
-#include "core/constants.h"
 
 namespace mfgp::eval {
 
 const char* MethodName(Method method) {
   switch (method) {
-    case Method::kModel: return "model";
-    case Method::kTrainingMean: return "training-mean";
-    case Method::kGivenMean: return "given-mean";
-    case Method::kNearestNeighbour: return "nearest-neighbour";
+    case Method::kModel:
+      return "model";
+    case Method::kTrainingMean:
+      return "training-mean";
+    case Method::kGivenMean:
+      return "given-mean";
+    case Method::kNearestNeighbour:
+      return "nearest-neighbour";
   }
   return "model";
 }
@@ -32,8 +36,9 @@ CaseSpec LongCase(const std::string& gait, int frames, int start, int given, int
   if (given > 0) c.given = given;
   if (predict > 0) c.predict = predict;
   if (start < 0 || start + c.given + c.predict > frames) {
-    throw Error(ErrorKind::kConfig, "", "the clip has " + std::to_string(frames) + " frames; the long protocol needs " +
-                                            std::to_string(c.given + c.predict) + " from frame " + std::to_string(start));
+    throw Error(ErrorKind::kConfig, "",
+                "the clip has " + std::to_string(frames) + " frames; the long protocol needs " +
+                    std::to_string(c.given + c.predict) + " from frame " + std::to_string(start));
   }
   return c;
 }
@@ -41,8 +46,9 @@ CaseSpec LongCase(const std::string& gait, int frames, int start, int given, int
 std::vector<CaseSpec> ShortCases(int frames, int count, unsigned seed, int given, int predict) {
   const int last = frames - given - predict;
   if (last < 0) {
-    throw Error(ErrorKind::kConfig, "", "the clip has " + std::to_string(frames) + " frames; the short protocol needs " +
-                                            std::to_string(given + predict));
+    throw Error(ErrorKind::kConfig, "",
+                "the clip has " + std::to_string(frames) + " frames; the short protocol needs " +
+                    std::to_string(given + predict));
   }
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> pick(0, last);
@@ -68,8 +74,10 @@ double RmsNormalised(const MatrixXd& predicted, const MatrixXd& truth) {
 double RmsDegrees(const model::Model& model, const MatrixXd& predicted, const MatrixXd& truth) {
   const MatrixXd p = model.data.normalisation.Undo(predicted);
   const MatrixXd t = model.data.normalisation.Undo(truth);
-  const Eigen::Index cols = model.data.num_dims() == mocap::kNumFeatures ? mocap::kNumAngleFeatures : model.data.num_dims();
-  const double rad = std::sqrt((p.leftCols(cols) - t.leftCols(cols)).squaredNorm() / static_cast<double>(t.rows() * cols));
+  const Eigen::Index cols =
+      model.data.num_dims() == mocap::kNumFeatures ? mocap::kNumAngleFeatures : model.data.num_dims();
+  const double rad =
+      std::sqrt((p.leftCols(cols) - t.leftCols(cols)).squaredNorm() / static_cast<double>(t.rows() * cols));
   return rad * 180.0 / kPi;
 }
 
@@ -140,14 +148,17 @@ CaseResult RunCase(const model::Model& model, const MatrixXd& clip, const CaseSp
     case Method::kTrainingMean: {
       r.predicted = MatrixXd::Zero(c.predict, clip.cols());  // the mean pose in normalised units
       const MatrixXd centred = model.data.y.rowwise() - model.data.y.colwise().mean();
-      const VectorXd var = centred.colwise().squaredNorm().transpose() / std::max<double>(1.0, static_cast<double>(model.data.y.rows() - 1));
+      const VectorXd var = centred.colwise().squaredNorm().transpose() /
+                           std::max<double>(1.0, static_cast<double>(model.data.y.rows() - 1));
       r.variance = var.transpose().replicate(c.predict, 1);
       break;
     }
     case Method::kGivenMean: {
       r.predicted = given.colwise().mean().replicate(c.predict, 1);
       const MatrixXd centred = given.rowwise() - given.colwise().mean();
-      const VectorXd var = (centred.colwise().squaredNorm().transpose() / std::max<double>(1.0, static_cast<double>(c.given - 1))).cwiseMax(1e-4);
+      const VectorXd var =
+          (centred.colwise().squaredNorm().transpose() / std::max<double>(1.0, static_cast<double>(c.given - 1)))
+              .cwiseMax(1e-4);
       r.variance = var.transpose().replicate(c.predict, 1);
       break;
     }

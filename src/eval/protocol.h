@@ -54,10 +54,10 @@ struct CaseResult {
   double rms = 0.0;      // normalised units
   double rms_deg = 0.0;  // joint angles, degrees
   Calibration calibration;
-  MatrixXd predicted;    // predict x D, normalised
-  MatrixXd truth;        // predict x D, normalised
-  MatrixXd variance;     // predict x D predictive variance, normalised (empty for the nearest neighbour)
-  VectorXd frame_rms;    // predict: RMS of each predicted frame (normalised)
+  MatrixXd predicted;  // predict x D, normalised
+  MatrixXd truth;      // predict x D, normalised
+  MatrixXd variance;   // predict x D predictive variance, normalised (empty for the nearest neighbour)
+  VectorXd frame_rms;  // predict: RMS of each predicted frame (normalised)
   // Model only: distance of each predicted frame's content to the nearest training content point
   // (a prediction that leaves the training latents shows it growing), and what inference and
   // extrapolation did.

@@ -19,12 +19,11 @@ struct PaperRow {
 constexpr double kNa = std::numeric_limits<double>::quiet_NaN();
 
 // [WFH07] Table 1 (long prediction, RMS).
-const PaperRow kTable1[] = {
-    {"07_02", {1.56, 0.91, 1.75, 0.76, 0.38}}, {"08_04", {1.18, 0.48, 1.30, 0.97, 0.47}},
-    {"08_05", {1.91, 0.56, 1.29, 0.57, 1.77}}, {"08_11", {2.42, 1.06, 1.52, 1.36, 0.80}},
-    {"07_04", {1.10, 1.10, 1.17, 1.32, 0.72}}, {"07_12", {1.45, 1.06, 1.39, 0.78, 0.57}},
-    {"37_01", {1.04, 0.75, 0.98, 0.91, 0.35}}, {"16_35", {1.41, 0.53, 0.55, 0.40, 0.39}},
-    {"09_07", {1.34, 0.49, 0.87, 0.67, 0.57}}, {"avg", {1.49, 0.77, 1.20, 0.86, 0.67}}};
+const PaperRow kTable1[] = {{"07_02", {1.56, 0.91, 1.75, 0.76, 0.38}}, {"08_04", {1.18, 0.48, 1.30, 0.97, 0.47}},
+                            {"08_05", {1.91, 0.56, 1.29, 0.57, 1.77}}, {"08_11", {2.42, 1.06, 1.52, 1.36, 0.80}},
+                            {"07_04", {1.10, 1.10, 1.17, 1.32, 0.72}}, {"07_12", {1.45, 1.06, 1.39, 0.78, 0.57}},
+                            {"37_01", {1.04, 0.75, 0.98, 0.91, 0.35}}, {"16_35", {1.41, 0.53, 0.55, 0.40, 0.39}},
+                            {"09_07", {1.34, 0.49, 0.87, 0.67, 0.57}}, {"avg", {1.49, 0.77, 1.20, 0.86, 0.67}}};
 // [WFH07] Table 2 (short prediction, mean and standard error over 24 starts).
 const PaperRow kTable2[] = {{"07_04", {kNa, kNa, 1.21, 0.92, 1.12}},
                             {"07_12", {kNa, kNa, 1.48, 0.88, 1.14}},
@@ -55,8 +54,7 @@ bool ParseProtocol(const std::string& text, Protocol* p) {
   return true;
 }
 
-bool PaperValue(Protocol protocol, const std::string& clip, const std::string& model, double* rms,
-                double* stderr_rms) {
+bool PaperValue(Protocol protocol, const std::string& clip, const std::string& model, double* rms, double* stderr_rms) {
   int m = -1;
   for (int k = 0; k < 5; ++k) {
     if (model == kPaperModels[k]) m = k;
@@ -112,7 +110,8 @@ void Table::ComputeAverage() {
 std::string FormatMarkdown(const Table& t, bool calibration) {
   std::vector<std::string> columns = t.models;
   columns.insert(columns.end(), t.baselines.begin(), t.baselines.end());
-  std::string out = "RMS, normalised feature units (" + std::string(ProtocolName(t.protocol)) + " prediction); the paper's value in parentheses\n\n| clip |";
+  std::string out = "RMS, normalised feature units (" + std::string(ProtocolName(t.protocol)) +
+                    " prediction); the paper's value in parentheses\n\n| clip |";
   std::string sep = "| --- |";
   for (const std::string& c : columns) {
     out += " " + c + " |";
@@ -144,7 +143,9 @@ std::string FormatMarkdown(const Table& t, bool calibration) {
   for (const std::string& c : columns) {
     const auto it = t.average.find(c);
     const Cell* cell = it == t.average.end() ? nullptr : &it->second;
-    out += " " + (t.protocol == Protocol::kLong ? cell_text(nullptr, c, cell) : (cell ? Num(cell->rms) : std::string())) + " |";
+    out += " " +
+           (t.protocol == Protocol::kLong ? cell_text(nullptr, c, cell) : (cell ? Num(cell->rms) : std::string())) +
+           " |";
   }
   out += "\n\nJoint-angle RMS, degrees (43 angles)\n\n| clip |";
   for (const std::string& c : columns) out += " " + c + " |";
@@ -164,8 +165,9 @@ std::string FormatMarkdown(const Table& t, bool calibration) {
   }
   out += "\n";
   if (!calibration) return out;
-  out += "\nCalibration: fraction of predicted values within +-2 predictive sd (ideal 0.95) / mean negative log "
-         "predictive density (normalised units; lower is better)\n\n| clip |";
+  out +=
+      "\nCalibration: fraction of predicted values within +-2 predictive sd (ideal 0.95) / mean negative log "
+      "predictive density (normalised units; lower is better)\n\n| clip |";
   for (const std::string& c : columns) out += " " + c + " |";
   out += "\n" + sep + "\n";
   auto calib = [](const Cell& cell) {

@@ -5,10 +5,9 @@
 
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace mfgp::eval {
 
@@ -31,9 +30,9 @@ struct Cell {
 };
 
 struct TableRow {
-  std::string clip;       // display name, e.g. "07_04 (07_05)"
-  std::string paper_key;  // the clip the paper names, e.g. "07_04"
-  bool missing = false;   // listed but absent from the data folder
+  std::string clip;                   // display name, e.g. "07_04 (07_05)"
+  std::string paper_key;              // the clip the paper names, e.g. "07_04"
+  bool missing = false;               // listed but absent from the data folder
   std::map<std::string, Cell> cells;  // column -> values
 };
 
@@ -48,8 +47,7 @@ struct Table {
 };
 
 // The paper's value for (protocol, clip, model config name), if it published one.
-bool PaperValue(Protocol protocol, const std::string& clip, const std::string& model, double* rms,
-                double* stderr_rms);
+bool PaperValue(Protocol protocol, const std::string& clip, const std::string& model, double* rms, double* stderr_rms);
 
 // With `calibration`, a third section gives each column's coverage and NLPD.
 std::string FormatMarkdown(const Table& table, bool calibration = false);

@@ -1,9 +1,8 @@
 #include "io/clip_list.h"
 
 #include <filesystem>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -15,9 +14,7 @@ namespace mfgp::io {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string ClipSpec::DisplayName() const {
-  return stands_in_for.empty() ? name : stands_in_for + " (" + name + ")";
-}
+std::string ClipSpec::DisplayName() const { return stands_in_for.empty() ? name : stands_in_for + " (" + name + ")"; }
 
 std::string ClipSpec::Label(const std::string& key) const {
   const auto it = labels.find(key);
@@ -52,8 +49,7 @@ ClipList ParseClipList(const std::string& text, const std::string& file_name) {
   for (std::size_t i = 0; i < clips.size(); ++i) {
     const std::string path = "clips[" + std::to_string(i) + "]";
     const json& c = clips[i];
-    r.Keys(c, path,
-           {"amc", "asf", "subject", "gait", "labels", "first", "last", "name", "stands_in_for"},
+    r.Keys(c, path, {"amc", "asf", "subject", "gait", "labels", "first", "last", "name", "stands_in_for"},
            {"amc", "asf"});
     ClipSpec spec;
     spec.json_path = path;
@@ -109,9 +105,8 @@ LoadedClips LoadClips(const ClipList& list, const std::string& data_root, Missin
     clip.amc_path = amc;
     clip.skeleton = skeleton;
     try {
-      clip.motion = mocap::FrameRange(
-          mocap::Downsample(mocap::LoadMotion(amc, *skeleton), list.downsample), spec.first,
-          spec.last);
+      clip.motion = mocap::FrameRange(mocap::Downsample(mocap::LoadMotion(amc, *skeleton), list.downsample), spec.first,
+                                      spec.last);
     } catch (const Error& e) {
       if (e.kind() != ErrorKind::kConfig) throw;
       throw Error(ErrorKind::kConfig, list.file + ": " + spec.json_path, e.what());

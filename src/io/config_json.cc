@@ -16,7 +16,8 @@ model::FactorConfig FactorFromJson(const JsonReader& r, const json& j, const std
   f.name = r.String(j, path, "name");
   f.tie = r.String(j, path, "tie");
   const std::string kernel = r.String(j, path, "kernel");
-  if (!model::ParseKernel(kernel, &f.kernel)) r.Fail(JsonReader::Join(path, "kernel"), "expected \"linear\" or \"rbf\"");
+  if (!model::ParseKernel(kernel, &f.kernel))
+    r.Fail(JsonReader::Join(path, "kernel"), "expected \"linear\" or \"rbf\"");
   const long long dim = r.Int(j, path, "dim");
   if (dim < 1 || dim > 100) r.Fail(JsonReader::Join(path, "dim"), "must be 1..100, got " + std::to_string(dim));
   f.dim = static_cast<int>(dim);
@@ -114,8 +115,10 @@ ConfigFile ParseConfig(const std::string& text, const std::string& file) {
   if (j.contains("train")) {
     const JsonReader r(file, ErrorKind::kConfig);
     const json& t = j.at("train");
-    r.Keys(t, "train", {"max_iterations", "restarts", "seed", "function_tolerance", "gradient_tolerance",
-                        "parameter_tolerance", "progress_every"}, {});
+    r.Keys(t, "train",
+           {"max_iterations", "restarts", "seed", "function_tolerance", "gradient_tolerance", "parameter_tolerance",
+            "progress_every"},
+           {});
     auto positive_int = [&](const char* key, int* out_value) {
       if (!t.contains(key)) return;
       const long long v = r.Int(t, "train", key);

@@ -15,9 +15,8 @@
 // Only "name" and "factors" are required; defaults are those of model/config.h.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "model/config.h"
 

@@ -16,16 +16,14 @@ std::string CsvField(const std::string& text) {
   return out + "\"";
 }
 
-std::string FormatFeatureCsv(const std::vector<std::string>& names,
-                             const std::vector<FeatureBlock>& blocks) {
+std::string FormatFeatureCsv(const std::vector<std::string>& names, const std::vector<FeatureBlock>& blocks) {
   std::string out = "clip,frame,source_frame";
   for (const std::string& n : names) out += "," + CsvField(n);
   out += '\n';
   char buf[40];
   for (const FeatureBlock& b : blocks) {
     if (b.values.cols() != static_cast<Eigen::Index>(names.size()) ||
-        b.frames.size() != static_cast<std::size_t>(b.values.rows()) ||
-        b.source_frames.size() != b.frames.size()) {
+        b.frames.size() != static_cast<std::size_t>(b.values.rows()) || b.source_frames.size() != b.frames.size()) {
       throw Error(ErrorKind::kUsage, b.clip, "feature block shape does not match its header");
     }
     const std::string clip = CsvField(b.clip);

@@ -2,10 +2,9 @@
 // naming the clip and frame. Numbers with 9 significant digits.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace mfgp::io {
 
@@ -16,8 +15,7 @@ struct FeatureBlock {
   Eigen::MatrixXd values;           // rows = frames, columns = names
 };
 
-std::string FormatFeatureCsv(const std::vector<std::string>& names,
-                             const std::vector<FeatureBlock>& blocks);
+std::string FormatFeatureCsv(const std::vector<std::string>& names, const std::vector<FeatureBlock>& blocks);
 
 // Quotes a CSV field when it holds a comma, quote or newline.
 std::string CsvField(const std::string& text);

@@ -22,14 +22,13 @@ DataRoot ResolveDataRoot(const std::string& cli_value, const char* env_value) {
   std::error_code ec;
   if (fs::is_directory(root.path, ec)) return root;
   const std::string env = env_value == nullptr ? "(unset)" : "'" + std::string(env_value) + "'";
-  throw Error(
-      ErrorKind::kConfig, root.path,
-      "CMU data folder not found (taken from " + root.origin + "). mfgp looks in: 1) --data DIR " +
-          (cli_value.empty() ? "(not given)" : "'" + cli_value + "'") + ", 2) $MFGP_DATA " + env +
-          ", 3) the default '" + DefaultDataRoot() +
-          "'. Download the ASF skeletons and AMC clips from the CMU Graphics Lab Motion Capture "
-          "Database (http://mocap.cs.cmu.edu, 'subjects' pages) into the layout SS/SS.asf and "
-          "SS/SS_TT.amc (e.g. 35/35.asf, 35/35_01.amc) and pass that folder with --data.");
+  throw Error(ErrorKind::kConfig, root.path,
+              "CMU data folder not found (taken from " + root.origin + "). mfgp looks in: 1) --data DIR " +
+                  (cli_value.empty() ? "(not given)" : "'" + cli_value + "'") + ", 2) $MFGP_DATA " + env +
+                  ", 3) the default '" + DefaultDataRoot() +
+                  "'. Download the ASF skeletons and AMC clips from the CMU Graphics Lab Motion Capture "
+                  "Database (http://mocap.cs.cmu.edu, 'subjects' pages) into the layout SS/SS.asf and "
+                  "SS/SS_TT.amc (e.g. 35/35.asf, 35/35_01.amc) and pass that folder with --data.");
 }
 
 std::string ResolveInputPath(const std::string& path, const std::string& data_root) {

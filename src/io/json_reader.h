@@ -2,10 +2,9 @@
 // config and model readers).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 
@@ -21,13 +20,11 @@ class JsonReader {
   static std::string Join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
   }
-  static std::string Index(const std::string& path, std::size_t i) {
-    return path + "[" + std::to_string(i) + "]";
-  }
+  static std::string Index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
   template <class J>
-  void Keys(const J& object, const std::string& path,
-            const std::set<std::string>& allowed, const std::set<std::string>& required) const {
+  void Keys(const J& object, const std::string& path, const std::set<std::string>& allowed,
+            const std::set<std::string>& required) const {
     if (!object.is_object()) Fail(path.empty() ? "(top level)" : path, "expected a JSON object");
     for (const auto& item : object.items()) {
       if (!allowed.count(item.key())) Fail(Join(path, item.key()), "unknown key");
@@ -44,8 +41,7 @@ class JsonReader {
   }
 
   template <class J>
-  std::string String(const J& object, const std::string& path, const std::string& key,
-                     bool allow_empty = false) const {
+  std::string String(const J& object, const std::string& path, const std::string& key, bool allow_empty = false) const {
     const J& v = At(object, path, key);
     if (!v.is_string()) Fail(Join(path, key), "expected a string");
     std::string s = v.template get<std::string>();
@@ -75,8 +71,7 @@ class JsonReader {
   }
 
   template <class J>
-  const J& Array(const J& object, const std::string& path, const std::string& key,
-                              std::size_t size = 0) const {
+  const J& Array(const J& object, const std::string& path, const std::string& key, std::size_t size = 0) const {
     const J& v = At(object, path, key);
     if (!v.is_array()) Fail(Join(path, key), "expected an array");
     if (size > 0 && v.size() != size) {

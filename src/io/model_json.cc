@@ -6,9 +6,9 @@
 
 namespace mfgp::io {
 
+using model::Model;
 using nlohmann::json;
 using nlohmann::ordered_json;
-using model::Model;
 
 namespace {
 
@@ -43,8 +43,8 @@ class ModelReader {
   }
 
   // rows x cols matrix from an array of arrays.
-  void Mat(const ordered_json& v, const std::string& path, Eigen::Index rows, Eigen::Index cols,
-           Eigen::MatrixXd* out, Eigen::Index first_row) const {
+  void Mat(const ordered_json& v, const std::string& path, Eigen::Index rows, Eigen::Index cols, Eigen::MatrixXd* out,
+           Eigen::Index first_row) const {
     if (!v.is_array()) r_.Fail(path, "expected an array of rows");
     if (static_cast<Eigen::Index>(v.size()) != rows) {
       r_.Fail(path, "expected " + std::to_string(rows) + " rows, found " + std::to_string(v.size()));
@@ -109,28 +109,40 @@ ordered_json ModelToJson(const Model& m) {
                    {"weight", m.DynamicsWeight()},
                    {"alpha", {m.hyper.alpha[0], m.hyper.alpha[1], m.hyper.alpha[2], m.hyper.alpha[3]}}};
   const model::TrainSummary& s = m.summary;
-  j["training"] = {{"termination", s.termination}, {"converged", s.converged}, {"interrupted", s.interrupted},
-                   {"iterations", s.iterations},   {"evaluations", s.evaluations},
-                   {"initial_objective", s.initial_objective}, {"final_objective", s.final_objective},
-                   {"seconds", s.seconds},         {"restarts", s.restarts},
-                   {"best_restart", s.best_restart}, {"seed", s.seed},
-                   {"jitter_events", s.jitter_events}, {"max_jitter", s.max_jitter}};
+  j["training"] = {{"termination", s.termination},
+                   {"converged", s.converged},
+                   {"interrupted", s.interrupted},
+                   {"iterations", s.iterations},
+                   {"evaluations", s.evaluations},
+                   {"initial_objective", s.initial_objective},
+                   {"final_objective", s.final_objective},
+                   {"seconds", s.seconds},
+                   {"restarts", s.restarts},
+                   {"best_restart", s.best_restart},
+                   {"seed", s.seed},
+                   {"jitter_events", s.jitter_events},
+                   {"max_jitter", s.max_jitter}};
   ordered_json prov_clips = ordered_json::array();
   for (const model::ProvenanceClip& c : m.provenance.clips) {
-    prov_clips.push_back({{"name", c.name}, {"amc", c.amc}, {"asf", c.asf}, {"amc_sha256", c.amc_sha256},
-                          {"asf_sha256", c.asf_sha256}, {"first", c.first}, {"last", c.last}});
+    prov_clips.push_back({{"name", c.name},
+                          {"amc", c.amc},
+                          {"asf", c.asf},
+                          {"amc_sha256", c.amc_sha256},
+                          {"asf_sha256", c.asf_sha256},
+                          {"first", c.first},
+                          {"last", c.last}});
   }
-  j["provenance"] = {{"clip_list", m.provenance.clip_list},
-                     {"downsample", m.provenance.downsample},
-                     {"clips", prov_clips}};
+  j["provenance"] = {
+      {"clip_list", m.provenance.clip_list}, {"downsample", m.provenance.downsample}, {"clips", prov_clips}};
   return j;
 }
 
 Model ModelFromJson(const ordered_json& j, const std::string& file) {
   const ModelReader mr(file);
   const JsonReader& r = mr.r();
-  r.Keys(j, "", {"schema_version", "mfgp_version", "config", "feature_names", "normalisation", "factors", "clips",
-                 "hyperparameters", "dynamics", "training", "provenance"},
+  r.Keys(j, "",
+         {"schema_version", "mfgp_version", "config", "feature_names", "normalisation", "factors", "clips",
+          "hyperparameters", "dynamics", "training", "provenance"},
          {"schema_version", "mfgp_version", "config", "feature_names", "normalisation", "factors", "clips",
           "hyperparameters", "dynamics", "training", "provenance"});
   const long long version = r.Int(j, "", "schema_version");
@@ -254,9 +266,9 @@ Model ModelFromJson(const ordered_json& j, const std::string& file) {
   for (int k = 0; k < 4; ++k) m.hyper.alpha[k] = alpha[k];
 
   const ordered_json& t = j.at("training");
-  const std::set<std::string> tkeys = {"termination", "converged", "interrupted", "iterations", "evaluations",
-                                       "initial_objective", "final_objective", "seconds", "restarts",
-                                       "best_restart", "seed", "jitter_events", "max_jitter"};
+  const std::set<std::string> tkeys = {
+      "termination", "converged", "interrupted",  "iterations", "evaluations",   "initial_objective", "final_objective",
+      "seconds",     "restarts",  "best_restart", "seed",       "jitter_events", "max_jitter"};
   r.Keys(t, "training", tkeys, tkeys);
   m.summary.termination = r.String(t, "training", "termination", true);
   m.summary.converged = r.Bool(t, "training", "converged");

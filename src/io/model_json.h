@@ -3,9 +3,8 @@
 // deterministic: save -> load -> save gives the same bytes.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "model/model.h"
 

@@ -31,7 +31,8 @@ TrainingSet BuildTrainingSet(const ClipList& list, const LoadedClips& loaded) {
 }
 
 ClipList ClipListFromProvenance(const model::Model& model) {
-  if (model.provenance.clips.empty()) throw Error(ErrorKind::kModel, "provenance.clips", "the model records no training clips");
+  if (model.provenance.clips.empty())
+    throw Error(ErrorKind::kModel, "provenance.clips", "the model records no training clips");
   ClipList list;
   list.file = model.provenance.clip_list.empty() ? "model provenance" : model.provenance.clip_list;
   list.downsample = model.provenance.downsample;

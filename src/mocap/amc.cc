@@ -45,8 +45,8 @@ Motion ParseAmc(const std::string& text, const std::string& file, const Skeleton
       for (int b = 0; b < skeleton.num_bones(); ++b) {
         if (!skeleton.bone(b).dofs.empty() && seen_line[b] == 0) {
           throw Error(ErrorKind::kParse, FileLine(file, line),
-                      "frame " + std::to_string(frame) + " (line " + std::to_string(frame_line) +
-                          ") lacks bone '" + skeleton.bone(b).name + "'");
+                      "frame " + std::to_string(frame) + " (line " + std::to_string(frame_line) + ") lacks bone '" +
+                          skeleton.bone(b).name + "'");
         }
       }
     }
@@ -77,8 +77,7 @@ Motion ParseAmc(const std::string& text, const std::string& file, const Skeleton
     if (tokens.size() == 1 && ParseInt(first, &number)) {
       finish_frame(ln);
       if (in_frames && number != frame + 1) {
-        fail(ln, first,
-             "frame numbers must be consecutive: expected " + std::to_string(frame + 1));
+        fail(ln, first, "frame numbers must be consecutive: expected " + std::to_string(frame + 1));
       }
       if (!in_frames) first_frame = number;
       in_frames = true;
@@ -95,8 +94,9 @@ Motion ParseAmc(const std::string& text, const std::string& file, const Skeleton
     const int b = it->second;
     const Bone& bone = skeleton.bone(b);
     if (seen_line[b] != 0) {
-      fail(ln, first, "bone appears twice in frame " + std::to_string(frame) + " (first on line " +
-                          std::to_string(seen_line[b]) + ")");
+      fail(ln, first,
+           "bone appears twice in frame " + std::to_string(frame) + " (first on line " + std::to_string(seen_line[b]) +
+               ")");
     }
     const std::size_t expected = bone.dofs.size();
     if (tokens.size() - 1 != expected) {
@@ -115,8 +115,7 @@ Motion ParseAmc(const std::string& text, const std::string& file, const Skeleton
     seen_line[b] = ln;
     ++seen_count;
   }
-  if (!in_frames) throw Error(ErrorKind::kParse, FileLine(file, cursor.line_number()),
-                              "no frames in AMC file");
+  if (!in_frames) throw Error(ErrorKind::kParse, FileLine(file, cursor.line_number()), "no frames in AMC file");
   finish_frame(cursor.line_number());
 
   Motion motion;
@@ -133,8 +132,8 @@ Motion LoadMotion(const std::string& path, const Skeleton& skeleton) {
 std::string FormatAmc(const Skeleton& skeleton, const Motion& motion) {
   if (motion.values.cols() != skeleton.num_channels()) {
     throw Error(ErrorKind::kUsage, motion.source,
-                "motion has " + std::to_string(motion.values.cols()) +
-                    " channels, skeleton has " + std::to_string(skeleton.num_channels()));
+                "motion has " + std::to_string(motion.values.cols()) + " channels, skeleton has " +
+                    std::to_string(skeleton.num_channels()));
   }
   std::string out;
   out.reserve(static_cast<std::size_t>(motion.num_frames()) * 1200 + 100);

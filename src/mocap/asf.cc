@@ -11,9 +11,7 @@ namespace {
 
 class AsfParser {
  public:
-  AsfParser(const std::string& text, const std::string& file) : cursor_(text), file_(file) {
-    raw_.file = file;
-  }
+  AsfParser(const std::string& text, const std::string& file) : cursor_(text), file_(file) { raw_.file = file; }
 
   RawSkeleton Parse(const std::string& text) {
     if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
@@ -98,9 +96,9 @@ class AsfParser {
 
   void ExpectCount(std::size_t n) const {
     if (tokens_.size() != n) {
-      Fail(tokens_.size() > n ? tokens_[n] : tokens_.back(),
-           "expected " + std::to_string(n - 1) + " value(s) after `" + std::string(tokens_[0]) +
-               "`, found " + std::to_string(tokens_.size() - 1));
+      Fail(tokens_.size() > n ? tokens_[n] : tokens_.back(), "expected " + std::to_string(n - 1) + " value(s) after `" +
+                                                                 std::string(tokens_[0]) + "`, found " +
+                                                                 std::to_string(tokens_.size() - 1));
     }
   }
 
@@ -223,8 +221,7 @@ class AsfParser {
       if (!bone->dofs.empty()) Fail(tokens_[0], "second `dof` line in one bone");
       for (std::size_t i = 1; i < tokens_.size(); ++i) {
         const std::string t = ToLower(tokens_[i]);
-        if (t != "rx" && t != "ry" && t != "rz" && t != "tx" && t != "ty" && t != "tz" &&
-            t != "l") {
+        if (t != "rx" && t != "ry" && t != "rz" && t != "tx" && t != "ty" && t != "tz" && t != "l") {
           Fail(tokens_[i], "unknown DOF token (expected rx ry rz tx ty tz l)");
         }
         bone->dofs.push_back(t);

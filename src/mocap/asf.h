@@ -4,11 +4,10 @@
 // rooted at `root`, dof/limit counts) happen in BuildSkeleton (skeleton.h).
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace mfgp::mocap {
 

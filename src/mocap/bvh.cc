@@ -15,9 +15,7 @@ namespace {
 class BvhWriter {
  public:
   BvhWriter(const Skeleton& skeleton, const BvhOptions& options)
-      : skeleton_(skeleton),
-        options_(options),
-        scale_(options.metres ? skeleton.metres_per_unit() : 1.0) {
+      : skeleton_(skeleton), options_(options), scale_(options.metres ? skeleton.metres_per_unit() : 1.0) {
     for (int a : options.rotation_order) {
       rotation_channels_ += ' ';
       rotation_channels_ += static_cast<char>('X' + a);
@@ -43,8 +41,7 @@ class BvhWriter {
       for (int b = 0; b < n; ++b) {
         const Bone& bone = skeleton_.bone(b);
         if (b == 0) {
-          const Eigen::Vector3d p =
-              scale_ * (skeleton_.root_position() + RootTranslation(bone, frame));
+          const Eigen::Vector3d p = scale_ * (skeleton_.root_position() + RootTranslation(bone, frame));
           for (int i = 0; i < 3; ++i) Number(p[i], &line);
         }
         // Local rotation L = C M C^T  [docs/formats.md, Rotations; BVH]
@@ -90,13 +87,10 @@ class BvhWriter {
     const Bone& bone = skeleton_.bone(b);
     const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
     *out += indent + (b == 0 ? "ROOT " : "JOINT ") + bone.name + "\n" + indent + "{\n";
-    const Eigen::Vector3d offset =
-        bone.parent < 0 ? Eigen::Vector3d::Zero() : skeleton_.bone(bone.parent).Offset();
+    const Eigen::Vector3d offset = bone.parent < 0 ? Eigen::Vector3d::Zero() : skeleton_.bone(bone.parent).Offset();
     Offset(offset, indent + "  ", out);
     *out += indent + "  CHANNELS " +
-            (b == 0 ? "6 Xposition Yposition Zposition" + rotation_channels_
-                    : "3" + rotation_channels_) +
-            "\n";
+            (b == 0 ? "6 Xposition Yposition Zposition" + rotation_channels_ : "3" + rotation_channels_) + "\n";
     if (bone.children.empty()) {
       *out += indent + "  End Site\n" + indent + "  {\n";
       Offset(bone.Offset(), indent + "    ", out);
@@ -117,8 +111,8 @@ class BvhWriter {
 std::string FormatBvh(const Skeleton& skeleton, const Motion& motion, const BvhOptions& options) {
   if (motion.values.cols() != skeleton.num_channels()) {
     throw Error(ErrorKind::kUsage, motion.source,
-                "motion has " + std::to_string(motion.values.cols()) +
-                    " channels, skeleton has " + std::to_string(skeleton.num_channels()));
+                "motion has " + std::to_string(motion.values.cols()) + " channels, skeleton has " +
+                    std::to_string(skeleton.num_channels()));
   }
   if (options.precision < 1 || options.precision > 12) {
     throw Error(ErrorKind::kUsage, "", "BVH precision must be 1..12 decimals");
@@ -131,8 +125,7 @@ std::string FormatBvh(const Skeleton& skeleton, const Motion& motion, const BvhO
   return out;
 }
 
-void WriteBvh(const std::string& path, const Skeleton& skeleton, const Motion& motion,
-              const BvhOptions& options) {
+void WriteBvh(const std::string& path, const Skeleton& skeleton, const Motion& motion, const BvhOptions& options) {
   WriteFileAtomically(path, FormatBvh(skeleton, motion, options));
 }
 

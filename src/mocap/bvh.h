@@ -18,13 +18,12 @@ namespace mfgp::mocap {
 
 struct BvhOptions {
   std::array<int, 3> rotation_order = {2, 1, 0};  // "Zrotation Yrotation Xrotation"
-  bool metres = true;  // false: the ASF's own length units
-  int precision = 6;   // decimals of every number written
+  bool metres = true;                             // false: the ASF's own length units
+  int precision = 6;                              // decimals of every number written
 };
 
 std::string FormatBvh(const Skeleton& skeleton, const Motion& motion, const BvhOptions& options);
 // Written atomically (core/atomic_file.h).
-void WriteBvh(const std::string& path, const Skeleton& skeleton, const Motion& motion,
-              const BvhOptions& options);
+void WriteBvh(const std::string& path, const Skeleton& skeleton, const Motion& motion, const BvhOptions& options);
 
 }  // namespace mfgp::mocap

@@ -11,9 +11,8 @@ namespace mfgp::mocap {
 
 namespace {
 
-const std::array<const char*, 10> kExpMapBones = {
-    "lowerback", "upperback", "thorax", "lowerneck", "upperneck",
-    "head",      "lhumerus",  "rhumerus", "lfemur",  "rfemur"};
+const std::array<const char*, 10> kExpMapBones = {"lowerback", "upperback", "thorax",   "lowerneck", "upperneck",
+                                                  "head",      "lhumerus",  "rhumerus", "lfemur",    "rfemur"};
 
 struct EulerEntry {
   const char* bone;
@@ -63,22 +62,20 @@ Resolved Resolve(const Skeleton& skeleton) {
   const Bone& root = skeleton.bone(0);
   for (Dof d : {Dof::kTx, Dof::kTy, Dof::kTz, Dof::kRx, Dof::kRy, Dof::kRz}) {
     if (FindDofChannel(root, d) < 0) {
-      throw Error(ErrorKind::kModel, src,
-                  std::string("the 89-D feature needs root DOF ") + DofName(d) +
-                      ", which the skeleton's root order lacks");
+      throw Error(
+          ErrorKind::kModel, src,
+          std::string("the 89-D feature needs root DOF ") + DofName(d) + ", which the skeleton's root order lacks");
     }
   }
   for (std::size_t i = 0; i < kExpMapBones.size(); ++i) {
     const int b = skeleton.BoneIndex(kExpMapBones[i]);
     if (b < 0) {
       throw Error(ErrorKind::kModel, src,
-                  std::string("the 89-D feature needs bone '") + kExpMapBones[i] +
-                      "', which the skeleton lacks");
+                  std::string("the 89-D feature needs bone '") + kExpMapBones[i] + "', which the skeleton lacks");
     }
     if (!HasThreeRotations(skeleton.bone(b))) {
       throw Error(ErrorKind::kModel, src,
-                  std::string("the 89-D feature needs 3 rotation DOFs on bone '") +
-                      kExpMapBones[i] + "'");
+                  std::string("the 89-D feature needs 3 rotation DOFs on bone '") + kExpMapBones[i] + "'");
     }
     r.exp_bones[i] = b;
   }
@@ -165,8 +162,7 @@ EncodedClip EncodeFeatures(const Skeleton& skeleton, const Motion& motion) {
     Eigen::Matrix<double, kNumAngleFeatures, 1> a;
     a.segment<3>(0) = LogMap(AxisRotation(1, -initial_heading) * world);
     for (std::size_t i = 0; i < kExpMapBones.size(); ++i) {
-      a.segment<3>(3 + 3 * static_cast<int>(i)) =
-          LogMap(DofRotation(skeleton.bone(res.exp_bones[i]), frame));
+      a.segment<3>(3 + 3 * static_cast<int>(i)) = LogMap(DofRotation(skeleton.bone(res.exp_bones[i]), frame));
     }
     for (std::size_t i = 0; i < kEulerEntries.size(); ++i) {
       a[kEulerOffset + static_cast<int>(i)] = frame[res.euler_channels[i]];
@@ -185,21 +181,20 @@ EncodedClip EncodeFeatures(const Skeleton& skeleton, const Motion& motion) {
   out.features.resize(n - 1, kNumFeatures);
   for (int f = 1; f < n; ++f) {
     out.features.row(f - 1).head(kNumAngleFeatures) = angles.row(f);
-    out.features.row(f - 1).segment(kNumAngleFeatures, kNumAngleFeatures) =
-        angles.row(f) - angles.row(f - 1);
+    out.features.row(f - 1).segment(kNumAngleFeatures, kNumAngleFeatures) = angles.row(f) - angles.row(f - 1);
     const Eigen::Vector3d dp = (positions.row(f) - positions.row(f - 1)).transpose();
     out.features.row(f - 1).tail<3>() = (AxisRotation(1, -headings[f]) * dp).transpose();
   }
   return out;
 }
 
-Motion DecodeFeatures(const Skeleton& skeleton, const Eigen::MatrixXd& features,
-                      const StartState& start, double frame_time) {
+Motion DecodeFeatures(const Skeleton& skeleton, const Eigen::MatrixXd& features, const StartState& start,
+                      double frame_time) {
   const Resolved res = Resolve(skeleton);
   if (features.cols() != kNumFeatures) {
-    throw Error(ErrorKind::kModel, skeleton.source(),
-                "features have " + std::to_string(features.cols()) + " columns, expected " +
-                    std::to_string(kNumFeatures));
+    throw Error(
+        ErrorKind::kModel, skeleton.source(),
+        "features have " + std::to_string(features.cols()) + " columns, expected " + std::to_string(kNumFeatures));
   }
   if (features.rows() < 1) throw Error(ErrorKind::kUsage, "", "no feature rows to decode");
   if (!features.allFinite()) throw Error(ErrorKind::kNumeric, "", "features hold non-finite values");

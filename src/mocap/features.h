@@ -19,10 +19,9 @@
 // first row, so encode -> decode reproduces all N frames of a clip.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
@@ -54,8 +53,8 @@ void CheckFeatureSkeleton(const Skeleton& skeleton);
 EncodedClip EncodeFeatures(const Skeleton& skeleton, const Motion& motion);
 
 // Features (T x 89) -> motion of T + 1 frames on `skeleton` (see above).
-Motion DecodeFeatures(const Skeleton& skeleton, const Eigen::MatrixXd& features,
-                      const StartState& start, double frame_time);
+Motion DecodeFeatures(const Skeleton& skeleton, const Eigen::MatrixXd& features, const StartState& start,
+                      double frame_time);
 
 // Names of the bones whose geometry the features determine (all but the dropped end bones);
 // their end positions survive encode -> decode.

@@ -26,8 +26,7 @@ Eigen::Vector3d RootTranslation(const Bone& root, const double* frame) {
   return t;
 }
 
-void ForwardKinematics(const Skeleton& skeleton, const double* frame, double unit_scale,
-                       Pose* pose) {
+void ForwardKinematics(const Skeleton& skeleton, const double* frame, double unit_scale, Pose* pose) {
   const int n = skeleton.num_bones();
   pose->rotation.resize(n);
   pose->start.resize(n);
@@ -49,8 +48,8 @@ void ForwardKinematics(const Skeleton& skeleton, const double* frame, double uni
 JointTrajectories ComputeJointTrajectories(const Skeleton& skeleton, const Motion& motion) {
   if (motion.values.cols() != skeleton.num_channels()) {
     throw Error(ErrorKind::kUsage, motion.source,
-                "motion has " + std::to_string(motion.values.cols()) +
-                    " channels, skeleton has " + std::to_string(skeleton.num_channels()));
+                "motion has " + std::to_string(motion.values.cols()) + " channels, skeleton has " +
+                    std::to_string(skeleton.num_channels()));
   }
   JointTrajectories out;
   const int n = skeleton.num_bones();

@@ -4,9 +4,8 @@
 //   start(b) = end(parent); root: R = C M C^T, position = position + (TX, TY, TZ).
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
@@ -25,8 +24,7 @@ Eigen::Matrix3d DofRotation(const Bone& bone, const double* frame);
 Eigen::Vector3d RootTranslation(const Bone& root, const double* frame);
 
 // Positions scaled by `unit_scale` (skeleton.metres_per_unit() for metres, 1 for file units).
-void ForwardKinematics(const Skeleton& skeleton, const double* frame, double unit_scale,
-                       Pose* pose);
+void ForwardKinematics(const Skeleton& skeleton, const double* frame, double unit_scale, Pose* pose);
 
 // Bone start and end positions of every frame in metres: rows = frames, columns = 3 per bone
 // (x, y, z), bones in skeleton order.

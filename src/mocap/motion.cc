@@ -6,8 +6,7 @@ namespace mfgp::mocap {
 
 Motion Downsample(const Motion& motion, int factor) {
   if (factor < 1) {
-    throw Error(ErrorKind::kUsage, motion.source,
-                "downsampling factor must be >= 1, got " + std::to_string(factor));
+    throw Error(ErrorKind::kUsage, motion.source, "downsampling factor must be >= 1, got " + std::to_string(factor));
   }
   Motion out = motion;
   const int n = (motion.num_frames() + factor - 1) / factor;
@@ -23,8 +22,8 @@ Motion FrameRange(const Motion& motion, int first, int last) {
   const int end = last < 0 ? n - 1 : last;
   if (first < 0 || first >= n || end >= n || end < first || last < -1) {
     throw Error(ErrorKind::kConfig, motion.source,
-                "frame range [" + std::to_string(first) + ", " + std::to_string(last) +
-                    "] does not fit a clip of " + std::to_string(n) + " frames");
+                "frame range [" + std::to_string(first) + ", " + std::to_string(last) + "] does not fit a clip of " +
+                    std::to_string(n) + " frames");
   }
   Motion out = motion;
   out.values = motion.values.middleRows(first, end - first + 1);

@@ -2,9 +2,8 @@
 // (Skeleton::ChannelNames). Rotations in radians, translations in the skeleton file's units.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "mocap/skeleton.h"
 

@@ -1,9 +1,9 @@
 #include "mocap/rotation.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Geometry>
 #include "core/constants.h"
 
 namespace mfgp::mocap {
@@ -22,8 +22,7 @@ Matrix3d AxisRotation(int axis, double angle) {
 }
 
 Matrix3d EulerToMatrix(const Vector3d& angles, const std::array<int, 3>& axes) {
-  return AxisRotation(axes[0], angles[0]) * AxisRotation(axes[1], angles[1]) *
-         AxisRotation(axes[2], angles[2]);
+  return AxisRotation(axes[0], angles[0]) * AxisRotation(axes[1], angles[1]) * AxisRotation(axes[2], angles[2]);
 }
 
 Vector3d EulerFromMatrix(const Matrix3d& r, const std::array<int, 3>& axes) {
@@ -123,8 +122,6 @@ Vector3d ClosestEquivalentExpMap(const Vector3d& r, const Vector3d& prev) {
 
 double HeadingY(const Matrix3d& r) { return std::atan2(r(0, 2), r(2, 2)); }
 
-double Unwrap(double angle, double prev) {
-  return angle + kTwoPi * std::round((prev - angle) / kTwoPi);
-}
+double Unwrap(double angle, double prev) { return angle + kTwoPi * std::round((prev - angle) / kTwoPi); }
 
 }  // namespace mfgp::mocap

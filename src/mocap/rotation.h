@@ -2,10 +2,10 @@
 // and log maps, heading about the vertical (Y) axis, and angle unwrapping. Column vectors; radians.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
 
-#include <Eigen/Core>
 #include "core/constants.h"
 
 namespace mfgp::mocap {

@@ -49,8 +49,7 @@ Eigen::Matrix3d AxisMatrix(const Eigen::Vector3d& angles, const std::array<int, 
 Skeleton BuildSkeleton(const RawSkeleton& raw) {
   const std::string& file = raw.file;
   auto fail = [&](int line, const std::string& token, const std::string& message) {
-    throw Error(ErrorKind::kParse,
-                token.empty() ? FileLine(file, line) : FileLineToken(file, line, token), message);
+    throw Error(ErrorKind::kParse, token.empty() ? FileLine(file, line) : FileLineToken(file, line, token), message);
   };
   if (!raw.has_root) fail(raw.last_line, "", "missing section :root");
   if (!raw.has_bonedata) fail(raw.last_line, "", "missing section :bonedata");
@@ -80,8 +79,7 @@ Skeleton BuildSkeleton(const RawSkeleton& raw) {
   raw_index["root"] = 0;
   for (const RawBone& rb : raw.bones) {
     if (raw_index.count(rb.name)) {
-      fail(rb.name_line, rb.name,
-           rb.name == "root" ? "a bone may not be named `root`" : "duplicate bone name");
+      fail(rb.name_line, rb.name, rb.name == "root" ? "a bone may not be named `root`" : "duplicate bone name");
     }
     Bone b;
     b.name = rb.name;
@@ -99,8 +97,7 @@ Skeleton BuildSkeleton(const RawSkeleton& raw) {
     for (const std::string& t : rb.dofs) {
       if (t == "l" || t[0] == 't') {
         fail(rb.dof_line, t,
-             "translation and length DOFs on bone '" + rb.name +
-                 "' are not supported (only the root may translate)");
+             "translation and length DOFs on bone '" + rb.name + "' are not supported (only the root may translate)");
       }
       const Dof d = ParseDof(t);
       if (seen[static_cast<int>(d)]) fail(rb.dof_line, t, "bone repeats a DOF");
@@ -133,8 +130,8 @@ Skeleton BuildSkeleton(const RawSkeleton& raw) {
       if (ci->second == 0) fail(h.line, c, "the root cannot be a child");
       if (ci->second == p->second) fail(h.line, c, "bone is listed as its own child (cycle)");
       if (parent[ci->second] != -2) {
-        fail(h.line, c, "bone already has a parent (first given on line " +
-                            std::to_string(parent_line[ci->second]) + ")");
+        fail(h.line, c,
+             "bone already has a parent (first given on line " + std::to_string(parent_line[ci->second]) + ")");
       }
       parent[ci->second] = p->second;
       parent_line[ci->second] = h.line;
@@ -154,8 +151,7 @@ Skeleton BuildSkeleton(const RawSkeleton& raw) {
       fail(parent_line[i], bones[i].name, "hierarchy cycle through bone '" + bones[i].name + "'");
     }
     if (at != 0) {
-      fail(begin_lines[at], bones[at].name,
-           "bone '" + bones[at].name + "' is not attached to the root in :hierarchy");
+      fail(begin_lines[at], bones[at].name, "bone '" + bones[at].name + "' is not attached to the root in :hierarchy");
     }
   }
 
@@ -192,8 +188,6 @@ Skeleton BuildSkeleton(const RawSkeleton& raw) {
   return skeleton;
 }
 
-Skeleton LoadSkeleton(const std::string& path) {
-  return BuildSkeleton(ParseAsf(ReadFile(path), path));
-}
+Skeleton LoadSkeleton(const std::string& path) { return BuildSkeleton(ParseAsf(ReadFile(path), path)); }
 
 }  // namespace mfgp::mocap

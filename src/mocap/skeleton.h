@@ -10,13 +10,12 @@
 //   in the bone's AMC (dof) order; non-root bones carry rotation DOFs only.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <limits>
 #include <string>
 #include <unordered_map>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/asf.h"
 
@@ -34,8 +33,8 @@ struct Bone {
   long id = -1;
   int parent = -1;  // -1 for the root
   std::vector<int> children;
-  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // unit, world frame of the rest pose
-  double length = 0.0;                                  // file units
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();    // unit, world frame of the rest pose
+  double length = 0.0;                                    // file units
   Eigen::Vector3d axis_angles = Eigen::Vector3d::Zero();  // radians, in axis_order
   std::array<int, 3> axis_order = {0, 1, 2};
   Eigen::Matrix3d axis = Eigen::Matrix3d::Identity();  // C of docs/formats.md

@@ -10,9 +10,12 @@ namespace mfgp::model {
 
 const char* DynamicsName(DynamicsType type) {
   switch (type) {
-    case DynamicsType::kNone: return "none";
-    case DynamicsType::kGpdm: return "gpdm";
-    case DynamicsType::kCdm: return "cdm";
+    case DynamicsType::kNone:
+      return "none";
+    case DynamicsType::kGpdm:
+      return "gpdm";
+    case DynamicsType::kCdm:
+      return "cdm";
   }
   return "none";
 }
@@ -38,7 +41,8 @@ std::string Num(double v) {
 
 // Finite and within [lo, hi].
 void Range(const std::string& key, double v, double lo, double hi) {
-  if (!(std::isfinite(v) && v >= lo && v <= hi)) Fail(key, "must be in " + Num(lo) + ".." + Num(hi) + ", got " + Num(v));
+  if (!(std::isfinite(v) && v >= lo && v <= hi))
+    Fail(key, "must be in " + Num(lo) + ".." + Num(hi) + ", got " + Num(v));
 }
 
 }  // namespace
@@ -53,7 +57,8 @@ void ValidateConfig(const ModelConfig& c) {
     }
     if (f.name.empty()) Fail(Factor(i, "name"), "must not be empty");
     if (f.dim < 1 || f.dim > 100) Fail(Factor(i, "dim"), "must be 1..100, got " + std::to_string(f.dim));
-    if (!(f.gamma > 0) || !std::isfinite(f.gamma)) Fail(Factor(i, "gamma"), "must be positive and finite, got " + Num(f.gamma));
+    if (!(f.gamma > 0) || !std::isfinite(f.gamma))
+      Fail(Factor(i, "gamma"), "must be positive and finite, got " + Num(f.gamma));
     Range(Factor(i, "gamma"), f.gamma, 1e-8, 1e8);
     if (f.tie == kTieFrame) {
       if (content >= 0) Fail(Factor(i, "tie"), "only one factor may be tied to \"frame\" (the content)");
@@ -63,8 +68,10 @@ void ValidateConfig(const ModelConfig& c) {
   if (content < 0) Fail("factors", "one factor must be tied to \"frame\" (the content)");
   const FactorConfig& cf = c.factors[static_cast<std::size_t>(content)];
   if (c.dynamics.type == DynamicsType::kCdm) {
-    if (cf.kernel != KernelType::kRbf) Fail(Factor(static_cast<std::size_t>(content), "kernel"), "CDM content needs an rbf kernel");
-    if (cf.dim != 2) Fail(Factor(static_cast<std::size_t>(content), "dim"), "CDM content lies on a circle: dim must be 2");
+    if (cf.kernel != KernelType::kRbf)
+      Fail(Factor(static_cast<std::size_t>(content), "kernel"), "CDM content needs an rbf kernel");
+    if (cf.dim != 2)
+      Fail(Factor(static_cast<std::size_t>(content), "dim"), "CDM content lies on a circle: dim must be 2");
   }
   Range("dynamics.weight", c.dynamics.weight, 1e-8, 1e8);
   for (int k = 0; k < 4; ++k) Range("dynamics.alpha[" + std::to_string(k) + "]", c.dynamics.alpha[k], 1e-8, 1e8);
@@ -73,7 +80,8 @@ void ValidateConfig(const ModelConfig& c) {
   if (c.init.content != "pca" && c.init.content != "pca_clip_centred" && c.init.content != "phase") {
     Fail("init.content", "expected \"pca\", \"pca_clip_centred\" or \"phase\", got \"" + c.init.content + "\"");
   }
-  if (c.init.style != "orthogonal" && c.init.style != "svd") Fail("init.style", "expected \"orthogonal\" or \"svd\", got \"" + c.init.style + "\"");
+  if (c.init.style != "orthogonal" && c.init.style != "svd")
+    Fail("init.style", "expected \"orthogonal\" or \"svd\", got \"" + c.init.style + "\"");
   Range("init.noise", c.init.noise, 0.0, 10.0);
 }
 

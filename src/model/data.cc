@@ -9,20 +9,20 @@ namespace mfgp::model {
 
 MatrixXd Normalisation::Apply(const MatrixXd& y) const {
   if (y.cols() != mean.size()) {
-    throw Error(ErrorKind::kModel, "", "the clip has " + std::to_string(y.cols()) + " feature dimensions, the model " +
-                                           std::to_string(mean.size()));
+    throw Error(
+        ErrorKind::kModel, "",
+        "the clip has " + std::to_string(y.cols()) + " feature dimensions, the model " + std::to_string(mean.size()));
   }
   return ((y.rowwise() - mean.transpose()).array().rowwise() / std.transpose().array()).matrix();
 }
 
 MatrixXd Normalisation::Undo(const MatrixXd& y_normalised) const {
   if (y_normalised.cols() != mean.size()) {
-    throw Error(ErrorKind::kModel, "", "features have " + std::to_string(y_normalised.cols()) +
-                                           " dimensions, the model " + std::to_string(mean.size()));
+    throw Error(ErrorKind::kModel, "",
+                "features have " + std::to_string(y_normalised.cols()) + " dimensions, the model " +
+                    std::to_string(mean.size()));
   }
-  return ((y_normalised.array().rowwise() * std.transpose().array()).rowwise() +
-          mean.transpose().array())
-      .matrix();
+  return ((y_normalised.array().rowwise() * std.transpose().array()).rowwise() + mean.transpose().array()).matrix();
 }
 
 Normalisation FitNormalisation(const MatrixXd& y, double std_floor) {
@@ -50,9 +50,9 @@ TrainingData BuildTrainingData(const std::vector<ClipFeatures>& clips, double st
   Eigen::Index n = 0;
   for (const ClipFeatures& c : clips) {
     if (c.features.cols() != d) {
-      throw Error(ErrorKind::kConfig, c.name,
-                  "clip has " + std::to_string(c.features.cols()) + " feature dimensions, expected " +
-                      std::to_string(d));
+      throw Error(
+          ErrorKind::kConfig, c.name,
+          "clip has " + std::to_string(c.features.cols()) + " feature dimensions, expected " + std::to_string(d));
     }
     if (c.features.rows() < 2) {
       throw Error(ErrorKind::kConfig, c.name, "a training clip needs at least 2 feature rows");

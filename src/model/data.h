@@ -2,11 +2,10 @@
 // stacked), each clip's rows and labels, and the normalisation.
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace mfgp::model {
 

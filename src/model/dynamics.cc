@@ -2,14 +2,13 @@
 
 #include <cmath>
 
-#include "model/kernels.h"
 #include "core/constants.h"
+#include "model/kernels.h"
 
 namespace mfgp::model {
 
-double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips,
-                          const double alpha[4], MatrixXd* dx, double d_log_alpha[4],
-                          JitterLog* jitter) {
+double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips, const double alpha[4], MatrixXd* dx,
+                          double d_log_alpha[4], JitterLog* jitter) {
   const Eigen::Index q = x.cols();
   Eigen::Index n_x = 0;
   for (const ClipRows& c : clips) n_x += c.length - 1;
@@ -32,8 +31,7 @@ double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips,
   const double log_det = LogDetFromFactor(k_);
   a_ = x_out_;
   SolveWithFactor(k_, &a_);  // A = K_X^-1 X_out
-  const double value = 0.5 * static_cast<double>(q) * log_det + 0.5 * x_out_.cwiseProduct(a_).sum() +
-                       first_prior +
+  const double value = 0.5 * static_cast<double>(q) * log_det + 0.5 * x_out_.cwiseProduct(a_).sum() + first_prior +
                        0.5 * static_cast<double>((n_x + static_cast<Eigen::Index>(clips.size())) * q) * kLog2Pi;
   if (dx == nullptr) return value;
 

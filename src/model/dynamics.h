@@ -10,9 +10,8 @@
 // 1/2 (q K_X^-1 - K_X^-1 X_out X_out^T K_X^-1), pushed through the kernel to X_in and log a_k.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "model/data.h"
 #include "model/linalg.h"
@@ -23,8 +22,8 @@ class GpdmTerm {
  public:
   // x: N x q content of all training points; clips give the rows of each clip. Returns L_X;
   // when dx is non-null fills dL/dx (N x q) and dL/dlog a_k.
-  double Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips, const double alpha[4],
-                  MatrixXd* dx, double d_log_alpha[4], JitterLog* jitter);
+  double Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips, const double alpha[4], MatrixXd* dx,
+                  double d_log_alpha[4], JitterLog* jitter);
 
  private:
   MatrixXd x_in_, x_out_, rbf_, k_, kinv_, a_, g_, h_, scratch_, d_in_;

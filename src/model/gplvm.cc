@@ -1,14 +1,14 @@
 #include "model/gplvm.h"
 
 #include <cmath>
+
 #include "core/constants.h"
 
 namespace mfgp::model {
 
 double MappingTerm::Evaluate(const MatrixXd& y, const std::vector<MatrixXd>& points,
-                             const std::vector<KernelType>& kernels,
-                             const std::vector<double>& gamma, double beta, const VectorXd& w,
-                             MappingGradient* grad, JitterLog* jitter) {
+                             const std::vector<KernelType>& kernels, const std::vector<double>& gamma, double beta,
+                             const VectorXd& w, MappingGradient* grad, JitterLog* jitter) {
   const Eigen::Index n = y.rows();
   const Eigen::Index d = y.cols();
   const std::size_t m = points.size();
@@ -38,8 +38,7 @@ double MappingTerm::Evaluate(const MatrixXd& y, const std::vector<MatrixXd>& poi
   const VectorXd q = y.cwiseProduct(z_).colwise().sum().transpose();
   const VectorXd w2 = w.array().square();
   const double value = 0.5 * static_cast<double>(d) * log_det + 0.5 * w2.dot(q) -
-                       static_cast<double>(n) * w.array().log().sum() +
-                       0.5 * static_cast<double>(n * d) * kLog2Pi;
+                       static_cast<double>(n) * w.array().log().sum() + 0.5 * static_cast<double>(n * d) * kLog2Pi;
   if (grad == nullptr) return value;
 
   // G = 1/2 (D K^-1 - (K^-1 Y W)(K^-1 Y W)^T)

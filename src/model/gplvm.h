@@ -10,9 +10,8 @@
 // One Cholesky per evaluation serves all D outputs.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "model/kernels.h"
 #include "model/linalg.h"
@@ -20,7 +19,7 @@
 namespace mfgp::model {
 
 struct MappingGradient {
-  std::vector<MatrixXd> d_points;  // per factor, N x dim
+  std::vector<MatrixXd> d_points;   // per factor, N x dim
   std::vector<double> d_log_gamma;  // per factor (RBF)
   double d_log_beta = 0.0;
   VectorXd d_log_w;
@@ -29,9 +28,9 @@ struct MappingGradient {
 class MappingTerm {
  public:
   // points[f]: N x dim_f; gamma[f] used for RBF factors. Returns L_Y; fills `grad` when non-null.
-  double Evaluate(const MatrixXd& y, const std::vector<MatrixXd>& points,
-                  const std::vector<KernelType>& kernels, const std::vector<double>& gamma,
-                  double beta, const VectorXd& w, MappingGradient* grad, JitterLog* jitter);
+  double Evaluate(const MatrixXd& y, const std::vector<MatrixXd>& points, const std::vector<KernelType>& kernels,
+                  const std::vector<double>& gamma, double beta, const VectorXd& w, MappingGradient* grad,
+                  JitterLog* jitter);
 
  private:
   std::vector<MatrixXd> factor_k_;

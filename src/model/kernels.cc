@@ -17,9 +17,7 @@ bool ParseKernel(const std::string& text, KernelType* type) {
 
 void LinearKernel(const MatrixXd& x, MatrixXd* k) { k->noalias() = x * x.transpose(); }
 
-void LinearKernelGradient(const MatrixXd& x, const MatrixXd& h, MatrixXd* dx) {
-  dx->noalias() = 2.0 * (h * x);
-}
+void LinearKernelGradient(const MatrixXd& x, const MatrixXd& h, MatrixXd* dx) { dx->noalias() = 2.0 * (h * x); }
 
 MatrixXd CrossKernel(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b) {
   if (kernel == KernelType::kLinear) return a * b.transpose();
@@ -52,8 +50,8 @@ void RbfKernel(const MatrixXd& x, double gamma, MatrixXd* k) {
   *k = (-0.5 * gamma * k->array()).exp().matrix();
 }
 
-double RbfKernelGradient(const MatrixXd& x, double gamma, const MatrixXd& k, const MatrixXd& h,
-                         MatrixXd* a, MatrixXd* dx) {
+double RbfKernelGradient(const MatrixXd& x, double gamma, const MatrixXd& k, const MatrixXd& h, MatrixXd* a,
+                         MatrixXd* dx) {
   *a = h.cwiseProduct(k);
   const VectorXd row_sum = a->rowwise().sum();
   const MatrixXd ax = (*a) * x;

@@ -5,9 +5,8 @@
 // dL/dX (rows of points) and dL/d(log hyperparameter) by the chain rule through K.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 namespace mfgp::model {
 
@@ -30,8 +29,8 @@ void RbfKernel(const MatrixXd& x, double gamma, MatrixXd* k);
 //   dL/dlog(gamma) = gamma * sum_ij A_ij (-|x_i - x_j|^2 / 2)
 //                  = -gamma (sum_i |x_i|^2 sum_j A_ij - sum_i x_i . (A X)_i)
 // `a` is overwritten with H o K. Returns dL/dlog(gamma).
-double RbfKernelGradient(const MatrixXd& x, double gamma, const MatrixXd& k, const MatrixXd& h,
-                         MatrixXd* a, MatrixXd* dx);
+double RbfKernelGradient(const MatrixXd& x, double gamma, const MatrixXd& k, const MatrixXd& h, MatrixXd* a,
+                         MatrixXd* dx);
 
 // Cross-kernel between the rows of a (n x q) and of b (m x q): linear a b^T, or RBF
 // exp(-gamma/2 |a_i - b_j|^2) [WFH07 eq. 4]; n x m.

@@ -30,13 +30,10 @@ double FactoriseWithJitter(Eigen::MatrixXd* k, JitterLog* log) {
     k->triangularView<Eigen::StrictlyLower>() = k->transpose();
     k->diagonal() = diag;
   }
-  throw Error(ErrorKind::kNumeric, "",
-              "Cholesky factorisation failed even with jitter 1e-3 * mean(diag K)");
+  throw Error(ErrorKind::kNumeric, "", "Cholesky factorisation failed even with jitter 1e-3 * mean(diag K)");
 }
 
-double LogDetFromFactor(const Eigen::MatrixXd& l) {
-  return 2.0 * l.diagonal().array().log().sum();
-}
+double LogDetFromFactor(const Eigen::MatrixXd& l) { return 2.0 * l.diagonal().array().log().sum(); }
 
 namespace {
 

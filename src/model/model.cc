@@ -1,13 +1,12 @@
 #include "model/model.h"
 
+#include <Eigen/SVD>
 #include <cmath>
 #include <random>
 
-#include <Eigen/SVD>
-
+#include "core/constants.h"
 #include "core/error.h"
 #include "mocap/motion.h"
-#include "core/constants.h"
 
 namespace mfgp::model {
 
@@ -115,14 +114,14 @@ void CheckFactorLabels(const ModelConfig& config, const TrainingData& data, cons
       for (const auto& [key, value] : c.labels) have += (have.empty() ? "" : ", ") + key;
       const std::string path = "factors[" + std::to_string(f) + "].tie";
       throw Error(ErrorKind::kConfig, file.empty() ? path : file + ": " + path,
-                  "clip " + c.name + " has no label '" + fc.tie + "' (factor '" + fc.name + "'; the clip has: " +
-                      (have.empty() ? "no labels" : have) + ")");
+                  "clip " + c.name + " has no label '" + fc.tie + "' (factor '" + fc.name +
+                      "'; the clip has: " + (have.empty() ? "no labels" : have) + ")");
     }
   }
 }
 
-Model InitialModel(const ModelConfig& config, const TrainingData& data,
-                   const std::vector<std::string>& feature_names, unsigned seed) {
+Model InitialModel(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
+                   unsigned seed) {
   Model m;
   m.config = config;
   m.feature_names = feature_names;
@@ -221,12 +220,11 @@ VectorXd LearnedValue(const Model& model, int factor, const std::string& value) 
     if (s.values[v] == value) return s.latent.row(static_cast<Eigen::Index>(v)).transpose();
     known += (v ? ", " : "") + s.values[v];
   }
-  throw Error(ErrorKind::kModel, "", "factor '" + model.config.factors[static_cast<std::size_t>(factor)].name +
-                                         "' has no learned value '" + value + "' (learned: " + known + ")");
+  throw Error(ErrorKind::kModel, "",
+              "factor '" + model.config.factors[static_cast<std::size_t>(factor)].name + "' has no learned value '" +
+                  value + "' (learned: " + known + ")");
 }
 
-double ModelFrameTime(const Model& model) {
-  return mocap::kCmuFrameTime * std::max(1, model.provenance.downsample);
-}
+double ModelFrameTime(const Model& model) { return mocap::kCmuFrameTime * std::max(1, model.provenance.downsample); }
 
 }  // namespace mfgp::model

@@ -9,11 +9,10 @@
 // per clip.
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "model/config.h"
 #include "model/data.h"
@@ -33,8 +32,8 @@ struct ClipPhase {
 
 struct Hyperparameters {
   double beta = 100.0;
-  std::vector<double> gamma;  // per factor (RBF factors; 0 for linear)
-  VectorXd w;                 // D output scales
+  std::vector<double> gamma;                 // per factor (RBF factors; 0 for linear)
+  VectorXd w;                                // D output scales
   double alpha[4] = {1.0, 1.0, 0.1, 100.0};  // GPDM dynamics kernel
 };
 
@@ -88,8 +87,8 @@ struct Model {
 // Builds the model structure for `data`: factor values from the clips' labels (Error(kConfig)
 // naming factors[i].tie when a clip lacks the label), and the initial state (content by PCA or
 // CDM phase estimate, style vectors, hyperparameters), with a seeded perturbation.
-Model InitialModel(const ModelConfig& config, const TrainingData& data,
-                   const std::vector<std::string>& feature_names, unsigned seed);
+Model InitialModel(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
+                   unsigned seed);
 
 // Error(kConfig) with context "<file>: factors[i].tie" when a clip lacks a factor's label.
 void CheckFactorLabels(const ModelConfig& config, const TrainingData& data, const std::string& file);

@@ -6,8 +6,7 @@
 
 namespace mfgp::model {
 
-MfgpObjective::MfgpObjective(const Model& model)
-    : layout_(model), work_(model) {}
+MfgpObjective::MfgpObjective(const Model& model) : layout_(model), work_(model) {}
 
 bool MfgpObjective::Evaluate(const double* parameters, double* cost, double* gradient) const {
   try {
@@ -25,8 +24,7 @@ bool MfgpObjective::Evaluate(const double* parameters, double* cost, double* gra
   }
 }
 
-double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradient,
-                               ObjectiveTerms* terms) const {
+double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradient, ObjectiveTerms* terms) const {
   ++evaluations_;
   if (!p.allFinite()) throw Error(ErrorKind::kNumeric, "", "non-finite parameters");
   layout_.Unpack(p, &work_);
@@ -42,15 +40,14 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
   }
   MappingGradient mg;
   ObjectiveTerms t;
-  t.mapping = mapping_.Evaluate(work_.data.y, points, kernels, work_.hyper.gamma, work_.hyper.beta,
-                                work_.hyper.w, gradient != nullptr ? &mg : nullptr, &jitter_);
+  t.mapping = mapping_.Evaluate(work_.data.y, points, kernels, work_.hyper.gamma, work_.hyper.beta, work_.hyper.w,
+                                gradient != nullptr ? &mg : nullptr, &jitter_);
   MatrixXd d_content;
   double d_log_alpha[4] = {0, 0, 0, 0};
   const double lambda = work_.DynamicsWeight();
   if (c.dynamics.type == DynamicsType::kGpdm) {
-    t.dynamics = lambda * gpdm_.Evaluate(points[static_cast<std::size_t>(content)], work_.data.clips,
-                                         work_.hyper.alpha, gradient != nullptr ? &d_content : nullptr,
-                                         d_log_alpha, &jitter_);
+    t.dynamics = lambda * gpdm_.Evaluate(points[static_cast<std::size_t>(content)], work_.data.clips, work_.hyper.alpha,
+                                         gradient != nullptr ? &d_content : nullptr, d_log_alpha, &jitter_);
   }
   // Priors: p(beta, gamma) ~ (beta gamma)^-1 -> + log beta + log gamma  [WFH07 sec. 3]
   if (c.learn_beta) t.prior += std::log(work_.hyper.beta);
@@ -59,8 +56,8 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
       t.prior += std::log(work_.hyper.gamma[f]);
     }
   }
-  const bool alpha_prior = c.dynamics.type == DynamicsType::kGpdm && c.dynamics.learn_alpha &&
-                           c.dynamics.alpha_inverse_prior;
+  const bool alpha_prior =
+      c.dynamics.type == DynamicsType::kGpdm && c.dynamics.learn_alpha && c.dynamics.alpha_inverse_prior;
   if (alpha_prior) {
     for (int k = 0; k < 4; ++k) t.prior += std::log(work_.hyper.alpha[k]);
   }
@@ -87,7 +84,8 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
       // Tied factors: a value's gradient is the sum over its points.
       const FactorState& fs = work_.factors[f];
       MatrixXd d_latent = MatrixXd::Zero(fs.latent.rows(), fs.latent.cols());
-      for (std::size_t i = 0; i < fs.index.size(); ++i) d_latent.row(fs.index[i]) += d_points.row(static_cast<Eigen::Index>(i));
+      for (std::size_t i = 0; i < fs.index.size(); ++i)
+        d_latent.row(fs.index[i]) += d_points.row(static_cast<Eigen::Index>(i));
       if (c.factors[f].kernel == KernelType::kLinear) {
         // Gauge s = a z / |z| (a = sqrt(V)): dL/dz = (a/|z|) (g - (g . zhat) zhat), row-major z.
         Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> z(

@@ -10,9 +10,9 @@
 // Parameters: ParameterLayout order (params.h).
 #pragma once
 
-#include <string>
-
 #include <ceres/first_order_function.h>
+
+#include <string>
 
 #include "model/dynamics.h"
 #include "model/gplvm.h"

@@ -15,7 +15,8 @@ ParameterLayout::ParameterLayout(const Model& model) {
     if (static_cast<int>(f) == content && c.dynamics.type == DynamicsType::kCdm) {
       add(SliceKind::kPhase, "phase", 2 * static_cast<int>(model.phases.size()), static_cast<int>(f));
     } else {
-      add(SliceKind::kFactor, "factor:" + c.factors[f].name, static_cast<int>(model.factors[f].latent.size()), static_cast<int>(f));
+      add(SliceKind::kFactor, "factor:" + c.factors[f].name, static_cast<int>(model.factors[f].latent.size()),
+          static_cast<int>(f));
     }
   }
   if (c.learn_beta) add(SliceKind::kLogBeta, "log_beta", 1, -1);

@@ -13,10 +13,9 @@
 // Positive parameters live in log space.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "model/model.h"
 

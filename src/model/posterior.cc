@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
-#include "core/error.h"
 #include "core/constants.h"
+#include "core/error.h"
 
 namespace mfgp::model {
 
@@ -22,7 +22,8 @@ MatrixXd ProductCovariance::FactorCross(std::size_t f, const MatrixXd& a, const 
 MatrixXd ProductCovariance::Cross(const Inputs& a, const Inputs& b) const {
   // prod_f k_f(a_f, b_f)  [WFH07 eq. 13]
   MatrixXd k = CrossKernel(kernels_[0], gamma_[0], a[0], b[0]);
-  for (std::size_t f = 1; f < kernels_.size(); ++f) k.array() *= CrossKernel(kernels_[f], gamma_[f], a[f], b[f]).array();
+  for (std::size_t f = 1; f < kernels_.size(); ++f)
+    k.array() *= CrossKernel(kernels_[f], gamma_[f], a[f], b[f]).array();
   return k;
 }
 
@@ -53,7 +54,10 @@ VectorXd DynamicsCovariance::Diagonal(const Inputs& a) const {
 
 GpPosterior::GpPosterior(std::shared_ptr<const Covariance> covariance, double noise_variance, Inputs inputs,
                          MatrixXd targets, JitterLog* jitter)
-    : covariance_(std::move(covariance)), noise_(noise_variance), inputs_(std::move(inputs)), targets_(std::move(targets)) {
+    : covariance_(std::move(covariance)),
+      noise_(noise_variance),
+      inputs_(std::move(inputs)),
+      targets_(std::move(targets)) {
   factor_ = covariance_->Cross(inputs_, inputs_);
   factor_.diagonal().array() += noise_;
   FactoriseWithJitter(&factor_, jitter);
@@ -148,7 +152,7 @@ double GpPosterior::ConditionalNll(const MatrixXd& b, const MatrixXd& c, const M
                        static_cast<double>(k) * log_w + 0.5 * static_cast<double>(k * d) * kLog2Pi;
   if (grad == nullptr) return value;
   MatrixXd sinv;
-  InverseFromFactor(s, &sinv);  // the gradient of log|S| needs all of S^-1 (k x k)
+  InverseFromFactor(s, &sinv);                // the gradient of log|S| needs all of S^-1 (k x k)
   const MatrixXd d_r = sr * w2.asDiagonal();  // S^-1 R W^2
   grad->d_c = 0.5 * (static_cast<double>(d) * sinv - d_r * sr.transpose());
   grad->d_t = d_r;
@@ -159,9 +163,7 @@ double GpPosterior::ConditionalNll(const MatrixXd& b, const MatrixXd& c, const M
 // ---------------------------------------------------------------------------------------------
 // Mapping
 
-MatrixXd Posterior::PredictiveVariance() const {
-  return variance.rowwise() + noise.transpose();
-}
+MatrixXd Posterior::PredictiveVariance() const { return variance.rowwise() + noise.transpose(); }
 
 Inputs TrainingInputs(const Model& model) {
   Inputs points;
@@ -248,8 +250,9 @@ double MappingPosterior::FramesNll(const Inputs& inputs, const MatrixXd* y, Inpu
   return value;
 }
 
-void MappingPosterior::InputGradients(const Inputs& inputs, const std::vector<MatrixXd>& bf, const std::vector<MatrixXd>& cf,
-                                      const MatrixXd& d_b, const MatrixXd& d_c, Inputs* d_inputs) const {
+void MappingPosterior::InputGradients(const Inputs& inputs, const std::vector<MatrixXd>& bf,
+                                      const std::vector<MatrixXd>& cf, const MatrixXd& d_b, const MatrixXd& d_c,
+                                      Inputs* d_inputs) const {
   const std::size_t m = covariance_->factors();
   const Inputs& observed = gp_.inputs();
   // Product rule through B and C: factor f sees the upstream times every other factor's matrix.
@@ -273,7 +276,8 @@ void MappingPosterior::InputGradients(const Inputs& inputs, const std::vector<Ma
   }
 }
 
-double MappingPosterior::IndependentFramesNll(const Inputs& inputs, const MatrixXd* y, Inputs* d_inputs, JitterLog* jitter) const {
+double MappingPosterior::IndependentFramesNll(const Inputs& inputs, const MatrixXd* y, Inputs* d_inputs,
+                                              JitterLog* jitter) const {
   CheckShape(inputs);
   const std::size_t m = covariance_->factors();
   const Eigen::Index k = inputs[0].rows();
@@ -286,7 +290,8 @@ double MappingPosterior::IndependentFramesNll(const Inputs& inputs, const Matrix
     bf[f] = covariance_->FactorCross(f, observed[f], inputs[f]);
     b.array() *= bf[f].array();
     if (d_inputs != nullptr) cf[f] = covariance_->FactorCross(f, inputs[f], inputs[f]);
-    const VectorXd diag = covariance_->kernel(f) == KernelType::kLinear ? VectorXd(inputs[f].rowwise().squaredNorm()) : VectorXd::Ones(k);
+    const VectorXd diag =
+        covariance_->kernel(f) == KernelType::kLinear ? VectorXd(inputs[f].rowwise().squaredNorm()) : VectorXd::Ones(k);
     c.array() *= diag.array();
   }
   c.array() += 1.0 / beta_;

@@ -18,10 +18,9 @@
 // its own factorisation (gplvm.h, dynamics.h), which it recomputes at every evaluation.
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "model/kernels.h"
 #include "model/linalg.h"
@@ -122,7 +121,7 @@ class GpPosterior {
   double noise_ = 0.0;
   Inputs inputs_;
   MatrixXd targets_;
-  MatrixXd factor_;   // L
+  MatrixXd factor_;    // L
   MatrixXd whitened_;  // L^-1 Y
   MatrixXd weights_;   // K^-1 Y = L^-T L^-1 Y
 };

@@ -1,12 +1,12 @@
 #include "model/train.h"
 
-#include <chrono>
-#include <cmath>
-#include <memory>
-
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
 #include <ceres/iteration_callback.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
 
 #include "core/error.h"
 #include "model/objective.h"
@@ -19,8 +19,7 @@ using Clock = std::chrono::steady_clock;
 
 class Callback : public ceres::IterationCallback {
  public:
-  Callback(const TrainCallbacks& callbacks, const TrainOptions& options, ProgressReport base,
-           Clock::time_point start)
+  Callback(const TrainCallbacks& callbacks, const TrainOptions& options, ProgressReport base, Clock::time_point start)
       : callbacks_(callbacks), options_(options), base_(base), start_(start) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
@@ -48,9 +47,8 @@ class Callback : public ceres::IterationCallback {
 
 }  // namespace
 
-TrainResult Train(const ModelConfig& config, const TrainingData& data,
-                  const std::vector<std::string>& feature_names, const TrainOptions& options,
-                  const TrainCallbacks& callbacks) {
+TrainResult Train(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
+                  const TrainOptions& options, const TrainCallbacks& callbacks) {
   ValidateConfig(config);
   ValidateTrainOptions(options);
   const auto start = Clock::now();
@@ -92,9 +90,9 @@ TrainResult Train(const ModelConfig& config, const TrainingData& data,
     s.final_objective = summary.final_cost;
     s.interrupted = callback.interrupted();
     s.converged = summary.termination_type == ceres::CONVERGENCE;
-    s.termination = s.interrupted ? "interrupted (Ctrl-C)"
-                                  : ceres::TerminationTypeToString(summary.termination_type) +
-                                        std::string(": ") + summary.message;
+    s.termination =
+        s.interrupted ? "interrupted (Ctrl-C)"
+                      : ceres::TerminationTypeToString(summary.termination_type) + std::string(": ") + summary.message;
     s.jitter_events = objective->jitter().events;
     s.max_jitter = objective->jitter().max_relative_jitter;
     s.seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -12,7 +12,7 @@
 namespace mfgp::model {
 
 struct ProgressReport {
-  int restart = 0;     // 0-based
+  int restart = 0;  // 0-based
   int restarts = 1;
   int iteration = 0;
   double objective = 0.0;
@@ -22,7 +22,7 @@ struct ProgressReport {
 
 struct TrainCallbacks {
   std::function<void(const ProgressReport&)> progress;  // every options.progress_every iterations
-  std::function<bool()> should_stop;  // polled every iteration (Ctrl-C); stops at the current iterate
+  std::function<bool()> should_stop;                    // polled every iteration (Ctrl-C); stops at the current iterate
 };
 
 struct TrainResult {
@@ -33,8 +33,7 @@ struct TrainResult {
 // Validates the configuration and options (model/config.h; Error(kConfig) naming the key) and
 // trains. Error(kNumeric) when the objective is not finite at the start; Error(kConfig) for labels
 // the data lacks.
-TrainResult Train(const ModelConfig& config, const TrainingData& data,
-                  const std::vector<std::string>& feature_names, const TrainOptions& options,
-                  const TrainCallbacks& callbacks);
+TrainResult Train(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
+                  const TrainOptions& options, const TrainCallbacks& callbacks);
 
 }  // namespace mfgp::model

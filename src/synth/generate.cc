@@ -5,21 +5,24 @@
 #include <limits>
 #include <utility>
 
+#include "core/constants.h"
 #include "core/error.h"
 #include "mocap/features.h"
-#include "core/constants.h"
 
 namespace mfgp::synth {
 
 GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton& skeleton, Synthesis synthesis) {
   if (model.data.num_dims() != mocap::kNumFeatures) {
-    throw Error(ErrorKind::kModel, "", "the model has " + std::to_string(model.data.num_dims()) + " output dimensions; decoding a motion needs the " +
-                                           std::to_string(mocap::kNumFeatures) + "-D pose feature");
+    throw Error(ErrorKind::kModel, "",
+                "the model has " + std::to_string(model.data.num_dims()) +
+                    " output dimensions; decoding a motion needs the " + std::to_string(mocap::kNumFeatures) +
+                    "-D pose feature");
   }
   mocap::CheckFeatureSkeleton(skeleton);
   GeneratedMotion g;
   g.synthesis = std::move(synthesis);
-  if (!g.synthesis.features.allFinite()) throw Error(ErrorKind::kNumeric, "", "the synthesised features have non-finite values");
+  if (!g.synthesis.features.allFinite())
+    throw Error(ErrorKind::kNumeric, "", "the synthesised features have non-finite values");
   g.motion = mocap::DecodeFeatures(skeleton, g.synthesis.features, mocap::StartState{}, g.synthesis.frame_time);
   if (!g.motion.values.allFinite()) throw Error(ErrorKind::kNumeric, "", "the decoded motion has non-finite values");
   analysis::PlaceOnGround(skeleton, 0.0, &g.motion);
@@ -32,7 +35,9 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
 }
 
 std::string DefaultSkeletonAsf(const model::Model& model, const std::string& subject) {
-  if (model.provenance.clips.empty()) throw Error(ErrorKind::kModel, "provenance.clips", "the model records no training clips, so it has no default skeleton: give one");
+  if (model.provenance.clips.empty())
+    throw Error(ErrorKind::kModel, "provenance.clips",
+                "the model records no training clips, so it has no default skeleton: give one");
   for (const model::ProvenanceClip& p : model.provenance.clips) {
     for (const model::ClipRows& c : model.data.clips) {
       const auto it = c.labels.find("subject");
@@ -41,7 +46,6 @@ std::string DefaultSkeletonAsf(const model::Model& model, const std::string& sub
   }
   return model.provenance.clips.front().asf;
 }
-
 
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips) {
   ReferenceFigures r;

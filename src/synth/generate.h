@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "analysis/motion_checks.h"
-#include "synth/synthesis.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
+#include "synth/synthesis.h"
 
 namespace mfgp::synth {
 
@@ -41,11 +41,11 @@ struct ReferenceClip {
   const mocap::Motion* motion = nullptr;
 };
 struct ReferenceFigures {
-  std::string label;               // e.g. "gait walk"
+  std::string label;  // e.g. "gait walk"
   std::vector<std::string> clips;
   analysis::SkateReport skate;
-  double frequency_hz = 0;         // mean of the clips' measured frequencies
-  double speed = 0;                // m/s: total horizontal root path over total time
+  double frequency_hz = 0;  // mean of the clips' measured frequencies
+  double speed = 0;         // m/s: total horizontal root path over total time
 };
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips);
 

@@ -12,7 +12,8 @@ namespace mfgp::synth {
 
 GridPlan PlanGrid(const model::Model& model, int frames) {
   const int sf = model::FindFactor(model.config, "subject"), gf = model::FindFactor(model.config, "gait");
-  if (sf < 0 || gf < 0) throw Error(ErrorKind::kModel, model.config.name, "a grid needs style factors named 'subject' and 'gait'");
+  if (sf < 0 || gf < 0)
+    throw Error(ErrorKind::kModel, model.config.name, "a grid needs style factors named 'subject' and 'gait'");
   GridPlan plan;
   plan.subjects = model.factors[static_cast<std::size_t>(sf)].values;
   plan.gaits = model.factors[static_cast<std::size_t>(gf)].values;
@@ -32,7 +33,8 @@ GridPlan PlanGrid(const model::Model& model, int frames) {
       }
       for (const model::ClipRows& c : model.data.clips) {
         const auto cs = c.labels.find("subject"), cg = c.labels.find("gait");
-        pair.in_training = pair.in_training || (cs != c.labels.end() && cs->second == s && cg != c.labels.end() && cg->second == g);
+        pair.in_training =
+            pair.in_training || (cs != c.labels.end() && cs->second == s && cg != c.labels.end() && cg->second == g);
       }
       plan.pairs.push_back(std::move(pair));
     }

@@ -10,7 +10,6 @@
 
 namespace mfgp::synth {
 
-
 namespace {
 
 std::string Fixed(double v, int digits) {
@@ -63,9 +62,11 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
     out += " rad per model frame\n";
   }
   for (const std::string& w : s.warnings) out += "- warning: " + w + "\n";
-  if (!s.start_clip.empty()) out += "- dynamics started at the first content point of training clip " + s.start_clip + "\n";
-  out += "- " + std::to_string(g.motion.num_frames()) + " frames at " + Fixed(1.0 / s.frame_time, 2) + " Hz (model: " +
-         Fixed(1.0 / s.model_frame_time, 2) + " Hz), " + Fixed((g.motion.num_frames() - 1) * s.frame_time, 2) + " s\n\n";
+  if (!s.start_clip.empty())
+    out += "- dynamics started at the first content point of training clip " + s.start_clip + "\n";
+  out += "- " + std::to_string(g.motion.num_frames()) + " frames at " + Fixed(1.0 / s.frame_time, 2) +
+         " Hz (model: " + Fixed(1.0 / s.model_frame_time, 2) + " Hz), " +
+         Fixed((g.motion.num_frames() - 1) * s.frame_time, 2) + " s\n\n";
 
   const analysis::MotionReport& m = g.report;
   out += "| check | generated";
@@ -83,14 +84,18 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
   auto none = [](const ReferenceFigures&) { return std::string(); };
   row("all values finite", m.finite ? "yes" : "NO", none);
   row("bone length error (m)", Sci(m.bone_length_error), none);
-  row("foot skate, mean (m/s)", Fixed(m.skate.mean_speed, 3), [](const ReferenceFigures& r) { return Fixed(r.skate.mean_speed, 3); });
-  row("foot skate, median (m/s)", Fixed(m.skate.median_speed, 3), [](const ReferenceFigures& r) { return Fixed(r.skate.median_speed, 3); });
+  row("foot skate, mean (m/s)", Fixed(m.skate.mean_speed, 3),
+      [](const ReferenceFigures& r) { return Fixed(r.skate.mean_speed, 3); });
+  row("foot skate, median (m/s)", Fixed(m.skate.median_speed, 3),
+      [](const ReferenceFigures& r) { return Fixed(r.skate.median_speed, 3); });
   row("frames with a foot on the ground", Fixed(100 * m.skate.contact_fraction, 0) + "%",
       [](const ReferenceFigures& r) { return Fixed(100 * r.skate.contact_fraction, 0) + "%"; });
-  row("cycle frequency, measured (Hz)", Fixed(m.frequency_hz, 3), [](const ReferenceFigures& r) { return Fixed(r.frequency_hz, 3); });
+  row("cycle frequency, measured (Hz)", Fixed(m.frequency_hz, 3),
+      [](const ReferenceFigures& r) { return Fixed(r.frequency_hz, 3); });
   row("cycle frequency from dtheta (Hz)", Fixed(g.expected_frequency_hz, 3), none);
   row("root height, last cycle minus first (m)", Fixed(m.root_height_drift, 3), none);
-  row(std::string("rise from the vertical velocity's bias (m), ") + (s.vertical_drift_removed ? "removed" : "kept"), Fixed(s.vertical_drift, 3), none);
+  row(std::string("rise from the vertical velocity's bias (m), ") + (s.vertical_drift_removed ? "removed" : "kept"),
+      Fixed(s.vertical_drift, 3), none);
   row("distance travelled (m)", Fixed(m.distance, 2), none);
   row("mean speed (m/s)", Fixed(m.speed, 3), [](const ReferenceFigures& r) { return Fixed(r.speed, 3); });
   return out;
@@ -100,8 +105,10 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
                                             const std::vector<ReferenceFigures>& references) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
   auto skate = [&](const analysis::SkateReport& s) {
-    return nlohmann::ordered_json{{"mean_m_per_s", num(s.mean_speed)}, {"median_m_per_s", num(s.median_speed)},
-                                  {"contact_fraction", s.contact_fraction}, {"contact_frames", s.contact_frames}};
+    return nlohmann::ordered_json{{"mean_m_per_s", num(s.mean_speed)},
+                                  {"median_m_per_s", num(s.median_speed)},
+                                  {"contact_fraction", s.contact_fraction},
+                                  {"contact_frames", s.contact_frames}};
   };
   nlohmann::ordered_json j;
   j["frames"] = g.motion.num_frames();
@@ -113,7 +120,8 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
     const MatrixXd& t = g.synthesis.style[f];
     styles[model.config.factors[f].name] = {{"nearest", g.synthesis.nearest.at(model.config.factors[f].name)}};
     std::vector<double> first(static_cast<std::size_t>(t.cols())), last(static_cast<std::size_t>(t.cols()));
-    for (Eigen::Index k = 0; k < t.cols(); ++k) first[static_cast<std::size_t>(k)] = t(0, k), last[static_cast<std::size_t>(k)] = t(t.rows() - 1, k);
+    for (Eigen::Index k = 0; k < t.cols(); ++k)
+      first[static_cast<std::size_t>(k)] = t(0, k), last[static_cast<std::size_t>(k)] = t(t.rows() - 1, k);
     styles[model.config.factors[f].name]["first"] = first;
     styles[model.config.factors[f].name]["last"] = last;
   }
@@ -136,7 +144,10 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
   j["warnings"] = g.synthesis.warnings;
   nlohmann::ordered_json refs = nlohmann::ordered_json::array();
   for (const ReferenceFigures& r : references) {
-    refs.push_back({{"label", r.label}, {"clips", r.clips}, {"skate", skate(r.skate)}, {"frequency_hz", num(r.frequency_hz)},
+    refs.push_back({{"label", r.label},
+                    {"clips", r.clips},
+                    {"skate", skate(r.skate)},
+                    {"frequency_hz", num(r.frequency_hz)},
                     {"speed_m_per_s", num(r.speed)}});
   }
   j["references"] = refs;
@@ -156,12 +167,14 @@ std::map<std::string, VectorXd> ReadReportStyles(const std::string& path, const 
     const int dim = model.config.factors[static_cast<std::size_t>(f)].dim;
     if (!style.is_object() || !style.contains("first") || !style["first"].is_array() ||
         style["first"].size() != static_cast<std::size_t>(dim)) {
-      throw Error(ErrorKind::kModel, where, "needs \"first\": a list of " + std::to_string(dim) + " numbers (the factor's dimension)");
+      throw Error(ErrorKind::kModel, where,
+                  "needs \"first\": a list of " + std::to_string(dim) + " numbers (the factor's dimension)");
     }
     VectorXd v(dim);
     for (int k = 0; k < dim; ++k) {
       const auto& x = style["first"][static_cast<std::size_t>(k)];
-      if (!x.is_number() || !std::isfinite(x.get<double>())) throw Error(ErrorKind::kModel, where + ".first", "expected finite numbers");
+      if (!x.is_number() || !std::isfinite(x.get<double>()))
+        throw Error(ErrorKind::kModel, where + ".first", "expected finite numbers");
       v[k] = x.get<double>();
     }
     out[factor] = v;

@@ -1,23 +1,21 @@
 #include "synth/synthesis.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/QR>
-
-#include "core/error.h"
 #include "analysis/motion_checks.h"
+#include "core/constants.h"
+#include "core/error.h"
 #include "mocap/features.h"
 #include "model/posterior.h"
-#include "core/constants.h"
 
 namespace mfgp::synth {
 
 using model::DynamicsType;
-
 
 namespace {
 
@@ -61,7 +59,8 @@ MatrixXd StyleTrack(const model::Model& model, int f, const StyleChoice& choice,
 }
 
 // GPDM start clip: the training clip whose labels agree with the most requested learned values.
-int ChooseStartClip(const model::Model& model, const SynthesisRequest& request, const std::map<std::string, std::string>& nearest) {
+int ChooseStartClip(const model::Model& model, const SynthesisRequest& request,
+                    const std::map<std::string, std::string>& nearest) {
   const auto& clips = model.data.clips;
   if (!request.start_clip.empty()) {
     std::string names;
@@ -69,7 +68,8 @@ int ChooseStartClip(const model::Model& model, const SynthesisRequest& request, 
       if (clips[c].name == request.start_clip) return static_cast<int>(c);
       names += (c ? ", " : "") + clips[c].name;
     }
-    throw Error(ErrorKind::kUsage, "SynthesisRequest.start_clip", "the model has no training clip '" + request.start_clip + "' (clips: " + names + ")");
+    throw Error(ErrorKind::kUsage, "SynthesisRequest.start_clip",
+                "the model has no training clip '" + request.start_clip + "' (clips: " + names + ")");
   }
   int best = 0, best_score = -1;
   for (std::size_t c = 0; c < clips.size(); ++c) {
@@ -90,8 +90,9 @@ BilinearStepModel FitStepModel(const model::Model& model) {
   const model::ModelConfig& c = model.config;
   const std::vector<int> tied = TiedFactors(c);
   if (c.dynamics.type != DynamicsType::kCdm || tied.size() != 2) {
-    throw Error(ErrorKind::kModel, "", std::string("the bilinear step model needs a CDM model with two style factors (this model: ") +
-                                           model::DynamicsName(c.dynamics.type) + " dynamics, style factors: " + FactorNames(c) + ")");
+    throw Error(ErrorKind::kModel, "",
+                std::string("the bilinear step model needs a CDM model with two style factors (this model: ") +
+                    model::DynamicsName(c.dynamics.type) + " dynamics, style factors: " + FactorNames(c) + ")");
   }
   const model::FactorState& s = model.factors[static_cast<std::size_t>(tied[0])];
   const model::FactorState& g = model.factors[static_cast<std::size_t>(tied[1])];
@@ -109,7 +110,8 @@ BilinearStepModel FitStepModel(const model::Model& model) {
 
 BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
   const Eigen::Index n = target.size(), ds = s.cols(), dg = g.cols();
-  if (s.rows() != n || g.rows() != n || n == 0) throw Error(ErrorKind::kModel, "", "bilinear fit: mismatched or empty inputs");
+  if (s.rows() != n || g.rows() != n || n == 0)
+    throw Error(ErrorKind::kModel, "", "bilinear fit: mismatched or empty inputs");
   // Design row k: vec(s_k g_k^T) (row-major), so that row . vec(W) = s_k^T W g_k [WFH07 sec. 4.2].
   MatrixXd design(n, ds * dg);
   for (Eigen::Index k = 0; k < n; ++k) {
@@ -120,7 +122,8 @@ BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const Vector
   const Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(design);
   const VectorXd vec_w = cod.solve(target);  // minimum-norm least squares
   BilinearStepModel out;
-  out.w = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(vec_w.data(), ds, dg);
+  out.w =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(vec_w.data(), ds, dg);
   out.rank = static_cast<int>(cod.rank());
   out.rms_residual = std::sqrt((design * vec_w - target).squaredNorm() / static_cast<double>(n));
   return out;
@@ -153,31 +156,41 @@ std::string NearestValue(const model::Model& model, int factor, const VectorXd& 
 
 void SynthesisRequest::Validate(const model::Model& model) const {
   const model::ModelConfig& c = model.config;
-  if (frames < 2) throw Error(ErrorKind::kUsage, "SynthesisRequest.frames", "need at least 2 frames, got " + std::to_string(frames));
-  if (!(frame_time >= 0) || !std::isfinite(frame_time)) throw Error(ErrorKind::kUsage, "SynthesisRequest.frame_time", "must be positive and finite");
+  if (frames < 2)
+    throw Error(ErrorKind::kUsage, "SynthesisRequest.frames", "need at least 2 frames, got " + std::to_string(frames));
+  if (!(frame_time >= 0) || !std::isfinite(frame_time))
+    throw Error(ErrorKind::kUsage, "SynthesisRequest.frame_time", "must be positive and finite");
   for (const auto& [name, choice] : styles) {
     const int f = model::FindFactor(c, name);
     if (f < 0 || c.factors[static_cast<std::size_t>(f)].tie == model::kTieFrame) {
-      throw Error(ErrorKind::kUsage, "", "the model has no style factor '" + name + "' (style factors: " + FactorNames(c) + ")");
+      throw Error(ErrorKind::kUsage, "",
+                  "the model has no style factor '" + name + "' (style factors: " + FactorNames(c) + ")");
     }
     if (choice.kind == StyleChoice::Kind::kTransition && !(choice.start >= 0 && choice.end > choice.start)) {
-      throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name, "a transition needs 0 <= START < END, got " + std::to_string(choice.start) + ":" + std::to_string(choice.end));
+      throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name,
+                  "a transition needs 0 <= START < END, got " + std::to_string(choice.start) + ":" +
+                      std::to_string(choice.end));
     }
     if (choice.kind == StyleChoice::Kind::kTransition && choice.start >= frames - 1) {
-      throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name, "START " + std::to_string(choice.start) + " is not before the last frame " +
-                                                         std::to_string(frames - 1) + ": the transition would never begin");
+      throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name,
+                  "START " + std::to_string(choice.start) + " is not before the last frame " +
+                      std::to_string(frames - 1) + ": the transition would never begin");
     }
   }
   for (int f : TiedFactors(c)) {
     const std::string& name = c.factors[static_cast<std::size_t>(f)].name;
-    if (!styles.count(name)) throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name, "choose a value for the model's style factor '" + name + "'");
+    if (!styles.count(name))
+      throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name,
+                  "choose a value for the model's style factor '" + name + "'");
   }
   if (c.dynamics.type == DynamicsType::kNone) {
     throw Error(ErrorKind::kModel, "", "the model has no dynamics (dynamics.type none): nothing to run forward");
   }
-  if (dtheta && c.dynamics.type != DynamicsType::kCdm) throw Error(ErrorKind::kUsage, "SynthesisRequest.dtheta", "only for CDM models");
+  if (dtheta && c.dynamics.type != DynamicsType::kCdm)
+    throw Error(ErrorKind::kUsage, "SynthesisRequest.dtheta", "only for CDM models");
   if (dtheta && !(*dtheta > 0 && std::isfinite(*dtheta))) {
-    throw Error(ErrorKind::kUsage, "SynthesisRequest.dtheta", "the step size must be positive (radians per model frame; the direction is the model's)");
+    throw Error(ErrorKind::kUsage, "SynthesisRequest.dtheta",
+                "the step size must be positive (radians per model frame; the direction is the model's)");
   }
 }
 
@@ -206,21 +219,24 @@ VectorXd CdmContent(const model::Model& model, const SynthesisRequest& request, 
   if (have_step) {
     out->step_model = FitStepModel(model);
   } else if (!request.dtheta) {
-    throw Error(ErrorKind::kModel, "", "this CDM has no two style factors for the bilinear step model (style factors: " + FactorNames(c) +
-                                           "): give a step size (SynthesisRequest.dtheta)");
+    throw Error(ErrorKind::kModel, "",
+                "this CDM has no two style factors for the bilinear step model (style factors: " + FactorNames(c) +
+                    "): give a step size (SynthesisRequest.dtheta)");
   }
   // The learned direction of the phase (a gauge: all clips share it) and range of |dtheta|.
   double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
-  for (const model::ClipPhase& p : model.phases) sum += p.dtheta, lo = std::min(lo, std::abs(p.dtheta)), hi = std::max(hi, std::abs(p.dtheta));
+  for (const model::ClipPhase& p : model.phases)
+    sum += p.dtheta, lo = std::min(lo, std::abs(p.dtheta)), hi = std::max(hi, std::abs(p.dtheta));
   const double sign = sum < 0 ? -1.0 : 1.0;
   const double mean_abs = model.phases.empty() ? 1.0 : std::abs(sum) / static_cast<double>(model.phases.size());
   out->dtheta.resize(rows);
   out->content.resize(rows, 2);
   double theta = request.theta0, slowest = std::numeric_limits<double>::infinity(), fastest = -slowest;
   for (int j = 0; j < rows; ++j) {
-    const double step = have_step ? out->step_model->Predict(out->style[static_cast<std::size_t>(tied[0])].row(j).transpose(),
-                                                             out->style[static_cast<std::size_t>(tied[1])].row(j).transpose())
-                                  : sign * mean_abs;
+    const double step = have_step
+                            ? out->step_model->Predict(out->style[static_cast<std::size_t>(tied[0])].row(j).transpose(),
+                                                       out->style[static_cast<std::size_t>(tied[1])].row(j).transpose())
+                            : sign * mean_abs;
     slowest = std::min(slowest, step * sign);
     fastest = std::max(fastest, step * sign);
     out->dtheta(j) = request.dtheta ? sign * *request.dtheta : step;
@@ -234,13 +250,17 @@ VectorXd CdmContent(const model::Model& model, const SynthesisRequest& request, 
   // The bilinear model extrapolates freely; say so when it leaves the learned range far behind.
   char buf[200];
   if (!request.dtheta && slowest <= 0.5 * lo) {
-    std::snprintf(buf, sizeof buf, "dtheta %.4f from the bilinear model is far below the learned %.4f .. %.4f: the cycle will look frozen%s",
-                  sign * slowest, sign * lo, sign * hi, slowest <= 0 ? " or reversed" : "");
+    std::snprintf(
+        buf, sizeof buf,
+        "dtheta %.4f from the bilinear model is far below the learned %.4f .. %.4f: the cycle will look frozen%s",
+        sign * slowest, sign * lo, sign * hi, slowest <= 0 ? " or reversed" : "");
     out->warnings.push_back(buf);
   }
   if (!request.dtheta && fastest >= 1.5 * hi) {
-    std::snprintf(buf, sizeof buf, "dtheta %.4f from the bilinear model is far above the learned %.4f .. %.4f: the cycle will look hurried",
-                  sign * fastest, sign * lo, sign * hi);
+    std::snprintf(
+        buf, sizeof buf,
+        "dtheta %.4f from the bilinear model is far above the learned %.4f .. %.4f: the cycle will look hurried",
+        sign * fastest, sign * lo, sign * hi);
     out->warnings.push_back(buf);
   }
   return velocity_scale;
@@ -277,15 +297,16 @@ void Poses(const model::Model& model, const model::MappingPosterior& posterior, 
     const int n = std::min(kPoseChunk, rows - begin);
     model::Inputs inputs(c.factors.size());
     for (std::size_t f = 0; f < c.factors.size(); ++f) {
-      inputs[f] = static_cast<int>(f) == content_factor ? MatrixXd(out->content.middleRows(begin, n)) : MatrixXd(out->style[f].middleRows(begin, n));
+      inputs[f] = static_cast<int>(f) == content_factor ? MatrixXd(out->content.middleRows(begin, n))
+                                                        : MatrixXd(out->style[f].middleRows(begin, n));
     }
     out->features.middleRows(begin, n) = model.data.normalisation.Undo(posterior.At(inputs, false).mean);
   }
 }
 
 // Step 4: the vertical velocity's drift per row (see Synthesis::vertical_drift).
-VectorXd VerticalDrift(const model::Model& model, const model::MappingPosterior& posterior, const VectorXd& velocity_scale,
-                       const Synthesis& out) {
+VectorXd VerticalDrift(const model::Model& model, const model::MappingPosterior& posterior,
+                       const VectorXd& velocity_scale, const Synthesis& out) {
   const model::ModelConfig& c = model.config;
   const int rows = static_cast<int>(out.features.rows());
   const int content_factor = c.ContentFactor();
@@ -299,7 +320,8 @@ VectorXd VerticalDrift(const model::Model& model, const model::MappingPosterior&
     std::vector<int> fresh;
     for (int j = 0; j < rows; ++j) {
       bool same = j > 0;
-      for (std::size_t f = 0; same && f < c.factors.size(); ++f) same = out.style[f].rows() == 0 || out.style[f].row(j) == out.style[f].row(j - 1);
+      for (std::size_t f = 0; same && f < c.factors.size(); ++f)
+        same = out.style[f].rows() == 0 || out.style[f].row(j) == out.style[f].row(j - 1);
       if (!same) fresh.push_back(j);
     }
     for (std::size_t begin = 0; begin < fresh.size(); begin += kChunk) {
@@ -309,12 +331,15 @@ VectorXd VerticalDrift(const model::Model& model, const model::MappingPosterior&
         cycle[f].resize(n * kPhases, static_cast<int>(f) == content_factor ? 2 : out.style[f].cols());
         for (int i = 0; i < n; ++i) {
           cycle[f].middleRows(i * kPhases, kPhases) =
-              static_cast<int>(f) == content_factor ? circle : MatrixXd(out.style[f].row(fresh[begin + static_cast<std::size_t>(i)]).replicate(kPhases, 1));
+              static_cast<int>(f) == content_factor
+                  ? circle
+                  : MatrixXd(out.style[f].row(fresh[begin + static_cast<std::size_t>(i)]).replicate(kPhases, 1));
         }
       }
       // Un-normalised vertical velocity y = mean + std * y_n of the one column needed.
       const VectorXd vy = (model.data.normalisation.std(mocap::kRootVerticalVelocity) *
-                           posterior.At(cycle, false, mocap::kRootVerticalVelocity).mean.col(0)).array() +
+                           posterior.At(cycle, false, mocap::kRootVerticalVelocity).mean.col(0))
+                              .array() +
                           model.data.normalisation.mean(mocap::kRootVerticalVelocity);
       for (int i = 0; i < n; ++i) {
         const int j = fresh[begin + static_cast<std::size_t>(i)];

@@ -14,13 +14,12 @@
 // features (per model frame) are rescaled to per output frame by r.
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "model/linalg.h"
 #include "model/model.h"
@@ -35,9 +34,9 @@ using Eigen::VectorXd;
 // W fitted by least squares to the learned (s_c, g_c, dtheta_c) of the training clips (the
 // minimum-norm solution when the clips do not determine W).
 struct BilinearStepModel {
-  MatrixXd w;                // dim(s) x dim(g)
-  double rms_residual = 0;   // over the training clips, radians per model frame
-  int rank = 0;              // rank of the least-squares design (clips x dim(s) dim(g))
+  MatrixXd w;               // dim(s) x dim(g)
+  double rms_residual = 0;  // over the training clips, radians per model frame
+  int rank = 0;             // rank of the least-squares design (clips x dim(s) dim(g))
   double Predict(const VectorXd& s, const VectorXd& g) const { return s.dot(w * g); }
 };
 // Error(kModel) unless the model has CDM dynamics and exactly two style factors.
@@ -58,8 +57,8 @@ StyleGaussian FitStyleGaussian(const MatrixXd& values);
 struct StyleChoice {
   enum class Kind { kLearned, kSampled, kTransition };
   Kind kind = Kind::kLearned;
-  std::string value;     // kLearned; kTransition: from
-  std::string to;        // kTransition
+  std::string value;       // kLearned; kTransition: from
+  std::string to;          // kTransition
   int start = 0, end = 0;  // kTransition: output frames; value up to start, `to` from end on
 };
 
@@ -72,23 +71,23 @@ struct SynthesisRequest {
   // features scale by |dtheta| / |dtheta_step| (faster cadence, same stride). Default: the step
   // model's dtheta at each frame's style.
   std::optional<double> dtheta;
-  double theta0 = 0;                          // CDM start phase
-  std::string start_clip;                     // GPDM: start at this training clip ("" = chosen)
-  bool remove_vertical_drift = true;          // see Synthesis::vertical_drift
+  double theta0 = 0;                  // CDM start phase
+  std::string start_clip;             // GPDM: start at this training clip ("" = chosen)
+  bool remove_vertical_drift = true;  // see Synthesis::vertical_drift
   // Error(kUsage) naming the problem.
   void Validate(const model::Model& model) const;
 };
 
 struct Synthesis {
-  MatrixXd features;                 // (frames - 1) x D raw feature units, per output frame
-  MatrixXd content;                  // (frames - 1) x content dim
-  std::vector<MatrixXd> style;       // per factor: (frames - 1) x dim (empty for the content)
-  VectorXd dtheta;                   // CDM: per feature row, radians per model frame
+  MatrixXd features;            // (frames - 1) x D raw feature units, per output frame
+  MatrixXd content;             // (frames - 1) x content dim
+  std::vector<MatrixXd> style;  // per factor: (frames - 1) x dim (empty for the content)
+  VectorXd dtheta;              // CDM: per feature row, radians per model frame
   double frame_time = 0, model_frame_time = 0;
   std::optional<BilinearStepModel> step_model;
   std::map<std::string, std::string> nearest;  // per tied factor: nearest learned value at row 0
-  std::string start_clip;            // GPDM
-  std::vector<std::string> warnings;  // e.g. a sampled style whose dtheta is far outside the learned range
+  std::string start_clip;                      // GPDM
+  std::vector<std::string> warnings;           // e.g. a sampled style whose dtheta is far outside the learned range
   // Vertical drift: the root's height integrates the predicted vertical velocity, whose mean over
   // a gait cycle is not exactly 0 (GP regression error), so the figure would rise or sink.
   // Removed (request.remove_vertical_drift): CDM subtracts the cycle mean of the vertical velocity

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/error.h"
 #include "analysis/motion_checks.h"
+#include "core/error.h"
 #include "mocap/kinematics.h"
 #include "viz/svg.h"
 
@@ -84,7 +84,8 @@ void DrawFigure(Svg* svg, const mocap::Skeleton& s, const mocap::JointTrajectori
 }  // namespace
 
 std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const ContactSheetOptions& o) {
-  if (o.figures < 1 || o.columns < 1) throw Error(ErrorKind::kUsage, "", "a contact sheet needs at least one figure and one column");
+  if (o.figures < 1 || o.columns < 1)
+    throw Error(ErrorKind::kUsage, "", "a contact sheet needs at least one figure and one column");
   if (motion.num_frames() < 1) throw Error(ErrorKind::kUsage, "", "a contact sheet needs at least one frame");
   const int frames = motion.num_frames();
   const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, motion);
@@ -94,7 +95,8 @@ std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& m
   const Eigen::VectorXd local = analysis::LocalGround(skeleton, motion, skate);
   const int n = std::min(o.figures, frames);
   std::vector<int> sampled;
-  for (int i = 0; i < n; ++i) sampled.push_back(n == 1 ? 0 : static_cast<int>(std::lround(i * (frames - 1.0) / (n - 1))));
+  for (int i = 0; i < n; ++i)
+    sampled.push_back(n == 1 ? 0 : static_cast<int>(std::lround(i * (frames - 1.0) / (n - 1))));
 
   const double cell_h = o.cell_height, cell_w = 0.7 * cell_h;
   const double height_m = std::max(v.top - v.ground, 0.5);
@@ -115,7 +117,8 @@ std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& m
   Svg svg(width, header + strip_h + rows * (cell_h + 22) + 8);
 
   svg.Text(10, 20, o.title.empty() ? skeleton.name() : o.title, 15);
-  for (std::size_t i = 0; i < o.notes.size(); ++i) svg.Text(10, 20 + 16.0 * static_cast<double>(i + 1), o.notes[i], 11, "start", "#444444");
+  for (std::size_t i = 0; i < o.notes.size(); ++i)
+    svg.Text(10, 20 + 16.0 * static_cast<double>(i + 1), o.notes[i], 11, "start", "#444444");
 
   // Strip: figures at their true places along the direction of travel.
   const double strip_ground = header + strip_h - 24;
@@ -153,9 +156,11 @@ std::string MotionGrid(const std::vector<GridCell>& cells, const MotionGridOptio
     throw Error(ErrorKind::kUsage, "", "a motion grid needs rows x columns cells and at least one figure");
   }
   const double left = 60, header = 28.0 + 16.0 * static_cast<double>(o.notes.size()) + 24.0;
-  Svg svg(left + static_cast<double>(cols) * o.cell_width + 10, header + static_cast<double>(rows) * (o.cell_height + 26) + 10);
+  Svg svg(left + static_cast<double>(cols) * o.cell_width + 10,
+          header + static_cast<double>(rows) * (o.cell_height + 26) + 10);
   svg.Text(10, 20, o.title, 15);
-  for (std::size_t i = 0; i < o.notes.size(); ++i) svg.Text(10, 20 + 16.0 * static_cast<double>(i + 1), o.notes[i], 11, "start", "#444444");
+  for (std::size_t i = 0; i < o.notes.size(); ++i)
+    svg.Text(10, 20 + 16.0 * static_cast<double>(i + 1), o.notes[i], 11, "start", "#444444");
   for (std::size_t c = 0; c < cols; ++c) {
     svg.Text(left + (static_cast<double>(c) + 0.5) * o.cell_width, header - 6, o.column_labels[c], 14, "middle");
   }
@@ -169,7 +174,8 @@ std::string MotionGrid(const std::vector<GridCell>& cells, const MotionGridOptio
       frame.stroke = cell.highlight ? "#ff7f0e" : "#dddddd";
       frame.stroke_width = cell.highlight ? 2.5 : 1.0;
       svg.Rect(x0 + 2, y0, o.cell_width - 4, o.cell_height + 22, frame);
-      svg.Text(x0 + o.cell_width / 2, y0 + o.cell_height + 16, cell.caption, 11, "middle", cell.highlight ? "#b35900" : "#333333");
+      svg.Text(x0 + o.cell_width / 2, y0 + o.cell_height + 16, cell.caption, 11, "middle",
+               cell.highlight ? "#b35900" : "#333333");
       if (cell.skeleton == nullptr || cell.motion == nullptr || cell.motion->num_frames() < 1) continue;
       const int frames = cell.motion->num_frames();
       const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(*cell.skeleton, *cell.motion);
@@ -178,14 +184,16 @@ std::string MotionGrid(const std::vector<GridCell>& cells, const MotionGridOptio
       const int n = std::min(o.figures, frames);
       const double first = Along(v, j.start, 0, 0), path = std::abs(Along(v, j.start, frames - 1, 0) - first);
       const double height_m = std::max(v.top - v.ground, 0.5);
-      const double scale = std::min(0.85 * o.cell_height / height_m, (o.cell_width - 0.45 * o.cell_height) / std::max(path, 1e-9));
+      const double scale =
+          std::min(0.85 * o.cell_height / height_m, (o.cell_width - 0.45 * o.cell_height) / std::max(path, 1e-9));
       Style ground;
       ground.stroke = "#999999";
       const double gy = y0 + o.cell_height - 4;
       svg.Line(x0 + 8, gy, x0 + o.cell_width - 8, gy, ground);
       for (int i = 0; i < n; ++i) {
         const int t = n == 1 ? 0 : static_cast<int>(std::lround(i * (frames - 1.0) / (n - 1)));
-        DrawFigure(&svg, *cell.skeleton, j, v, t, x0 + 0.22 * o.cell_height + scale * (Along(v, j.start, t, 0) - first), gy, scale, 0.05, local(t));
+        DrawFigure(&svg, *cell.skeleton, j, v, t, x0 + 0.22 * o.cell_height + scale * (Along(v, j.start, t, 0) - first),
+                   gy, scale, 0.05, local(t));
       }
     }
   }

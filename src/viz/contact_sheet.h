@@ -23,7 +23,8 @@ struct ContactSheetOptions {
 };
 
 // SVG text. Error(kUsage) for fewer than 1 figure or column.
-std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const ContactSheetOptions& options);
+std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& motion,
+                         const ContactSheetOptions& options);
 
 // A grid of motions (as the paper's Figure 2: rows = subjects, columns = gaits): each cell draws
 // `figures` stick figures sampled evenly over its motion at their true places along the path,

@@ -1,10 +1,9 @@
 #include "viz/latent_plot.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
-#include <Eigen/Eigenvalues>
 
 #include "viz/svg.h"
 
@@ -27,7 +26,8 @@ Projection Principal(const Eigen::MatrixXd& rows) {
   const Eigen::MatrixXd c = rows.rowwise() - p.mean.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(c.transpose() * c);
   p.axes = Eigen::MatrixXd::Zero(rows.cols(), 2);
-  for (Eigen::Index k = 0; k < std::min<Eigen::Index>(2, rows.cols()); ++k) p.axes.col(k) = eig.eigenvectors().col(rows.cols() - 1 - k);
+  for (Eigen::Index k = 0; k < std::min<Eigen::Index>(2, rows.cols()); ++k)
+    p.axes.col(k) = eig.eigenvectors().col(rows.cols() - 1 - k);
   return p;
 }
 
@@ -100,8 +100,8 @@ std::string LatentPlot(const model::Model& model, const LatentPlotOptions& optio
       std::string labels;
       for (const auto& [key, value] : clips[k].labels) labels += (labels.empty() ? "" : ", ") + key + " " + value;
       if (cdm) {
-        std::snprintf(buf, sizeof buf, "%s (%s): %d frames, dtheta %.3f rad/frame", clips[k].name.c_str(), labels.c_str(),
-                      clips[k].length, model.phases[k].dtheta);
+        std::snprintf(buf, sizeof buf, "%s (%s): %d frames, dtheta %.3f rad/frame", clips[k].name.c_str(),
+                      labels.c_str(), clips[k].length, model.phases[k].dtheta);
       } else {
         std::snprintf(buf, sizeof buf, "%s (%s): %d frames", clips[k].name.c_str(), labels.c_str(), clips[k].length);
       }
@@ -121,11 +121,13 @@ std::string LatentPlot(const model::Model& model, const LatentPlotOptions& optio
     const auto extra = options.extra.find(name);
     std::vector<std::pair<std::string, Eigen::Vector2d>> extras;
     if (extra != options.extra.end()) {
-      for (const auto& [label, vec] : extra->second) extras.emplace_back(label, proj(vec)), pts.push_back(extras.back().second);
+      for (const auto& [label, vec] : extra->second)
+        extras.emplace_back(label, proj(vec)), pts.push_back(extras.back().second);
     }
     pts.push_back(Eigen::Vector2d::Zero());  // the origin of the projection (mean of the learned values)
     const Frame fr = Fit(x0, pts);
-    std::snprintf(buf, sizeof buf, "%s vectors (%d-D, principal plane)", name.c_str(), c.factors[static_cast<std::size_t>(f)].dim);
+    std::snprintf(buf, sizeof buf, "%s vectors (%d-D, principal plane)", name.c_str(),
+                  c.factors[static_cast<std::size_t>(f)].dim);
     PanelBox(&svg, x0, buf);
     Style cross;
     cross.stroke = "#bbbbbb";

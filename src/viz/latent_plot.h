@@ -5,12 +5,11 @@
 // principal axes), plus optional extra labelled vectors (e.g. sampled styles).
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "model/model.h"
 

@@ -1,11 +1,9 @@
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
-#include <catch2/catch.hpp>
-
-#include "core/constants.h"
-
 #include "analysis/motion_checks.h"
+#include "core/constants.h"
 #include "mocap/amc.h"
 #include "mocap/kinematics.h"
 #include "mocap/motion.h"
@@ -16,7 +14,6 @@ using namespace mfgp;
 using namespace mfgp::analysis;
 
 namespace {
-
 
 mocap::Skeleton Cmu02() { return mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf"); }
 
@@ -51,7 +48,8 @@ TEST_CASE("cycle period of a noisy multichannel periodic signal", "[checks]") {
     Eigen::MatrixXd x(300, 4);
     for (int t = 0; t < 300; ++t) {
       const double p = 2 * kPi * t / period;
-      x.row(t) << std::sin(p), 0.5 * std::cos(p + 1), 0.8 * std::sin(2 * p), std::sin(p + kPi);  // left/right in antiphase
+      x.row(t) << std::sin(p), 0.5 * std::cos(p + 1), 0.8 * std::sin(2 * p),
+          std::sin(p + kPi);  // left/right in antiphase
       for (int c = 0; c < 4; ++c) x(t, c) += noise(rng);
     }
     INFO("period " << period);

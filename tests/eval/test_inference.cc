@@ -1,7 +1,6 @@
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
-
-#include <catch2/catch.hpp>
 
 #include "core/error.h"
 #include "eval/extrapolate.h"
@@ -53,7 +52,8 @@ TEST_CASE("inference objective = augmented training objective minus the training
     const int cf = m.config.ContentFactor();
     for (std::size_t f = 0; f < train.size(); ++f) {
       kernels.push_back(m.config.factors[f].kernel);
-      const MatrixXd fresh = static_cast<int>(f) == cf ? s.content : MatrixXd(s.factor_vectors[f].transpose().replicate(6, 1));
+      const MatrixXd fresh =
+          static_cast<int>(f) == cf ? s.content : MatrixXd(s.factor_vectors[f].transpose().replicate(6, 1));
       aug[f].resize(train[f].rows() + 6, train[f].cols());
       aug[f] << train[f], fresh;
     }
@@ -66,8 +66,10 @@ TEST_CASE("inference objective = augmented training objective minus the training
       std::vector<ClipRows> clips = m.data.clips;
       clips.push_back({"new", {}, m.data.num_points(), 6});
       GpdmTerm g;
-      expected += m.DynamicsWeight() * (g.Evaluate(aug[static_cast<std::size_t>(cf)], clips, m.hyper.alpha, nullptr, nullptr, nullptr) -
-                                        g.Evaluate(train[static_cast<std::size_t>(cf)], m.data.clips, m.hyper.alpha, nullptr, nullptr, nullptr));
+      expected +=
+          m.DynamicsWeight() *
+          (g.Evaluate(aug[static_cast<std::size_t>(cf)], clips, m.hyper.alpha, nullptr, nullptr, nullptr) -
+           g.Evaluate(train[static_cast<std::size_t>(cf)], m.data.clips, m.hyper.alpha, nullptr, nullptr, nullptr));
     }
     INFO(variant);
     CHECK(conditional == Approx(expected).epsilon(1e-8));
@@ -95,7 +97,8 @@ TEST_CASE("inference objective = augmented training objective minus the training
     if (m.config.dynamics.type == DynamicsType::kCdm) {
       CircleBackprop({s.theta0}, {s.dtheta}, {{"new", {}, 0, 6}}, d_content, expected_grad.data() + off);
     } else {
-      for (int t = 0; t < 6; ++t) expected_grad.segment(off + t * d_content.cols(), d_content.cols()) = d_content.row(t).transpose();
+      for (int t = 0; t < 6; ++t)
+        expected_grad.segment(off + t * d_content.cols(), d_content.cols()) = d_content.row(t).transpose();
     }
     VectorXd grad;
     o.Evaluate(o.Pack(s), &grad);
@@ -104,7 +107,8 @@ TEST_CASE("inference objective = augmented training objective minus the training
   }
 }
 
-TEST_CASE("inference gradient matches central differences (all variants, fixed and free style, both likelihoods)", "[grad][inference]") {
+TEST_CASE("inference gradient matches central differences (all variants, fixed and free style, both likelihoods)",
+          "[grad][inference]") {
   const MatrixXd y_new = SyntheticData(12, 4, 9).y.middleRows(24, 6);
   for (const char* variant : kPaperVariants) {
     const Model m = Trained(variant);
@@ -122,8 +126,9 @@ TEST_CASE("inference gradient matches central differences (all variants, fixed a
         // The GPDM conditional S_X = C_X - B_X^T K_X^-1 B_X cancels to ~1/a4: its values carry
         // roundoff far above machine precision, so here the FD bound is 5e-4 (the exact check is
         // the identity with the training gradient below).
-        INFO(variant << (fix ? " (subject fixed)" : "") << " likelihood " << FramesLikelihoodName(*options.likelihood) << " seed " << seed
-                     << "\n" << r.report);
+        INFO(variant << (fix ? " (subject fixed)" : "") << " likelihood " << FramesLikelihoodName(*options.likelihood)
+                     << " seed " << seed << "\n"
+                     << r.report);
         CHECK(r.max_relative_error < 5e-4);
       }
     }
@@ -167,7 +172,8 @@ TEST_CASE("inference recovers the generating process: held-out continuation near
   CHECK(e.summary.content == "phase steps");
   CHECK(inferred.summary.starts == 4);
   CHECK(inferred.summary.iterations > 0);
-  CHECK_THAT(inferred.summary.termination, Catch::Matchers::StartsWith("CONVERGENCE") || Catch::Matchers::StartsWith("NO_CONVERGENCE"));
+  CHECK_THAT(inferred.summary.termination,
+             Catch::Matchers::StartsWith("CONVERGENCE") || Catch::Matchers::StartsWith("NO_CONVERGENCE"));
 }
 
 TEST_CASE("a held-out style: conditioning on the given frames predicts the continuation better than training only",
@@ -182,7 +188,8 @@ TEST_CASE("a held-out style: conditioning on the given frames predicts the conti
   MatrixXd raw(35, 5);
   for (int t = 0; t < 35; ++t) {
     const double th = 0.7 + 0.3 * t;  // walk rate
-    for (int d = 0; d < 5; ++d) raw(t, d) = 2.2 * std::sin(th + 0.7 * d) + 0.6 * d * std::cos(2 * th) + 0.4 * std::sin(3 * th);
+    for (int d = 0; d < 5; ++d)
+      raw(t, d) = 2.2 * std::sin(th + 0.7 * d) + 0.6 * d * std::cos(2 * th) + 0.4 * std::sin(3 * th);
   }
   const MatrixXd clip = m.data.normalisation.Apply(raw);
   // 15 given frames: 4.5 rad of phase, 72% of a cycle; the rest of the cycle is new.
@@ -239,7 +246,8 @@ TEST_CASE("future-content objectives: gradients, and the optimised trajectories 
         p.segment(t * future.cols(), future.cols()) = future.row(t).transpose();
         g.segment(t * future.cols(), future.cols()) = d.row(t).transpose();
       }
-      const auto r = CheckGradient([&](const VectorXd& x) { return o.Evaluate(o.Future(x.data()), nullptr); }, p, g, 1e-4);
+      const auto r =
+          CheckGradient([&](const VectorXd& x) { return o.Evaluate(o.Future(x.data()), nullptr); }, p, g, 1e-4);
       INFO(r.report);
       CHECK(r.max_relative_error < 5e-4);
     }
@@ -250,7 +258,8 @@ TEST_CASE("inference and extrapolation options are validated, naming the field",
   const Model m = Trained("cdm-style", 10, 5);
   InferenceOptions i;
   i.max_iterations = 0;
-  CHECK_THROWS_WITH(InferClip(m, MatrixXd::Zero(5, 4), i), Catch::Matchers::Contains("InferenceOptions.max_iterations: must be >= 1"));
+  CHECK_THROWS_WITH(InferClip(m, MatrixXd::Zero(5, 4), i),
+                    Catch::Matchers::Contains("InferenceOptions.max_iterations: must be >= 1"));
   i = InferenceOptions();
   i.starts = -1;
   CHECK_THROWS_WITH(InferClip(m, MatrixXd::Zero(5, 4), i), Catch::Matchers::Contains("InferenceOptions.starts"));

@@ -1,7 +1,6 @@
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
-
-#include <catch2/catch.hpp>
 
 #include "core/constants.h"
 #include "core/error.h"
@@ -26,7 +25,8 @@ TEST_CASE("protocol lengths follow the paper: walk 25/40, run 13/20, short 10/20
   CHECK(run.given == 13);
   CHECK(run.predict == 20);
   CHECK(run.start == 3);
-  CHECK_THROWS_WITH(LongCase("walk", 60, 0), Catch::Matchers::Contains("the clip has 60 frames; the long protocol needs 65 from frame 0"));
+  CHECK_THROWS_WITH(LongCase("walk", 60, 0),
+                    Catch::Matchers::Contains("the clip has 60 frames; the long protocol needs 65 from frame 0"));
   const auto a = ShortCases(100, 24, 5);
   const auto b = ShortCases(100, 24, 5);
   REQUIRE(a.size() == 24);
@@ -39,13 +39,15 @@ TEST_CASE("protocol lengths follow the paper: walk 25/40, run 13/20, short 10/20
   }
   CHECK(differ);
   CHECK(ShortCases(100, 24, 6)[0].start != a[0].start);  // seed matters (for this pair of seeds)
-  CHECK_THROWS_WITH(ShortCases(20, 24, 1), Catch::Matchers::Contains("the clip has 20 frames; the short protocol needs 30"));
+  CHECK_THROWS_WITH(ShortCases(20, 24, 1),
+                    Catch::Matchers::Contains("the clip has 20 frames; the short protocol needs 30"));
 }
 
 TEST_CASE("error measures and baselines", "[protocol]") {
   TrainOptions options;
   options.max_iterations = 30;
-  const Model m = Train(PaperVariant("cdm-style"), SyntheticData(30, 89), std::vector<std::string>(89, "f"), options, {}).model;
+  const Model m =
+      Train(PaperVariant("cdm-style"), SyntheticData(30, 89), std::vector<std::string>(89, "f"), options, {}).model;
   const MatrixXd clip = m.data.y.topRows(30);  // a training clip, as if it were new
   const CaseSpec c{2, 10, 15};
   // Predicting the training mean: RMS = RMS of the truth in normalised units.
@@ -53,7 +55,8 @@ TEST_CASE("error measures and baselines", "[protocol]") {
   CHECK(mean.rms == Approx(std::sqrt(clip.middleRows(12, 15).squaredNorm() / (15.0 * 89))));
   // Degrees: 43 angle columns, raw units.
   const MatrixXd raw_p = m.data.normalisation.Undo(mean.predicted), raw_t = m.data.normalisation.Undo(mean.truth);
-  CHECK(mean.rms_deg == Approx(std::sqrt((raw_p.leftCols(43) - raw_t.leftCols(43)).squaredNorm() / (15.0 * 43)) * 180 / kPi));
+  CHECK(mean.rms_deg ==
+        Approx(std::sqrt((raw_p.leftCols(43) - raw_t.leftCols(43)).squaredNorm() / (15.0 * 43)) * 180 / kPi));
   const CaseResult given = RunCase(m, clip, c, Method::kGivenMean, {});
   CHECK((given.predicted.row(0) - clip.middleRows(2, 10).colwise().mean()).norm() < 1e-12);
   // Nearest neighbour on a training clip finds the clip itself and continues it exactly.
@@ -162,7 +165,8 @@ TEST_CASE("RunTable: one row per listed clip, missing rows kept, feature layouts
   CHECK(json["rows"][0]["calibration"]["cdm-style"]["nlpd"].is_number());
   CHECK(json["rows"][0]["calibration"]["nearest-neighbour"]["nlpd"].is_null());
   CHECK(json["rows"][0]["details"]["cdm-style"][0]["inference"].contains("termination"));
-  CHECK_THAT(FormatMarkdown(t, true), Catch::Matchers::Contains("Calibration: fraction of predicted values within +-2"));
+  CHECK_THAT(FormatMarkdown(t, true),
+             Catch::Matchers::Contains("Calibration: fraction of predicted values within +-2"));
   o.protocol = Protocol::kShort;
   o.short_count = 3;
   const Table s = RunTable({m}, {present}, o, nullptr);

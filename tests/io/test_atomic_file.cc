@@ -1,7 +1,6 @@
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <stdexcept>
-
-#include <catch2/catch.hpp>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -23,11 +22,12 @@ TEST_CASE("atomic write: a failing writer leaves the good file as it was", "[io]
   const std::string dir = mfgp::testing::TempDir("atomic_fail");
   const std::string path = dir + "/model.json";
   WriteFileAtomically(path, std::string("good"));
-  CHECK_THROWS_WITH(WriteFileAtomically(path, [](std::ostream& os) {
-                    os << "half";
-                    throw std::runtime_error("crash while writing");
-                  }),
-                  Catch::Matchers::Contains("crash while writing"));
+  CHECK_THROWS_WITH(WriteFileAtomically(path,
+                                        [](std::ostream& os) {
+                                          os << "half";
+                                          throw std::runtime_error("crash while writing");
+                                        }),
+                    Catch::Matchers::Contains("crash while writing"));
   CHECK(ReadFile(path) == "good");
   CHECK(mfgp::testing::ListDir(dir) == std::vector<std::string>{"model.json"});
 }

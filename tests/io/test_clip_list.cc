@@ -11,9 +11,7 @@ using mfgp::testing::CmuRoot;
 using mfgp::testing::FixturePath;
 
 namespace {
-std::string ConfigPath(const std::string& name) {
-  return std::string(MFGP_SOURCE_DIR) + "/configs/" + name;
-}
+std::string ConfigPath(const std::string& name) { return std::string(MFGP_SOURCE_DIR) + "/configs/" + name; }
 void ExpectConfigError(const std::string& text, const std::string& context, const std::string& message) {
   try {
     ParseClipList(text, "list.json");
@@ -80,8 +78,7 @@ TEST_CASE("bad clip list fixtures", "[cliplist][bad]") {
                     Catch::Matchers::Contains("clips[0].gaitt: unknown key"));
   CHECK_THROWS_WITH(LoadClipList(FixturePath("bad/cliplist_bad_type.json")),
                     Catch::Matchers::Contains("downsample: expected an integer"));
-  CHECK_THROWS_WITH(LoadClipList(FixturePath("bad/cliplist_bad_json.json")),
-                    Catch::Matchers::Contains("invalid JSON"));
+  CHECK_THROWS_WITH(LoadClipList(FixturePath("bad/cliplist_bad_json.json")), Catch::Matchers::Contains("invalid JSON"));
   const ClipList list = LoadClipList(FixturePath("bad/cliplist_missing_file.json"));
   CHECK_THROWS_WITH(LoadClips(list, root, MissingClips::kError),
                     Catch::Matchers::Contains("clips[1]") && Catch::Matchers::Contains("no_such_clip.amc"));
@@ -115,8 +112,7 @@ TEST_CASE("data root: --data, then $MFGP_DATA, then the default, else one clear 
   } catch (const Error& e) {
     const std::string m = e.message();
     CHECK_THAT(m, Catch::Matchers::Contains("--data") && Catch::Matchers::Contains("$MFGP_DATA") &&
-                      Catch::Matchers::Contains(DefaultDataRoot()) &&
-                      Catch::Matchers::Contains("mocap.cs.cmu.edu") &&
+                      Catch::Matchers::Contains(DefaultDataRoot()) && Catch::Matchers::Contains("mocap.cs.cmu.edu") &&
                       Catch::Matchers::Contains("SS/SS_TT.amc"));
   }
 }

@@ -1,6 +1,5 @@
-#include <cstdlib>
-
 #include <catch2/catch.hpp>
+#include <cstdlib>
 
 #include "core/atomic_file.h"
 #include "core/error.h"

@@ -1,7 +1,6 @@
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <map>
-
-#include <catch2/catch.hpp>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -80,7 +79,8 @@ TEST_CASE("tiny fixture: degrees become radians, CRLF and any bone order are acc
   std::string crlf;
   for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
   for (const auto& [from, to] : {std::pair<std::string, std::string>{"\r\n1\r\n", "\r\n7\r\n"},
-                                 {"\r\n2\r\n", "\r\n8\r\n"}, {"\r\n3\r\n", "\r\n9\r\n"}}) {
+                                 {"\r\n2\r\n", "\r\n8\r\n"},
+                                 {"\r\n3\r\n", "\r\n9\r\n"}}) {
     crlf.replace(crlf.find(from), from.size(), to);
   }
   const Motion m2 = ParseAmc(crlf, "crlf.amc", s);
@@ -160,6 +160,7 @@ TEST_CASE("frame range and downsampling count frames after downsampling", "[moti
   REQUIRE(r.num_frames() == 2);
   CHECK(r.SourceFrame(0) == 5);
   CHECK(r.SourceFrame(1) == 9);
-  CHECK_THROWS_WITH(FrameRange(d, 0, 3), Catch::Matchers::Contains("frame range [0, 3] does not fit a clip of 3 frames"));
+  CHECK_THROWS_WITH(FrameRange(d, 0, 3),
+                    Catch::Matchers::Contains("frame range [0, 3] does not fit a clip of 3 frames"));
   CHECK_THROWS_WITH(Downsample(m, 0), Catch::Matchers::Contains("downsampling factor must be >= 1, got 0"));
 }

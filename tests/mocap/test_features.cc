@@ -1,7 +1,6 @@
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <set>
-
-#include <catch2/catch.hpp>
 
 #include "core/error.h"
 #include "io/clip_list.h"
@@ -110,8 +109,8 @@ TEST_CASE("heading canonicalisation: a canonical start state gives the same moti
   }
   CHECK(worst < 1e-6);
   // The decoded clip starts facing +Z.
-  const Eigen::Matrix3d r0 = s.bone(0).axis * DofRotation(s.bone(0), back.values.row(0).data()) *
-                             s.bone(0).axis.transpose();
+  const Eigen::Matrix3d r0 =
+      s.bone(0).axis * DofRotation(s.bone(0), back.values.row(0).data()) * s.bone(0).axis.transpose();
   CHECK(std::abs(HeadingY(r0)) < 1e-9);
 }
 
@@ -124,7 +123,8 @@ TEST_CASE("features are skeleton-independent in layout: decode onto another subj
   // Same joint angles, other bone lengths: re-encoding on subject 35 gives the same angle features.
   const EncodedClip again = EncodeFeatures(s35, on35);
   CHECK((again.features.leftCols(2 * kNumAngleFeatures) - enc.features.leftCols(2 * kNumAngleFeatures))
-            .cwiseAbs().maxCoeff() < 1e-9);
+            .cwiseAbs()
+            .maxCoeff() < 1e-9);
   CHECK((again.features.rightCols(3) - enc.features.rightCols(3)).cwiseAbs().maxCoeff() < 1e-12);
 }
 
@@ -139,5 +139,6 @@ TEST_CASE("a skeleton without the feature's bones is refused by name", "[cmu][fe
     CHECK_THAT(e.message(), Catch::Matchers::Contains("lowerback"));
   }
   const Skeleton s = LoadSkeleton(CmuRoot() + "/07/07.asf");
-  CHECK_THROWS_WITH(DecodeFeatures(s, Eigen::MatrixXd::Zero(3, 88), StartState(), 1.0 / 30), Catch::Matchers::Contains("features have 88 columns, expected 89"));
+  CHECK_THROWS_WITH(DecodeFeatures(s, Eigen::MatrixXd::Zero(3, 88), StartState(), 1.0 / 30),
+                    Catch::Matchers::Contains("features have 88 columns, expected 89"));
 }

@@ -1,6 +1,5 @@
-#include <cmath>
-
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "mocap/amc.h"
 #include "mocap/kinematics.h"

@@ -1,18 +1,15 @@
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
-#include <catch2/catch.hpp>
-
 #include "core/constants.h"
-
 #include "mocap/rotation.h"
 
 using mfgp::kPi;
 using namespace mfgp::mocap;
 
 namespace {
-const std::array<std::array<int, 3>, 6> kOrders = {
-    {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
+const std::array<std::array<int, 3>, 6> kOrders = {{{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
 
 Matrix3d RandomRotation(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);

@@ -1,8 +1,6 @@
-#include <random>
-
 #include <Eigen/LU>
-
 #include <catch2/catch.hpp>
+#include <random>
 
 #include "core/error.h"
 #include "model/kernels.h"
@@ -101,7 +99,8 @@ TEST_CASE("inverse from the Cholesky factor, at sizes around the recursion block
     INFO("n = " << n);
     CHECK((inv * k - MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff() < 1e-10);
     CHECK((inv - inv.transpose()).cwiseAbs().maxCoeff() < 1e-12);
-    CHECK(LogDetFromFactor(l) == Approx(k.partialPivLu().matrixLU().diagonal().array().abs().log().sum()).epsilon(1e-10));
+    CHECK(LogDetFromFactor(l) ==
+          Approx(k.partialPivLu().matrixLU().diagonal().array().abs().log().sum()).epsilon(1e-10));
   }
 }
 
@@ -114,7 +113,8 @@ TEST_CASE("jitter escalates on a singular matrix, and fails clearly on an indefi
   CHECK(log.max_relative_jitter >= 1e-8);
   CHECK(log.max_relative_jitter <= 1e-3);
   MatrixXd bad = -MatrixXd::Identity(4, 4);
-  CHECK_THROWS_WITH(FactoriseWithJitter(&bad, &log), Catch::Matchers::Contains("Cholesky factorisation failed even with jitter 1e-3"));
+  CHECK_THROWS_WITH(FactoriseWithJitter(&bad, &log),
+                    Catch::Matchers::Contains("Cholesky factorisation failed even with jitter 1e-3"));
   MatrixXd nan = MatrixXd::Identity(3, 3);
   nan(1, 1) = std::nan("");
   CHECK_THROWS_WITH(FactoriseWithJitter(&nan, &log), Catch::Matchers::Contains("kernel matrix is not finite"));

@@ -11,8 +11,7 @@ using mfgp::testing::SyntheticData;
 
 using mfgp::testing::kPaperVariants;
 
-TEST_CASE("whole objective: analytic gradient matches central differences for all five variants",
-          "[grad][objective]") {
+TEST_CASE("whole objective: analytic gradient matches central differences for all five variants", "[grad][objective]") {
   const TrainingData data = SyntheticData(8, 4);
   const std::vector<std::string> names(4, "f");
   for (const char* variant : kPaperVariants) {
@@ -27,8 +26,7 @@ TEST_CASE("whole objective: analytic gradient matches central differences for al
       Eigen::VectorXd g;
       objective.Evaluate(p, &g, nullptr);
       auto f = [&](const Eigen::VectorXd& x) { return objective.Evaluate(x, nullptr, nullptr); };
-      const auto r = CheckGradient(f, p, g, 1e-5, 1e-3,
-                                   [&](int i) { return objective.layout().SliceAt(i).name; });
+      const auto r = CheckGradient(f, p, g, 1e-5, 1e-3, [&](int i) { return objective.layout().SliceAt(i).name; });
       INFO(variant << " seed " << seed << " (" << p.size() << " parameters)\n" << r.report);
       CHECK(r.max_relative_error < 1e-5);
     }

@@ -1,12 +1,10 @@
 // The GP posterior (model/posterior.h): block extension against a from-scratch factorisation, mean
 // and variance against the dense formulas, conditioning reproducing observed frames, and the
 // gradients of the conditional likelihoods by central differences.
-#include <random>
-
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-
 #include <catch2/catch.hpp>
+#include <random>
 
 #include "core/error.h"
 #include "model/posterior.h"
@@ -21,14 +19,17 @@ using mfgp::testing::TrainedVariant;
 
 namespace {
 
-MatrixXd Random(int r, int c, std::mt19937* rng, double scale = 1.0) { return mfgp::testing::RandomMatrix(r, c, *rng, scale); }
+MatrixXd Random(int r, int c, std::mt19937* rng, double scale = 1.0) {
+  return mfgp::testing::RandomMatrix(r, c, *rng, scale);
+}
 
 // k new frames of a model: random style vectors near the learned ones and random content.
 Inputs RandomFrames(const Model& m, int k, std::mt19937* rng) {
   std::vector<VectorXd> style(m.config.factors.size());
   const int cf = m.config.ContentFactor();
   for (std::size_t f = 0; f < style.size(); ++f) {
-    if (static_cast<int>(f) != cf) style[f] = m.factors[f].latent.row(0).transpose() + Random(m.config.factors[f].dim, 1, rng, 0.3);
+    if (static_cast<int>(f) != cf)
+      style[f] = m.factors[f].latent.row(0).transpose() + Random(m.config.factors[f].dim, 1, rng, 0.3);
   }
   const int q = m.ContentDim();
   return FrameInputs(m, style, Random(k, q, rng, 0.7));
@@ -91,7 +92,8 @@ TEST_CASE("conditioning extends the factorisation: equal to a from-scratch Chole
     INFO(variant);
     CHECK(post.gp().size() == m.data.num_points() + 8);
     CHECK((post.gp().factor() - l).cwiseAbs().maxCoeff() < 1e-10);
-    CHECK((post.gp().weights() - llt.solve(y)).cwiseAbs().maxCoeff() < 1e-8 * std::max(1.0, llt.solve(y).cwiseAbs().maxCoeff()));
+    CHECK((post.gp().weights() - llt.solve(y)).cwiseAbs().maxCoeff() <
+          1e-8 * std::max(1.0, llt.solve(y).cwiseAbs().maxCoeff()));
     CHECK(jitter.events == 0);
   }
 }
@@ -133,7 +135,8 @@ TEST_CASE("posterior mean and variance equal the dense formulas [WFH07 eq. 6-7]"
   CHECK_THROWS_WITH(post.At({q[0]}), Catch::Matchers::Contains("one input matrix per factor"));
 }
 
-TEST_CASE("with small noise the posterior mean at a conditioned frame's own input reproduces the frame", "[posterior]") {
+TEST_CASE("with small noise the posterior mean at a conditioned frame's own input reproduces the frame",
+          "[posterior]") {
   std::mt19937 rng(7);
   Model m = TrainedVariant("cdm-style", 10, 4, 20);
   m.hyper.beta = 1e8;
@@ -165,9 +168,12 @@ TEST_CASE("FramesNll gradient wrt every factor's inputs matches central differen
         Inputs d;
         post.FramesNll(x, at_mean ? nullptr : &y, &d, &jitter);
         const auto r = CheckGradient(
-            [&](const Eigen::VectorXd& v) { return post.FramesNll(Unflat(v, x), at_mean ? nullptr : &y, nullptr, &jitter); },
+            [&](const Eigen::VectorXd& v) {
+              return post.FramesNll(Unflat(v, x), at_mean ? nullptr : &y, nullptr, &jitter);
+            },
             Flat(x), Flat(d), 1e-5);
-        INFO(variant << (at_mean ? " (poses at their mean)" : " (given poses)") << " trial " << trial << "\n" << r.report);
+        INFO(variant << (at_mean ? " (poses at their mean)" : " (given poses)") << " trial " << trial << "\n"
+                     << r.report);
         CHECK(r.max_relative_error < 1e-5);
       }
     }
@@ -197,7 +203,9 @@ TEST_CASE("IndependentFramesNll: the sum of single-frame FramesNll, and its grad
         INFO(variant << (at_mean ? " (poses at their mean)" : " (given poses)") << " trial " << trial);
         CHECK(value == Approx(sum).epsilon(1e-10));
         const auto r = CheckGradient(
-            [&](const Eigen::VectorXd& v) { return post.IndependentFramesNll(Unflat(v, x), at_mean ? nullptr : &y, nullptr, &jitter); },
+            [&](const Eigen::VectorXd& v) {
+              return post.IndependentFramesNll(Unflat(v, x), at_mean ? nullptr : &y, nullptr, &jitter);
+            },
             Flat(x), Flat(d), 1e-5);
         INFO(r.report);
         CHECK(r.max_relative_error < 1e-5);
@@ -229,8 +237,8 @@ TEST_CASE("dynamics posterior: extension, mean step and transition gradient", "[
     g << Eigen::Map<const Eigen::VectorXd>(d_in.data(), 12), Eigen::Map<const Eigen::VectorXd>(d_out.data(), 12);
     const auto r = CheckGradient(
         [&](const Eigen::VectorXd& v) {
-          return dyn.TransitionNll(Eigen::Map<const MatrixXd>(v.data(), 4, 3), Eigen::Map<const MatrixXd>(v.data() + 12, 4, 3),
-                                   nullptr, nullptr, &jitter);
+          return dyn.TransitionNll(Eigen::Map<const MatrixXd>(v.data(), 4, 3),
+                                   Eigen::Map<const MatrixXd>(v.data() + 12, 4, 3), nullptr, nullptr, &jitter);
         },
         p, g, 1e-4);
     INFO(r.report);

@@ -1,6 +1,5 @@
-#include <random>
-
 #include <catch2/catch.hpp>
+#include <random>
 
 #include "model/dynamics.h"
 #include "model/gplvm.h"
@@ -35,8 +34,8 @@ TEST_CASE("GPLVM mapping term: gradient of every input matches central differenc
     const double log_gamma1 = std::log(0.5 + trial), log_gamma2 = std::log(1.5), log_beta = std::log(20.0);
     append((Eigen::VectorXd(3) << log_gamma1, log_gamma2, log_beta).finished());
     append(RandomMatrix(d, 1, rng, 0.3).col(0));
-    auto unpack = [&](const Eigen::VectorXd& x, std::vector<MatrixXd>* pts, std::vector<double>* gamma,
-                      double* beta, VectorXd* w) {
+    auto unpack = [&](const Eigen::VectorXd& x, std::vector<MatrixXd>* pts, std::vector<double>* gamma, double* beta,
+                      VectorXd* w) {
       int off = 0;
       pts->clear();
       for (int dim : dims) {
@@ -67,7 +66,8 @@ TEST_CASE("GPLVM mapping term: gradient of every input matches central differenc
     Eigen::VectorXd analytic(v.size());
     int off = 0;
     for (std::size_t k = 0; k < dims.size(); ++k) {
-      analytic.segment(off, g.d_points[k].size()) = Eigen::Map<const Eigen::VectorXd>(g.d_points[k].data(), g.d_points[k].size());
+      analytic.segment(off, g.d_points[k].size()) =
+          Eigen::Map<const Eigen::VectorXd>(g.d_points[k].data(), g.d_points[k].size());
       off += static_cast<int>(g.d_points[k].size());
     }
     analytic[off] = g.d_log_gamma[1];

@@ -1,8 +1,7 @@
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 #include <random>
-
-#include <catch2/catch.hpp>
 
 #include "core/error.h"
 #include "model/objective.h"
@@ -39,8 +38,10 @@ struct Process {
 
 }  // namespace
 
-TEST_CASE("recovery: a stylistic CDM fitted to a known multifactor process predicts held-out frames "
-          "near the noise level", "[train][recovery]") {
+TEST_CASE(
+    "recovery: a stylistic CDM fitted to a known multifactor process predicts held-out frames "
+    "near the noise level",
+    "[train][recovery]") {
   std::mt19937 rng(5);
   std::normal_distribution<double> n(0.0, 1.0);
   Process p;
@@ -91,7 +92,8 @@ TEST_CASE("recovery: a stylistic CDM fitted to a known multifactor process predi
     const int rows = 19;  // the last odd frame lies beyond the clip's last training row
     for (int f = 0; f < 2; ++f) {
       const FactorState& s = m.factors[static_cast<std::size_t>(f)];
-      inputs[static_cast<std::size_t>(f)] = s.latent.row(s.index[static_cast<std::size_t>(m.data.clips[c].start)]).replicate(rows, 1);
+      inputs[static_cast<std::size_t>(f)] =
+          s.latent.row(s.index[static_cast<std::size_t>(m.data.clips[c].start)]).replicate(rows, 1);
     }
     inputs[2].resize(rows, 2);
     for (int k = 0; k < rows; ++k) {

@@ -29,10 +29,9 @@ int main(int argc, char** argv) {
     char buf[256];
     for (int f = 0; f < m.num_frames(); ++f) {
       for (int b = 0; b < s.num_bones(); ++b) {
-        std::snprintf(buf, sizeof buf, "%d,%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", f,
-                      s.bone(b).name.c_str(), j.start(f, 3 * b), j.start(f, 3 * b + 1),
-                      j.start(f, 3 * b + 2), j.end(f, 3 * b), j.end(f, 3 * b + 1),
-                      j.end(f, 3 * b + 2));
+        std::snprintf(buf, sizeof buf, "%d,%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", f, s.bone(b).name.c_str(),
+                      j.start(f, 3 * b), j.start(f, 3 * b + 1), j.start(f, 3 * b + 2), j.end(f, 3 * b),
+                      j.end(f, 3 * b + 1), j.end(f, 3 * b + 2));
         out += buf;
       }
     }

@@ -3,12 +3,11 @@
 // are reported with the name of their slice (via `name_of`).
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <functional>
 #include <sstream>
 #include <string>
-
-#include <Eigen/Core>
 
 namespace mfgp::testing {
 
@@ -18,9 +17,8 @@ struct FdResult {
   std::string report;
 };
 
-inline FdResult CheckGradient(const std::function<double(const Eigen::VectorXd&)>& f,
-                              const Eigen::VectorXd& x, const Eigen::VectorXd& analytic,
-                              double step = 1e-5, double floor = 1e-3,
+inline FdResult CheckGradient(const std::function<double(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,
+                              const Eigen::VectorXd& analytic, double step = 1e-5, double floor = 1e-3,
                               const std::function<std::string(int)>& name_of = nullptr) {
   FdResult r;
   std::ostringstream report;
@@ -40,8 +38,8 @@ inline FdResult CheckGradient(const std::function<double(const Eigen::VectorXd&)
       r.worst_index = i;
     }
     if (rel > 1e-4) {
-      report << "  [" << i << "] " << (name_of ? name_of(i) : std::string()) << ": analytic " << a
-             << ", numeric " << numeric << ", rel " << rel << "\n";
+      report << "  [" << i << "] " << (name_of ? name_of(i) : std::string()) << ": analytic " << a << ", numeric "
+             << numeric << ", rel " << rel << "\n";
     }
   }
   r.report = report.str();

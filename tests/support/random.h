@@ -1,9 +1,8 @@
 // Seeded random matrices for tests.
 #pragma once
 
-#include <random>
-
 #include <Eigen/Core>
+#include <random>
 
 namespace mfgp::testing {
 

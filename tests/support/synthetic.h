@@ -68,8 +68,8 @@ inline constexpr const char* kPaperVariants[] = {"gpdm", "gpdm-style", "bgpdm", 
 inline model::Model TrainedVariant(const std::string& name, int frames, int dims, int iterations) {
   model::TrainOptions options;
   options.max_iterations = iterations;
-  return model::Train(PaperVariant(name), SyntheticData(frames, dims), std::vector<std::string>(static_cast<std::size_t>(dims), "f"),
-                      options, {})
+  return model::Train(PaperVariant(name), SyntheticData(frames, dims),
+                      std::vector<std::string>(static_cast<std::size_t>(dims), "f"), options, {})
       .model;
 }
 

@@ -5,6 +5,7 @@
 //   fixed /tmp path and never ../shared (read-only in CI).
 #pragma once
 
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,15 +14,11 @@
 #include <string>
 #include <vector>
 
-#include <catch2/catch.hpp>
-
 #include "io/data_root.h"
 
 namespace mfgp::testing {
 
-inline std::string FixturePath(const std::string& name) {
-  return std::string(MFGP_FIXTURES_DIR) + "/" + name;
-}
+inline std::string FixturePath(const std::string& name) { return std::string(MFGP_FIXTURES_DIR) + "/" + name; }
 
 inline std::string CmuRoot() {
   const char* env = std::getenv("MFGP_DATA");

@@ -1,20 +1,18 @@
+#include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
-#include <Eigen/Geometry>
-#include <Eigen/QR>
-#include <catch2/catch.hpp>
-
-#include "core/constants.h"
-
-#include "core/error.h"
 #include "analysis/motion_checks.h"
-#include "synth/synthesis.h"
+#include "core/constants.h"
+#include "core/error.h"
+#include "mocap/features.h"
 #include "model/posterior.h"
 #include "model/train.h"
-#include "mocap/features.h"
 #include "support/synthetic.h"
+#include "synth/synthesis.h"
 
 using mfgp::kPi;
 using namespace mfgp;
@@ -24,7 +22,6 @@ using mfgp::testing::PaperVariant;
 using mfgp::testing::SyntheticData;
 
 namespace {
-
 
 // Synthetic clips with 89 outputs (so the velocity columns exist) and a short fit.
 model::Model SynthesisModel(const std::string& variant, int dims = mocap::kNumFeatures) {
@@ -95,7 +92,8 @@ TEST_CASE("style Gaussian: moments of seeded samples, samples stay in the span o
   CHECK((mean - g.mean).norm() < 0.02);
   CHECK((cov - g.covariance).norm() < 0.03 * g.covariance.norm());
   // 3 values span a plane through their mean; the ML covariance has rank 2.
-  const Eigen::Vector3d normal = Eigen::Vector3d(values.row(1) - values.row(0)).cross(Eigen::Vector3d(values.row(2) - values.row(0))).normalized();
+  const Eigen::Vector3d normal =
+      Eigen::Vector3d(values.row(1) - values.row(0)).cross(Eigen::Vector3d(values.row(2) - values.row(0))).normalized();
   CHECK((centred * normal).cwiseAbs().maxCoeff() < 1e-6);
 }
 
@@ -124,7 +122,8 @@ TEST_CASE("CDM synthesis: learned styles, bilinear dtheta, phase steps at the ou
   quick.dtheta = 2 * std::abs(s.dtheta(0));
   const Synthesis q = Synthesise(m, quick);
   CHECK(std::abs(q.dtheta(0) - 2 * s.dtheta(0)) < 1e-14);
-  CHECK((q.features.row(0).head(mocap::kNumAngleFeatures) - s.features.row(0).head(mocap::kNumAngleFeatures)).norm() < 1e-12);
+  CHECK((q.features.row(0).head(mocap::kNumAngleFeatures) - s.features.row(0).head(mocap::kNumAngleFeatures)).norm() <
+        1e-12);
   CHECK((q.features.row(0).tail(46).head(44) - 2 * s.features.row(0).tail(46).head(44)).norm() < 1e-9);
 
   // At 4x the model's rate the phase steps by dtheta / 4 and the velocities are per output
@@ -135,7 +134,9 @@ TEST_CASE("CDM synthesis: learned styles, bilinear dtheta, phase steps at the ou
   for (int k = 0; k < 39; k += 5) {
     const int row = 4 * k;
     CHECK(std::abs(AngleDifference(Angle(f.content, row), Angle(s.content, k))) < 1e-10);
-    CHECK((f.features.row(row).head(mocap::kNumAngleFeatures) - s.features.row(k).head(mocap::kNumAngleFeatures)).norm() < 1e-9);
+    CHECK(
+        (f.features.row(row).head(mocap::kNumAngleFeatures) - s.features.row(k).head(mocap::kNumAngleFeatures)).norm() <
+        1e-9);
     CHECK((4 * f.features.row(row).tail(46) - s.features.row(k).tail(46)).norm() < 1e-9);
   }
 }
@@ -145,7 +146,11 @@ TEST_CASE("CDM synthesis: the removed vertical drift leaves no net rise over who
   constexpr int kVy = 2 * mocap::kNumAngleFeatures + 1;
   SynthesisRequest r = Learned("b", "walk", 2 * 64 + 1);
   r.dtheta = 2 * kPi / 64;  // exactly two cycles over the 128 rows
-  const Synthesis kept = [&] { auto k = r; k.remove_vertical_drift = false; return Synthesise(m, k); }();
+  const Synthesis kept = [&] {
+    auto k = r;
+    k.remove_vertical_drift = false;
+    return Synthesise(m, k);
+  }();
   const Synthesis removed = Synthesise(m, r);
   const double rise_kept = kept.features.col(kVy).sum(), rise = removed.features.col(kVy).sum();
   INFO("rise without correction " << rise_kept << ", with " << rise);
@@ -154,7 +159,8 @@ TEST_CASE("CDM synthesis: the removed vertical drift leaves no net rise over who
   CHECK(std::abs(rise_kept) > 1e-6);  // there was something to remove
   // The one-column mean used for the cycle means equals the full prediction's column.
   const std::vector<MatrixXd> inputs = model::TrainingInputs(m);
-  CHECK((model::PredictAt(m, inputs, false, kVy).mean.col(0) - model::PredictAt(m, inputs).mean.col(kVy)).norm() < 1e-12);
+  CHECK((model::PredictAt(m, inputs, false, kVy).mean.col(0) - model::PredictAt(m, inputs).mean.col(kVy)).norm() <
+        1e-12);
   CHECK(model::PredictAt(m, inputs, false).variance.size() == 0);
   // Everything but the vertical velocity is untouched.
   CHECK((kept.features.leftCols(kVy) - removed.features.leftCols(kVy)).norm() == 0.0);
@@ -204,9 +210,9 @@ TEST_CASE("transitions interpolate the gait linearly over the frame span", "[syn
   const Synthesis s = Synthesise(m, r);
   const VectorXd walk = model::LearnedValue(m, 1, "walk"), stride = model::LearnedValue(m, 1, "stride");
   const MatrixXd& g = s.style[1];
-  CHECK((g.row(18).transpose() - walk).norm() < 1e-15);    // frame 19
+  CHECK((g.row(18).transpose() - walk).norm() < 1e-15);                   // frame 19
   CHECK((g.row(29).transpose() - 0.5 * (walk + stride)).norm() < 1e-14);  // frame 30
-  CHECK((g.row(39).transpose() - stride).norm() < 1e-15);  // frame 40
+  CHECK((g.row(39).transpose() - stride).norm() < 1e-15);                 // frame 40
   CHECK((g.row(59).transpose() - stride).norm() < 1e-15);
   // dtheta follows the step model along the way.
   const BilinearStepModel step = FitStepModel(m);
@@ -262,7 +268,8 @@ TEST_CASE("synthesis requests are checked", "[synthesis]") {
   r.styles.erase("gait");
   CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("choose a value for the model's style factor 'gait'"));
   r = Learned("a", "jog", 10);
-  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("factor 'gait' has no learned value 'jog' (learned: walk, run, stride)"));
+  CHECK_THROWS_WITH(Synthesise(m, r),
+                    Catch::Contains("factor 'gait' has no learned value 'jog' (learned: walk, run, stride)"));
   r = Learned("a", "walk", 1);
   CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("at least 2 frames"));
   r = Learned("a", "walk", 10);
@@ -272,7 +279,8 @@ TEST_CASE("synthesis requests are checked", "[synthesis]") {
   r.styles["gait"] = {StyleChoice::Kind::kTransition, "walk", "run", 5, 5};
   CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("0 <= START < END"));
   const model::Model gpdm = SynthesisModel("gpdm-style", 4);
-  CHECK_THROWS_WITH(FitStepModel(gpdm), Catch::Contains("needs a CDM model with two style factors (this model: gpdm dynamics"));
+  CHECK_THROWS_WITH(FitStepModel(gpdm),
+                    Catch::Contains("needs a CDM model with two style factors (this model: gpdm dynamics"));
   r = Learned("a", "walk", 10);
   r.dtheta = 0.1;
   CHECK_THROWS_WITH(Synthesise(gpdm, r), Catch::Contains("only for CDM"));

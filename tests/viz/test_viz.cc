@@ -1,6 +1,5 @@
-#include <string>
-
 #include <catch2/catch.hpp>
+#include <string>
 
 #include "core/error.h"
 #include "mocap/amc.h"
@@ -48,7 +47,7 @@ TEST_CASE("contact sheet of a real clip: one figure per sample in the strip and 
   // Heads are the circles drawn in #333333; each sampled frame is drawn twice (strip and cell).
   CHECK(Count(svg, kHead) == 20);
   CHECK(Count(svg, "frame 0, 0.00 s") == 1);
-  CHECK(Count(svg, "<rect") == 1 + 10);  // background + cells
+  CHECK(Count(svg, "<rect") == 1 + 10);      // background + cells
   CHECK(viz::ContactSheet(s, m, o) == svg);  // deterministic
   o.figures = 0;
   CHECK_THROWS_WITH(viz::ContactSheet(s, m, o), Catch::Matchers::Contains("at least one figure and one column"));
@@ -71,12 +70,14 @@ TEST_CASE("latent plot names every clip and every learned style value", "[viz]")
 
 TEST_CASE("motion grid: one cell per pair, highlighted cells framed, sizes checked", "[cmu][viz]") {
   const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
-  const mocap::Motion m = mocap::FrameRange(mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4), 0, 30);
+  const mocap::Motion m =
+      mocap::FrameRange(mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4), 0, 30);
   viz::MotionGridOptions o;
   o.row_labels = {"02", "35"};
   o.column_labels = {"walk", "run"};
   o.figures = 4;
-  std::vector<viz::GridCell> cells = {{&s, &m, "a", false}, {&s, &m, "b", true}, {nullptr, nullptr, "empty", false}, {&s, &m, "d", false}};
+  std::vector<viz::GridCell> cells = {
+      {&s, &m, "a", false}, {&s, &m, "b", true}, {nullptr, nullptr, "empty", false}, {&s, &m, "d", false}};
   const std::string svg = viz::MotionGrid(cells, o);
   CHECK(Count(svg, "stroke=\"#ff7f0e\"") == 1);
   CHECK(Count(svg, kHead) == 3 * 4);
