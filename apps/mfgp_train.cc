@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "cli_common.h"
+#include "core/error.h"
 #include "io/clip_list.h"
 #include "io/config_json.h"
 #include "io/model_json.h"
@@ -30,8 +31,14 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "model configuration (JSON, e.g. configs/cdm-style.json)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--clips", clips_path, "training clip list (JSON)")->required()->check(CLI::ExistingFile);
-  app.add_option("-o,--output", output, "model file to write (JSON, atomically)")->required();
+  bool dump_config = false;
+  auto* clips_opt = app.add_option("--clips", clips_path, "training clip list (JSON)")->check(CLI::ExistingFile);
+  auto* output_opt = app.add_option("-o,--output", output, "model file to write (JSON, atomically)");
+  auto* dump = app.add_flag("--dump-config", dump_config,
+                            "print the effective configuration (every default filled in, the options above applied) as "
+                            "JSON and exit without training");
+  clips_opt->excludes(dump);
+  output_opt->excludes(dump);
   apps::AddDataOption(&app, &data);
   app.add_option("--seed", seed, "random seed of the first start (default: the config's train.seed)")
       ->check(CLI::Range(0, 2147483647));
@@ -55,10 +62,17 @@ int main(int argc, char** argv) {
     if (max_iterations > 0) config.train.max_iterations = max_iterations;
     if (progress_every > 0) config.train.progress_every = progress_every;
     config.train.threads = threads;
-    const io::ClipList list = io::LoadClipList(clips_path);
-    const io::LoadedClips loaded = io::LoadClips(list, apps::DataRootFrom(data), io::MissingClips::kError);
-    const io::TrainingSet set = io::BuildTrainingSet(list, loaded);
-    const model::TrainingData training = model::BuildTrainingData(set.clips, config.model.std_floor);
+    if (dump_config) {
+      nlohmann::ordered_json j = io::ModelConfigToJson(config.model);
+      j["train"] = io::TrainOptionsToJson(config.train);
+      std::cout << j.dump(2) << "\n";
+      return apps::kExitOk;
+    }
+    if (clips_path.empty()) throw Error(ErrorKind::kUsage, "--clips", "required (unless --dump-config)");
+    if (output.empty()) throw Error(ErrorKind::kUsage, "--output", "required (unless --dump-config)");
+    const io::LoadedTrainingSet loaded =
+        io::LoadTrainingSet(io::LoadClipList(clips_path), apps::DataRootFrom(data), config.model.std_floor);
+    const model::TrainingData& training = loaded.data;
     model::CheckFactorLabels(config.model, training, config_path);
     spdlog::info("model '{}': {} clips, N = {} frames, D = {}; {} restart(s), at most {} iterations each",
                  config.model.name, training.clips.size(), training.num_points(), training.num_dims(),
@@ -70,7 +84,7 @@ int main(int argc, char** argv) {
     };
     callbacks.should_stop = [] { return g_interrupted.load(); };
     model::TrainResult result = model::Train(config.model, training, mocap::FeatureNames(), config.train, callbacks);
-    result.model.provenance = set.provenance;
+    result.model.provenance = loaded.set.provenance;
 
     std::cout
         << "| start | seed | iterations | evaluations | initial objective | final objective | seconds | termination |\n"

@@ -213,10 +213,9 @@ ordered_json RunEval(int n, const std::string& name, const Rates& rates, int rep
 // ---- train ---------------------------------------------------------------------------------
 ordered_json RunTrain(const std::string& root, const std::string& variant) {
   const io::ConfigFile config = io::LoadConfig(std::string(MFGP_SOURCE_DIR) + "/configs/" + variant + ".json");
-  const io::ClipList list = io::LoadClipList(std::string(MFGP_SOURCE_DIR) + "/configs/paper-train.json");
-  const io::LoadedClips loaded = io::LoadClips(list, root, io::MissingClips::kError);
-  const io::TrainingSet set = io::BuildTrainingSet(list, loaded);
-  const model::TrainingData data = model::BuildTrainingData(set.clips, config.model.std_floor);
+  const io::LoadedTrainingSet loaded = io::LoadTrainingSet(
+      io::LoadClipList(std::string(MFGP_SOURCE_DIR) + "/configs/paper-train.json"), root, config.model.std_floor);
+  const model::TrainingData& data = loaded.data;
   const auto t0 = Clock::now();
   const model::TrainResult r = model::Train(config.model, data, mocap::FeatureNames(), config.train, {});
   const double s = Seconds(t0, Clock::now());
@@ -240,14 +239,11 @@ ordered_json RunTrain(const std::string& root, const std::string& variant) {
 // K, K^-1 Y (2 N^2 D) and the mean rows (2 M N D; transition + 2 (64 M) N).
 std::vector<ordered_json> RunSynth(const std::string& root, const Rates& rates, int repeats) {
   const io::ConfigFile config = io::LoadConfig(std::string(MFGP_SOURCE_DIR) + "/configs/cdm-style.json");
-  const io::ClipList list = io::LoadClipList(std::string(MFGP_SOURCE_DIR) + "/configs/paper-train.json");
-  const io::LoadedClips loaded = io::LoadClips(list, root, io::MissingClips::kError);
-  const io::TrainingSet set = io::BuildTrainingSet(list, loaded);
-  model::Model m = model::Train(config.model, model::BuildTrainingData(set.clips, config.model.std_floor),
-                                mocap::FeatureNames(), config.train, {})
-                       .model;
-  m.provenance = set.provenance;
-  const mocap::Skeleton& skeleton = *loaded.clips.front().skeleton;
+  const io::LoadedTrainingSet loaded = io::LoadTrainingSet(
+      io::LoadClipList(std::string(MFGP_SOURCE_DIR) + "/configs/paper-train.json"), root, config.model.std_floor);
+  model::Model m = model::Train(config.model, loaded.data, mocap::FeatureNames(), config.train, {}).model;
+  m.provenance = loaded.set.provenance;
+  const mocap::Skeleton& skeleton = *loaded.clips.clips.front().skeleton;
   std::vector<ordered_json> rows;
   const double n = m.data.num_points(), d = m.data.num_dims();
   for (const bool transition : {false, true}) {

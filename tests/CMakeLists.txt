@@ -16,12 +16,12 @@ function(mfgp_unit_test name module)
     MFGP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     MFGP_TEST_TMP_DIR="${MFGP_TEST_TMP_DIR}")
   mfgp_target_settings(${name})
-  # Test cases tagged [cmu] read the CMU clips (../shared/cmu or $MFGP_DATA): they get the labels
+  # Hidden test cases ([.], e.g. the fixture writer) are never registered. Test cases tagged [cmu] read the CMU clips (../shared/cmu or $MFGP_DATA): they get the labels
   # "<module>" and "cmu", so `ctest -LE cmu` runs everything that needs no data folder.
   # (Catch2 2.13's catch_discover_tests cannot pass a label list, so a script run after its own
   # sets the second label on the tests it lists.)
-  catch_discover_tests(${name} TEST_SPEC "~[cmu]" TEST_PREFIX "${module}/" PROPERTIES LABELS "${module}")
-  catch_discover_tests(${name} TEST_SPEC "[cmu]" TEST_PREFIX "${module}/" PROPERTIES LABELS "${module}"
+  catch_discover_tests(${name} TEST_SPEC "~[cmu]~[.]" TEST_PREFIX "${module}/" PROPERTIES LABELS "${module}")
+  catch_discover_tests(${name} TEST_SPEC "[cmu]~[.]" TEST_PREFIX "${module}/" PROPERTIES LABELS "${module}"
                        TEST_LIST ${name}_cmu_tests)
   set(labels_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_cmu_labels.cmake")
   file(WRITE "${labels_script}"

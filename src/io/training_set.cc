@@ -65,4 +65,12 @@ LoadedClips LoadTrainingClips(const model::Model& model, const std::string& data
   return LoadClips(list, data_root, MissingClips::kSkip);
 }
 
+LoadedTrainingSet LoadTrainingSet(const ClipList& list, const std::string& data_root, double std_floor) {
+  LoadedTrainingSet out;
+  out.clips = LoadClips(list, data_root, MissingClips::kError);
+  out.set = BuildTrainingSet(list, out.clips);
+  out.data = model::BuildTrainingData(out.set.clips, std_floor);
+  return out;
+}
+
 }  // namespace mfgp::io

@@ -19,6 +19,16 @@ struct TrainingSet {
 // Paths are recorded as the clip list gives them (relative to the data folder).
 TrainingSet BuildTrainingSet(const ClipList& list, const LoadedClips& loaded);
 
+// The whole pipeline from a clip list to the model's training data: load every listed clip from
+// `data_root` (a missing one is Error(kConfig) naming it), its features, labels and provenance,
+// stacked and normalised with `std_floor` (model::BuildTrainingData).
+struct LoadedTrainingSet {
+  LoadedClips clips;  // the parsed skeletons and motions
+  TrainingSet set;
+  model::TrainingData data;
+};
+LoadedTrainingSet LoadTrainingSet(const ClipList& list, const std::string& data_root, double std_floor);
+
 // The inverse, for commands that need a model's training clips again (e.g. the real-motion
 // reference figures of mfgp-synth generate): a clip list of the recorded files, frame ranges,
 // downsampling and the clips' labels. Error(kModel) when the model records no clips.

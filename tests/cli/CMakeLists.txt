@@ -98,6 +98,12 @@ mfgp_cli_test(config-label-missing-in-list 2 "config error: .*cdm-style.json: fa
 mfgp_cli_test(train-keeps-good-model 2 "factors\\[0\\]\\.dim" keep:model.json
               ${TRAIN} --config ${CMAKE_CURRENT_SOURCE_DIR}/bad-config-dim.json --clips ${CMAKE_SOURCE_DIR}/configs/paper-train.json -o @TMP@/model.json)
 
+# --dump-config: every default written out, the options applied, and the output loads back as the same configuration.
+add_test(NAME cli/train-dump-config
+         COMMAND bash -c "set -e; mkdir -p \"$2\"; \"$0\" --config \"$1\" --max-iterations 77 --dump-config > \"$2/d.json\"; grep -q '\"max_iterations\": 77' \"$2/d.json\"; grep -q '\"parameter_tolerance\": 1e-10' \"$2/d.json\"; \"$0\" --config \"$2/d.json\" --dump-config | cmp - \"$2/d.json\"; echo passed"
+                 ${TRAIN} ${CMAKE_SOURCE_DIR}/configs/cdm-style.json ${CMAKE_BINARY_DIR}/test-tmp/cli/dump-config)
+set_tests_properties(cli/train-dump-config PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "passed")
+
 # mfgp-predict end to end on real clips, and its error messages.
 add_test(NAME cli/predict-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/predict_e2e.sh ${TRAIN} ${PREDICT}
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/predict-e2e)

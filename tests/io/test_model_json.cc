@@ -108,9 +108,13 @@ TEST_CASE("schema version 1 fixtures still load and predict", "[io][model][golde
     CHECK(io::FormatModel(m) == ReadFile(path));
     const MatrixXd p = Predictions(m);
     CHECK(p.allFinite());
-    // At the training inputs the posterior mean is close to the training data (noise is small).
-    const MatrixXd at_train = PredictAt(m, TrainingInputs(m)).mean;
-    CHECK((at_train - m.data.y).cwiseAbs().maxCoeff() < 1.0);
+    // At the training inputs the posterior mean is K_f (K_f + s2 I)^-1 Y = Y - s2 K^-1 Y exactly.
+    JitterLog jitter;
+    const MappingPosterior post(m, &jitter);
+    const MatrixXd at_train = post.At(TrainingInputs(m), false).mean;
+    const MatrixXd expected = m.data.y - post.gp().weights() / m.hyper.beta;
+    CHECK((at_train - expected).cwiseAbs().maxCoeff() < 1e-8);
+    CHECK((at_train - m.data.y).cwiseAbs().maxCoeff() > 0.0);  // not a copy of the data
   }
 }
 
