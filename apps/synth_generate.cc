@@ -1,0 +1,231 @@
+// mfgp-synth generate: a new motion from a trained model [WFH07 sec. 4.2] as BVH / AMC, with its
+// checks, a contact sheet and a JSON report.
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "cli_common.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "io/data_root.h"
+#include "io/model_json.h"
+#include "io/training_set.h"
+#include "mocap/amc.h"
+#include "mocap/bvh.h"
+#include "synth/generate.h"
+#include "synth/report.h"
+#include "synth_commands.h"
+#include "viz/contact_sheet.h"
+
+namespace mfgp::apps {
+
+namespace {
+
+struct GenerateOptions {
+  std::string model, output, amc, sheet, report, asf, data, subject, gait, transition, start_clip;
+  bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false;
+  int frames = 0;
+  unsigned seed = 1;
+  double fps = 0, dtheta = std::numeric_limits<double>::quiet_NaN(), theta0 = 0;
+};
+
+// "walk:run:40:80" -> a transition choice.
+synth::StyleChoice ParseTransition(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    if (i == text.size() || text[i] == ':') parts.push_back(text.substr(begin, i - begin)), begin = i + 1;
+  }
+  synth::StyleChoice c;
+  c.kind = synth::StyleChoice::Kind::kTransition;
+  try {
+    if (parts.size() != 4 || parts[0].empty() || parts[1].empty()) throw std::invalid_argument("parts");
+    std::size_t used = 0;
+    c.start = std::stoi(parts[2], &used);
+    if (used != parts[2].size()) throw std::invalid_argument("start");
+    c.end = std::stoi(parts[3], &used);
+    if (used != parts[3].size()) throw std::invalid_argument("end");
+  } catch (const std::exception&) {
+    throw Error(ErrorKind::kUsage, "--transition",
+                "expected FROM:TO:START:END (e.g. walk:run:40:80), got '" + text + "'");
+  }
+  c.value = parts[0];
+  c.to = parts[1];
+  return c;
+}
+
+synth::SynthesisRequest MakeRequest(const GenerateOptions& o) {
+  synth::SynthesisRequest r;
+  r.frames = o.frames;
+  r.frame_time = o.fps > 0 ? 1.0 / o.fps : 0.0;
+  r.seed = o.seed;
+  if (!std::isnan(o.dtheta)) r.dtheta = o.dtheta;
+  r.theta0 = o.theta0;
+  r.start_clip = o.start_clip;
+  r.remove_vertical_drift = !o.keep_drift;
+  using Kind = synth::StyleChoice::Kind;
+  if (!o.subject.empty()) r.styles["subject"] = {Kind::kLearned, o.subject, "", 0, 0};
+  if (o.sample_subject) r.styles["subject"] = {Kind::kSampled, "", "", 0, 0};
+  if (!o.gait.empty()) r.styles["gait"] = {Kind::kLearned, o.gait, "", 0, 0};
+  if (o.sample_gait) r.styles["gait"] = {Kind::kSampled, "", "", 0, 0};
+  if (!o.transition.empty()) r.styles["gait"] = ParseTransition(o.transition);
+  return r;
+}
+
+// The training clips of each gait in `gaits`, measured as the generated motion's reference.
+std::vector<synth::ReferenceFigures> References(const model::Model& model, const std::string& root,
+                                                const std::vector<std::string>& gaits) {
+  std::vector<synth::ReferenceFigures> out;
+  for (const std::string& gait : gaits) {
+    const io::LoadedClips loaded = io::LoadTrainingClips(model, root, "gait", gait);
+    std::vector<synth::ReferenceClip> clips;
+    for (const io::LoadedClip& c : loaded.clips) clips.push_back({c.spec.DisplayName(), c.skeleton.get(), &c.motion});
+    if (!clips.empty()) out.push_back(synth::MeasureReference("gait " + gait, clips));
+  }
+  return out;
+}
+
+// The library names its own fields (SynthesisRequest.frames, ...); the user typed flags.
+[[noreturn]] void RethrowWithFlags(const Error& e) {
+  static const std::map<std::string, std::string> kFlags = {
+      {"SynthesisRequest.frames", "--frames"},          {"SynthesisRequest.frame_time", "--fps"},
+      {"SynthesisRequest.dtheta", "--dtheta"},          {"SynthesisRequest.start_clip", "--start-clip"},
+      {"SynthesisRequest.styles.gait", "--transition"}, {"provenance.clips", "--asf"}};
+  const std::string prefix = "SynthesisRequest.styles.";
+  if (e.message().rfind("choose a value for the model's style factor", 0) == 0 && e.context().rfind(prefix, 0) == 0) {
+    const std::string factor = e.context().substr(prefix.size());
+    throw Error(e.kind(), "", e.message() + " (--" + factor + " or --sample-" + factor + ")");
+  }
+  const auto it = kFlags.find(e.context());
+  throw Error(e.kind(), it == kFlags.end() ? e.context() : it->second, e.message());
+}
+
+int GenerateUnmapped(const GenerateOptions& o);
+
+int Generate(const GenerateOptions& o) {
+  try {
+    return GenerateUnmapped(o);
+  } catch (const Error& e) {
+    RethrowWithFlags(e);
+  }
+}
+
+int GenerateUnmapped(const GenerateOptions& o) {
+  const model::Model model = io::LoadModel(o.model);
+  const synth::SynthesisRequest request = MakeRequest(o);
+  std::optional<std::string> root;  // the data folder, only when something needs it
+  auto data_root = [&] {
+    if (!root) root = DataRootFrom(o.data);
+    return *root;
+  };
+  synth::Synthesis synthesis = synth::Synthesise(model, request);
+  for (const std::string& w : synthesis.warnings) spdlog::warn("{}", w);
+  // The skeleton: --asf, else the ASF of the (nearest) subject's first training clip.
+  const auto subject = synthesis.nearest.find("subject");
+  const std::string asf_arg =
+      !o.asf.empty() ? o.asf
+                     : synth::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second);
+  const std::string asf = io::ResolveInputPath(asf_arg, DataRootFor({asf_arg}, o.data));
+  const mocap::Skeleton skeleton = mocap::LoadSkeleton(asf);
+  const synth::GeneratedMotion g = synth::GenerateMotion(model, skeleton, std::move(synthesis));
+
+  std::vector<synth::ReferenceFigures> references;
+  if (!o.no_reference && model::FindFactor(model.config, "gait") >= 0) {
+    std::vector<std::string> gaits;
+    const auto& gait = request.styles.at("gait");
+    if (gait.kind == synth::StyleChoice::Kind::kTransition) {
+      gaits = {gait.value, gait.to};
+    } else {
+      gaits = {g.synthesis.nearest.at("gait")};
+    }
+    try {
+      references = References(model, data_root(), gaits);
+    } catch (const Error& e) {
+      spdlog::warn("no reference figures from the training clips: {}", e.message());
+    }
+  }
+  const std::string ext = ToLower(std::filesystem::path(o.output).extension().string());
+  if (ext == ".amc") {
+    mocap::WriteAmc(o.output, skeleton, g.motion);
+  } else {
+    mocap::WriteBvh(o.output, skeleton, g.motion, mocap::BvhOptions{});
+  }
+  std::vector<std::string> written = {o.output};
+  if (!o.amc.empty()) mocap::WriteAmc(o.amc, skeleton, g.motion), written.push_back(o.amc);
+  const std::string report = synth::FormatGenerationReport(model, g, references);
+  if (!o.sheet.empty()) {
+    viz::ContactSheetOptions sheet;
+    sheet.title = "mfgp-synth generate: " + std::filesystem::path(o.output).filename().string() + " (model " +
+                  model.config.name + ", skeleton " + std::filesystem::path(asf).filename().string() + ")";
+    std::string line;
+    for (char c : report.substr(0, report.find("\n\n"))) {
+      if (c == '\n')
+        sheet.notes.push_back(line), line.clear();
+      else
+        line += c;
+    }
+    WriteFileAtomically(o.sheet, viz::ContactSheet(skeleton, g.motion, sheet));
+    written.push_back(o.sheet);
+  }
+  if (!o.report.empty()) {
+    WriteFileAtomically(o.report, synth::GenerationReportJson(model, g, references).dump(2) + "\n");
+    written.push_back(o.report);
+  }
+  std::cout << report << std::flush;
+  for (const std::string& f : written) spdlog::info("wrote {}", f);
+  return kExitOk;
+}
+
+}  // namespace
+
+Subcommand AddGenerate(CLI::App* app) {
+  auto gen = std::make_shared<GenerateOptions>();
+  CLI::App* generate =
+      app->add_subcommand("generate", "A new motion from a trained model [WFH07 sec. 4.2], as BVH (or AMC)");
+  generate->add_option("--model", gen->model, "trained model (JSON)")->required()->check(CLI::ExistingFile);
+  auto* subject = generate->add_option("--subject", gen->subject, "a learned subject (e.g. 02)");
+  auto* sample_subject = generate->add_flag("--sample-subject", gen->sample_subject,
+                                            "a subject sampled from the Gaussian of the learned ones");
+  auto* gait = generate->add_option("--gait", gen->gait, "a learned gait (e.g. stride)");
+  auto* sample_gait =
+      generate->add_flag("--sample-gait", gen->sample_gait, "a gait sampled from the Gaussian of the learned ones");
+  auto* transition = generate->add_option(
+      "--transition", gen->transition,
+      "FROM:TO:START:END, e.g. walk:run:40:80: the gait moves linearly from FROM to TO over output frames START..END");
+  subject->excludes(sample_subject);
+  gait->excludes(sample_gait)->excludes(transition);
+  sample_gait->excludes(transition);
+  generate->add_option("--frames", gen->frames, "output frames")->required()->check(CLI::Range(2, 1000000));
+  generate->add_option("-o,--output", gen->output, "output .bvh (or .amc), written atomically")->required();
+  generate->add_option("--amc", gen->amc, "also write the motion as AMC");
+  generate->add_option("--sheet", gen->sheet, "also write a contact sheet (SVG)");
+  generate->add_option("--report", gen->report, "also write the report and checks as JSON");
+  generate->add_option("--seed", gen->seed, "seed of the sampled styles")->capture_default_str();
+  generate->add_option("--asf", gen->asf,
+                       "skeleton to show the motion on (default: the subject's, or the nearest learned subject's)");
+  generate
+      ->add_option("--fps", gen->fps,
+                   "output frame rate (default: the model's, e.g. 30; 120 resamples the model's continuous phase)")
+      ->check(CLI::Range(1.0, 1000.0));
+  generate->add_option("--dtheta", gen->dtheta,
+                       "CDM: |step in phase| per model frame instead of the bilinear model's; sets the cadence and, at "
+                       "the same stride, the speed");
+  generate->add_option("--theta0", gen->theta0, "CDM: start phase (radians)")->capture_default_str();
+  generate->add_option("--start-clip", gen->start_clip,
+                       "GPDM: run the dynamics from this training clip's first content point");
+  generate->add_flag("--keep-vertical-drift", gen->keep_drift,
+                     "do not remove the drift of the root height (docs/synthesis.md)");
+  generate->add_flag("--no-reference", gen->no_reference, "skip the real training clips' reference figures");
+  AddDataOption(generate, &gen->data);
+
+  return {generate, [gen] { return Generate(*gen); }};
+}
+
+}  // namespace mfgp::apps
