@@ -122,12 +122,6 @@ void GpPosterior::MeanAndVariance(const Inputs& queries, MatrixXd* mean, VectorX
   *variance = (covariance_->Diagonal(queries) - v.colwise().squaredNorm().transpose()).cwiseMax(0.0);
 }
 
-VectorXd GpPosterior::Variance(const Inputs& queries) const {
-  MatrixXd v = covariance_->Cross(inputs_, queries);
-  factor_.triangularView<Eigen::Lower>().solveInPlace(v);
-  return (covariance_->Diagonal(queries) - v.colwise().squaredNorm().transpose()).cwiseMax(0.0);
-}
-
 MatrixXd GpPosterior::Solve(const MatrixXd& b) const {
   MatrixXd x = b;
   factor_.triangularView<Eigen::Lower>().solveInPlace(x);

@@ -88,9 +88,8 @@ class GpPosterior {
 
   // Posterior mean at the queries (M x D, or M x 1 for one output column >= 0).
   MatrixXd Mean(const Inputs& queries, int column = -1) const;
-  // Noise-free posterior variance of the latent function at the queries (M), clamped at 0.
-  VectorXd Variance(const Inputs& queries) const;
-  // Mean and variance from one cross-covariance.
+  // Mean (M x D) and noise-free variance of the latent function (M, clamped at 0) from one
+  // cross-covariance.
   void MeanAndVariance(const Inputs& queries, MatrixXd* mean, VectorXd* variance) const;
 
   // K^-1 B for an n-row B (two triangular solves).
