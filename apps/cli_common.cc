@@ -3,6 +3,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -31,6 +32,20 @@ std::string DataRootFrom(const std::string& data_option) {
   spdlog::debug("data root {} (from {})", root.path, root.origin);
   return root.path;
 }
+
+const CLI::Validator kFinite(
+    [](std::string& text) {
+      double v = 0;
+      std::size_t used = 0;
+      try {
+        v = std::stod(text, &used);
+      } catch (const std::exception&) {
+        return std::string("expected a number, got '") + text + "'";
+      }
+      if (used != text.size() || !std::isfinite(v)) return std::string("must be a finite number, got '") + text + "'";
+      return std::string();
+    },
+    "FINITE");
 
 std::string DataRootFor(const std::vector<std::string>& paths, const std::string& data_option) {
   bool as_given = data_option.empty();
@@ -70,8 +85,8 @@ int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options, 
   } catch (const CLI::CallForVersion& e) {
     return app->exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << program << ": usage error: " << e.what() << "\n"
-              << "Run '" << program << " --help' for the options.\n";
+    // One line, like every other error (a long value is shortened).
+    std::cerr << program << ": usage error: " << Printable(e.what(), 300) << " (see " << program << " --help)\n";
     return kExitUsage;
   }
   spdlog::set_level(spdlog::level::from_str(options.log_level));

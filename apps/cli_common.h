@@ -31,6 +31,10 @@ void AddCommonOptions(CLI::App* app, CommonOptions* options);
 // on stderr ("program: kind: context: message") and its exit code.
 int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options, const std::function<int()>& body);
 
+// A numeric option's value must be a finite number: CLI11's Range lets NaN through (every
+// comparison with NaN is false), and "inf" would pass a one-sided bound.
+extern const CLI::Validator kFinite;
+
 // --data DIR option (the data root, see io/data_root.h).
 void AddDataOption(CLI::App* app, std::string* data);
 // Resolves the data root from --data, $MFGP_DATA and the default; logs which one is used.

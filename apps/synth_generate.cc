@@ -33,7 +33,8 @@ struct GenerateOptions {
   bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false;
   int frames = 0;
   unsigned seed = 1;
-  double fps = 0, dtheta = std::numeric_limits<double>::quiet_NaN(), theta0 = 0;
+  double fps = 0, theta0 = 0, dtheta = 0;
+  bool dtheta_given = false;  // else the bilinear step model's
 };
 
 // "walk:run:40:80" -> a transition choice.
@@ -66,7 +67,7 @@ synth::SynthesisRequest MakeRequest(const GenerateOptions& o) {
   r.frames = o.frames;
   r.frame_time = o.fps > 0 ? 1.0 / o.fps : 0.0;
   r.seed = o.seed;
-  if (!std::isnan(o.dtheta)) r.dtheta = o.dtheta;
+  if (o.dtheta_given) r.dtheta = o.dtheta;
   r.theta0 = o.theta0;
   r.start_clip = o.start_clip;
   r.remove_vertical_drift = !o.keep_drift;
@@ -202,7 +203,7 @@ Subcommand AddGenerate(CLI::App* app) {
   subject->excludes(sample_subject);
   gait->excludes(sample_gait)->excludes(transition);
   sample_gait->excludes(transition);
-  generate->add_option("--frames", gen->frames, "output frames")->required()->check(CLI::Range(2, 1000000));
+  generate->add_option("--frames", gen->frames, "output frames")->required()->check(CLI::Range(2, synth::kMaxFrames));
   generate->add_option("-o,--output", gen->output, "output .bvh (or .amc), written atomically")->required();
   generate->add_option("--amc", gen->amc, "also write the motion as AMC");
   generate->add_option("--sheet", gen->sheet, "also write a contact sheet (SVG)");
@@ -213,11 +214,14 @@ Subcommand AddGenerate(CLI::App* app) {
   generate
       ->add_option("--fps", gen->fps,
                    "output frame rate (default: the model's, e.g. 30; 120 resamples the model's continuous phase)")
-      ->check(CLI::Range(1.0, 1000.0));
-  generate->add_option("--dtheta", gen->dtheta,
-                       "CDM: |step in phase| per model frame instead of the bilinear model's; sets the cadence and, at "
-                       "the same stride, the speed");
-  generate->add_option("--theta0", gen->theta0, "CDM: start phase (radians)")->capture_default_str();
+      ->check(kFinite & CLI::Range(1.0, 1000.0));
+  generate
+      ->add_option("--dtheta", gen->dtheta,
+                   "CDM: |step in phase| per model frame instead of the bilinear model's; sets the cadence and, at "
+                   "the same stride, the speed")
+      ->check(kFinite)
+      ->each([gen](const std::string&) { gen->dtheta_given = true; });
+  generate->add_option("--theta0", gen->theta0, "CDM: start phase (radians)")->check(kFinite)->capture_default_str();
   generate->add_option("--start-clip", gen->start_clip,
                        "GPDM: run the dynamics from this training clip's first content point");
   generate->add_flag("--keep-vertical-drift", gen->keep_drift,

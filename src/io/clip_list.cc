@@ -30,12 +30,7 @@ int ClampedInt(const JsonReader& r, const json& object, const std::string& path,
 }  // namespace
 
 ClipList ParseClipList(const std::string& text, const std::string& file_name) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(ErrorKind::kParse, file_name, std::string("invalid JSON: ") + e.what());
-  }
+  const json doc = ParseJson<json>(text, file_name, ErrorKind::kConfig);
   const JsonReader r(file_name, ErrorKind::kConfig);
   r.Keys(doc, "", {"downsample", "description", "clips"}, {"downsample", "clips"});
   ClipList list;

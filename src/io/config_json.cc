@@ -104,12 +104,7 @@ void ValidateConfig(const model::ModelConfig& c, const std::string& file) {
 }
 
 ConfigFile ParseConfig(const std::string& text, const std::string& file) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(ErrorKind::kParse, file, std::string("invalid JSON: ") + e.what());
-  }
+  const json j = ParseJson<json>(text, file, ErrorKind::kConfig);
   ConfigFile out;
   out.model = ModelConfigFromJson(j, file);
   if (j.contains("train")) {

@@ -311,14 +311,7 @@ std::string FormatModel(const Model& model) { return ModelToJson(model).dump(1) 
 void SaveModel(const std::string& path, const Model& model) { WriteFileAtomically(path, FormatModel(model)); }
 
 Model LoadModel(const std::string& path) {
-  const std::string text = ReadFile(path);
-  ordered_json j;
-  try {
-    j = ordered_json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(ErrorKind::kParse, path, std::string("invalid JSON: ") + e.what());
-  }
-  return ModelFromJson(j, path);
+  return ModelFromJson(ParseJson<ordered_json>(ReadFile(path), path, ErrorKind::kModel), path);
 }
 
 }  // namespace mfgp::io

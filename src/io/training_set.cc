@@ -15,6 +15,12 @@ TrainingSet BuildTrainingSet(const ClipList& list, const LoadedClips& loaded) {
     model::ClipFeatures cf;
     cf.name = clip.spec.DisplayName();
     cf.labels = clip.spec.labels;
+    if (clip.motion.num_frames() < 2) {
+      throw Error(ErrorKind::kConfig, list.file + ": " + clip.spec.json_path,
+                  "clip " + clip.spec.DisplayName() + " has " + std::to_string(clip.motion.num_frames()) +
+                      " frame(s) after downsampling by " + std::to_string(list.downsample) + " and its frame range; " +
+                      "the 89-D feature needs at least 2 (velocities)");
+    }
     cf.features = mocap::EncodeFeatures(*clip.skeleton, clip.motion).features;
     set.clips.push_back(std::move(cf));
     model::ProvenanceClip p;

@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "io/json_reader.h"
 #include "model/model.h"
 
 namespace mfgp::synth {
@@ -155,8 +156,14 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
 }
 
 std::map<std::string, VectorXd> ReadReportStyles(const std::string& path, const model::Model& model) {
-  const nlohmann::json j = nlohmann::json::parse(ReadFile(path), nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("styles") || !j["styles"].is_object()) {
+  nlohmann::json j;
+  try {
+    j = io::ParseJson<nlohmann::json>(ReadFile(path), path, ErrorKind::kParse);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::kParse) throw;
+    j = nullptr;  // not JSON at all: the message below says what was expected
+  }
+  if (!j.is_object() || !j.contains("styles") || !j["styles"].is_object()) {
     throw Error(ErrorKind::kParse, path, "not an mfgp-synth generate --report file (no \"styles\" object)");
   }
   std::map<std::string, VectorXd> out;

@@ -156,8 +156,10 @@ std::string NearestValue(const model::Model& model, int factor, const VectorXd& 
 
 void SynthesisRequest::Validate(const model::Model& model) const {
   const model::ModelConfig& c = model.config;
-  if (frames < 2)
-    throw Error(ErrorKind::kUsage, "SynthesisRequest.frames", "need at least 2 frames, got " + std::to_string(frames));
+  if (frames < 2 || frames > kMaxFrames) {
+    throw Error(ErrorKind::kUsage, "SynthesisRequest.frames",
+                "need 2.." + std::to_string(kMaxFrames) + " frames, got " + std::to_string(frames));
+  }
   if (!(frame_time >= 0) || !std::isfinite(frame_time))
     throw Error(ErrorKind::kUsage, "SynthesisRequest.frame_time", "must be positive and finite");
   for (const auto& [name, choice] : styles) {
@@ -188,6 +190,9 @@ void SynthesisRequest::Validate(const model::Model& model) const {
   }
   if (dtheta && c.dynamics.type != DynamicsType::kCdm)
     throw Error(ErrorKind::kUsage, "SynthesisRequest.dtheta", "only for CDM models");
+  if (!start_clip.empty() && c.dynamics.type != DynamicsType::kGpdm) {
+    throw Error(ErrorKind::kUsage, "SynthesisRequest.start_clip", "only for GPDM models (a CDM starts at theta0)");
+  }
   if (dtheta && !(*dtheta > 0 && std::isfinite(*dtheta))) {
     throw Error(ErrorKind::kUsage, "SynthesisRequest.dtheta",
                 "the step size must be positive (radians per model frame; the direction is the model's)");

@@ -62,9 +62,12 @@ struct StyleChoice {
   int start = 0, end = 0;  // kTransition: output frames; value up to start, `to` from end on
 };
 
+// The longest motion one request makes: 100000 frames (55 minutes at 30 Hz, 14 at 120 Hz).
+inline constexpr int kMaxFrames = 100000;
+
 struct SynthesisRequest {
   std::map<std::string, StyleChoice> styles;  // by factor name; one for every tied factor
-  int frames = 0;                             // output frames (>= 2)
+  int frames = 0;                             // output frames, 2..kMaxFrames
   double frame_time = 0;                      // seconds; 0 = the model's
   unsigned seed = 1;                          // for sampled styles
   // CDM: |dtheta| in radians per model frame, in the learned direction of the phase; the velocity

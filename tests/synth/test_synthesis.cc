@@ -271,7 +271,7 @@ TEST_CASE("synthesis requests are checked", "[synthesis]") {
   CHECK_THROWS_WITH(Synthesise(m, r),
                     Catch::Contains("factor 'gait' has no learned value 'jog' (learned: walk, run, stride)"));
   r = Learned("a", "walk", 1);
-  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("at least 2 frames"));
+  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("need 2..100000 frames, got 1"));
   r = Learned("a", "walk", 10);
   r.styles["speed"] = {};
   CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("no style factor 'speed' (style factors: subject, gait)"));
