@@ -85,8 +85,10 @@ int Table(const std::vector<std::string>& model_paths, const std::string& clips_
       eval::RunTable(models, clips, options, [](const std::string& line) { spdlog::info("{}", line); });
   std::cout << eval::FormatMarkdown(table, calibration);
   std::filesystem::create_directories(out_dir);
-  WriteFileAtomically(out_dir + "/table.csv", eval::FormatCsv(table));
-  WriteFileAtomically(out_dir + "/table.json", eval::TableToJson(table).dump(1) + "\n");
+  AtomicOutputs outputs;  // both or neither
+  outputs.Add(out_dir + "/table.csv", eval::FormatCsv(table));
+  outputs.Add(out_dir + "/table.json", eval::TableToJson(table).dump(1) + "\n");
+  outputs.Commit();
   spdlog::info("wrote {0}/table.csv and {0}/table.json", out_dir);
   return apps::kExitOk;
 }

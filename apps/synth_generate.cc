@@ -152,14 +152,13 @@ int GenerateUnmapped(const GenerateOptions& o) {
       spdlog::warn("no reference figures from the training clips: {}", e.message());
     }
   }
+  // Every output is staged first and all are renamed together: one that cannot be written leaves
+  // every destination as it was.
+  AtomicOutputs outputs;
   const std::string ext = ToLower(std::filesystem::path(o.output).extension().string());
-  if (ext == ".amc") {
-    mocap::WriteAmc(o.output, skeleton, g.motion);
-  } else {
-    mocap::WriteBvh(o.output, skeleton, g.motion, mocap::BvhOptions{});
-  }
-  std::vector<std::string> written = {o.output};
-  if (!o.amc.empty()) mocap::WriteAmc(o.amc, skeleton, g.motion), written.push_back(o.amc);
+  outputs.Add(o.output, ext == ".amc" ? mocap::FormatAmc(skeleton, g.motion)
+                                      : mocap::FormatBvh(skeleton, g.motion, mocap::BvhOptions{}));
+  if (!o.amc.empty()) outputs.Add(o.amc, mocap::FormatAmc(skeleton, g.motion));
   const std::string report = synth::FormatGenerationReport(model, g, references);
   if (!o.sheet.empty()) {
     viz::ContactSheetOptions sheet;
@@ -172,13 +171,10 @@ int GenerateUnmapped(const GenerateOptions& o) {
       else
         line += c;
     }
-    WriteFileAtomically(o.sheet, viz::ContactSheet(skeleton, g.motion, sheet));
-    written.push_back(o.sheet);
+    outputs.Add(o.sheet, viz::ContactSheet(skeleton, g.motion, sheet));
   }
-  if (!o.report.empty()) {
-    WriteFileAtomically(o.report, synth::GenerationReportJson(model, g, references).dump(2) + "\n");
-    written.push_back(o.report);
-  }
+  if (!o.report.empty()) outputs.Add(o.report, synth::GenerationReportJson(model, g, references).dump(2) + "\n");
+  const std::vector<std::string> written = outputs.Commit();
   std::cout << report << std::flush;
   for (const std::string& f : written) spdlog::info("wrote {}", f);
   return kExitOk;

@@ -76,6 +76,8 @@ J ParseJson(const std::string& text, const std::string& file, ErrorKind kind) {
   } catch (const typename J::parse_error& e) {
     throw Error(ErrorKind::kParse, file, std::string("invalid JSON: ") + e.what());
   } catch (const typename J::out_of_range& e) {
+    // The number that overflowed never reached the callback: in an array it is the next element.
+    if (!stack.empty() && stack.back().array) ++stack.back().index;
     throw Error(kind, where(path()), "number out of range (" + std::string(e.what()) + ")");
   }
 }

@@ -168,3 +168,56 @@ foreach(fixture IN ITEMS cdm_model synth_models)
     endif()
   endforeach()
 endforeach()
+
+# File-system faults and hostile paths (tests/cli/faults): a full disk (an LD_PRELOAD write() that
+# fails with ENOSPC for temporary files), /dev/full, a FIFO and a directory as outputs, an
+# unwritable folder, a symbolic link, /dev/zero and a FIFO as inputs, a 100000-deep JSON file.
+add_library(mfgp_enospc_shim MODULE faults/enospc_shim.c)
+set_target_properties(mfgp_enospc_shim PROPERTIES PREFIX "" LINKER_LANGUAGE C)
+target_link_libraries(mfgp_enospc_shim PRIVATE dl)
+add_test(NAME cli/fs-faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/fs_faults.sh ${SYNTH}
+         $<TARGET_FILE:mfgp_enospc_shim> ${FIX} ${CMAKE_BINARY_DIR}/test-tmp/cli/fs-faults)
+set_tests_properties(cli/fs-faults PROPERTIES LABELS "cli" TIMEOUT 120)
+
+# Hostile input (issue 13's findings), each pinned: JSON numbers that overflow, duplicate keys,
+# values range-checked at load, NaN options, options that do not apply, the frame limit, one-line
+# usage errors, a 2 MB key shortened in the message, a clip too short after downsampling.
+mfgp_cli_test(cliplist-overflow 2 "config error: .*cliplist_overflow.json: clips\\[0\\]\\.first: number out of range" out.csv
+              ${SYNTH} features --clips ${FIX}/bad/cliplist_overflow.json --data ${FIX} -o @TMP@/out.csv)
+mfgp_cli_test(cliplist-duplicate-key 2 "config error: .*cliplist_duplicate_key.json: clips\\[0\\]\\.last: duplicate key" out.csv
+              ${SYNTH} features --clips ${FIX}/bad/cliplist_duplicate_key.json --data ${FIX} -o @TMP@/out.csv)
+mfgp_cli_test(cliplist-one-frame 2 "config error: .*cliplist_one_frame.json: clips\\[0\\]: clip tiny has 1 frame\\(s\\) after downsampling by 4" model.json
+              ${TRAIN} --config ${CMAKE_SOURCE_DIR}/configs/cdm-style.json --clips ${FIX}/bad/cliplist_one_frame.json --data ${FIX} -o @TMP@/model.json)
+mfgp_cli_test(config-overflow 2 "config error: .*config_overflow.json: noise\\.beta: number out of range" model.json
+              ${TRAIN} --config ${FIX}/bad/config_overflow.json --clips ${CMAKE_CURRENT_SOURCE_DIR}/tiny-list.json --data ${FIX} -o @TMP@/model.json)
+mfgp_cli_test(config-duplicate-key 2 "config error: .*config_duplicate_key.json: std_floor: duplicate key" model.json
+              ${TRAIN} --config ${FIX}/bad/config_duplicate_key.json --clips ${CMAKE_CURRENT_SOURCE_DIR}/tiny-list.json --data ${FIX} -o @TMP@/model.json)
+mfgp_cli_test(config-gradient-tolerance 2 "^mfgp-train: config error: .*config_gradient_tolerance.json: train\\.gradient_tolerance: must be in 0\\.\\.1e\\+06, got -1$" model.json
+              ${TRAIN} --config ${FIX}/bad/config_gradient_tolerance.json --clips ${CMAKE_CURRENT_SOURCE_DIR}/tiny-list.json --data ${FIX} -o @TMP@/model.json)
+mfgp_cli_test(config-init-noise 2 "config error: .*config_init_noise.json: init\\.noise: must be in 0\\.\\.10, got 1e\\+308" model.json
+              ${TRAIN} --config ${FIX}/bad/config_init_noise.json --clips ${CMAKE_CURRENT_SOURCE_DIR}/tiny-list.json --data ${FIX} -o @TMP@/model.json)
+mfgp_cli_test(model-overflow 2 "model error: .*model_overflow.json: normalisation\\.std\\[1\\]: number out of range" out.svg
+              ${SYNTH} latent --model ${FIX}/bad/model_overflow.json -o @TMP@/out.svg)
+string(REPEAT "k" 2000000 long_key)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/long-key-list.json "{\"downsample\": 1, \"${long_key}\": 1, \"clips\": []}")
+mfgp_cli_test(long-key-shortened 2 "^mfgp-synth: config error: .{0,300}: kkkk.{0,80}\\.\\.\\.: unknown key$" out.csv
+              ${SYNTH} features --clips ${CMAKE_CURRENT_BINARY_DIR}/long-key-list.json --data ${FIX} -o @TMP@/out.csv)
+mfgp_cli_test(usage-one-line 1 "^mfgp-synth: usage error: .*--no-such-option.* \\(see mfgp-synth --help\\)$" -
+              ${SYNTH} convert --asf a.asf --amc a.amc -o @TMP@/a.bvh --no-such-option)
+mfgp_cli_test(synth-fps-nan 1 "usage error: --fps: must be a finite number, got 'nan'" out.bvh
+              ${SYNTH} generate --model ${CDM_MODEL} --subject 02 --gait walk --frames 10 --fps nan -o @TMP@/out.bvh)
+mfgp_cli_test(synth-dtheta-nan 1 "usage error: --dtheta: must be a finite number, got 'nan'" out.bvh
+              ${SYNTH} generate --model ${CDM_MODEL} --subject 02 --gait walk --frames 10 --dtheta nan -o @TMP@/out.bvh)
+mfgp_cli_test(synth-start-clip-cdm 1 "usage error: --start-clip: only for GPDM models" out.bvh
+              ${SYNTH} generate --model ${CDM_MODEL} --subject 02 --gait walk --frames 10 --start-clip bogus -o @TMP@/out.bvh)
+mfgp_cli_test(synth-frames-limit 1 "usage error: --frames: Value 1000000 not in range 2 to 100000" out.bvh
+              ${SYNTH} generate --model ${CDM_MODEL} --subject 02 --gait walk --frames 1000000 -o @TMP@/out.bvh)
+# Several outputs of one command are replaced together or not at all.
+mfgp_cli_test(synth-outputs-atomic 4 "i/o error: .*: is a directory, not a regular file: not replaced" keep:g.bvh
+              ${SYNTH} generate --model ${CDM_MODEL} --subject 02 --gait walk --frames 10 -o @TMP@/g.bvh --sheet @TMP@ --no-reference)
+mfgp_cli_test(synth-outputs-atomic-amc 4 "i/o error: /nonexistent/x.amc: cannot create a temporary file" h.bvh
+              ${SYNTH} generate --model ${CDM_MODEL} --subject 02 --gait walk --frames 10 -o @TMP@/h.bvh --amc /nonexistent/x.amc --no-reference)
+mfgp_cli_test(synth-report-dev-full 4 "i/o error: /dev/full: is a character device, not a regular file: not replaced" r.bvh
+              ${SYNTH} generate --model ${CDM_MODEL} --subject 02 --gait walk --frames 10 -o @TMP@/r.bvh --report /dev/full --no-reference)
+set_tests_properties(cli/synth-fps-nan cli/synth-dtheta-nan cli/synth-start-clip-cdm cli/synth-frames-limit cli/synth-outputs-atomic
+                     cli/synth-outputs-atomic-amc cli/synth-report-dev-full PROPERTIES FIXTURES_REQUIRED cdm_model LABELS "cli;cmu")

@@ -27,7 +27,7 @@ fail() { echo "FAIL [$name]: $*"; echo "--- command: ${cmd[*]}"; echo "--- stdou
 if [ "$regex" != "-" ]; then
   if [ "$want_rc" != 0 ]; then
     lines=$(grep -c '' "$dir.stderr")
-    [ "$lines" = 1 ] || [ "$want_rc" = 1 ] || fail "stderr has $lines lines, expected one message"
+    [ "$lines" = 1 ] || fail "stderr has $lines lines, expected one message"
     grep -Eq -- "$regex" "$dir.stderr" || fail "stderr does not match /$regex/"
   else
     grep -Eq -- "$regex" "$dir.stdout" "$dir.stderr" || fail "output does not match /$regex/"

@@ -5,6 +5,8 @@
 //   fixed /tmp path and never ../shared (read-only in CI).
 #pragma once
 
+#include <algorithm>
+
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -37,6 +39,7 @@ inline std::string TempDir(const std::string& name) {
 inline std::vector<std::string> ListDir(const std::string& dir) {
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
   return names;
 }
 
