@@ -6,7 +6,6 @@
 #pragma once
 
 #include <algorithm>
-
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
