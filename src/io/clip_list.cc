@@ -41,6 +41,10 @@ ClipList ParseClipList(const std::string& text, const std::string& file_name) {
   const json& clips = doc.at("clips");
   if (!clips.is_array()) r.Fail("clips", "expected an array of clips");
   if (clips.empty()) r.Fail("clips", "the list holds no clips");
+  if (clips.size() > kMaxClips) {
+    r.Fail("clips", "lists at most " + std::to_string(kMaxClips) + " clips (kMaxClips), this one " +
+                        std::to_string(clips.size()));
+  }
   for (std::size_t i = 0; i < clips.size(); ++i) {
     const std::string path = "clips[" + std::to_string(i) + "]";
     const json& c = clips[i];
@@ -78,6 +82,7 @@ ClipList LoadClipList(const std::string& path) { return ParseClipList(ReadFile(p
 LoadedClips LoadClips(const ClipList& list, const std::string& data_root, MissingClips policy) {
   LoadedClips out;
   std::map<std::string, std::shared_ptr<const mocap::Skeleton>> skeletons;
+  long long frames = 0;
   for (const ClipSpec& spec : list.clips) {
     const std::string asf = (fs::path(data_root) / spec.asf).string();
     const std::string amc = (fs::path(data_root) / spec.amc).string();
@@ -105,6 +110,12 @@ LoadedClips LoadClips(const ClipList& list, const std::string& data_root, Missin
     } catch (const Error& e) {
       if (e.kind() != ErrorKind::kConfig) throw;
       throw Error(ErrorKind::kConfig, list.file + ": " + spec.json_path, e.what());
+    }
+    frames += clip.motion.num_frames();
+    if (frames > kMaxListFrames) {
+      throw Error(ErrorKind::kConfig, list.file + ": " + spec.json_path,
+                  "the listed clips hold more than " + std::to_string(kMaxListFrames) +
+                      " frames after downsampling (kMaxListFrames): split the list");
     }
     out.clips.push_back(std::move(clip));
   }

@@ -23,6 +23,12 @@
 
 namespace mfgp::io {
 
+// Bounds that keep memory in check whatever a list says: at most kMaxClips entries, and at most
+// kMaxListFrames frames in all once loaded (after downsampling and frame ranges; 62 channels a
+// frame, so about 0.5 GB of motion). Past either, Error(kConfig) naming the list.
+inline constexpr std::size_t kMaxClips = 10000;
+inline constexpr long long kMaxListFrames = 1000000;
+
 struct ClipSpec {
   std::string json_path;  // e.g. "clips[2]", for messages
   std::string amc;

@@ -21,7 +21,11 @@ inline constexpr int kMaxJsonDepth = 64;
 //   - a key twice in one object: Error(`kind`, "file: path.key", "duplicate key"), instead of
 //     nlohmann's last-one-wins;
 //   - a number that overflows a double (1e999): Error(`kind`, "file: path", "number out of range").
-// The path is the JSON path of the value (e.g. "clips[1].first").
+// The path is the JSON path of the value (e.g. "clips[1].first"). Time and memory are linear in
+// the text's size.
+// Checks the text in a first SAX pass that builds nothing, then parses it into J without a
+// callback. (nlohmann's callback parser rescans the enclosing array at the end of every object,
+// which made a clip list of 80,000 entries take 1.4 s and one of 2.4 million take hours.)
 template <class J>
 J ParseJson(const std::string& text, const std::string& file, ErrorKind kind) {
   struct Frame {
@@ -30,55 +34,77 @@ J ParseJson(const std::string& text, const std::string& file, ErrorKind kind) {
     std::string key;  // objects: the current key
     std::set<std::string> keys;
   };
-  std::vector<Frame> stack;
-  auto path = [&stack] {
-    std::string p;
-    for (const Frame& f : stack) {
-      if (f.array && f.index >= 0) {
-        p += "[" + std::to_string(f.index) + "]";
-      } else if (!f.array && !f.key.empty()) {
-        p += (p.empty() ? "" : ".") + Printable(f.key, 64);
-      }
-    }
-    return p.empty() ? std::string("(top level)") : p;
-  };
-  auto where = [&](const std::string& p) { return file.empty() ? p : file + ": " + p; };
-  using Event = typename J::parse_event_t;
-  const typename J::parser_callback_t callback = [&](int depth, Event event, J& parsed) {
-    const bool starts = event == Event::object_start || event == Event::array_start || event == Event::value;
-    if (starts && !stack.empty() && stack.back().array) ++stack.back().index;
-    switch (event) {
-      case Event::object_start:
-      case Event::array_start:
-        if (depth >= kMaxJsonDepth) {
-          throw Error(ErrorKind::kParse, where(path()),
-                      "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  struct Checker {
+    using number_integer_t = typename J::number_integer_t;
+    using number_unsigned_t = typename J::number_unsigned_t;
+    using number_float_t = typename J::number_float_t;
+    using string_t = typename J::string_t;
+    using binary_t = typename J::binary_t;
+
+    const std::string& file;
+    ErrorKind kind;
+    std::vector<Frame> stack;
+
+    std::string Path() const {
+      std::string p;
+      for (const Frame& f : stack) {
+        if (f.array && f.index >= 0) {
+          p += "[" + std::to_string(f.index) + "]";
+        } else if (!f.array && !f.key.empty()) {
+          p += (p.empty() ? "" : ".") + Printable(f.key, 64);
         }
-        stack.push_back({event == Event::array_start, -1, "", {}});
-        break;
-      case Event::object_end:
-      case Event::array_end:
-        if (!stack.empty()) stack.pop_back();
-        break;
-      case Event::key: {
-        Frame& f = stack.back();
-        f.key = parsed.template get<std::string>();
-        if (!f.keys.insert(f.key).second) throw Error(kind, where(path()), "duplicate key");
-        break;
       }
-      case Event::value:
-        break;
+      return p.empty() ? std::string("(top level)") : p;
     }
-    return true;
+    std::string Where() const { return file.empty() ? Path() : file + ": " + Path(); }
+    // Every value (scalar or container) advances the index of an enclosing array.
+    bool Value() {
+      if (!stack.empty() && stack.back().array) ++stack.back().index;
+      return true;
+    }
+    bool Open(bool array) {
+      Value();
+      if (stack.size() >= static_cast<std::size_t>(kMaxJsonDepth)) {
+        throw Error(ErrorKind::kParse, Where(), "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+      }
+      stack.push_back({array, -1, "", {}});
+      return true;
+    }
+    bool Close() {
+      if (!stack.empty()) stack.pop_back();
+      return true;
+    }
+    bool null() { return Value(); }
+    bool boolean(bool) { return Value(); }
+    bool number_integer(number_integer_t) { return Value(); }
+    bool number_unsigned(number_unsigned_t) { return Value(); }
+    bool number_float(number_float_t, const string_t&) { return Value(); }
+    bool string(string_t&) { return Value(); }
+    bool binary(binary_t&) { return Value(); }
+    bool start_object(std::size_t) { return Open(false); }
+    bool end_object() { return Close(); }
+    bool start_array(std::size_t) { return Open(true); }
+    bool end_array() { return Close(); }
+    bool key(string_t& k) {
+      Frame& f = stack.back();
+      f.key = k;
+      if (!f.keys.insert(f.key).second) throw Error(kind, Where(), "duplicate key");
+      return true;
+    }
+    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
+      if (e.id == 406) {  // out_of_range.406: a number that overflows a double, e.g. 1e999
+        Value();          // it never reached number_float: in an array it is the next element
+        throw Error(kind, Where(), "number out of range (" + std::string(e.what()) + ")");
+      }
+      throw Error(ErrorKind::kParse, file, std::string("invalid JSON: ") + e.what());
+    }
   };
+  Checker checker{file, kind, {}};
+  J::sax_parse(text, &checker);
   try {
-    return J::parse(text, callback);
-  } catch (const typename J::parse_error& e) {
+    return J::parse(text);
+  } catch (const typename J::exception& e) {  // the first pass accepted it: not expected
     throw Error(ErrorKind::kParse, file, std::string("invalid JSON: ") + e.what());
-  } catch (const typename J::out_of_range& e) {
-    // The number that overflowed never reached the callback: in an array it is the next element.
-    if (!stack.empty() && stack.back().array) ++stack.back().index;
-    throw Error(kind, where(path()), "number out of range (" + std::string(e.what()) + ")");
   }
 }
 
