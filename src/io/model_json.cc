@@ -310,8 +310,10 @@ std::string FormatModel(const Model& model) { return ModelToJson(model).dump(1) 
 
 void SaveModel(const std::string& path, const Model& model) { WriteFileAtomically(path, FormatModel(model)); }
 
-Model LoadModel(const std::string& path) {
-  return ModelFromJson(ParseJson<ordered_json>(ReadFile(path), path, ErrorKind::kModel), path);
+Model ParseModel(const std::string& text, const std::string& file_name) {
+  return ModelFromJson(ParseJson<ordered_json>(text, file_name, ErrorKind::kModel), file_name);
 }
+
+Model LoadModel(const std::string& path) { return ParseModel(ReadFile(path), path); }
 
 }  // namespace mfgp::io

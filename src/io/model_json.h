@@ -18,6 +18,8 @@ model::Model ModelFromJson(const nlohmann::ordered_json& j, const std::string& f
 
 std::string FormatModel(const model::Model& model);  // 1-space indented JSON + newline
 void SaveModel(const std::string& path, const model::Model& model);
+// The text of a model file; `file_name` names it in messages. LoadModel reads the file and calls it.
+model::Model ParseModel(const std::string& text, const std::string& file_name);
 model::Model LoadModel(const std::string& path);
 
 }  // namespace mfgp::io

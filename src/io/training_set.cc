@@ -15,11 +15,14 @@ TrainingSet BuildTrainingSet(const ClipList& list, const LoadedClips& loaded) {
     model::ClipFeatures cf;
     cf.name = clip.spec.DisplayName();
     cf.labels = clip.spec.labels;
-    if (clip.motion.num_frames() < 2) {
+    // Two frames give one feature row (velocities need the frame before); a training clip needs
+    // two rows (model::BuildTrainingData), so three frames. Checked here, where the list's file
+    // and JSON path can be named.
+    if (clip.motion.num_frames() < 3) {
       throw Error(ErrorKind::kConfig, list.file + ": " + clip.spec.json_path,
                   "clip " + clip.spec.DisplayName() + " has " + std::to_string(clip.motion.num_frames()) +
                       " frame(s) after downsampling by " + std::to_string(list.downsample) + " and its frame range; " +
-                      "the 89-D feature needs at least 2 (velocities)");
+                      "a training clip needs at least 3 (2 rows of the 89-D feature, which has velocities)");
     }
     cf.features = mocap::EncodeFeatures(*clip.skeleton, clip.motion).features;
     set.clips.push_back(std::move(cf));
