@@ -10,6 +10,7 @@
 #include "cli_common.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "io/data_root.h"
 #include "io/model_json.h"
 #include "mocap/amc.h"
@@ -77,12 +78,11 @@ int Sheet(const SheetOptions& o) {
                                 : o.title;
   sheet.figures = o.figures;
   sheet.columns = o.columns;
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "%d frames at %.2f Hz; foot skate %.3f m/s mean, %.3f m/s median; cycle %.3f Hz",
-                motion.num_frames(), 1.0 / motion.frame_time, m.skate.mean_speed, m.skate.median_speed, m.frequency_hz);
-  sheet.notes.push_back(buf);
+  sheet.notes.push_back(StringPrintf("%d frames at %.2f Hz; foot skate %.3f m/s mean, %.3f m/s median; cycle %.3f Hz",
+                                     motion.num_frames(), 1.0 / motion.frame_time, m.skate.mean_speed,
+                                     m.skate.median_speed, m.frequency_hz));
   WriteFileAtomically(o.output, viz::ContactSheet(skeleton, motion, sheet));
-  spdlog::info("wrote {} ({})", o.output, buf);
+  spdlog::info("wrote {} ({})", o.output, sheet.notes.back());
   return kExitOk;
 }
 

@@ -36,7 +36,8 @@ void ExpectNamedErrors(const std::string& file, Body&& body, const std::string& 
   try {
     body();
   } catch (const Error& e) {
-    const bool named = e.context().rfind(file, 0) == 0 || (!other_file.empty() && e.context().rfind(other_file, 0) == 0);
+    const bool named =
+        e.context().rfind(file, 0) == 0 || (!other_file.empty() && e.context().rfind(other_file, 0) == 0);
     if (!named) Finding("an error that does not name the input: " + std::string(e.what()));
     if (e.message().empty()) Finding("an error without a message: " + std::string(e.what()));
   }

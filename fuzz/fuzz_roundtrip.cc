@@ -1,8 +1,9 @@
 // Fuzz target, round trip: AMC text on the fixed biped skeleton -> motion -> 89-D features
 // (EncodeFeatures) -> motion again (DecodeFeatures) -> BVH (FormatBvh), re-read by our own checks:
 //   - the decoded motion puts every kept bone where the original did (the property of
-//     mocap/features.h; the clavicles, which the feature leaves out, at rest), for motions of plausible magnitude (|angle| < 1e4 degrees, |translation|
-//     < 1e4 file units; past that the comparison would measure floating-point cancellation);
+//     mocap/features.h; the clavicles, which the feature leaves out, at rest), for motions of plausible magnitude
+//     (|angle| < 1e4 degrees, |translation| < 1e4 file units; past that the comparison would measure floating-point
+//     cancellation);
 //   - the BVH declares one joint per bone, and its MOTION section has the declared frame count,
 //     frame time and one finite number per declared channel on every line.
 #include <cmath>
@@ -49,7 +50,11 @@ void CheckBvh(const std::string& bvh, const mocap::Skeleton& s, int frames) {
       if (!std::isfinite(v)) fuzz::Finding("BVH: non-finite value");
       ++n;
     }
-    if (n != channels) fuzz::Finding("BVH: a frame line without one value per channel");
+    if (n != channels || !values.eof()) {
+      fuzz::Finding("BVH: frame line " + std::to_string(lines + 1) + " has " + std::to_string(n) + " numbers before '" +
+                    line.substr(std::min(line.size(), static_cast<std::size_t>(values.tellg())), 40) + "', for " +
+                    std::to_string(channels) + " channels");
+    }
     ++lines;
   }
   if (lines != frames) fuzz::Finding("BVH: frame lines differ from Frames:");

@@ -8,7 +8,7 @@
 # (kept between runs) seeded from the build's seed corpus. A crash, hang, leak, sanitizer report or
 # broken round-trip property is minimised and stored as data-fixtures/fuzz-regressions/<target>/
 # crash-<sha1> (commit it with the fix: the test command replays that folder). Prints a Markdown
-# table (runs, exec/s, libFuzzer's cov: and ft:, corpus size, findings) and writes it as CSV to
+# table (runs, exec/s, libFuzzer's cov: and ft:, corpus size, peak RSS, findings) and writes it as CSV to
 # build-fuzz/fuzz-summary.csv. Exit status 1 when any target found something.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,9 +29,11 @@ run_one() {
   local t=$1 dict=fuzz/dict/json.dict
   case $t in asf) dict=fuzz/dict/asf.dict ;; amc | roundtrip) dict=fuzz/dict/amc.dict ;; esac
   mkdir -p $dir/corpus/$t $dir/artifacts/$t
+  local start=$SECONDS
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     $dir/fuzz/fuzz_$t -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -dict=$dict -artifact_prefix=$dir/artifacts/$t/ $dir/corpus/$t $dir/fuzz-seeds/$t >$dir/logs/$t.log 2>&1 || true
+  echo $((SECONDS - start)) >$dir/logs/$t.seconds  # less than asked when a finding stopped it
 }
 running=0
 for t in "${targets[@]}"; do
@@ -44,13 +46,14 @@ wait
 
 found=0
 echo
-echo "| target | seconds | runs | exec/s | cov | ft | corpus | findings |"
-echo "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |"
-echo "target,seconds,runs,exec_per_s,cov,ft,corpus,findings" >$dir/fuzz-summary.csv
+echo "| target | seconds | runs | exec/s | cov | ft | corpus | peak RSS MB | findings |"
+echo "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"
+echo "target,seconds,runs,exec_per_s,cov,ft,corpus,peak_rss_mb,findings" >$dir/fuzz-summary.csv
 for t in "${targets[@]}"; do
   log=$dir/logs/$t.log
-  runs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
-  rate=$(grep -o 'stat::average_exec_per_sec: [0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+  rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+  rss=$(grep -o 'stat::peak_rss_mb: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   last=$(grep -E '^#[0-9]+' "$log" | grep 'cov:' | tail -1)
   cov=$(echo "$last" | grep -o 'cov: [0-9]*' | grep -o '[0-9]*' || echo 0)
   ft=$(echo "$last" | grep -o 'ft: [0-9]*' | grep -o '[0-9]*' || echo 0)
@@ -61,8 +64,10 @@ for t in "${targets[@]}"; do
     name=$(basename "$a")
     mkdir -p data-fixtures/fuzz-regressions/$t
     out=data-fixtures/fuzz-regressions/$t/$name
-    # Minimise (libFuzzer keeps the smallest input that still fails), then store.
-    ASAN_OPTIONS=detect_leaks=1 $dir/fuzz/fuzz_$t -minimize_crash=1 -max_total_time=60 -timeout=10 \
+    # Minimise (libFuzzer keeps the smallest input that still fails; -runs bounds its loop), then
+    # store. An input grown from a CMU slice must be rewritten on the fixtures before it is
+    # committed (data-fixtures/ holds no CMU data): the message below says so.
+    ASAN_OPTIONS=detect_leaks=1 timeout 300 $dir/fuzz/fuzz_$t -minimize_crash=1 -runs=20000 -timeout=10 \
       -exact_artifact_path="$out" "$a" >$dir/logs/$t.minimise.log 2>&1 || true
     [ -f "$out" ] || cp "$a" "$out"
     rm -f "$a"
@@ -70,10 +75,12 @@ for t in "${targets[@]}"; do
     found=1
   done
   [ -n "$findings" ] || findings="none"
-  echo "| $t | $seconds | $runs | $rate | $cov | $ft | $corp | $findings |"
-  echo "$t,$seconds,$runs,$rate,$cov,$ft,$corp,$findings" >>$dir/fuzz-summary.csv
+  ran=$(cat $dir/logs/$t.seconds 2>/dev/null || echo "$seconds")
+  echo "| $t | $ran | $runs | $rate | $cov | $ft | $corp | $rss | $findings |"
+  echo "$t,$ran,$runs,$rate,$cov,$ft,$corp,$rss,$findings" >>$dir/fuzz-summary.csv
 done
 if [ $found = 1 ]; then
-  echo "fuzz: findings stored under data-fixtures/fuzz-regressions/ (logs in $dir/logs/)" >&2
+  echo "fuzz: findings stored under data-fixtures/fuzz-regressions/ (logs in $dir/logs/). Before committing" >&2
+  echo "one, check that it holds no CMU data (the seeds include CMU slices): rewrite it on data-fixtures/." >&2
   exit 1
 fi

@@ -2,13 +2,13 @@
 # Installs what mfgp needs to build, test and run, from Debian packages (and three.js from npm for
 # the BVH reader test). Idempotent: installs only what is missing. Needs root (or sudo).
 #   scripts/setup.sh [--with-node BUILD_DIR] [--with-fuzz]
-# --with-fuzz adds clang-15 and libFuzzer (scripts/fuzz.sh only; the test command does not need them).
+# --with-fuzz adds clang-15, libFuzzer and clang's OpenMP (scripts/fuzz.sh only; the test command does not need them).
 set -euo pipefail
 packages=(build-essential cmake git libeigen3-dev libceres-dev libcli11-dev nlohmann-json3-dev
           libspdlog-dev catch2 libssl-dev clang-format assimp-utils nodejs npm)
 with_fuzz=0
 for a in "$@"; do [ "$a" = "--with-fuzz" ] && with_fuzz=1; done
-[ $with_fuzz = 1 ] && packages+=(clang-15 libfuzzer-15-dev)
+[ $with_fuzz = 1 ] && packages+=(clang-15 libfuzzer-15-dev libomp-15-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

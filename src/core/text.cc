@@ -2,6 +2,8 @@
 
 #include <cctype>
 #include <charconv>
+#include <cstdarg>
+#include <cstdio>
 
 namespace mfgp {
 
@@ -64,6 +66,19 @@ bool LooksBinary(std::string_view text) {
 std::string ToLower(std::string_view text) {
   std::string out(text);
   for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::string StringPrintf(const char* format, ...) {
+  std::va_list args;
+  va_start(args, format);
+  std::va_list copy;
+  va_copy(copy, args);
+  const int n = std::vsnprintf(nullptr, 0, format, copy);
+  va_end(copy);
+  std::string out(n > 0 ? static_cast<std::size_t>(n) : 0, '\0');
+  if (n > 0) std::vsnprintf(out.data(), out.size() + 1, format, args);
+  va_end(args);
   return out;
 }
 

@@ -35,4 +35,9 @@ bool LooksBinary(std::string_view text);
 
 std::string ToLower(std::string_view text);
 
+// printf into a std::string of whatever length the result needs. (Fixed buffers truncated silently:
+// a BVH value of 1e80 m came out as a cut-off number and the frame lost a channel; found by the
+// round-trip fuzz target.)
+std::string StringPrintf(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
 }  // namespace mfgp

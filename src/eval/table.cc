@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/text.h"
+
 namespace mfgp::eval {
 
 using nlohmann::ordered_json;
@@ -34,9 +36,7 @@ const PaperRow kTable2Se[] = {{"07_04", {kNa, kNa, 0.035, 0.030, 0.048}},
 
 std::string Num(double v, int decimals = 2) {
   if (!(v == v)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+  return StringPrintf("%.*f", decimals, v);
 }
 
 }  // namespace
@@ -193,18 +193,16 @@ std::string FormatCsv(const Table& t) {
   std::vector<std::string> columns = t.models;
   columns.insert(columns.end(), t.baselines.begin(), t.baselines.end());
   std::string out = "protocol,clip,missing,column,rms,rms_deg,stderr,coverage2,nlpd,paper_rms,paper_stderr\n";
-  char buf[256];
   for (const TableRow& r : t.rows) {
     for (const std::string& c : columns) {
       const auto it = r.cells.find(c);
       const Cell cell = it == r.cells.end() ? Cell() : it->second;
       double paper = kNa, paper_se = kNa;
       PaperValue(t.protocol, r.paper_key, c, &paper, &paper_se);
-      std::snprintf(buf, sizeof buf, "%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s\n", ProtocolName(t.protocol), r.clip.c_str(),
-                    r.missing ? 1 : 0, c.c_str(), Num(cell.rms, 6).c_str(), Num(cell.rms_deg, 6).c_str(),
-                    Num(cell.stderr_rms, 6).c_str(), Num(cell.coverage2, 6).c_str(), Num(cell.nlpd, 6).c_str(),
-                    Num(paper, 3).c_str(), Num(paper_se, 3).c_str());
-      out += buf;
+      out += StringPrintf("%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s\n", ProtocolName(t.protocol), r.clip.c_str(),
+                          r.missing ? 1 : 0, c.c_str(), Num(cell.rms, 6).c_str(), Num(cell.rms_deg, 6).c_str(),
+                          Num(cell.stderr_rms, 6).c_str(), Num(cell.coverage2, 6).c_str(), Num(cell.nlpd, 6).c_str(),
+                          Num(paper, 3).c_str(), Num(paper_se, 3).c_str());
     }
   }
   return out;

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "mocap/kinematics.h"
 #include "mocap/rotation.h"
 
@@ -29,10 +30,8 @@ class BvhWriter {
   }
 
   void Motion(const mocap::Motion& motion, std::string* out) {
-    char buf[64];
     *out += "MOTION\nFrames: " + std::to_string(motion.num_frames()) + "\n";
-    std::snprintf(buf, sizeof buf, "Frame Time: %.8f\n", motion.frame_time);
-    *out += buf;
+    *out += StringPrintf("Frame Time: %.8f\n", motion.frame_time);
     const int n = skeleton_.num_bones();
     std::vector<Eigen::Vector3d> previous(n, Eigen::Vector3d::Zero());
     for (int f = 0; f < motion.num_frames(); ++f) {
@@ -61,10 +60,8 @@ class BvhWriter {
 
  private:
   void Number(double v, std::string* out) const {
-    char buf[64];
     if (v > -0.5 * kTiny() && v < 0.5 * kTiny()) v = 0.0;  // avoid "-0.000000"
-    std::snprintf(buf, sizeof buf, "%.*f ", options_.precision, v);
-    *out += buf;
+    *out += StringPrintf("%.*f ", options_.precision, v);
   }
   double kTiny() const {
     double t = 1.0;

@@ -7,6 +7,7 @@
 
 #include "core/constants.h"
 #include "core/error.h"
+#include "core/text.h"
 
 namespace mfgp::synth {
 
@@ -43,10 +44,8 @@ GridPlan PlanGrid(const model::Model& model, int frames) {
 }
 
 std::string GridLabel(const GridPair& pair, int frames, double frame_time) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%s %s: %s (%d frames, %.2f s)", pair.subject.c_str(), pair.gait.c_str(),
-                pair.in_training ? "in training" : "NEW, not in training", frames, (frames - 1) * frame_time);
-  return buf;
+  return StringPrintf("%s %s: %s (%d frames, %.2f s)", pair.subject.c_str(), pair.gait.c_str(),
+                      pair.in_training ? "in training" : "NEW, not in training", frames, (frames - 1) * frame_time);
 }
 
 }  // namespace mfgp::synth

@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "io/json_reader.h"
 #include "model/model.h"
 
@@ -15,16 +16,10 @@ namespace {
 
 std::string Fixed(double v, int digits) {
   if (!std::isfinite(v)) return "n/a";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
+  return StringPrintf("%.*f", digits, v);
 }
 
-std::string Sci(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.1e", v);
-  return buf;
-}
+std::string Sci(double v) { return StringPrintf("%.1e", v); }
 
 std::string VectorText(const VectorXd& v) {
   std::string s = "[";

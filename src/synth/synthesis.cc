@@ -10,6 +10,7 @@
 #include "analysis/motion_checks.h"
 #include "core/constants.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "mocap/features.h"
 #include "model/posterior.h"
 
@@ -253,20 +254,15 @@ VectorXd CdmContent(const model::Model& model, const SynthesisRequest& request, 
     theta += r * out->dtheta(j);
   }
   // The bilinear model extrapolates freely; say so when it leaves the learned range far behind.
-  char buf[200];
   if (!request.dtheta && slowest <= 0.5 * lo) {
-    std::snprintf(
-        buf, sizeof buf,
+    out->warnings.push_back(StringPrintf(
         "dtheta %.4f from the bilinear model is far below the learned %.4f .. %.4f: the cycle will look frozen%s",
-        sign * slowest, sign * lo, sign * hi, slowest <= 0 ? " or reversed" : "");
-    out->warnings.push_back(buf);
+        sign * slowest, sign * lo, sign * hi, slowest <= 0 ? " or reversed" : ""));
   }
   if (!request.dtheta && fastest >= 1.5 * hi) {
-    std::snprintf(
-        buf, sizeof buf,
+    out->warnings.push_back(StringPrintf(
         "dtheta %.4f from the bilinear model is far above the learned %.4f .. %.4f: the cycle will look hurried",
-        sign * fastest, sign * lo, sign * hi);
-    out->warnings.push_back(buf);
+        sign * fastest, sign * lo, sign * hi));
   }
   return velocity_scale;
 }

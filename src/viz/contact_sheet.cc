@@ -6,6 +6,7 @@
 
 #include "analysis/motion_checks.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "mocap/kinematics.h"
 #include "viz/svg.h"
 
@@ -129,10 +130,10 @@ std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& m
     const double x = 0.45 * cell_w + strip_scale * (Along(v, j.start, t, 0) - first - lo);
     DrawFigure(&svg, skeleton, j, v, t, x, strip_ground, strip_scale, o.contact_height, local(t));
   }
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "along the path: %.2f m travelled in %.2f s (scale %.0f px/m)", hi - lo,
-                (frames - 1) * motion.frame_time, strip_scale);
-  svg.Text(10, strip_ground + 16, buf, 11, "start", "#444444");
+  svg.Text(10, strip_ground + 16,
+           StringPrintf("along the path: %.2f m travelled in %.2f s (scale %.0f px/m)", hi - lo,
+                        (frames - 1) * motion.frame_time, strip_scale),
+           11, "start", "#444444");
 
   // Grid: one figure per cell.
   const double grid_top = header + strip_h;
@@ -144,8 +145,8 @@ std::string ContactSheet(const mocap::Skeleton& skeleton, const mocap::Motion& m
     svg.Rect(cx + 1, cy + 1, cell_w - 2, cell_h + 20, frame);
     svg.Line(cx + 6, cy + cell_h, cx + cell_w - 6, cy + cell_h, ground);
     DrawFigure(&svg, skeleton, j, v, t, cx + 0.5 * cell_w, cy + cell_h, scale, o.contact_height, local(t));
-    std::snprintf(buf, sizeof buf, "frame %d, %.2f s", t, t * motion.frame_time);
-    svg.Text(cx + 0.5 * cell_w, cy + cell_h + 15, buf, 11, "middle");
+    svg.Text(cx + 0.5 * cell_w, cy + cell_h + 15, StringPrintf("frame %d, %.2f s", t, t * motion.frame_time), 11,
+             "middle");
   }
   return svg.str();
 }

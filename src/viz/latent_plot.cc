@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/text.h"
 #include "viz/svg.h"
 
 namespace mfgp::viz {
@@ -68,7 +69,6 @@ std::string LatentPlot(const model::Model& model, const LatentPlotOptions& optio
   const double legend_h = 16.0 * static_cast<double>(clips.size()) + 20;
   Svg svg(std::max(1, panels) * kPanel + 10, kTop + kPanel + legend_h);
   svg.Text(10, 22, options.title.empty() ? "latent space of " + c.name : options.title, 15);
-  char buf[160];
   double x0 = 0;
 
   if (content >= 0) {
@@ -99,12 +99,10 @@ std::string LatentPlot(const model::Model& model, const LatentPlotOptions& optio
       svg.Circle(xy[0], xy[1], 3.0, dot);
       std::string labels;
       for (const auto& [key, value] : clips[k].labels) labels += (labels.empty() ? "" : ", ") + key + " " + value;
-      if (cdm) {
-        std::snprintf(buf, sizeof buf, "%s (%s): %d frames, dtheta %.3f rad/frame", clips[k].name.c_str(),
-                      labels.c_str(), clips[k].length, model.phases[k].dtheta);
-      } else {
-        std::snprintf(buf, sizeof buf, "%s (%s): %d frames", clips[k].name.c_str(), labels.c_str(), clips[k].length);
-      }
+      const std::string buf =
+          cdm ? StringPrintf("%s (%s): %d frames, dtheta %.3f rad/frame", clips[k].name.c_str(), labels.c_str(),
+                             clips[k].length, model.phases[k].dtheta)
+              : StringPrintf("%s (%s): %d frames", clips[k].name.c_str(), labels.c_str(), clips[k].length);
       const double ly = kTop + kPanel + 18 + 16.0 * static_cast<double>(k);
       svg.Line(10, ly - 4, 30, ly - 4, line);
       svg.Text(36, ly, buf, 11);
@@ -126,9 +124,9 @@ std::string LatentPlot(const model::Model& model, const LatentPlotOptions& optio
     }
     pts.push_back(Eigen::Vector2d::Zero());  // the origin of the projection (mean of the learned values)
     const Frame fr = Fit(x0, pts);
-    std::snprintf(buf, sizeof buf, "%s vectors (%d-D, principal plane)", name.c_str(),
-                  c.factors[static_cast<std::size_t>(f)].dim);
-    PanelBox(&svg, x0, buf);
+    PanelBox(
+        &svg, x0,
+        StringPrintf("%s vectors (%d-D, principal plane)", name.c_str(), c.factors[static_cast<std::size_t>(f)].dim));
     Style cross;
     cross.stroke = "#bbbbbb";
     svg.Line(fr.X(0) - 6, fr.Y(0), fr.X(0) + 6, fr.Y(0), cross);

@@ -2,15 +2,13 @@
 
 #include <cstdio>
 
+#include "core/text.h"
+
 namespace mfgp::viz {
 
 namespace {
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
-  return buf;
-}
+std::string Num(double v) { return StringPrintf("%.2f", v); }
 
 std::string Attributes(const Style& s) {
   std::string a = " stroke=\"" + s.stroke + "\" stroke-width=\"" + Num(s.stroke_width) + "\" fill=\"" + s.fill + "\"";
