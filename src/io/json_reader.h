@@ -13,6 +13,12 @@ namespace mfgp::io {
 
 // The deepest nesting of arrays and objects any input may have (the model files need 4).
 inline constexpr int kMaxJsonDepth = 64;
+// Bounds on what one document may hold, so that no input file makes a reader exceed about 1.5 GB:
+// nlohmann's DOM costs about 56 bytes per value and 110 per object (measured: 100 MB of "0," took
+// 2.8 GB, 100 MB of "{}," 3.7 GB). A model of 100,000 frames holds about 10 million values and
+// 100,000 arrays.
+inline constexpr long kMaxJsonValues = 20000000;
+inline constexpr long kMaxJsonContainers = 2000000;
 
 // Parses JSON text strictly, for every reader of the project:
 //   - syntax errors: Error(kParse, file, "invalid JSON: ...") as nlohmann reports them;
@@ -20,7 +26,8 @@ inline constexpr int kMaxJsonDepth = 64;
 //     otherwise exhaust the stack in later recursive copies);
 //   - a key twice in one object: Error(`kind`, "file: path.key", "duplicate key"), instead of
 //     nlohmann's last-one-wins;
-//   - a number that overflows a double (1e999): Error(`kind`, "file: path", "number out of range").
+//   - a number that overflows a double (1e999): Error(`kind`, "file: path", "number out of range");
+//   - more than kMaxJsonValues values or kMaxJsonContainers arrays and objects: Error(kParse).
 // The path is the JSON path of the value (e.g. "clips[1].first"). Time and memory are linear in
 // the text's size.
 // Checks the text in a first SAX pass that builds nothing, then parses it into J without a
@@ -57,13 +64,24 @@ J ParseJson(const std::string& text, const std::string& file, ErrorKind kind) {
       return p.empty() ? std::string("(top level)") : p;
     }
     std::string Where() const { return file.empty() ? Path() : file + ": " + Path(); }
+    long values = 0, containers = 0;
+
     // Every value (scalar or container) advances the index of an enclosing array.
     bool Value() {
       if (!stack.empty() && stack.back().array) ++stack.back().index;
+      if (++values > kMaxJsonValues) {
+        throw Error(ErrorKind::kParse, Where(),
+                    "more than " + std::to_string(kMaxJsonValues) + " JSON values in one file (kMaxJsonValues)");
+      }
       return true;
     }
     bool Open(bool array) {
       Value();
+      if (++containers > kMaxJsonContainers) {
+        throw Error(ErrorKind::kParse, Where(),
+                    "more than " + std::to_string(kMaxJsonContainers) +
+                        " JSON arrays and objects in one file (kMaxJsonContainers)");
+      }
       if (stack.size() >= static_cast<std::size_t>(kMaxJsonDepth)) {
         throw Error(ErrorKind::kParse, Where(), "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
       }
@@ -99,7 +117,7 @@ J ParseJson(const std::string& text, const std::string& file, ErrorKind kind) {
       throw Error(ErrorKind::kParse, file, std::string("invalid JSON: ") + e.what());
     }
   };
-  Checker checker{file, kind, {}};
+  Checker checker{file, kind, {}, 0, 0};
   J::sax_parse(text, &checker);
   try {
     return J::parse(text);

@@ -87,3 +87,18 @@ TEST_CASE("JSON: depth limit, duplicate keys and number overflow are named by pa
   CHECK_THROWS_WITH(io::ParseJson<json>("{\"a\": ", "f.json", ErrorKind::kConfig),
                     Catch::Matchers::Contains("f.json: invalid JSON"));
 }
+
+TEST_CASE("JSON: the values and containers of one document are bounded", "[io][json]") {
+  using nlohmann::json;
+  // One past each bound, refused by the checking pass before any DOM is built (the DOM of 100 MB
+  // of "{}," took 3.7 GB).
+  std::string arrays = "[";
+  for (long i = 0; i <= io::kMaxJsonContainers; ++i) arrays += i ? ",[]" : "[]";
+  CHECK_THROWS_WITH(io::ParseJson<json>(arrays + "]", "f.json", ErrorKind::kConfig),
+                    Catch::Matchers::Contains("f.json: [1999999]: more than 2000000 JSON arrays and objects"));
+  std::string zeros = "[";
+  zeros.reserve(2 * static_cast<std::size_t>(io::kMaxJsonValues) + 8);
+  for (long i = 0; i <= io::kMaxJsonValues; ++i) zeros += i ? ",0" : "0";
+  CHECK_THROWS_WITH(io::ParseJson<json>(zeros + "]", "f.json", ErrorKind::kConfig),
+                    Catch::Matchers::Contains("f.json: [19999999]: more than 20000000 JSON values"));
+}
