@@ -9,6 +9,7 @@
 
 #include "cli_common.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "io/clip_list.h"
 #include "io/config_json.h"
 #include "io/model_json.h"
@@ -91,11 +92,10 @@ int main(int argc, char** argv) {
         << "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n";
     for (std::size_t r = 0; r < result.restarts.size(); ++r) {
       const model::TrainSummary& s = result.restarts[r];
-      char line[512];
-      std::snprintf(line, sizeof line, "| %zu%s | %u | %d | %d | %.6e | %.6e | %.2f | %s |\n", r + 1,
-                    static_cast<int>(r) == result.model.summary.best_restart ? " (best)" : "", s.seed, s.iterations,
-                    s.evaluations, s.initial_objective, s.final_objective, s.seconds, s.termination.c_str());
-      std::cout << line;
+      std::cout << StringPrintf("| %zu%s | %u | %d | %d | %.6e | %.6e | %.2f | %s |\n", r + 1,
+                                static_cast<int>(r) == result.model.summary.best_restart ? " (best)" : "", s.seed,
+                                s.iterations, s.evaluations, s.initial_objective, s.final_objective, s.seconds,
+                                s.termination.c_str());
     }
     io::SaveModel(output, result.model);
     spdlog::info("wrote {} ({} training frames, objective {:.6e}, {:.2f} s in all{})", output, training.num_points(),
