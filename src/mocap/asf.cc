@@ -256,6 +256,9 @@ class AsfParser {
     if (!bone->has_direction) Fail("end", "bone '" + bone->name + "' has no `direction`");
     if (!bone->has_length) Fail("end", "bone '" + bone->name + "' has no `length`");
     if (!bone->has_axis) Fail("end", "bone '" + bone->name + "' has no `axis`");
+    if (raw_.bones.size() >= kMaxBones) {
+      Fail("end", "more than " + std::to_string(kMaxBones) + " bones (kMaxBones): not a motion-capture skeleton");
+    }
     raw_.bones.push_back(*bone);
   }
 

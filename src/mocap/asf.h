@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -58,6 +59,12 @@ struct RawSkeleton {
   std::vector<RawBone> bones;
   std::vector<RawHierarchyLine> hierarchy;
 };
+
+// The most bones a skeleton may have (CMU skeletons have 30 and the root). The BVH writer nests
+// one indentation level per generation and forward kinematics walks parent chains, so an
+// unbounded chain cost time and output quadratic in its length (a 99 MB ASF of 497,221 bones in
+// one chain ran 326 s before failing); past this, Error(kParse) at the bone's `end`.
+inline constexpr std::size_t kMaxBones = 1000;
 
 // Throws Error(kParse) naming file, line and token on malformed text.
 RawSkeleton ParseAsf(const std::string& text, const std::string& file_name);

@@ -5,6 +5,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "mocap/amc.h"
+#include "mocap/asf.h"
 #include "mocap/rotation.h"
 #include "mocap/skeleton.h"
 #include "support/test_paths.h"
@@ -145,6 +146,20 @@ TEST_CASE("each malformed file fails with its message, naming file and line", "[
       CHECK_THAT(e.message(), Catch::Matchers::Contains(c.message));
     }
   }
+}
+
+TEST_CASE("a skeleton of more than kMaxBones bones is refused at the bone's end", "[bad][asf]") {
+  std::string text =
+      ":version 1.10\n:name chain\n:units\n  length 1\n  angle deg\n:root\n  order TX TY TZ RX RY RZ\n"
+      "  axis XYZ\n  position 0 0 0\n  orientation 0 0 0\n:bonedata\n";
+  for (std::size_t i = 0; i <= kMaxBones; ++i) {
+    text += "  begin\n    id " + std::to_string(i + 1) + "\n    name b" + std::to_string(i) +
+            "\n    direction 0 1 0\n    length 1\n    axis 0 0 0 XYZ\n  end\n";
+  }
+  // 11 header lines, then 7 lines a bone: bone number kMaxBones + 1 ends on line 11 + 7 (kMaxBones + 1).
+  const std::string line = std::to_string(11 + 7 * (kMaxBones + 1));
+  CHECK_THROWS_WITH(ParseAsf(text, "chain.asf"), Catch::Matchers::StartsWith("chain.asf:" + line + ": near 'end'") &&
+                                                     Catch::Matchers::Contains("more than 1000 bones"));
 }
 
 TEST_CASE("frame range and downsampling count frames after downsampling", "[motion]") {
