@@ -23,6 +23,7 @@ add_library(mfgp_core
   model/model.cc
   model/params.cc
   model/linalg.cc
+  model/sparse.cc
   model/gplvm.cc
   model/dynamics.cc
   model/objective.cc

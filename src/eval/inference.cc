@@ -214,7 +214,7 @@ std::vector<InferredClip> InferenceObjective::Starts() const {
       s.theta0 = ph.theta0 + nearest[0] * ph.dtheta;
       s.dtheta = ph.dtheta;
     } else {
-      const MatrixXd& x = mapping_.gp().inputs()[static_cast<std::size_t>(content)];
+      const MatrixXd x = model_.Points(content);  // the training content (not a sparse GP's inducing inputs)
       s.content.resize(frames_, x.cols());
       for (int t = 0; t < frames_; ++t) s.content.row(t) = x.row(clip.start + nearest[static_cast<std::size_t>(t)]);
     }

@@ -33,7 +33,7 @@ model::FactorConfig FactorFromJson(const JsonReader& r, const json& j, const std
 
 model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
   const JsonReader r(file, ErrorKind::kConfig);
-  r.Keys(j, "", {"name", "description", "factors", "dynamics", "noise", "std_floor", "init", "train"},
+  r.Keys(j, "", {"name", "description", "factors", "dynamics", "noise", "std_floor", "init", "approximation", "train"},
          {"name", "factors"});
   model::ModelConfig c;
   c.name = r.String(j, "", "name");
@@ -90,6 +90,24 @@ model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
     if (in.contains("content")) c.init.content = r.String(in, "init", "content");
     if (in.contains("style")) c.init.style = r.String(in, "init", "style");
     if (in.contains("noise")) c.init.noise = r.Number(in, "init", "noise");
+  }
+  if (j.contains("approximation")) {
+    const json& a = j.at("approximation");
+    r.Keys(a, "approximation", {"type", "inducing", "dynamics_inducing", "learn_inducing", "init"}, {"type"});
+    const std::string type = r.String(a, "approximation", "type");
+    if (!model::ParseApproximation(type, &c.approximation.type)) {
+      r.Fail("approximation.type", "expected \"exact\", \"vfe\", \"fitc\" or \"dtc\", got \"" + type + "\"");
+    }
+    auto count = [&](const char* key, int* out) {
+      if (!a.contains(key)) return;
+      const long long v = r.Int(a, "approximation", key);
+      if (v < 0 || v > 100000) r.Fail(std::string("approximation.") + key, "must be 0..100000");
+      *out = static_cast<int>(v);
+    };
+    count("inducing", &c.approximation.inducing);
+    count("dynamics_inducing", &c.approximation.dynamics_inducing);
+    if (a.contains("learn_inducing")) c.approximation.learn_inducing = r.Bool(a, "approximation", "learn_inducing");
+    if (a.contains("init")) c.approximation.init = r.String(a, "approximation", "init");
   }
   ValidateConfig(c, file);
   return c;
@@ -173,6 +191,13 @@ ordered_json ModelConfigToJson(const model::ModelConfig& c) {
   j["noise"] = {{"beta", c.beta}, {"learn", c.learn_beta}};
   j["std_floor"] = c.std_floor;
   j["init"] = {{"content", c.init.content}, {"style", c.init.style}, {"noise", c.init.noise}};
+  if (c.approximation.sparse()) {  // absent means exact (schema v1 models have no such block)
+    j["approximation"] = {{"type", model::ApproximationName(c.approximation.type)},
+                          {"inducing", c.approximation.inducing},
+                          {"dynamics_inducing", c.approximation.dynamics_inducing},
+                          {"learn_inducing", c.approximation.learn_inducing},
+                          {"init", c.approximation.init}};
+  }
   return j;
 }
 

@@ -108,6 +108,15 @@ ordered_json ModelToJson(const Model& m) {
   j["dynamics"] = {{"type", model::DynamicsName(m.config.dynamics.type)},
                    {"weight", m.DynamicsWeight()},
                    {"alpha", {m.hyper.alpha[0], m.hyper.alpha[1], m.hyper.alpha[2], m.hyper.alpha[3]}}};
+  if (m.config.approximation.sparse()) {
+    ordered_json mapping = ordered_json::object();
+    for (std::size_t f = 0; f < m.config.factors.size(); ++f) {
+      mapping[m.config.factors[f].name] = Rows(m.inducing[f], 0, m.inducing[f].rows());
+    }
+    ordered_json ind = {{"mapping", mapping}};
+    if (m.dynamics_inducing.size() > 0) ind["dynamics"] = Rows(m.dynamics_inducing, 0, m.dynamics_inducing.rows());
+    j["inducing"] = ind;
+  }
   const model::TrainSummary& s = m.summary;
   j["training"] = {{"termination", s.termination},
                    {"converged", s.converged},
@@ -142,7 +151,7 @@ Model ModelFromJson(const ordered_json& j, const std::string& file) {
   const JsonReader& r = mr.r();
   r.Keys(j, "",
          {"schema_version", "mfgp_version", "config", "feature_names", "normalisation", "factors", "clips",
-          "hyperparameters", "dynamics", "training", "provenance"},
+          "hyperparameters", "dynamics", "inducing", "training", "provenance"},
          {"schema_version", "mfgp_version", "config", "feature_names", "normalisation", "factors", "clips",
           "hyperparameters", "dynamics", "training", "provenance"});
   const long long version = r.Int(j, "", "schema_version");
@@ -264,6 +273,42 @@ Model ModelFromJson(const ordered_json& j, const std::string& file) {
   r.Number(dyn, "dynamics", "weight");  // derived from the config; checked for type only
   const Eigen::VectorXd alpha = mr.Vec(dyn.at("alpha"), "dynamics.alpha", 4);
   for (int k = 0; k < 4; ++k) m.hyper.alpha[k] = alpha[k];
+
+  const model::ApproximationConfig& approx = m.config.approximation;
+  if (approx.sparse() != j.contains("inducing")) {
+    r.Fail("inducing", approx.sparse() ? "a sparse model needs its inducing inputs"
+                                       : "an exact model has no inducing inputs");
+  }
+  if (approx.sparse()) {
+    const ordered_json& ind = j.at("inducing");
+    const bool gpdm = m.config.dynamics.type == model::DynamicsType::kGpdm;
+    r.Keys(ind, "inducing", {"mapping", "dynamics"},
+           gpdm ? std::set<std::string>{"mapping", "dynamics"} : std::set<std::string>{"mapping"});
+    if (!gpdm && ind.contains("dynamics")) r.Fail("inducing.dynamics", "the model has no GPDM dynamics");
+    const ordered_json& mapping = ind.at("mapping");
+    std::set<std::string> factor_names;
+    for (const model::FactorConfig& fc : m.config.factors) factor_names.insert(fc.name);
+    r.Keys(mapping, "inducing.mapping", factor_names, factor_names);
+    if (approx.inducing > n) r.Fail("config.approximation.inducing", "more inducing points than training frames");
+    for (std::size_t f = 0; f < m.config.factors.size(); ++f) {
+      const model::FactorConfig& fc = m.config.factors[f];
+      const int dim = static_cast<int>(f) == content && cdm ? 2 : fc.dim;
+      Eigen::MatrixXd u(approx.inducing, dim);
+      mr.Mat(mapping.at(fc.name), "inducing.mapping." + fc.name, approx.inducing, dim, &u, 0);
+      m.inducing.push_back(u);
+    }
+    if (gpdm) {
+      const ordered_json& dz = ind.at("dynamics");
+      if (!dz.is_array() || dz.empty()) r.Fail("inducing.dynamics", "expected an array of rows");
+      const Eigen::Index md = static_cast<Eigen::Index>(dz.size());
+      const Eigen::Index expect = approx.dynamics_inducing > 0 ? approx.dynamics_inducing : approx.inducing;
+      if (md != expect) {
+        r.Fail("inducing.dynamics", "expected " + std::to_string(expect) + " rows, found " + std::to_string(md));
+      }
+      m.dynamics_inducing.resize(md, content_dim);
+      mr.Mat(dz, "inducing.dynamics", md, content_dim, &m.dynamics_inducing, 0);
+    }
+  }
 
   const ordered_json& t = j.at("training");
   const std::set<std::string> tkeys = {

@@ -83,6 +83,11 @@ void ValidateConfig(const ModelConfig& c) {
   if (c.init.style != "orthogonal" && c.init.style != "svd")
     Fail("init.style", "expected \"orthogonal\" or \"svd\", got \"" + c.init.style + "\"");
   Range("init.noise", c.init.noise, 0.0, 10.0);
+  if (c.approximation.sparse()) {
+    if (c.approximation.inducing < 1) Fail("approximation.inducing", "a sparse model needs at least 1 inducing point");
+    if (c.approximation.init != "kmeans" && c.approximation.init != "subset")
+      Fail("approximation.init", "expected \"kmeans\" or \"subset\", got \"" + c.approximation.init + "\"");
+  }
 }
 
 void ValidateTrainOptions(const TrainOptions& o) {

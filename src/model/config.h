@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model/kernels.h"
+#include "model/sparse.h"
 
 namespace mfgp::model {
 
@@ -48,6 +49,20 @@ struct InitConfig {
   double noise = 0.01;  // std of the seeded random perturbation added to every latent at start
 };
 
+// Inducing-point approximation of the mapping GP and of the GPDM dynamics (sparse.h). "exact"
+// is the paper's model. Each inducing point of the mapping has its own value of every factor (a
+// row in the model's joint input space); the dynamics has its own inducing points in the content
+// space. Both start from k-means centres of the training inputs ("kmeans") or an evenly spaced
+// subset of them ("subset"), and are learned with the rest unless learn_inducing is false.
+struct ApproximationConfig {
+  Approximation type = Approximation::kExact;
+  int inducing = 100;          // M of the mapping
+  int dynamics_inducing = 0;   // M of the GPDM dynamics; 0: the same as `inducing`
+  bool learn_inducing = true;
+  std::string init = "kmeans";  // or "subset"
+  bool sparse() const { return type != Approximation::kExact; }
+};
+
 struct ModelConfig {
   std::string name;
   std::string description;
@@ -59,6 +74,7 @@ struct ModelConfig {
   // before normalising, so nearly constant dimensions do not blow up.
   double std_floor = 0.05;
   InitConfig init;
+  ApproximationConfig approximation;
 
   // Index of the factor tied to "frame" (the content); -1 if none.
   int ContentFactor() const;

@@ -59,6 +59,58 @@ double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips,
   return value;
 }
 
+double SparseGpdmTerm::Evaluate(Approximation type, const MatrixXd& x, const std::vector<ClipRows>& clips,
+                                const MatrixXd& z, const double alpha[4], MatrixXd* dx, MatrixXd* dz,
+                                double d_log_alpha[4], JitterLog* jitter) {
+  const Eigen::Index q = x.cols();
+  Eigen::Index n_x = 0;
+  for (const ClipRows& c : clips) n_x += c.length - 1;
+  x_in_.resize(n_x, q);
+  x_out_.resize(n_x, q);
+  Eigen::Index r = 0;
+  double first_prior = 0.0;
+  for (const ClipRows& c : clips) {
+    x_in_.middleRows(r, c.length - 1) = x.middleRows(c.start, c.length - 1);
+    x_out_.middleRows(r, c.length - 1) = x.middleRows(c.start + 1, c.length - 1);
+    r += c.length - 1;
+    first_prior += 0.5 * x.row(c.start).squaredNorm();
+  }
+  // [Wang et al. 2006, eq. 11] on the inducing inputs, the cross block and the diagonal
+  r_uf_ = CrossKernel(KernelType::kRbf, alpha[1], z, x_in_);
+  RbfKernel(z, alpha[1], &r_uu_);
+  const MatrixXd lin_uf = z * x_in_.transpose();
+  const MatrixXd lin_uu = z * z.transpose();
+  const MatrixXd kuf = alpha[0] * r_uf_ + alpha[2] * lin_uf;
+  const MatrixXd kuu = alpha[0] * r_uu_ + alpha[2] * lin_uu;
+  const VectorXd sq = x_in_.rowwise().squaredNorm();
+  const VectorXd kdiag = (alpha[0] + alpha[2] * sq.array()).matrix();
+  const bool want = dx != nullptr;
+  const double value = core_.Evaluate(type, kuu, kuf, kdiag, x_out_, alpha[3], want ? &g_ : nullptr, jitter) +
+                       first_prior + 0.5 * static_cast<double>(static_cast<Eigen::Index>(clips.size()) * q) * kLog2Pi;
+  if (!want) return value;
+  const MatrixXd& h_uf = g_.d_kuf;
+  const MatrixXd& h_uu = g_.d_kuu;
+  const VectorXd& h_diag = g_.d_kdiag;
+  d_log_alpha[0] = alpha[0] * (h_uu.cwiseProduct(r_uu_).sum() + h_uf.cwiseProduct(r_uf_).sum() + h_diag.sum());
+  d_log_alpha[2] = alpha[2] * (h_uu.cwiseProduct(lin_uu).sum() + h_uf.cwiseProduct(lin_uf).sum() + h_diag.dot(sq));
+  d_log_alpha[3] = g_.d_log_beta;
+  MatrixXd dz_rbf, dz_cross, din_cross, dz_lin, din_lin, scratch;
+  d_log_alpha[1] = RbfKernelGradient(z, alpha[1], r_uu_, alpha[0] * h_uu, &scratch, &dz_rbf) +
+                   CrossGradients(KernelType::kRbf, alpha[1], z, x_in_, r_uf_, alpha[0] * h_uf, &dz_cross, &din_cross);
+  CrossGradients(KernelType::kLinear, 0.0, z, x_in_, MatrixXd(), alpha[2] * h_uf, &dz_lin, &din_lin);
+  if (dz != nullptr) *dz = dz_rbf + dz_cross + dz_lin + 2.0 * alpha[2] * (h_uu * z);
+  MatrixXd d_in = din_cross + din_lin + 2.0 * alpha[2] * (x_in_.array().colwise() * h_diag.array()).matrix();
+  dx->setZero(x.rows(), q);
+  r = 0;
+  for (const ClipRows& c : clips) {
+    dx->middleRows(c.start, c.length - 1) += d_in.middleRows(r, c.length - 1);
+    dx->middleRows(c.start + 1, c.length - 1) += g_.d_y.middleRows(r, c.length - 1);
+    dx->row(c.start) += x.row(c.start);
+    r += c.length - 1;
+  }
+  return value;
+}
+
 void CircleBackprop(const std::vector<double>& theta0, const std::vector<double>& dtheta,
                     const std::vector<ClipRows>& clips, const MatrixXd& dx, double* d_phase) {
   for (std::size_t k = 0; k < clips.size(); ++k) {

@@ -15,6 +15,7 @@
 
 #include "model/data.h"
 #include "model/linalg.h"
+#include "model/sparse.h"
 
 namespace mfgp::model {
 
@@ -27,6 +28,22 @@ class GpdmTerm {
 
  private:
   MatrixXd x_in_, x_out_, rbf_, k_, kinv_, a_, g_, h_, scratch_, d_in_;
+};
+
+// The GPDM term with inducing inputs Z (M_X x q) in the content space (sparse.h):
+//   K_uu = a1 R(Z, Z) + a3 Z Z^T,  K_uf = a1 R(Z, X_in) + a3 Z X_in^T,  k_ii = a1 + a3 |x_i|^2,
+//   L_X = SparseGaussian(K_uu, K_uf, diag, X_out, beta = a4) + 1/2 sum_clips |x_1|^2
+//         + clips q/2 log 2 pi                                           [Wang et al. 2006, eq. 8]
+// Gradients reach X_in (through K_uf and the diagonal), X_out (dL/dY), Z and log a_k.
+class SparseGpdmTerm {
+ public:
+  double Evaluate(Approximation type, const MatrixXd& x, const std::vector<ClipRows>& clips, const MatrixXd& z,
+                  const double alpha[4], MatrixXd* dx, MatrixXd* dz, double d_log_alpha[4], JitterLog* jitter);
+
+ private:
+  SparseGaussian core_;
+  SparseGradient g_;
+  MatrixXd x_in_, x_out_, r_uf_, r_uu_;
 };
 
 // Chain rule of the CDM circle: from dL/dx (N x 2) to dL/dtheta0 and dL/ddtheta per clip,

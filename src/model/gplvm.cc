@@ -71,4 +71,72 @@ double MappingTerm::Evaluate(const MatrixXd& y, const std::vector<MatrixXd>& poi
   return value;
 }
 
+double SparseMappingTerm::Evaluate(Approximation type, const MatrixXd& y, const std::vector<MatrixXd>& points,
+                                   const std::vector<MatrixXd>& inducing, const std::vector<KernelType>& kernels,
+                                   const std::vector<double>& gamma, double beta, const VectorXd& w,
+                                   MappingGradient* grad, JitterLog* jitter) {
+  const Eigen::Index n = y.rows();
+  const std::size_t m = points.size();
+  cross_.resize(m);
+  self_.resize(m);
+  diag_.resize(m);
+  // Product kernel [WFH07 eq. 14] on the inducing inputs, the cross block and the diagonal.
+  MatrixXd kuf, kuu;
+  VectorXd kdiag = VectorXd::Ones(n);
+  for (std::size_t f = 0; f < m; ++f) {
+    cross_[f] = CrossKernel(kernels[f], gamma[f], inducing[f], points[f]);
+    if (kernels[f] == KernelType::kLinear) {
+      LinearKernel(inducing[f], &self_[f]);
+      diag_[f] = points[f].rowwise().squaredNorm();
+    } else {
+      RbfKernel(inducing[f], gamma[f], &self_[f]);
+      diag_[f] = VectorXd::Ones(n);
+    }
+    if (f == 0) {
+      kuf = cross_[f];
+      kuu = self_[f];
+    } else {
+      kuf.array() *= cross_[f].array();
+      kuu.array() *= self_[f].array();
+    }
+    kdiag.array() *= diag_[f].array();
+  }
+  const MatrixXd ys = y * w.asDiagonal();
+  const double value = core_.Evaluate(type, kuu, kuf, kdiag, ys, beta, grad != nullptr ? &g_ : nullptr, jitter) -
+                       static_cast<double>(n) * w.array().log().sum();
+  if (grad == nullptr) return value;
+  grad->d_log_w = (ys.cwiseProduct(g_.d_y).colwise().sum().transpose().array() - static_cast<double>(n)).matrix();
+  grad->d_log_beta = g_.d_log_beta;
+  grad->d_points.assign(m, MatrixXd());
+  grad->d_inducing.assign(m, MatrixXd());
+  grad->d_log_gamma.assign(m, 0.0);
+  MatrixXd h_uf, h_uu, scratch, d_self;
+  VectorXd h_diag;
+  for (std::size_t f = 0; f < m; ++f) {
+    // Product rule: factor f's upstream is the total upstream times every other factor's matrix.
+    h_uf = g_.d_kuf;
+    h_uu = g_.d_kuu;
+    h_diag = g_.d_kdiag;
+    for (std::size_t o = 0; o < m; ++o) {
+      if (o == f) continue;
+      h_uf.array() *= cross_[o].array();
+      h_uu.array() *= self_[o].array();
+      h_diag.array() *= diag_[o].array();
+    }
+    double dlg = CrossGradients(kernels[f], gamma[f], inducing[f], points[f], cross_[f], h_uf,
+                                &grad->d_inducing[f], &grad->d_points[f]);
+    if (kernels[f] == KernelType::kLinear) {
+      LinearKernelGradient(inducing[f], h_uu, &d_self);
+      // k_ii = |x_i|^2
+      grad->d_points[f] += 2.0 * (points[f].array().colwise() * h_diag.array()).matrix();
+    } else {
+      dlg += RbfKernelGradient(inducing[f], gamma[f], self_[f], h_uu, &scratch, &d_self);
+    }
+    grad->d_inducing[f] += d_self;
+    grad->d_log_gamma[f] = dlg;
+  }
+  return value;
+}
+
 }  // namespace mfgp::model
+

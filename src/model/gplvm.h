@@ -15,6 +15,7 @@
 
 #include "model/kernels.h"
 #include "model/linalg.h"
+#include "model/sparse.h"
 
 namespace mfgp::model {
 
@@ -23,6 +24,7 @@ struct MappingGradient {
   std::vector<double> d_log_gamma;  // per factor (RBF)
   double d_log_beta = 0.0;
   VectorXd d_log_w;
+  std::vector<MatrixXd> d_inducing;  // sparse only: per factor, M x dim
 };
 
 class MappingTerm {
@@ -35,6 +37,27 @@ class MappingTerm {
  private:
   std::vector<MatrixXd> factor_k_;
   MatrixXd k_, kinv_, z_, g_, h_, a_;
+};
+
+// The same likelihood with inducing points (sparse.h): every output d scaled, y~_d = w_d y_d ~
+// N(0, Q + Lambda) with the product kernel of [WFH07 eq. 14] in K_uu, K_uf and diag K_ff:
+//   K_uf = prod_f k_f(U_f, X_f),  K_uu = prod_f k_f(U_f, U_f),  k_ii = prod_f k_f(x_fi, x_fi)
+//   L_Y = SparseGaussian(K_uu, K_uf, diag K_ff, Y W) - N sum_d log w_d
+// where U_f is factor f's column block of the M inducing inputs (each inducing point has its own
+// value of every factor). Gradients by the product rule as in the exact term; dL/dlog w_d =
+// y~_d^T alpha_d - N.
+class SparseMappingTerm {
+ public:
+  double Evaluate(Approximation type, const MatrixXd& y, const std::vector<MatrixXd>& points,
+                  const std::vector<MatrixXd>& inducing, const std::vector<KernelType>& kernels,
+                  const std::vector<double>& gamma, double beta, const VectorXd& w, MappingGradient* grad,
+                  JitterLog* jitter);
+
+ private:
+  SparseGaussian core_;
+  std::vector<MatrixXd> cross_, self_;
+  std::vector<VectorXd> diag_;
+  SparseGradient g_;
 };
 
 }  // namespace mfgp::model

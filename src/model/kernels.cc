@@ -35,6 +35,27 @@ MatrixXd CrossGradient(KernelType kernel, double gamma, const MatrixXd& a, const
   return gamma * (w.transpose() * a - (b.array().colwise() * col.array()).matrix());
 }
 
+double CrossGradients(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b, const MatrixXd& k,
+                      const MatrixXd& h, MatrixXd* da, MatrixXd* db) {
+  if (kernel == KernelType::kLinear) {
+    if (da != nullptr) da->noalias() = h * b;
+    if (db != nullptr) db->noalias() = h.transpose() * a;
+    return 0.0;
+  }
+  const MatrixXd w = h.cwiseProduct(k);
+  const VectorXd row = w.rowwise().sum();
+  const VectorXd col = w.colwise().sum().transpose();
+  const MatrixXd wb = w * b;
+  if (da != nullptr) *da = -gamma * (a.array().colwise() * row.array() - wb.array()).matrix();
+  if (db != nullptr) {
+    db->noalias() = w.transpose() * a;
+    *db = gamma * (*db - (b.array().colwise() * col.array()).matrix());
+  }
+  // sum_ij W_ij |a_i - b_j|^2 = sum_i row_i |a_i|^2 + sum_j col_j |b_j|^2 - 2 sum_i a_i . (W b)_i
+  const double s = row.dot(a.rowwise().squaredNorm()) + col.dot(b.rowwise().squaredNorm()) - 2.0 * a.cwiseProduct(wb).sum();
+  return -0.5 * gamma * s;
+}
+
 void SquaredDistances(const MatrixXd& x, MatrixXd* d2) {
   const VectorXd sq = x.rowwise().squaredNorm();
   d2->noalias() = -2.0 * (x * x.transpose());

@@ -41,6 +41,14 @@ MatrixXd CrossKernel(KernelType kernel, double gamma, const MatrixXd& a, const M
 MatrixXd CrossGradient(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b, const MatrixXd& k,
                        const MatrixXd& h);
 
+// Both sides of a cross kernel B = k(a_i, b_j) (n x m, `k` is B) with upstream H = dL/dB: fills
+// dL/da (n x q) and dL/db (m x q) (either may be null) and returns dL/dlog(gamma) (RBF; 0 linear).
+//   linear: dL/da = H b, dL/db = H^T a
+//   RBF, W = H o B: dL/da_i = -gamma (a_i sum_j W_ij - (W b)_i), dL/db_j = gamma ((W^T a)_j - b_j sum_i W_ij),
+//   dL/dlog gamma = -gamma/2 sum_ij W_ij |a_i - b_j|^2   [WFH07 eq. 4]
+double CrossGradients(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b, const MatrixXd& k,
+                      const MatrixXd& h, MatrixXd* da, MatrixXd* db);
+
 // Squared distances |x_i - x_j|^2 (clamped at 0 against rounding).
 void SquaredDistances(const MatrixXd& x, MatrixXd* d2);
 

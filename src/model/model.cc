@@ -203,7 +203,54 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data, const st
   }
   m.hyper.w = VectorXd::Ones(data.num_dims());
   for (int k = 0; k < 4; ++k) m.hyper.alpha[k] = config.dynamics.alpha[k];
+  InitialiseInducing(&m, seed);
   return m;
+}
+
+void InitialiseInducing(Model* model, unsigned /*seed*/) {
+  const ApproximationConfig& a = model->config.approximation;
+  model->inducing.clear();
+  model->dynamics_inducing.resize(0, 0);
+  if (!a.sparse()) return;
+  const std::size_t nf = model->config.factors.size();
+  std::vector<MatrixXd> points(nf);
+  Eigen::Index cols = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    points[f] = model->Points(static_cast<int>(f));
+    cols += points[f].cols();
+  }
+  const Eigen::Index n = points[0].rows();
+  if (a.inducing > n) {
+    throw Error(ErrorKind::kConfig, "approximation.inducing",
+                std::to_string(a.inducing) + " inducing points for " + std::to_string(n) + " training frames");
+  }
+  // Joint input rows [z_1(i) | z_2(i) | ...]: each inducing point has a value of every factor.
+  MatrixXd joint(n, cols);
+  Eigen::Index c = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    joint.middleCols(c, points[f].cols()) = points[f];
+    c += points[f].cols();
+  }
+  const MatrixXd u = a.init == "subset" ? EvenSubset(joint, a.inducing) : KMeansCentres(joint, a.inducing);
+  c = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    model->inducing.push_back(u.middleCols(c, points[f].cols()));
+    c += points[f].cols();
+  }
+  const int cf = model->content_factor();
+  if (model->config.dynamics.type != DynamicsType::kGpdm || cf < 0) return;
+  const int md = a.dynamics_inducing > 0 ? a.dynamics_inducing : a.inducing;
+  MatrixXd x_in(n - static_cast<Eigen::Index>(model->data.clips.size()), points[static_cast<std::size_t>(cf)].cols());
+  Eigen::Index r = 0;
+  for (const ClipRows& clip : model->data.clips) {
+    x_in.middleRows(r, clip.length - 1) = points[static_cast<std::size_t>(cf)].middleRows(clip.start, clip.length - 1);
+    r += clip.length - 1;
+  }
+  if (md > x_in.rows()) {
+    throw Error(ErrorKind::kConfig, a.dynamics_inducing > 0 ? "approximation.dynamics_inducing" : "approximation.inducing",
+                std::to_string(md) + " dynamics inducing points for " + std::to_string(x_in.rows()) + " transitions");
+  }
+  model->dynamics_inducing = a.init == "subset" ? EvenSubset(x_in, md) : KMeansCentres(x_in, md);
 }
 
 int FindFactor(const ModelConfig& config, const std::string& name) {

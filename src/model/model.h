@@ -72,6 +72,11 @@ struct Model {
   std::vector<FactorState> factors;  // parallel to config.factors
   std::vector<ClipPhase> phases;     // per clip, CDM only
   Hyperparameters hyper;
+  // Sparse models only (config.approximation): the mapping's M inducing inputs, one M x dim block
+  // per factor (row i of every block together is inducing point i), and the GPDM's own inducing
+  // inputs in the content space (M_X x ContentDim()).
+  std::vector<MatrixXd> inducing;
+  MatrixXd dynamics_inducing;
   TrainSummary summary;
   Provenance provenance;
 
@@ -89,6 +94,12 @@ struct Model {
 // CDM phase estimate, style vectors, hyperparameters), with a seeded perturbation.
 Model InitialModel(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
                    unsigned seed);
+
+// Sets the inducing inputs of a sparse model from its current latent state (config.approximation.init:
+// k-means centres of the joint training inputs, or an evenly spaced subset of them), and clears them
+// for an exact model. Error(kConfig) "approximation.inducing" when M exceeds the training points (or
+// the GPDM's transitions).
+void InitialiseInducing(Model* model, unsigned seed);
 
 // Error(kConfig) with context "<file>: factors[i].tie" when a clip lacks a factor's label.
 void CheckFactorLabels(const ModelConfig& config, const TrainingData& data, const std::string& file);

@@ -40,14 +40,27 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
   }
   MappingGradient mg;
   ObjectiveTerms t;
-  t.mapping = mapping_.Evaluate(work_.data.y, points, kernels, work_.hyper.gamma, work_.hyper.beta, work_.hyper.w,
-                                gradient != nullptr ? &mg : nullptr, &jitter_);
-  MatrixXd d_content;
+  const bool sparse = c.approximation.sparse();
+  if (sparse) {
+    t.mapping = sparse_mapping_.Evaluate(c.approximation.type, work_.data.y, points, work_.inducing, kernels,
+                                         work_.hyper.gamma, work_.hyper.beta, work_.hyper.w,
+                                         gradient != nullptr ? &mg : nullptr, &jitter_);
+  } else {
+    t.mapping = mapping_.Evaluate(work_.data.y, points, kernels, work_.hyper.gamma, work_.hyper.beta, work_.hyper.w,
+                                  gradient != nullptr ? &mg : nullptr, &jitter_);
+  }
+  MatrixXd d_content, d_dyn_inducing;
   double d_log_alpha[4] = {0, 0, 0, 0};
   const double lambda = work_.DynamicsWeight();
   if (c.dynamics.type == DynamicsType::kGpdm) {
-    t.dynamics = lambda * gpdm_.Evaluate(points[static_cast<std::size_t>(content)], work_.data.clips, work_.hyper.alpha,
-                                         gradient != nullptr ? &d_content : nullptr, d_log_alpha, &jitter_);
+    const MatrixXd& x = points[static_cast<std::size_t>(content)];
+    MatrixXd* dx = gradient != nullptr ? &d_content : nullptr;
+    if (sparse) {
+      t.dynamics = lambda * sparse_gpdm_.Evaluate(c.approximation.type, x, work_.data.clips, work_.dynamics_inducing,
+                                                  work_.hyper.alpha, dx, &d_dyn_inducing, d_log_alpha, &jitter_);
+    } else {
+      t.dynamics = lambda * gpdm_.Evaluate(x, work_.data.clips, work_.hyper.alpha, dx, d_log_alpha, &jitter_);
+    }
   }
   // Priors: p(beta, gamma) ~ (beta gamma)^-1 -> + log beta + log gamma  [WFH07 sec. 3]
   if (c.learn_beta) t.prior += std::log(work_.hyper.beta);
@@ -107,6 +120,16 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
       for (Eigen::Index d = 0; d < mg.d_log_w.size(); ++d) out[d] = mg.d_log_w[d];
     } else if (s.kind == SliceKind::kLogAlpha) {
       for (int k = 0; k < 4; ++k) out[k] = lambda * d_log_alpha[k] + (alpha_prior ? 1.0 : 0.0);
+    } else if (s.kind == SliceKind::kInducing) {
+      for (const MatrixXd& du : mg.d_inducing) {
+        for (Eigen::Index r = 0; r < du.rows(); ++r) {
+          for (Eigen::Index k = 0; k < du.cols(); ++k) *out++ = du(r, k);
+        }
+      }
+    } else if (s.kind == SliceKind::kDynamicsInducing) {
+      for (Eigen::Index r = 0; r < d_dyn_inducing.rows(); ++r) {
+        for (Eigen::Index k = 0; k < d_dyn_inducing.cols(); ++k) *out++ = lambda * d_dyn_inducing(r, k);
+      }
     }
   }
   if (!g.allFinite()) throw Error(ErrorKind::kNumeric, "", "gradient is not finite");

@@ -1,11 +1,13 @@
 // The negative log posterior of a multifactor GP model as a ceres::FirstOrderFunction
 // [WFH07 sec. 3]:
 //
-//   L = L_Y (gplvm.h)                          mapping likelihood over all D outputs
+//   L = L_Y (gplvm.h)                          mapping likelihood over all D outputs (exact, or
+//                                              with inducing points: SparseMappingTerm)
 //     + lambda L_X (dynamics.h)                GPDM dynamics; lambda = 1 (GPDM) or D/q (B-GPDM)
 //     + log beta + sum_f log gamma_f           prior p(beta, gamma) ~ (beta gamma)^-1
 //     + sum_k log a_k                          GPDM hyperparameter prior, when learned with it
-// Everything else has a uniform prior. CDM content is a deterministic function of the per-clip
+// Sparse models use SparseMappingTerm and SparseGpdmTerm (sparse.h) with the same priors; their
+// inducing inputs have a uniform prior. Everything else has a uniform prior. CDM content is a deterministic function of the per-clip
 // phases, so it has no dynamics term. Linear factors go through the scale gauge (params.h).
 // Parameters: ParameterLayout order (params.h).
 #pragma once
@@ -51,7 +53,9 @@ class MfgpObjective : public ceres::FirstOrderFunction {
   ParameterLayout layout_;
   mutable Model work_;
   mutable MappingTerm mapping_;
+  mutable SparseMappingTerm sparse_mapping_;
   mutable GpdmTerm gpdm_;
+  mutable SparseGpdmTerm sparse_gpdm_;
   mutable JitterLog jitter_;
   mutable std::string last_error_;
   mutable int evaluations_ = 0;

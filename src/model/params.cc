@@ -27,6 +27,14 @@ ParameterLayout::ParameterLayout(const Model& model) {
   }
   add(SliceKind::kLogW, "log_w", static_cast<int>(model.hyper.w.size()), -1);
   if (c.dynamics.type == DynamicsType::kGpdm && c.dynamics.learn_alpha) add(SliceKind::kLogAlpha, "log_alpha", 4, -1);
+  if (c.approximation.sparse() && c.approximation.learn_inducing) {
+    int total = 0;
+    for (const Eigen::MatrixXd& u : model.inducing) total += static_cast<int>(u.size());
+    add(SliceKind::kInducing, "inducing", total, -1);
+    if (model.dynamics_inducing.size() > 0) {
+      add(SliceKind::kDynamicsInducing, "dynamics_inducing", static_cast<int>(model.dynamics_inducing.size()), -1);
+    }
+  }
 }
 
 const Slice& ParameterLayout::SliceAt(int i) const {
@@ -76,6 +84,13 @@ Eigen::VectorXd ParameterLayout::Pack(const Model& model) const {
       for (Eigen::Index d = 0; d < model.hyper.w.size(); ++d) out[d] = std::log(model.hyper.w[d]);
     } else if (s.kind == SliceKind::kLogAlpha) {
       for (int k = 0; k < 4; ++k) out[k] = std::log(model.hyper.alpha[k]);
+    } else if (s.kind == SliceKind::kInducing) {
+      for (const Eigen::MatrixXd& u : model.inducing) {
+        ToFlat(u, out);
+        out += u.size();
+      }
+    } else if (s.kind == SliceKind::kDynamicsInducing) {
+      ToFlat(model.dynamics_inducing, out);
     }
   }
   return p;
@@ -103,6 +118,13 @@ void ParameterLayout::Unpack(const Eigen::VectorXd& p, Model* model) const {
       for (Eigen::Index d = 0; d < model->hyper.w.size(); ++d) model->hyper.w[d] = std::exp(in[d]);
     } else if (s.kind == SliceKind::kLogAlpha) {
       for (int k = 0; k < 4; ++k) model->hyper.alpha[k] = std::exp(in[k]);
+    } else if (s.kind == SliceKind::kInducing) {
+      for (Eigen::MatrixXd& u : model->inducing) {
+        FromFlat(in, &u);
+        in += u.size();
+      }
+    } else if (s.kind == SliceKind::kDynamicsInducing) {
+      FromFlat(in, &model->dynamics_inducing);
     }
   }
 }

@@ -10,6 +10,9 @@
 //   "log_gamma:<name>" log RBF inverse width, per RBF factor with learn_gamma
 //   "log_w"            log output scales w_d, D values
 //   "log_alpha"        log GPDM dynamics hyperparameters a1..a4 (learn_alpha)
+//   "inducing"         sparse models with learn_inducing: the mapping's inducing inputs, factor by
+//                      factor, each block M x dim row-major (Model::inducing)
+//   "dynamics_inducing" and the GPDM's, M_X x q row-major (Model::dynamics_inducing)
 // Positive parameters live in log space.
 #pragma once
 
@@ -21,7 +24,7 @@
 
 namespace mfgp::model {
 
-enum class SliceKind { kFactor, kPhase, kLogBeta, kLogGamma, kLogW, kLogAlpha };
+enum class SliceKind { kFactor, kPhase, kLogBeta, kLogGamma, kLogW, kLogAlpha, kInducing, kDynamicsInducing };
 
 struct Slice {
   std::string name;  // as listed above, for reports

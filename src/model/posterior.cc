@@ -68,6 +68,65 @@ GpPosterior::GpPosterior(std::shared_ptr<const Covariance> covariance, double no
   factor_.triangularView<Eigen::Lower>().transpose().solveInPlace(weights_);  // K^-1 Y
 }
 
+GpPosterior::GpPosterior(std::shared_ptr<const Covariance> covariance, double noise_variance, const Inputs& inputs,
+                         const MatrixXd& targets, Inputs inducing, Approximation type, JitterLog* jitter)
+    : covariance_(std::move(covariance)),
+      noise_(noise_variance),
+      inputs_(std::move(inducing)),
+      targets_(MatrixXd::Zero(0, targets.cols())),
+      sparse_(true),
+      type_(type) {
+  luu_ = covariance_->Cross(inputs_, inputs_);
+  AddInducingJitter(&luu_);
+  a_ = luu_;
+  FactoriseWithJitter(&luu_, jitter);
+  luu_.triangularView<Eigen::StrictlyUpper>().setZero();
+  by_ = MatrixXd::Zero(a_.rows(), targets.cols());
+  // The training points enter exactly as conditioning points do.
+  const Eigen::Index n = targets.rows();
+  const Eigen::Index chunk = 4096;  // bounded memory: M x chunk cross blocks
+  for (Eigen::Index r = 0; r < n; r += chunk) {
+    const Eigen::Index k = std::min(chunk, n - r);
+    Inputs part;
+    for (const MatrixXd& x : inputs) part.push_back(x.middleRows(r, k));
+    const MatrixXd kuf = covariance_->Cross(inputs_, part);
+    VectorXd lambda = VectorXd::Constant(k, noise_);
+    if (type_ == Approximation::kFitc) {
+      MatrixXd v = kuf;
+      luu_.triangularView<Eigen::Lower>().solveInPlace(v);
+      lambda = (covariance_->Diagonal(part) - v.colwise().squaredNorm().transpose()).cwiseMax(0.0).array() + noise_;
+    }
+    const MatrixXd scaled = kuf * lambda.cwiseInverse().asDiagonal();
+    a_.noalias() += scaled * kuf.transpose();
+    by_.noalias() += scaled * targets.middleRows(r, k);
+  }
+  Refresh(jitter);
+}
+
+void GpPosterior::Refresh(JitterLog* jitter) {
+  const Eigen::Index m = a_.rows();
+  // B = L_uu^-1 A L_uu^-T = L_B L_B^T; weights = L_uu^-T B^-1 L_uu^-1 b; P = L_uu^-T (I - B^-1) L_uu^-1
+  MatrixXd b = a_;
+  luu_.triangularView<Eigen::Lower>().solveInPlace(b);
+  b.transposeInPlace();
+  luu_.triangularView<Eigen::Lower>().solveInPlace(b);
+  b = 0.5 * (b + b.transpose());
+  FactoriseWithJitter(&b, jitter);
+  b.triangularView<Eigen::StrictlyUpper>().setZero();
+  weights_ = by_;
+  luu_.triangularView<Eigen::Lower>().solveInPlace(weights_);
+  b.triangularView<Eigen::Lower>().solveInPlace(weights_);
+  b.triangularView<Eigen::Lower>().transpose().solveInPlace(weights_);
+  luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(weights_);
+  MatrixXd binv;
+  InverseFromFactor(b, &binv);
+  p_ = MatrixXd::Identity(m, m) - binv;
+  luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(p_);
+  p_.transposeInPlace();
+  luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(p_);
+  p_ = 0.5 * (p_ + p_.transpose());
+}
+
 void GpPosterior::Condition(const Inputs& inputs, const MatrixXd& targets, JitterLog* jitter) {
   const Eigen::Index n = factor_.rows();
   const Eigen::Index k = targets.rows();
@@ -75,6 +134,20 @@ void GpPosterior::Condition(const Inputs& inputs, const MatrixXd& targets, Jitte
     throw Error(ErrorKind::kUsage, "", "conditioning points do not match the GP's inputs and outputs");
   }
   if (k == 0) return;
+  if (sparse_) {
+    const MatrixXd kuf = covariance_->Cross(inputs_, inputs);
+    VectorXd lambda = VectorXd::Constant(k, noise_);
+    if (type_ == Approximation::kFitc) {
+      MatrixXd v = kuf;
+      luu_.triangularView<Eigen::Lower>().solveInPlace(v);
+      lambda = (covariance_->Diagonal(inputs) - v.colwise().squaredNorm().transpose()).cwiseMax(0.0).array() + noise_;
+    }
+    const MatrixXd scaled = kuf * lambda.cwiseInverse().asDiagonal();
+    a_.noalias() += scaled * kuf.transpose();
+    by_.noalias() += scaled * targets;
+    Refresh(jitter);
+    return;
+  }
   // P = L^-1 B, S = C - P^T P = L_S L_S^T  (block Cholesky of [K B; B^T C])
   MatrixXd p = covariance_->Cross(inputs_, inputs);
   factor_.triangularView<Eigen::Lower>().solveInPlace(p);
@@ -116,6 +189,11 @@ MatrixXd GpPosterior::Mean(const Inputs& queries, int column) const {
 void GpPosterior::MeanAndVariance(const Inputs& queries, MatrixXd* mean, VectorXd* variance) const {
   const MatrixXd ks = covariance_->Cross(queries, inputs_);
   mean->noalias() = ks * weights_;  // [WFH07 eq. 6]
+  if (sparse_) {
+    // var = k** - k*u P k_u*  [T09 eq. 6; QR05 eq. 20]
+    *variance = (covariance_->Diagonal(queries) - (ks * p_).cwiseProduct(ks).rowwise().sum()).cwiseMax(0.0);
+    return;
+  }
   // var = k(x*, x*) - |L^-1 k(X, x*)|^2  [WFH07 eq. 7]
   MatrixXd v = ks.transpose();
   factor_.triangularView<Eigen::Lower>().solveInPlace(v);
@@ -123,6 +201,7 @@ void GpPosterior::MeanAndVariance(const Inputs& queries, MatrixXd* mean, VectorX
 }
 
 MatrixXd GpPosterior::Solve(const MatrixXd& b) const {
+  if (sparse_) return p_ * b;
   MatrixXd x = b;
   factor_.triangularView<Eigen::Lower>().solveInPlace(x);
   factor_.triangularView<Eigen::Lower>().transpose().solveInPlace(x);
@@ -174,11 +253,26 @@ Inputs FrameInputs(const Model& model, const std::vector<VectorXd>& style, const
   return inputs;
 }
 
+namespace {
+GpPosterior TrainingMapping(const Model& model, const std::shared_ptr<const ProductCovariance>& covariance,
+                            JitterLog* jitter) {
+  const Approximation type = model.config.approximation.type;
+  if (type == Approximation::kExact) {
+    return GpPosterior(covariance, 1.0 / model.hyper.beta, TrainingInputs(model), model.data.y, jitter);
+  }
+  if (model.inducing.size() != model.config.factors.size()) {
+    throw Error(ErrorKind::kModel, model.config.name, "the sparse model has no inducing inputs");
+  }
+  return GpPosterior(covariance, 1.0 / model.hyper.beta, TrainingInputs(model), model.data.y, model.inducing, type,
+                     jitter);
+}
+}  // namespace
+
 MappingPosterior::MappingPosterior(const Model& model, JitterLog* jitter)
     : covariance_(std::make_shared<const ProductCovariance>(model)),
       w_(model.hyper.w),
       beta_(model.hyper.beta),
-      gp_(covariance_, 1.0 / model.hyper.beta, TrainingInputs(model), model.data.y, jitter) {
+      gp_(TrainingMapping(model, covariance_, jitter)) {
   for (const FactorConfig& f : model.config.factors) {
     factor_names_.push_back(f.name);
     dims_.push_back(f.dim);
@@ -344,6 +438,10 @@ GpPosterior TrainingDynamics(const Model& model, const std::shared_ptr<const Dyn
   }
   MatrixXd x_in, x_out;
   Transitions(model.Points(cf), model.data.clips, &x_in, &x_out);
+  if (model.config.approximation.sparse()) {
+    return GpPosterior(covariance, 1.0 / model.hyper.alpha[3], {x_in}, x_out, {model.dynamics_inducing},
+                       model.config.approximation.type, jitter);
+  }
   return GpPosterior(covariance, 1.0 / model.hyper.alpha[3], {x_in}, x_out, jitter);
 }
 

@@ -25,6 +25,7 @@
 #include "model/kernels.h"
 #include "model/linalg.h"
 #include "model/model.h"
+#include "model/sparse.h"
 
 namespace mfgp::model {
 
@@ -83,7 +84,18 @@ class GpPosterior {
   GpPosterior(std::shared_ptr<const Covariance> covariance, double noise_variance, Inputs inputs, MatrixXd targets,
               JitterLog* jitter);
 
-  // Adds k observed points (inputs with k rows each, targets k x D) by the block extension above.
+  // Sparse: conditioned on (inputs, targets) through M inducing inputs U (sparse.h; [QR05 sec. 5-6],
+  // [T09 eq. 6]), with Lambda as in training (beta^-1, or diag(K_ff - Q) + beta^-1 for fitc):
+  //   A = K_uu + K_uf Lambda^-1 K_fu,   weights = A^-1 K_uf Lambda^-1 Y (M x D),   P = K_uu^-1 - A^-1
+  //   mean(x*) = k(x*, U) weights,      var(x*) = k(x*, x*) - k(x*, U) P k(U, x*)
+  // Then inputs() are U, size() is M and Solve(b) is P b for an M-row b, so that Mean, the
+  // variance and ConditionalNll keep their formulas with B = k(U, X'). Set-up O(N M^2), O(M^2) per
+  // query. Computed in the basis whitened by K_uu = L_uu L_uu^T.
+  GpPosterior(std::shared_ptr<const Covariance> covariance, double noise_variance, const Inputs& inputs,
+              const MatrixXd& targets, Inputs inducing, Approximation type, JitterLog* jitter);
+
+  // Adds k observed points (inputs with k rows each, targets k x D) by the block extension above;
+  // for a sparse posterior they join A and K_uf Lambda^-1 Y like the training points (O(k M^2 + M^3)).
   void Condition(const Inputs& inputs, const MatrixXd& targets, JitterLog* jitter);
 
   // Posterior mean at the queries (M x D, or M x 1 for one output column >= 0).
@@ -107,10 +119,11 @@ class GpPosterior {
   double ConditionalNll(const MatrixXd& b, const MatrixXd& c, const MatrixXd& t, const VectorXd& w,
                         ConditionalGradient* grad, JitterLog* jitter) const;
 
-  int size() const { return static_cast<int>(factor_.rows()); }
+  int size() const { return static_cast<int>(inputs_[0].rows()); }
+  bool sparse() const { return sparse_; }
   const Inputs& inputs() const { return inputs_; }
   const MatrixXd& targets() const { return targets_; }
-  const MatrixXd& factor() const { return factor_; }    // L, lower triangle
+  const MatrixXd& factor() const { return factor_; }    // L, lower triangle (exact only)
   const MatrixXd& weights() const { return weights_; }  // K^-1 Y
   double noise_variance() const { return noise_; }
   const Covariance& covariance() const { return *covariance_; }
@@ -122,7 +135,15 @@ class GpPosterior {
   MatrixXd targets_;
   MatrixXd factor_;    // L
   MatrixXd whitened_;  // L^-1 Y
-  MatrixXd weights_;   // K^-1 Y = L^-T L^-1 Y
+  MatrixXd weights_;   // K^-1 Y = L^-T L^-1 Y (sparse: A^-1 K_uf Lambda^-1 Y)
+  // Sparse state.
+  void Refresh(JitterLog* jitter);
+  bool sparse_ = false;
+  Approximation type_ = Approximation::kExact;
+  MatrixXd luu_;  // L_uu (K_uu with the inducing jitter)
+  MatrixXd a_;    // A
+  MatrixXd by_;   // K_uf Lambda^-1 Y
+  MatrixXd p_;    // K_uu^-1 - A^-1
 };
 
 // Posterior of the mapping of a model at query inputs, in normalised feature units.
