@@ -1,5 +1,7 @@
 #include "cli_common.h"
 
+#include <malloc.h>
+
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -71,7 +73,15 @@ int ExitCodeFor(ErrorKind kind) {
 }
 }  // namespace
 
+void KeepFreedMemory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+
 int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options, const std::function<int()>& body) {
+  KeepFreedMemory();
   const std::string program = app->get_name();
   auto logger = spdlog::stderr_color_mt(program);
   logger->set_pattern("%n: %^%l%$: %v");

@@ -29,6 +29,11 @@ void AddCommonOptions(CLI::App* app, CommonOptions* options);
 
 // Parses the command line and runs `body`; turns every mfgp::Error and CLI11 error into one line
 // on stderr ("program: kind: context: message") and its exit code.
+// Keeps freed large blocks in the process (glibc mallopt: no mmap per allocation, no trimming), so that
+// the M x N temporaries of a sparse evaluation do not cost fresh page faults at every evaluation
+// (measured: 29% of an N = 20000, M = 200 evaluation). Called by RunMain and mfgp-bench.
+void KeepFreedMemory();
+
 int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options, const std::function<int()>& body);
 
 // A numeric option's value must be a finite number: CLI11's Range lets NaN through (every

@@ -51,6 +51,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--progress-every", progress_every, "iterations between progress lines")
       ->check(CLI::Range(1, 1000000));
+  std::string approximation;
+  int inducing = 0;
+  app.add_option("--approximation", approximation,
+                 "override the config's approximation.type: exact, vfe, fitc or dtc (inducing points)")
+      ->check(CLI::IsMember({"exact", "vfe", "fitc", "dtc"}));
+  app.add_option("--inducing", inducing, "override approximation.inducing (and dynamics_inducing): M")
+      ->check(CLI::Range(1, 100000));
 
   return apps::RunMain(&app, argc, argv, common, [&] {
     // Installed before anything is loaded: a Ctrl-C at any point stops at the current iterate (or
@@ -63,6 +70,12 @@ int main(int argc, char** argv) {
     if (max_iterations > 0) config.train.max_iterations = max_iterations;
     if (progress_every > 0) config.train.progress_every = progress_every;
     config.train.threads = threads;
+    if (!approximation.empty()) model::ParseApproximation(approximation, &config.model.approximation.type);
+    if (inducing > 0) {
+      config.model.approximation.inducing = inducing;
+      config.model.approximation.dynamics_inducing = 0;
+    }
+    io::ValidateConfig(config.model, config_path);
     if (dump_config) {
       nlohmann::ordered_json j = io::ModelConfigToJson(config.model);
       j["train"] = io::TrainOptionsToJson(config.train);
@@ -78,6 +91,11 @@ int main(int argc, char** argv) {
     spdlog::info("model '{}': {} clips, N = {} frames, D = {}; {} restart(s), at most {} iterations each",
                  config.model.name, training.clips.size(), training.num_points(), training.num_dims(),
                  config.train.restarts, config.train.max_iterations);
+    if (config.model.approximation.sparse()) {
+      spdlog::info("approximation {}: M = {} inducing points ({}{})",
+                   model::ApproximationName(config.model.approximation.type), config.model.approximation.inducing,
+                   config.model.approximation.init, config.model.approximation.learn_inducing ? ", learned" : ", fixed");
+    }
     model::TrainCallbacks callbacks;
     callbacks.progress = [](const model::ProgressReport& r) {
       spdlog::info("start {}/{}  iteration {:5d}  objective {:.6e}  |gradient| {:.3e}  {:.1f} s", r.restart + 1,

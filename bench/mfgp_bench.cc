@@ -4,6 +4,9 @@
 //   eval  : time per objective + gradient evaluation at N = 314, 1000, 2000 (D = 89) next to the
 //           floor = flops the evaluation needs / the measured rates
 //   train : the five paper variants trained on the paper's clips (iterations, objective, seconds)
+//   sparse: time per evaluation of the inducing-point models (vfe; --inducing M) at N = --sparse-sizes
+//           (synthetic, D = 89), next to the exact model where N <= 5000, the flops of the sparse
+//           evaluation over the measured rates, and the process's peak RSS so far
 // `--json` prints every row as one JSON list.
 #include <CLI/CLI.hpp>
 #include <Eigen/Cholesky>
@@ -16,8 +19,10 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sys/resource.h>
 #include <vector>
 
+#include "cli_common.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/clip_list.h"
@@ -210,6 +215,67 @@ ordered_json RunEval(int n, const std::string& name, const Rates& rates, int rep
           {"gflop", (f.cholesky + f.other) / 1e9}};
 }
 
+// ---- sparse --------------------------------------------------------------------------------
+// Flops of one sparse evaluation (sparse.h, vfe), per its dense operations: the rank-N update
+// A = K_uu + beta K_uf K_fu (M^2 N), the product P K_uf of dL/dK_uf (2 M^2 N), four M x N x D
+// products (K_uf Y, K_fu A^-1 K_uf Y, K_uf alpha, the rank-D update of dL/dK_uf: 2 M N D each), the
+// M x M algebra (~ 4 M^3), and per factor the cross kernel and its two-sided contraction
+// (~ (6 q + 10) M N); the same for the GPDM's dynamics with D -> q.
+double SparseFlops(const model::Model& m) {
+  const double n = m.data.num_points(), d = m.data.num_dims();
+  const double mm = m.config.approximation.inducing;
+  double f = 3.0 * mm * mm * n + 8.0 * mm * n * d + 4.0 * mm * mm * mm;
+  for (const model::FactorConfig& fc : m.config.factors) f += (6.0 * fc.dim + 10.0) * mm * n;
+  if (m.config.dynamics.type == model::DynamicsType::kGpdm) {
+    const double md = static_cast<double>(m.dynamics_inducing.rows()), q = m.ContentDim();
+    f += 3.0 * md * md * n + 8.0 * md * n * q + 4.0 * md * md * md + (12.0 * q + 20.0) * md * n;
+  }
+  return f;
+}
+
+double PeakRssMb() {
+  struct rusage u {};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+ordered_json RunSparseEval(int n, int inducing, const std::string& name, const Rates& rates, int repeats) {
+  const model::TrainingData data = SyntheticData(n, mocap::kNumFeatures);
+  model::ModelConfig config = BenchModel(name);
+  config.approximation.type = model::Approximation::kVfe;
+  config.approximation.inducing = inducing;
+  config.approximation.init = "subset";
+  const auto t_init = Clock::now();
+  const model::Model m = model::InitialModel(config, data, std::vector<std::string>(mocap::kNumFeatures, "f"), 1);
+  const double init_s = Seconds(t_init, Clock::now());
+  const model::MfgpObjective objective(m);
+  const Eigen::VectorXd p = objective.layout().Pack(m);
+  Eigen::VectorXd g;
+  objective.Evaluate(p, &g, nullptr);  // warm-up (allocations)
+  std::vector<double> times;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = Clock::now();
+    objective.Evaluate(p, &g, nullptr);
+    times.push_back(Seconds(t0, Clock::now()) * 1e3);
+  }
+  std::sort(times.begin(), times.end());
+  const double flops = SparseFlops(m);
+  const double floor_ms = flops / (rates.gemm_gflops * 1e9) * 1e3;
+  const double ms = times[times.size() / 2];
+  return {{"benchmark", "sparse"},
+          {"N", n},
+          {"M", inducing},
+          {"model", name},
+          {"parameters", objective.NumParameters()},
+          {"ms_per_eval", ms},
+          {"us_per_eval_per_N", ms * 1e3 / n},
+          {"floor_ms", floor_ms},
+          {"ratio_to_floor", ms / floor_ms},
+          {"gflop", flops / 1e9},
+          {"init_s", init_s},
+          {"peak_rss_mb", PeakRssMb()}};
+}
+
 // ---- train ---------------------------------------------------------------------------------
 ordered_json RunTrain(const std::string& root, const std::string& variant) {
   const io::ConfigFile config = io::LoadConfig(std::string(MFGP_SOURCE_DIR) + "/configs/" + variant + ".json");
@@ -328,9 +394,16 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", repeats, "runs of each timing (median reported; parse: best)")
       ->check(CLI::Range(1, 1000));
   app.add_option("--threads", threads, "threads for Eigen's dense algebra")->check(CLI::Range(1, 256));
-  app.add_option("--only", only, "benchmarks to run: parse rates eval train synth (default: all)");
+  app.add_option("--only", only, "benchmarks to run: parse rates eval sparse train synth (default: all)");
   app.add_option("--sizes", sizes, "N of the eval benchmark");
+  std::vector<int> sparse_sizes = {1000, 2000, 5000, 20000, 100000};
+  std::vector<int> inducing = {100, 200, 400};
+  std::vector<std::string> sparse_models = {"cdm-style", "gpdm-style"};
+  app.add_option("--sparse-sizes", sparse_sizes, "N of the sparse benchmark");
+  app.add_option("--inducing", inducing, "M of the sparse benchmark");
+  app.add_option("--sparse-models", sparse_models, "models of the sparse benchmark (cdm-style, gpdm-style, ...)");
   CLI11_PARSE(app, argc, argv);
+  apps::KeepFreedMemory();
   Eigen::setNbThreads(threads);
   auto wanted = [&](const std::string& b) {
     return only.empty() || std::find(only.begin(), only.end(), b) != only.end();
@@ -353,6 +426,16 @@ int main(int argc, char** argv) {
         }
       }
     }
+    if (wanted("sparse")) {
+      for (int n : sparse_sizes) {
+        for (const std::string& name : sparse_models) {
+          for (int mm : inducing) {
+            if (mm > n / 2) continue;
+            rows.push_back(RunSparseEval(n, mm, name, rates, n >= 20000 ? std::max(1, repeats / 3) : repeats));
+          }
+        }
+      }
+    }
     if (wanted("train")) {
       for (const char* v : {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"})
         rows.push_back(RunTrain(root, v));
@@ -363,7 +446,7 @@ int main(int argc, char** argv) {
     if (json) {
       std::printf("%s\n", ordered_json(rows).dump(1).c_str());
     } else {
-      for (const char* kind : {"parse", "rates", "eval", "train", "synth"}) PrintTable(rows, kind);
+      for (const char* kind : {"parse", "rates", "eval", "sparse", "train", "synth"}) PrintTable(rows, kind);
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "mfgp-bench: %s: %s\n", ErrorKindName(e.kind()), e.what());

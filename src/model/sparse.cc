@@ -85,19 +85,23 @@ void AddInducingJitter(MatrixXd* kuu) {
   kuu->diagonal().array() += j;
 }
 
-double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag,
-                                const MatrixXd& y, double beta, SparseGradient* grad, JitterLog* jitter) {
+double SparseGaussian::EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag,
+                                    const MatrixXd& y, double beta, SparseGradient* grad, JitterLog* jitter) {
+  const Approximation type = Approximation::kFitc;
   const Eigen::Index m = kuf.rows();
   const Eigen::Index n = kuf.cols();
   const double d = static_cast<double>(y.cols());
   const double s2 = 1.0 / beta;
-  // K_uu = L_uu L_uu^T (with the fixed inducing jitter), V = L_uu^-1 K_uf
+  // K_uu = L_uu L_uu^T (with the fixed inducing jitter). The M x N products below go through the
+  // explicit M x M inverses L_uu^-1 and A^-1 (GEMM at the machine's dense rate, where a triangular
+  // solve with N right-hand sides runs at a fraction of it); the M x M algebra stays factored.
   luu_ = kuu;
   AddInducingJitter(&luu_);
   FactoriseWithJitter(&luu_, jitter);
   luu_.triangularView<Eigen::StrictlyUpper>().setZero();
-  v_ = kuf;
-  luu_.triangularView<Eigen::Lower>().solveInPlace(v_);
+  linv_ = MatrixXd::Identity(m, m);
+  luu_.triangularView<Eigen::Lower>().solveInPlace(linv_);  // L_uu^-1
+  v_.noalias() = linv_ * kuf;                                // V = L_uu^-1 K_uf
   const VectorXd qdiag = v_.colwise().squaredNorm().transpose();  // diag Q
   // Lambda: beta^-1 (dtc, vfe) or diag(K_ff - Q) + beta^-1 (fitc) [QR05 eq. 16, 20]
   if (type == Approximation::kFitc) {
@@ -107,7 +111,7 @@ double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const M
   }
   const VectorXd inv_l = lambda_.cwiseInverse();
   // B = I + V Lambda^-1 V^T
-  vs_ = v_ * inv_l.cwiseSqrt().asDiagonal();
+  vs_.noalias() = v_ * inv_l.cwiseSqrt().asDiagonal();
   b_ = MatrixXd::Identity(m, m);
   b_.selfadjointView<Eigen::Lower>().rankUpdate(vs_);
   b_.triangularView<Eigen::StrictlyUpper>() = b_.transpose();
@@ -116,10 +120,10 @@ double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const M
   lb_.triangularView<Eigen::StrictlyUpper>().setZero();
   const double log_det = LogDetFromFactor(lb_) + lambda_.array().log().sum();
   // c = L_B^-1 V Lambda^-1 Y
-  const MatrixXd ly = inv_l.asDiagonal() * y;
-  c_.noalias() = v_ * ly;
+  ly_.noalias() = inv_l.asDiagonal() * y;
+  c_.noalias() = v_ * ly_;
   lb_.triangularView<Eigen::Lower>().solveInPlace(c_);
-  const double quad = y.cwiseProduct(ly).sum() - c_.squaredNorm();
+  const double quad = y.cwiseProduct(ly_).sum() - c_.squaredNorm();
   double value = 0.5 * d * log_det + 0.5 * quad + 0.5 * static_cast<double>(n) * d * kLog2Pi;
   const double trace = kdiag.sum() - qdiag.sum();  // tr(K_ff - Q)
   if (type == Approximation::kVfe) value += 0.5 * d * beta * trace;  // [T09 eq. 9]
@@ -128,52 +132,117 @@ double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const M
   // alpha = Lambda^-1 (Y - V^T B^-1 V Lambda^-1 Y)
   MatrixXd e = c_;
   lb_.triangularView<Eigen::Lower>().transpose().solveInPlace(e);  // B^-1 V Lambda^-1 Y (M x D)
-  alpha_ = ly;
+  alpha_ = ly_;
   alpha_.noalias() -= inv_l.asDiagonal() * (v_.transpose() * e);
   grad->d_y = alpha_;
-  // K_uu^-1 K_uf alpha = L_uu^-T V alpha
+  // K_uu^-1 K_uf alpha = L_uu^-T (V alpha)
   ba_.noalias() = v_ * alpha_;
   luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(ba_);
-  // t = L_B^-1 V; A^-1 K_uf Lambda^-1 = L_uu^-T L_B^-T t Lambda^-1
-  t_ = v_;
-  lb_.triangularView<Eigen::Lower>().solveInPlace(t_);
-  const VectorXd sinv_diag =
-      inv_l.array() - t_.colwise().squaredNorm().transpose().array() * inv_l.array().square();  // [(Q+L)^-1]_ii
-  const VectorXd g = 0.5 * (d * sinv_diag.array() - alpha_.rowwise().squaredNorm().array());
-  w_ = t_ * inv_l.asDiagonal();
-  lb_.triangularView<Eigen::Lower>().transpose().solveInPlace(w_);
-  luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(w_);
-  grad->d_kuf = d * w_;
-  grad->d_kuf.noalias() -= ba_ * alpha_.transpose();
-  // K_uu^-1 - A^-1 = L_uu^-T (I - B^-1) L_uu^-1
+  // A^-1 = L_uu^-T B^-1 L_uu^-1 and K_uu^-1 - A^-1 = L_uu^-T (I - B^-1) L_uu^-1 (M x M)
   InverseFromFactor(lb_, &binv_);
-  MatrixXd p = MatrixXd::Identity(m, m) - binv_;
-  luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(p);
-  MatrixXd pt = p.transpose();
-  luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(pt);
-  grad->d_kuu = -0.5 * d * pt;
+  ainv_.noalias() = linv_.transpose() * binv_ * linv_;
+  kinv_.noalias() = linv_.transpose() * linv_;
+  // W = A^-1 K_uf Lambda^-1; [(Q + Lambda)^-1]_ii = 1/Lambda_i - k_i^T A^-1 k_i / Lambda_i^2
+  w_.noalias() = ainv_ * kuf;
+  const VectorXd kak = kuf.cwiseProduct(w_).colwise().sum().transpose();
+  w_ = w_ * inv_l.asDiagonal();
+  const VectorXd sinv_diag = inv_l.array() - kak.array() * inv_l.array().square();
+  const VectorXd g = 0.5 * (d * sinv_diag.array() - alpha_.rowwise().squaredNorm().array());
+  grad->d_kuf.noalias() = d * w_;
+  grad->d_kuf.noalias() -= ba_ * alpha_.transpose();
+  grad->d_kuu = -0.5 * d * (kinv_ - ainv_);
   grad->d_kuu.noalias() += 0.5 * ba_ * ba_.transpose();
   grad->d_log_beta = -s2 * g.sum();
   grad->d_kdiag = VectorXd::Zero(n);
-  if (type == Approximation::kVfe || type == Approximation::kFitc) {
-    u_ = v_;  // K_uu^-1 K_uf = L_uu^-T V
-    luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(u_);
-    if (type == Approximation::kVfe) {
-      // Trace term D beta/2 (sum_i k_ii - tr(K_uu^-1 K_uf K_fu))  [T09 eq. 9]
-      grad->d_kuf.noalias() -= (d * beta) * u_;
-      grad->d_kuu.selfadjointView<Eigen::Lower>().rankUpdate(u_, 0.5 * d * beta);
-      grad->d_kdiag.setConstant(0.5 * d * beta);
-      grad->d_log_beta += 0.5 * d * beta * trace;
-    } else {
-      // Lambda_ii = k_ii - q_ii + beta^-1: dL/dk_ii = g_i and -g_i through Q
-      grad->d_kuf.noalias() -= 2.0 * (u_ * g.asDiagonal());
-      const MatrixXd ug = u_ * g.cwiseMax(0.0).cwiseSqrt().asDiagonal();
-      const MatrixXd ugn = u_ * (-g).cwiseMax(0.0).cwiseSqrt().asDiagonal();
-      grad->d_kuu.selfadjointView<Eigen::Lower>().rankUpdate(ug, 1.0);
-      grad->d_kuu.selfadjointView<Eigen::Lower>().rankUpdate(ugn, -1.0);
-      grad->d_kdiag = g;
-    }
-    grad->d_kuu.triangularView<Eigen::StrictlyUpper>() = grad->d_kuu.transpose();
+  if (type == Approximation::kVfe) {
+    // Trace term D beta/2 (sum_i k_ii - tr(K_uu^-1 K_uf K_fu))  [T09 eq. 9]; with Lambda = beta^-1 I,
+    // K_uf K_fu = beta^-1 (A - K_uu), so K_uu^-1 K_uf K_fu K_uu^-1 = beta^-1 (K_uu^-1 A K_uu^-1 - K_uu^-1).
+    grad->d_kuf.noalias() -= (d * beta) * (kinv_ * kuf);
+    const MatrixXd a = luu_ * b_ * luu_.transpose();  // A = L_uu B L_uu^T
+    grad->d_kuu.noalias() += (0.5 * d) * (kinv_ * a * kinv_ - kinv_);
+    grad->d_kdiag.setConstant(0.5 * d * beta);
+    grad->d_log_beta += 0.5 * d * beta * trace;
+  } else if (type == Approximation::kFitc) {
+    // Lambda_ii = k_ii - q_ii + beta^-1: dL/dk_ii = g_i and -g_i through Q
+    u_.noalias() = kinv_ * kuf;  // K_uu^-1 K_uf
+    grad->d_kuf.noalias() -= 2.0 * (u_ * g.asDiagonal());
+    vs_.noalias() = u_ * g.asDiagonal();
+    grad->d_kuu.noalias() += vs_ * u_.transpose();
+    grad->d_kdiag = g;
+  }
+  grad->d_kuu = 0.5 * (grad->d_kuu + grad->d_kuu.transpose());
+  // The fixed jitter eps mean(diag K_uu) depends on K_uu's diagonal: d/dK_ii adds eps/M tr(dL/dK_uu).
+  grad->d_kuu.diagonal().array() += kInducingJitter / static_cast<double>(m) * grad->d_kuu.trace();
+  return value;
+}
+
+double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag,
+                                const MatrixXd& y, double beta, SparseGradient* grad, JitterLog* jitter) {
+  if (type == Approximation::kFitc) return EvaluateFitc(kuu, kuf, kdiag, y, beta, grad, jitter);
+  const Eigen::Index m = kuf.rows();
+  const Eigen::Index n = kuf.cols();
+  const double d = static_cast<double>(y.cols());
+  // dtc and vfe: Lambda = beta^-1 I, so every N-sized product is with K_uf itself:
+  //   A = K_uu + beta K_uf K_fu (one rank-N update), B = L_uu^-1 A L_uu^-T = L_B L_B^T,
+  //   tr Q = tr(K_uu^-1 K_uf K_fu) = beta^-1 tr(K_uu^-1 A - I),
+  //   alpha = beta Y - beta^2 K_fu A^-1 K_uf Y,  y^T (Q + Lambda)^-1 y = sum(Y o alpha),
+  //   tr (Q + Lambda)^-1 = beta (N - M + tr(A^-1 K_uu)),
+  //   dL/dK_uf = D beta A^-1 K_uf - K_uu^-1 K_uf alpha alpha^T  [dtc],
+  //   and with vfe's -D beta K_uu^-1 K_uf: -D beta P K_uf - ...,  P = K_uu^-1 - A^-1.
+  luu_ = kuu;
+  AddInducingJitter(&luu_);
+  a_ = luu_;
+  FactoriseWithJitter(&luu_, jitter);
+  luu_.triangularView<Eigen::StrictlyUpper>().setZero();
+  a_.selfadjointView<Eigen::Lower>().rankUpdate(kuf, beta);
+  a_.triangularView<Eigen::StrictlyUpper>() = a_.transpose();
+  // B = L_uu^-1 A L_uu^-T (M x M), factored
+  lb_ = a_;
+  luu_.triangularView<Eigen::Lower>().solveInPlace(lb_);
+  lb_.transposeInPlace();
+  luu_.triangularView<Eigen::Lower>().solveInPlace(lb_);
+  lb_ = 0.5 * (lb_ + lb_.transpose());
+  FactoriseWithJitter(&lb_, jitter);
+  lb_.triangularView<Eigen::StrictlyUpper>().setZero();
+  const double log_det = LogDetFromFactor(lb_) - static_cast<double>(n) * std::log(beta);  // log|B| + N log beta^-1
+  // A^-1 = L_uu^-T B^-1 L_uu^-1, K_uu^-1 = L_uu^-T L_uu^-1
+  linv_ = MatrixXd::Identity(m, m);
+  luu_.triangularView<Eigen::Lower>().solveInPlace(linv_);
+  InverseFromFactor(lb_, &binv_);
+  ainv_.noalias() = linv_.transpose() * binv_ * linv_;
+  kinv_.noalias() = linv_.transpose() * linv_;
+  // alpha = beta Y - beta^2 K_fu A^-1 K_uf Y
+  c_.noalias() = kuf * y;  // K_uf Y (M x D)
+  e_.noalias() = ainv_ * c_;
+  alpha_ = beta * y;
+  alpha_.noalias() -= (beta * beta) * (kuf.transpose() * e_);
+  const double quad = y.cwiseProduct(alpha_).sum();
+  double value = 0.5 * d * log_det + 0.5 * quad + 0.5 * static_cast<double>(n) * d * kLog2Pi;
+  const double trace_q = (kinv_.cwiseProduct(a_).sum() - static_cast<double>(m)) / beta;
+  const double trace = kdiag.sum() - trace_q;  // tr(K_ff - Q)
+  if (type == Approximation::kVfe) value += 0.5 * d * beta * trace;  // [T09 eq. 9]
+  if (grad == nullptr) return value;
+
+  grad->d_y = alpha_;
+  ba_.noalias() = kuf * alpha_;  // K_uf alpha, then K_uu^-1 K_uf alpha
+  ba_ = kinv_ * ba_;
+  const MatrixXd p = kinv_ - ainv_;  // K_uu^-1 - A^-1
+  // dL/dK_uf: one M x M x N product
+  // dtc: D beta A^-1 K_uf; vfe adds -D beta K_uu^-1 K_uf, leaving -D beta P K_uf
+  const MatrixXd left = type == Approximation::kVfe ? MatrixXd(-(d * beta) * p) : MatrixXd((d * beta) * ainv_);
+  grad->d_kuf.noalias() = left * kuf;
+  grad->d_kuf.noalias() -= ba_ * alpha_.transpose();
+  // dL/dK_uu = -D/2 P + 1/2 ba ba^T  [+ vfe: D beta/2 K_uu^-1 K_uf K_fu K_uu^-1 = D/2 (K_uu^-1 A K_uu^-1 - K_uu^-1)]
+  grad->d_kuu = -0.5 * d * p;
+  grad->d_kuu.noalias() += 0.5 * ba_ * ba_.transpose();
+  // sum_i g_i = 1/2 (D tr (Q + Lambda)^-1 - |alpha|^2)
+  const double trace_sinv = beta * (static_cast<double>(n - m) + ainv_.cwiseProduct(luu_ * luu_.transpose()).sum());
+  grad->d_log_beta = -(0.5 * (d * trace_sinv - alpha_.squaredNorm())) / beta;
+  grad->d_kdiag = VectorXd::Zero(n);
+  if (type == Approximation::kVfe) {
+    grad->d_kuu.noalias() += (0.5 * d) * (kinv_ * a_ * kinv_ - kinv_);
+    grad->d_kdiag.setConstant(0.5 * d * beta);
+    grad->d_log_beta += 0.5 * d * beta * trace;
   }
   grad->d_kuu = 0.5 * (grad->d_kuu + grad->d_kuu.transpose());
   // The fixed jitter eps mean(diag K_uu) depends on K_uu's diagonal: d/dK_ii adds eps/M tr(dL/dK_uu).

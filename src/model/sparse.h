@@ -69,7 +69,11 @@ class SparseGaussian {
                   const MatrixXd& y, double beta, SparseGradient* grad, JitterLog* jitter);
 
  private:
-  MatrixXd luu_, v_, vs_, b_, lb_, c_, t_, w_, u_, alpha_, ba_, binv_;
+  // fitc: heteroscedastic Lambda, computed in the whitened basis V = L_uu^-1 K_uf.
+  double EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag, const MatrixXd& y, double beta,
+                      SparseGradient* grad, JitterLog* jitter);
+  MatrixXd a_, e_;
+  MatrixXd luu_, linv_, v_, vs_, b_, lb_, ly_, c_, w_, u_, alpha_, ba_, binv_, ainv_, kinv_;
   VectorXd lambda_;
 };
 
