@@ -1,5 +1,7 @@
 #include "eval/experiment.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "core/error.h"
@@ -38,6 +40,19 @@ nlohmann::ordered_json CaseDetails(const CaseSpec& c, const CaseResult& r) {
 
 }  // namespace
 
+std::vector<std::string> ColumnNames(const std::vector<model::Model>& models) {
+  std::vector<std::string> names;
+  for (const model::Model& m : models) {
+    std::string name = m.config.name;
+    const model::ApproximationConfig& a = m.config.approximation;
+    if (a.sparse()) name += " [" + std::string(model::ApproximationName(a.type)) + " M=" + std::to_string(a.inducing) + "]";
+    std::string unique = name;
+    for (int k = 2; std::find(names.begin(), names.end(), unique) != names.end(); ++k) unique = name + " #" + std::to_string(k);
+    names.push_back(unique);
+  }
+  return names;
+}
+
 Table RunTable(const std::vector<model::Model>& models, const std::vector<TestClip>& clips, const TableOptions& o,
                const std::function<void(const std::string&)>& progress) {
   if (models.empty()) throw Error(ErrorKind::kUsage, "", "no models to evaluate");
@@ -49,7 +64,7 @@ Table RunTable(const std::vector<model::Model>& models, const std::vector<TestCl
   }
   Table table;
   table.protocol = o.protocol;
-  for (const model::Model& m : models) table.models.push_back(m.config.name);
+  table.models = ColumnNames(models);
   const std::vector<Method> baselines = {Method::kTrainingMean, Method::kGivenMean, Method::kNearestNeighbour};
   if (o.baselines) {
     for (Method b : baselines) table.baselines.push_back(MethodName(b));
@@ -101,7 +116,7 @@ Table RunTable(const std::vector<model::Model>& models, const std::vector<TestCl
       row.cells[column] = cell;
       if (progress) progress(clip.name + " / " + column + ": RMS " + std::to_string(cell.rms));
     };
-    for (const model::Model& m : models) run_column(m, Method::kModel, m.config.name);
+    for (std::size_t k = 0; k < models.size(); ++k) run_column(models[k], Method::kModel, table.models[k]);
     if (o.baselines) {
       for (Method b : baselines) run_column(models[0], b, MethodName(b));
     }

@@ -32,6 +32,10 @@ struct TableOptions {
 // Runs every model (and the baselines, on the first model's normalisation and training set) on
 // every present clip. Error(kModel) when the models' feature layouts differ from each other.
 // `progress` receives one line per finished (clip, column).
+// Table columns: each model's config name, with " [vfe M=200]" for a sparse model and " #2", " #3"
+// for a name already taken (two models of one configuration stay two columns).
+std::vector<std::string> ColumnNames(const std::vector<model::Model>& models);
+
 Table RunTable(const std::vector<model::Model>& models, const std::vector<TestClip>& clips, const TableOptions& options,
                const std::function<void(const std::string&)>& progress);
 

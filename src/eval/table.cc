@@ -54,7 +54,18 @@ bool ParseProtocol(const std::string& text, Protocol* p) {
   return true;
 }
 
-bool PaperValue(Protocol protocol, const std::string& clip, const std::string& model, double* rms, double* stderr_rms) {
+std::string PaperModelKey(const std::string& column) {
+  std::string key = column.substr(0, std::min(column.find(" ["), column.find(" #")));
+  const std::string sparse = "-sparse";
+  if (key.size() > sparse.size() && key.compare(key.size() - sparse.size(), sparse.size(), sparse) == 0) {
+    key.resize(key.size() - sparse.size());
+  }
+  return key;
+}
+
+bool PaperValue(Protocol protocol, const std::string& clip, const std::string& column, double* rms,
+                double* stderr_rms) {
+  const std::string model = PaperModelKey(column);
   int m = -1;
   for (int k = 0; k < 5; ++k) {
     if (model == kPaperModels[k]) m = k;

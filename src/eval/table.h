@@ -38,7 +38,7 @@ struct TableRow {
 
 struct Table {
   Protocol protocol = Protocol::kLong;
-  std::vector<std::string> models;     // model columns (their config names)
+  std::vector<std::string> models;     // model columns (experiment.h, ColumnNames)
   std::vector<std::string> baselines;  // baseline columns
   std::vector<TableRow> rows;
   std::map<std::string, Cell> average;  // over the rows present
@@ -46,8 +46,12 @@ struct Table {
   void ComputeAverage();
 };
 
-// The paper's value for (protocol, clip, model config name), if it published one.
-bool PaperValue(Protocol protocol, const std::string& clip, const std::string& model, double* rms, double* stderr_rms);
+// The paper's value for (protocol, clip, model column), if it published one. The column's paper
+// model is its config name without a " [...]" or " #k" suffix (ColumnName) or a "-sparse" ending:
+// a sparse model stands beside the paper's value of the exact model it approximates.
+bool PaperValue(Protocol protocol, const std::string& clip, const std::string& column, double* rms,
+                double* stderr_rms);
+std::string PaperModelKey(const std::string& column);
 
 // With `calibration`, a third section gives each column's coverage and NLPD.
 std::string FormatMarkdown(const Table& table, bool calibration = false);

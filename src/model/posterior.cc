@@ -135,17 +135,38 @@ void GpPosterior::Condition(const Inputs& inputs, const MatrixXd& targets, Jitte
   }
   if (k == 0) return;
   if (sparse_) {
-    const MatrixXd kuf = covariance_->Cross(inputs_, inputs);
-    VectorXd lambda = VectorXd::Constant(k, noise_);
-    if (type_ == Approximation::kFitc) {
-      MatrixXd v = kuf;
-      luu_.triangularView<Eigen::Lower>().solveInPlace(v);
-      lambda = (covariance_->Diagonal(inputs) - v.colwise().squaredNorm().transpose()).cwiseMax(0.0).array() + noise_;
+    // Further points are conditioned on exactly, under the sparse posterior's covariance
+    // k(x, x') - k(x, U) P k(U, x'): with B = k(U, X'), S = k(X', X') + s2 I - B^T P B and
+    // r = T - B^T weights, the posterior keeps its form over the inputs [U; X'] with
+    //   P' = [P + P B S^-1 B^T P, -P B S^-1; -S^-1 B^T P, S^-1],  weights' = [w - P B S^-1 r; S^-1 r].
+    const Eigen::Index m = p_.rows();
+    const MatrixXd b = covariance_->Cross(inputs_, inputs);
+    const MatrixXd pb = p_ * b;
+    MatrixXd s = covariance_->Cross(inputs, inputs);
+    s.diagonal().array() += noise_;
+    s.noalias() -= b.transpose() * pb;
+    s = 0.5 * (s + s.transpose());
+    FactoriseWithJitter(&s, jitter);
+    s.triangularView<Eigen::StrictlyUpper>().setZero();
+    MatrixXd sinv;
+    InverseFromFactor(s, &sinv);
+    const MatrixXd r = targets - b.transpose() * weights_;
+    const MatrixXd g = pb * sinv;  // P B S^-1
+    MatrixXd p(m + k, m + k);
+    p.topLeftCorner(m, m) = p_ + g * pb.transpose();
+    p.topRightCorner(m, k) = -g;
+    p.bottomLeftCorner(k, m) = -g.transpose();
+    p.bottomRightCorner(k, k) = sinv;
+    p_ = 0.5 * (p + p.transpose());
+    MatrixXd w(m + k, weights_.cols());
+    w.topRows(m) = weights_ - g * r;
+    w.bottomRows(k) = sinv * r;
+    weights_.swap(w);
+    for (std::size_t f = 0; f < inputs_.size(); ++f) {
+      MatrixXd joined(m + k, inputs_[f].cols());
+      joined << inputs_[f], inputs[f];
+      inputs_[f].swap(joined);
     }
-    const MatrixXd scaled = kuf * lambda.cwiseInverse().asDiagonal();
-    a_.noalias() += scaled * kuf.transpose();
-    by_.noalias() += scaled * targets;
-    Refresh(jitter);
     return;
   }
   // P = L^-1 B, S = C - P^T P = L_S L_S^T  (block Cholesky of [K B; B^T C])

@@ -94,8 +94,9 @@ class GpPosterior {
   GpPosterior(std::shared_ptr<const Covariance> covariance, double noise_variance, const Inputs& inputs,
               const MatrixXd& targets, Inputs inducing, Approximation type, JitterLog* jitter);
 
-  // Adds k observed points (inputs with k rows each, targets k x D) by the block extension above;
-  // for a sparse posterior they join A and K_uf Lambda^-1 Y like the training points (O(k M^2 + M^3)).
+  // Adds k observed points (inputs with k rows each, targets k x D) by the block extension above.
+  // A sparse posterior conditions on them exactly too (only the training set is summarised by the
+  // inducing points): its inputs become [U; X'] with P and the weights extended (posterior.cc).
   void Condition(const Inputs& inputs, const MatrixXd& targets, JitterLog* jitter);
 
   // Posterior mean at the queries (M x D, or M x 1 for one output column >= 0).
