@@ -31,50 +31,11 @@ MatrixXd ClipCentred(const TrainingData& data) {
   return y;
 }
 
-// Cycle period of one clip in frames: the lag of the largest normalised autocorrelation of its
-// clip-centred features after the autocorrelation first turns negative (which skips the trivial
-// peak at lag 0; the half-cycle peak is lower because left and right limbs are separate
-// features). 0 when no lag qualifies (a clip shorter than about 1.5 cycles).
-double CyclePeriod(const MatrixXd& centred) {
-  const Eigen::Index n = centred.rows();
-  const double energy = centred.squaredNorm() / static_cast<double>(n);
-  if (!(energy > 0)) return 0.0;
-  auto corr = [&](Eigen::Index lag) {
-    const Eigen::Index m = n - lag;
-    return (centred.topRows(m).cwiseProduct(centred.bottomRows(m))).sum() / (static_cast<double>(m) * energy);
-  };
-  Eigen::Index lag = 1;
-  const Eigen::Index max_lag = (2 * n) / 3;  // at least a third of the clip overlaps
-  while (lag < max_lag && corr(lag) > 0) ++lag;
-  double best = 0.0;
-  Eigen::Index best_lag = 0;
-  for (; lag < max_lag; ++lag) {
-    const double c = corr(lag);
-    if (c > best) {
-      best = c;
-      best_lag = lag;
-    }
-  }
-  if (best_lag == 0) return 0.0;
-  // Parabolic refinement of the peak.
-  if (best_lag + 1 < max_lag) {
-    const double a = corr(best_lag - 1), b = best, c = corr(best_lag + 1);
-    const double den = a - 2 * b + c;
-    if (den < 0) return static_cast<double>(best_lag) + 0.5 * (a - c) / den;
-  }
-  return static_cast<double>(best_lag);
-}
-
-// Phase per clip [WFH07 sec. 3, CDM start]: the rate from the clip's own cycle period
-// (CyclePeriod), |dtheta| = 2 pi / period, and the sign and theta0 from the angle a_t of the first
-// two principal components of the clip-centred features (shared by all clips, so phase 0 means
-// the same pose everywhere): the sign s and theta0 maximise |sum_t exp(i (a_t - s |dtheta| t))|
-// (circular regression with a known rate). Without a period (short clips) the rate is the least
-// squares slope of the unwrapped angle. The shared angle alone (mfgp 0.1) gave aliased rates of up
-// to 4.7 rad/frame on the 48-clip locomotion set, where one plane cannot show every clip's cycle.
+// Phase per clip from the angle of the first two principal components of the clip-centred
+// features (shared by all clips, so phase 0 means the same pose everywhere): theta_t is the
+// unwrapped angle, fitted by least squares theta0 + t dtheta.
 std::vector<ClipPhase> EstimatePhases(const TrainingData& data) {
-  const MatrixXd centred = ClipCentred(data);
-  const MatrixXd pcs = PrincipalProjections(centred, 2);
+  const MatrixXd pcs = PrincipalProjections(ClipCentred(data), 2);
   std::vector<ClipPhase> phases;
   for (const ClipRows& c : data.clips) {
     std::vector<double> angle(static_cast<std::size_t>(c.length));
@@ -82,27 +43,6 @@ std::vector<ClipPhase> EstimatePhases(const TrainingData& data) {
       double a = std::atan2(pcs(c.start + t, 1), pcs(c.start + t, 0));
       if (t > 0) a += 2 * kPi * std::round((angle[t - 1] - a) / (2 * kPi));
       angle[static_cast<std::size_t>(t)] = a;
-    }
-    const double period = CyclePeriod(centred.middleRows(c.start, c.length));
-    if (period > 0) {
-      const double rate = 2 * kPi / period;
-      ClipPhase best;
-      double best_r = -1.0;
-      for (double sign : {1.0, -1.0}) {
-        double sc = 0, ss = 0;
-        for (int t = 0; t < c.length; ++t) {
-          const double r = angle[static_cast<std::size_t>(t)] - sign * rate * t;
-          sc += std::cos(r);
-          ss += std::sin(r);
-        }
-        const double resultant = std::hypot(sc, ss);
-        if (resultant > best_r) {
-          best_r = resultant;
-          best = {std::atan2(ss, sc), sign * rate};
-        }
-      }
-      phases.push_back(best);
-      continue;
     }
     // Least squares line through (t, angle).
     double st = 0, sa = 0, stt = 0, sta = 0;

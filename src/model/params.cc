@@ -1,11 +1,8 @@
 #include "model/params.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace mfgp::model {
-
-double PhaseSpan(const ClipRows& clip) { return std::max(1.0, static_cast<double>(clip.length - 1)); }
 
 ParameterLayout::ParameterLayout(const Model& model) {
   const ModelConfig& c = model.config;
@@ -73,9 +70,9 @@ Eigen::VectorXd ParameterLayout::Pack(const Model& model) const {
   for (const Slice& s : slices_) {
     double* out = p.data() + s.offset;
     if (s.kind == SliceKind::kPhase) {
-      for (std::size_t c = 0; c < model.phases.size(); ++c) {
-        *out++ = model.phases[c].theta0;
-        *out++ = model.phases[c].dtheta * PhaseSpan(model.data.clips[c]);
+      for (const ClipPhase& ph : model.phases) {
+        *out++ = ph.theta0;
+        *out++ = ph.dtheta;
       }
     } else if (s.kind == SliceKind::kFactor) {
       ToFlat(model.factors[static_cast<std::size_t>(s.factor)].latent, out);
@@ -103,9 +100,9 @@ void ParameterLayout::Unpack(const Eigen::VectorXd& p, Model* model) const {
   for (const Slice& s : slices_) {
     const double* in = p.data() + s.offset;
     if (s.kind == SliceKind::kPhase) {
-      for (std::size_t c = 0; c < model->phases.size(); ++c) {
-        model->phases[c].theta0 = *in++;
-        model->phases[c].dtheta = *in++ / PhaseSpan(model->data.clips[c]);
+      for (ClipPhase& ph : model->phases) {
+        ph.theta0 = *in++;
+        ph.dtheta = *in++;
       }
     } else if (s.kind == SliceKind::kFactor) {
       FactorState& f = model->factors[static_cast<std::size_t>(s.factor)];

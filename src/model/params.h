@@ -5,9 +5,7 @@
 //     "factor:<name>"  its latent vectors, row-major (values x dim, or N x dim for the content);
 //                      for linear factors these are the unnormalised z of the gauge
 //                      s = sqrt(V) z / ||z||_F (model.h, NormaliseGauge)
-//     "phase"          instead, for CDM content: theta0 and (T - 1) dtheta per clip of T frames
-//                      (the clip's whole phase advance: the same scale as theta0, where dtheta's
-//                      gradient is ~T times larger and L-BFGS's first steps threw rates to aliases)
+//     "phase"          instead, for CDM content: theta0, dtheta per clip
 //   "log_beta"         log noise precision
 //   "log_gamma:<name>" log RBF inverse width, per RBF factor with learn_gamma
 //   "log_w"            log output scales w_d, D values
@@ -35,9 +33,6 @@ struct Slice {
   int factor = -1;  // factor index for factor/phase/gamma slices
   SliceKind kind = SliceKind::kFactor;
 };
-
-// T - 1 for a clip of T frames (at least 1): the phase slice holds dtheta times this.
-double PhaseSpan(const ClipRows& clip);
 
 class ParameterLayout {
  public:
