@@ -216,19 +216,19 @@ ordered_json RunEval(int n, const std::string& name, const Rates& rates, int rep
 }
 
 // ---- sparse --------------------------------------------------------------------------------
-// Flops of one sparse evaluation (sparse.h, vfe), per its dense operations: the rank-N update
-// A = K_uu + beta K_uf K_fu (M^2 N), the product P K_uf of dL/dK_uf (2 M^2 N), four M x N x D
-// products (K_uf Y, K_fu A^-1 K_uf Y, K_uf alpha, the rank-D update of dL/dK_uf: 2 M N D each), the
-// M x M algebra (~ 4 M^3), and per factor the cross kernel and its two-sided contraction
-// (~ (6 q + 10) M N); the same for the GPDM's dynamics with D -> q.
+// Flops of one sparse evaluation (sparse.h, vfe), per its dense operations: V = L_uu^-1 K_uf
+// (2 M^2 N), the rank-N update B = I + beta V V^T (M^2 N), the product P K_uf of dL/dK_uf
+// (2 M^2 N), four M x N x D products (V Y, V^T B^-1 V Y, V alpha, the rank-D update of dL/dK_uf:
+// 2 M N D each), the M x M algebra (~ 4 M^3), and per factor the cross kernel and its two-sided
+// contraction (~ (6 q + 10) M N); the same for the GPDM's dynamics with D -> q.
 double SparseFlops(const model::Model& m) {
   const double n = m.data.num_points(), d = m.data.num_dims();
   const double mm = m.config.approximation.inducing;
-  double f = 3.0 * mm * mm * n + 8.0 * mm * n * d + 4.0 * mm * mm * mm;
+  double f = 5.0 * mm * mm * n + 8.0 * mm * n * d + 4.0 * mm * mm * mm;
   for (const model::FactorConfig& fc : m.config.factors) f += (6.0 * fc.dim + 10.0) * mm * n;
   if (m.config.dynamics.type == model::DynamicsType::kGpdm) {
     const double md = static_cast<double>(m.dynamics_inducing.rows()), q = m.ContentDim();
-    f += 3.0 * md * md * n + 8.0 * md * n * q + 4.0 * md * md * md + (12.0 * q + 20.0) * md * n;
+    f += 5.0 * md * md * n + 8.0 * md * n * q + 4.0 * md * md * md + (12.0 * q + 20.0) * md * n;
   }
   return f;
 }

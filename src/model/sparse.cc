@@ -182,65 +182,60 @@ double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const M
   const Eigen::Index m = kuf.rows();
   const Eigen::Index n = kuf.cols();
   const double d = static_cast<double>(y.cols());
-  // dtc and vfe: Lambda = beta^-1 I, so every N-sized product is with K_uf itself:
-  //   A = K_uu + beta K_uf K_fu (one rank-N update), B = L_uu^-1 A L_uu^-T = L_B L_B^T,
-  //   tr Q = tr(K_uu^-1 K_uf K_fu) = beta^-1 tr(K_uu^-1 A - I),
-  //   alpha = beta Y - beta^2 K_fu A^-1 K_uf Y,  y^T (Q + Lambda)^-1 y = sum(Y o alpha),
-  //   tr (Q + Lambda)^-1 = beta (N - M + tr(A^-1 K_uu)),
+  // dtc and vfe, Lambda = beta^-1 I, in the whitened basis V = L_uu^-1 K_uf (an unwhitened
+  // A = K_uu + beta K_uf K_fu loses the objective to rounding when K_uu is ill-conditioned:
+  // measured noise of 1e2 on an objective of 3e5 at N = 4254):
+  //   B = I + beta V V^T = L_B L_B^T,  log|Q + Lambda| = log|B| - N log beta,  tr Q = |V|_F^2,
+  //   c = L_B^-1 beta V Y,  y^T (Q + Lambda)^-1 y = beta |Y|^2 - |c|^2,
+  //   alpha = beta Y - beta V^T B^-1 (beta V Y),  tr (Q + Lambda)^-1 = beta (N - M + tr B^-1),
+  //   P = K_uu^-1 - A^-1 = L_uu^-T (I - B^-1) L_uu^-1,  A^-1 = L_uu^-T B^-1 L_uu^-1,
   //   dL/dK_uf = D beta A^-1 K_uf - K_uu^-1 K_uf alpha alpha^T  [dtc],
-  //   and with vfe's -D beta K_uu^-1 K_uf: -D beta P K_uf - ...,  P = K_uu^-1 - A^-1.
+  //   and with vfe's -D beta K_uu^-1 K_uf: -D beta P K_uf - ...
+  // The M x N products go through the explicit M x M inverse L_uu^-1 (GEMM at the machine's dense
+  // rate, where a triangular solve with N right-hand sides runs at a fraction of it).
   luu_ = kuu;
   AddInducingJitter(&luu_);
-  a_ = luu_;
   FactoriseWithJitter(&luu_, jitter);
   luu_.triangularView<Eigen::StrictlyUpper>().setZero();
-  a_.selfadjointView<Eigen::Lower>().rankUpdate(kuf, beta);
-  a_.triangularView<Eigen::StrictlyUpper>() = a_.transpose();
-  // B = L_uu^-1 A L_uu^-T (M x M), factored
-  lb_ = a_;
-  luu_.triangularView<Eigen::Lower>().solveInPlace(lb_);
-  lb_.transposeInPlace();
-  luu_.triangularView<Eigen::Lower>().solveInPlace(lb_);
-  lb_ = 0.5 * (lb_ + lb_.transpose());
-  FactoriseWithJitter(&lb_, jitter);
-  lb_.triangularView<Eigen::StrictlyUpper>().setZero();
-  const double log_det = LogDetFromFactor(lb_) - static_cast<double>(n) * std::log(beta);  // log|B| + N log beta^-1
-  // A^-1 = L_uu^-T B^-1 L_uu^-1, K_uu^-1 = L_uu^-T L_uu^-1
   linv_ = MatrixXd::Identity(m, m);
   luu_.triangularView<Eigen::Lower>().solveInPlace(linv_);
-  InverseFromFactor(lb_, &binv_);
-  ainv_.noalias() = linv_.transpose() * binv_ * linv_;
-  kinv_.noalias() = linv_.transpose() * linv_;
-  // alpha = beta Y - beta^2 K_fu A^-1 K_uf Y
-  c_.noalias() = kuf * y;  // K_uf Y (M x D)
-  e_.noalias() = ainv_ * c_;
-  alpha_ = beta * y;
-  alpha_.noalias() -= (beta * beta) * (kuf.transpose() * e_);
-  const double quad = y.cwiseProduct(alpha_).sum();
+  v_.noalias() = linv_ * kuf;
+  b_ = MatrixXd::Identity(m, m);
+  b_.selfadjointView<Eigen::Lower>().rankUpdate(v_, beta);
+  b_.triangularView<Eigen::StrictlyUpper>() = b_.transpose();
+  lb_ = b_;
+  FactoriseWithJitter(&lb_, jitter);
+  lb_.triangularView<Eigen::StrictlyUpper>().setZero();
+  const double log_det = LogDetFromFactor(lb_) - static_cast<double>(n) * std::log(beta);
+  c_.noalias() = beta * (v_ * y);  // beta V Y (M x D)
+  e_ = c_;
+  lb_.triangularView<Eigen::Lower>().solveInPlace(e_);  // L_B^-1 beta V Y
+  const double quad = beta * y.squaredNorm() - e_.squaredNorm();
   double value = 0.5 * d * log_det + 0.5 * quad + 0.5 * static_cast<double>(n) * d * kLog2Pi;
-  const double trace_q = (kinv_.cwiseProduct(a_).sum() - static_cast<double>(m)) / beta;
-  const double trace = kdiag.sum() - trace_q;  // tr(K_ff - Q)
+  const double trace = kdiag.sum() - v_.squaredNorm();  // tr(K_ff - Q)
   if (type == Approximation::kVfe) value += 0.5 * d * beta * trace;  // [T09 eq. 9]
   if (grad == nullptr) return value;
 
+  lb_.triangularView<Eigen::Lower>().transpose().solveInPlace(e_);  // B^-1 beta V Y
+  alpha_ = beta * y;
+  alpha_.noalias() -= beta * (v_.transpose() * e_);
   grad->d_y = alpha_;
-  ba_.noalias() = kuf * alpha_;  // K_uf alpha, then K_uu^-1 K_uf alpha
-  ba_ = kinv_ * ba_;
-  const MatrixXd p = kinv_ - ainv_;  // K_uu^-1 - A^-1
-  // dL/dK_uf: one M x M x N product
-  // dtc: D beta A^-1 K_uf; vfe adds -D beta K_uu^-1 K_uf, leaving -D beta P K_uf
-  const MatrixXd left = type == Approximation::kVfe ? MatrixXd(-(d * beta) * p) : MatrixXd((d * beta) * ainv_);
+  ba_.noalias() = v_ * alpha_;  // V alpha, then K_uu^-1 K_uf alpha = L_uu^-T V alpha
+  luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(ba_);
+  InverseFromFactor(lb_, &binv_);
+  const MatrixXd p = linv_.transpose() * (MatrixXd::Identity(m, m) - binv_) * linv_;  // K_uu^-1 - A^-1
+  const MatrixXd left =
+      type == Approximation::kVfe ? MatrixXd(-(d * beta) * p) : MatrixXd((d * beta) * (linv_.transpose() * binv_ * linv_));
   grad->d_kuf.noalias() = left * kuf;
   grad->d_kuf.noalias() -= ba_ * alpha_.transpose();
-  // dL/dK_uu = -D/2 P + 1/2 ba ba^T  [+ vfe: D beta/2 K_uu^-1 K_uf K_fu K_uu^-1 = D/2 (K_uu^-1 A K_uu^-1 - K_uu^-1)]
   grad->d_kuu = -0.5 * d * p;
   grad->d_kuu.noalias() += 0.5 * ba_ * ba_.transpose();
-  // sum_i g_i = 1/2 (D tr (Q + Lambda)^-1 - |alpha|^2)
-  const double trace_sinv = beta * (static_cast<double>(n - m) + ainv_.cwiseProduct(luu_ * luu_.transpose()).sum());
+  const double trace_sinv = beta * (static_cast<double>(n - m) + binv_.trace());
   grad->d_log_beta = -(0.5 * (d * trace_sinv - alpha_.squaredNorm())) / beta;
   grad->d_kdiag = VectorXd::Zero(n);
   if (type == Approximation::kVfe) {
-    grad->d_kuu.noalias() += (0.5 * d) * (kinv_ * a_ * kinv_ - kinv_);
+    // D beta/2 K_uu^-1 K_uf K_fu K_uu^-1 = D/2 L_uu^-T (B - I) L_uu^-1
+    grad->d_kuu.noalias() += (0.5 * d) * (linv_.transpose() * (b_ - MatrixXd::Identity(m, m)) * linv_);
     grad->d_kdiag.setConstant(0.5 * d * beta);
     grad->d_log_beta += 0.5 * d * beta * trace;
   }

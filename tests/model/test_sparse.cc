@@ -3,6 +3,8 @@
 // points are the training inputs (sparse = exact); the sparse posterior's conditional likelihoods;
 // k-means; the model file and the configuration keys.
 #include <catch2/catch.hpp>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "core/error.h"
@@ -298,5 +300,58 @@ TEST_CASE("approximation keys: parsed, written back, bad values named", "[sparse
   } catch (const Error& e) {
     CHECK(e.context() == "approximation.inducing");
     CHECK_THAT(e.message(), Catch::Matchers::Contains("1000 inducing points for 32 training frames"));
+  }
+}
+
+TEST_CASE("sparse objective stays smooth when K_uu is ill-conditioned (many inducing points, small noise)",
+          "[sparse][grad]") {
+  // 120 dynamics inducing points in a 3-D content space and beta = 1e3: an unwhitened
+  // A = K_uu + beta K_uf K_fu lost the objective to rounding here (noise 1e2 on 3e5 at N = 4254).
+  const TrainingData data = SyntheticData(40, 6);
+  for (const char* variant : {"bgpdm-style", "cdm-style"}) {
+    for (Approximation type : kSparse) {
+      Model m = InitialModel(SparseVariant(variant, type, 120), data, std::vector<std::string>(6, "f"), 1);
+      m.hyper.beta = 1e3;
+      m.hyper.alpha[3] = 1e3;
+      const MfgpObjective objective(m);
+      const Eigen::VectorXd p = objective.layout().Pack(m);
+      Eigen::VectorXd g;
+      const double f0 = objective.Evaluate(p, &g, nullptr);
+      for (double t : {1e-7, 1e-5}) {
+        const double df = objective.Evaluate(p - (t / g.norm()) * g, nullptr, nullptr) - f0;
+        INFO(variant << " " << ApproximationName(type) << ": step " << t << ", f0 " << f0 << ", change " << df
+                     << ", linear prediction " << -t * g.norm());
+        CHECK(df == Approx(-t * g.norm()).epsilon(0.02));
+      }
+    }
+  }
+}
+
+// Diagnosis on a real model file (hidden: MFGP_DIAGNOSE_MODEL=path test_model "[.diagnose]"): the
+// objective along the negative gradient and central differences on 40 random coordinates.
+TEST_CASE("diagnose a trained model's objective and gradient", "[.diagnose]") {
+  const char* path = std::getenv("MFGP_DIAGNOSE_MODEL");
+  REQUIRE(path != nullptr);
+  const Model m = io::LoadModel(path);
+  const MfgpObjective objective(m);
+  const Eigen::VectorXd p = objective.layout().Pack(m);
+  Eigen::VectorXd g;
+  const double f0 = objective.Evaluate(p, &g, nullptr);
+  std::printf("f = %.10e, |g| = %.3e, %d parameters\n", f0, g.norm(), static_cast<int>(p.size()));
+  for (double t : {1e-8, 1e-6, 1e-4, 1e-2}) {
+    const Eigen::VectorXd q = p - (t / g.norm()) * g;
+    std::printf("step %.0e: f - f0 = %.6e (linear prediction %.6e)\n", t, objective.Evaluate(q, nullptr, nullptr) - f0,
+                -t * g.norm());
+  }
+  std::mt19937 rng(1);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(p.size()) - 1);
+  for (int k = 0; k < 40; ++k) {
+    const int i = pick(rng);
+    const double h = 1e-5 * std::max(1.0, std::abs(p[i]));
+    Eigen::VectorXd a = p, b = p;
+    a[i] += h;
+    b[i] -= h;
+    const double num = (objective.Evaluate(a, nullptr, nullptr) - objective.Evaluate(b, nullptr, nullptr)) / (2 * h);
+    std::printf("%-20s analytic %+.6e numeric %+.6e\n", objective.layout().SliceAt(i).name.c_str(), g[i], num);
   }
 }
