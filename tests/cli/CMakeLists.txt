@@ -108,6 +108,9 @@ set_tests_properties(cli/train-dump-config PROPERTIES LABELS "cli" PASS_REGULAR_
 add_test(NAME cli/predict-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/predict_e2e.sh ${TRAIN} ${PREDICT}
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/predict-e2e)
 set_tests_properties(cli/predict-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 600)
+add_test(NAME cli/sparse-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sparse_e2e.sh ${TRAIN} ${PREDICT} ${SYNTH}
+         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/sparse-e2e)
+set_tests_properties(cli/sparse-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 600)
 mfgp_cli_test(predict-other-layout 2 "model error: the clip has 89 feature dimensions, the model 4" pred.csv
               ${PREDICT} clip --model ${FIX}/models/model_v1_cdm.json --asf 07/07.asf --amc 07/07_02.amc -o @TMP@/pred.csv)
 set(CDM_MODEL ${CMAKE_BINARY_DIR}/test-tmp/cli/train-cdm-style/model.json)  # from cli/train-cdm-style
