@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 gpy=$1 paramz=$2; shift 2
 sizes=("${@:-1000 5000 20000}")
 missing=()
-for p in python3-numpy python3-scipy python3-six python3-decorator; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+# libopenblas0-pthread: numpy otherwise runs on whatever libblas.so.3 the alternatives give (ATLAS here, slower).
+for p in python3-numpy python3-scipy python3-six python3-decorator libopenblas0-pthread; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null; fi
 cmake --build build -j2 --target mfgp-bench >/dev/null
 # GPy's own configuration: no plotting library (matplotlib is not needed to time an evaluation).

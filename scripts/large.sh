@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The large training set (issue 11): the sparse stylistic CDM and B-GPDM (200 inducing points, vfe)
-# trained on configs/cmu-locomotion.json (48 walk/run/stride clips, 4302 frames at 30 Hz, none of
+# trained on configs/cmu-locomotion.json (48 walk/run/stride clips, 4254 frames at 30 Hz, none of
 # subjects 07, 09, 37), then Table 1 (long protocol) on the test clips of those unseen subjects
 # (configs/unseen-test.json), beside the paper models trained on the paper's 314 frames.
 # Usage: scripts/large.sh [--data DIR] [--out DIR]     (about 10 min on the 2-core machine)

@@ -110,21 +110,41 @@ double SparseMappingTerm::Evaluate(Approximation type, const MatrixXd& y, const 
   grad->d_points.assign(m, MatrixXd());
   grad->d_inducing.assign(m, MatrixXd());
   grad->d_log_gamma.assign(m, 0.0);
-  MatrixXd h_uf, h_uu, scratch, d_self;
+  MatrixXd h_uf, h_uu, scratch, d_self, w_all;
   VectorXd h_diag;
+  // For an RBF factor f, (dL/dK_uf o prod_{o != f} C_o) o C_f = dL/dK_uf o K_uf: one matrix for all.
+  for (std::size_t f = 0; f < m; ++f) {
+    if (kernels[f] == KernelType::kRbf && w_all.size() == 0) w_all = g_.d_kuf.cwiseProduct(kuf);
+  }
   for (std::size_t f = 0; f < m; ++f) {
     // Product rule: factor f's upstream is the total upstream times every other factor's matrix.
-    h_uf = g_.d_kuf;
     h_uu = g_.d_kuu;
     h_diag = g_.d_kdiag;
     for (std::size_t o = 0; o < m; ++o) {
       if (o == f) continue;
-      h_uf.array() *= cross_[o].array();
       h_uu.array() *= self_[o].array();
       h_diag.array() *= diag_[o].array();
     }
-    double dlg = CrossGradients(kernels[f], gamma[f], inducing[f], points[f], cross_[f], h_uf,
-                                &grad->d_inducing[f], &grad->d_points[f]);
+    double dlg = 0.0;
+    if (kernels[f] == KernelType::kRbf) {
+      dlg = RbfCrossGradientsFromW(gamma[f], inducing[f], points[f], w_all, &grad->d_inducing[f], &grad->d_points[f]);
+    } else {
+      std::vector<std::size_t> others;
+      for (std::size_t o = 0; o < m; ++o) {
+        if (o != f) others.push_back(o);
+      }
+      // One pass over the M x N upstream (the elementwise products are memory-bound).
+      if (others.empty()) {
+        h_uf = g_.d_kuf;
+      } else if (others.size() == 1) {
+        h_uf = g_.d_kuf.cwiseProduct(cross_[others[0]]);
+      } else {
+        h_uf = (g_.d_kuf.array() * cross_[others[0]].array() * cross_[others[1]].array()).matrix();
+        for (std::size_t k = 2; k < others.size(); ++k) h_uf.array() *= cross_[others[k]].array();
+      }
+      CrossGradients(kernels[f], gamma[f], inducing[f], points[f], cross_[f], h_uf, &grad->d_inducing[f],
+                     &grad->d_points[f]);
+    }
     if (kernels[f] == KernelType::kLinear) {
       LinearKernelGradient(inducing[f], h_uu, &d_self);
       // k_ii = |x_i|^2

@@ -42,7 +42,11 @@ double CrossGradients(KernelType kernel, double gamma, const MatrixXd& a, const 
     if (db != nullptr) db->noalias() = h.transpose() * a;
     return 0.0;
   }
-  const MatrixXd w = h.cwiseProduct(k);
+  return RbfCrossGradientsFromW(gamma, a, b, h.cwiseProduct(k), da, db);
+}
+
+double RbfCrossGradientsFromW(double gamma, const MatrixXd& a, const MatrixXd& b, const MatrixXd& w, MatrixXd* da,
+                              MatrixXd* db) {
   const VectorXd row = w.rowwise().sum();
   const VectorXd col = w.colwise().sum().transpose();
   const MatrixXd wb = w * b;

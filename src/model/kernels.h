@@ -49,6 +49,10 @@ MatrixXd CrossGradient(KernelType kernel, double gamma, const MatrixXd& a, const
 double CrossGradients(KernelType kernel, double gamma, const MatrixXd& a, const MatrixXd& b, const MatrixXd& k,
                       const MatrixXd& h, MatrixXd* da, MatrixXd* db);
 
+// The RBF case of CrossGradients from W = H o B directly (a product kernel's factors all share it).
+double RbfCrossGradientsFromW(double gamma, const MatrixXd& a, const MatrixXd& b, const MatrixXd& w, MatrixXd* da,
+                              MatrixXd* db);
+
 // Squared distances |x_i - x_j|^2 (clamped at 0 against rounding).
 void SquaredDistances(const MatrixXd& x, MatrixXd* d2);
 
