@@ -1,7 +1,6 @@
 #include "cli_common.h"
 
 #include <malloc.h>
-
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 

@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
     if (config.model.approximation.sparse()) {
       spdlog::info("approximation {}: M = {} inducing points ({}{})",
                    model::ApproximationName(config.model.approximation.type), config.model.approximation.inducing,
-                   config.model.approximation.init, config.model.approximation.learn_inducing ? ", learned" : ", fixed");
+                   config.model.approximation.init,
+                   config.model.approximation.learn_inducing ? ", learned" : ", fixed");
     }
     model::TrainCallbacks callbacks;
     callbacks.progress = [](const model::ProgressReport& r) {

@@ -8,6 +8,8 @@
 //           (synthetic, D = 89), next to the exact model where N <= 5000, the flops of the sparse
 //           evaluation over the measured rates, and the process's peak RSS so far
 // `--json` prints every row as one JSON list.
+#include <sys/resource.h>
+
 #include <CLI/CLI.hpp>
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -19,7 +21,6 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <sys/resource.h>
 #include <vector>
 
 #include "cli_common.h"

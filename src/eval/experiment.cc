@@ -1,7 +1,6 @@
 #include "eval/experiment.h"
 
 #include <algorithm>
-
 #include <cmath>
 
 #include "core/error.h"
@@ -45,9 +44,11 @@ std::vector<std::string> ColumnNames(const std::vector<model::Model>& models) {
   for (const model::Model& m : models) {
     std::string name = m.config.name;
     const model::ApproximationConfig& a = m.config.approximation;
-    if (a.sparse()) name += " [" + std::string(model::ApproximationName(a.type)) + " M=" + std::to_string(a.inducing) + "]";
+    if (a.sparse())
+      name += " [" + std::string(model::ApproximationName(a.type)) + " M=" + std::to_string(a.inducing) + "]";
     std::string unique = name;
-    for (int k = 2; std::find(names.begin(), names.end(), unique) != names.end(); ++k) unique = name + " #" + std::to_string(k);
+    for (int k = 2; std::find(names.begin(), names.end(), unique) != names.end(); ++k)
+      unique = name + " #" + std::to_string(k);
     names.push_back(unique);
   }
   return names;

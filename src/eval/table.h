@@ -49,8 +49,7 @@ struct Table {
 // The paper's value for (protocol, clip, model column), if it published one. The column's paper
 // model is its config name without a " [...]" or " #k" suffix (ColumnName) or a "-sparse" ending:
 // a sparse model stands beside the paper's value of the exact model it approximates.
-bool PaperValue(Protocol protocol, const std::string& clip, const std::string& column, double* rms,
-                double* stderr_rms);
+bool PaperValue(Protocol protocol, const std::string& clip, const std::string& column, double* rms, double* stderr_rms);
 std::string PaperModelKey(const std::string& column);
 
 // With `calibration`, a third section gives each column's coverage and NLPD.

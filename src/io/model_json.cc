@@ -276,8 +276,8 @@ Model ModelFromJson(const ordered_json& j, const std::string& file) {
 
   const model::ApproximationConfig& approx = m.config.approximation;
   if (approx.sparse() != j.contains("inducing")) {
-    r.Fail("inducing", approx.sparse() ? "a sparse model needs its inducing inputs"
-                                       : "an exact model has no inducing inputs");
+    r.Fail("inducing",
+           approx.sparse() ? "a sparse model needs its inducing inputs" : "an exact model has no inducing inputs");
   }
   if (approx.sparse()) {
     const ordered_json& ind = j.at("inducing");

@@ -56,8 +56,8 @@ struct InitConfig {
 // subset of them ("subset"), and are learned with the rest unless learn_inducing is false.
 struct ApproximationConfig {
   Approximation type = Approximation::kExact;
-  int inducing = 100;          // M of the mapping
-  int dynamics_inducing = 0;   // M of the GPDM dynamics; 0: the same as `inducing`
+  int inducing = 100;         // M of the mapping
+  int dynamics_inducing = 0;  // M of the GPDM dynamics; 0: the same as `inducing`
   bool learn_inducing = true;
   std::string init = "kmeans";  // or "subset"
   bool sparse() const { return type != Approximation::kExact; }

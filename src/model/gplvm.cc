@@ -159,4 +159,3 @@ double SparseMappingTerm::Evaluate(Approximation type, const MatrixXd& y, const 
 }
 
 }  // namespace mfgp::model
-

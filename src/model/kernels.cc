@@ -56,7 +56,8 @@ double RbfCrossGradientsFromW(double gamma, const MatrixXd& a, const MatrixXd& b
     *db = gamma * (*db - (b.array().colwise() * col.array()).matrix());
   }
   // sum_ij W_ij |a_i - b_j|^2 = sum_i row_i |a_i|^2 + sum_j col_j |b_j|^2 - 2 sum_i a_i . (W b)_i
-  const double s = row.dot(a.rowwise().squaredNorm()) + col.dot(b.rowwise().squaredNorm()) - 2.0 * a.cwiseProduct(wb).sum();
+  const double s =
+      row.dot(a.rowwise().squaredNorm()) + col.dot(b.rowwise().squaredNorm()) - 2.0 * a.cwiseProduct(wb).sum();
   return -0.5 * gamma * s;
 }
 

@@ -247,7 +247,8 @@ void InitialiseInducing(Model* model, unsigned /*seed*/) {
     r += clip.length - 1;
   }
   if (md > x_in.rows()) {
-    throw Error(ErrorKind::kConfig, a.dynamics_inducing > 0 ? "approximation.dynamics_inducing" : "approximation.inducing",
+    throw Error(ErrorKind::kConfig,
+                a.dynamics_inducing > 0 ? "approximation.dynamics_inducing" : "approximation.inducing",
                 std::to_string(md) + " dynamics inducing points for " + std::to_string(x_in.rows()) + " transitions");
   }
   model->dynamics_inducing = a.init == "subset" ? EvenSubset(x_in, md) : KMeansCentres(x_in, md);

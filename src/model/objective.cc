@@ -42,9 +42,9 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
   ObjectiveTerms t;
   const bool sparse = c.approximation.sparse();
   if (sparse) {
-    t.mapping = sparse_mapping_.Evaluate(c.approximation.type, work_.data.y, points, work_.inducing, kernels,
-                                         work_.hyper.gamma, work_.hyper.beta, work_.hyper.w,
-                                         gradient != nullptr ? &mg : nullptr, &jitter_);
+    t.mapping =
+        sparse_mapping_.Evaluate(c.approximation.type, work_.data.y, points, work_.inducing, kernels, work_.hyper.gamma,
+                                 work_.hyper.beta, work_.hyper.w, gradient != nullptr ? &mg : nullptr, &jitter_);
   } else {
     t.mapping = mapping_.Evaluate(work_.data.y, points, kernels, work_.hyper.gamma, work_.hyper.beta, work_.hyper.w,
                                   gradient != nullptr ? &mg : nullptr, &jitter_);

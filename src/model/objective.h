@@ -7,9 +7,9 @@
 //     + log beta + sum_f log gamma_f           prior p(beta, gamma) ~ (beta gamma)^-1
 //     + sum_k log a_k                          GPDM hyperparameter prior, when learned with it
 // Sparse models use SparseMappingTerm and SparseGpdmTerm (sparse.h) with the same priors; their
-// inducing inputs have a uniform prior. Everything else has a uniform prior. CDM content is a deterministic function of the per-clip
-// phases, so it has no dynamics term. Linear factors go through the scale gauge (params.h).
-// Parameters: ParameterLayout order (params.h).
+// inducing inputs have a uniform prior. Everything else has a uniform prior. CDM content is a deterministic function of
+// the per-clip phases, so it has no dynamics term. Linear factors go through the scale gauge (params.h). Parameters:
+// ParameterLayout order (params.h).
 #pragma once
 
 #include <ceres/first_order_function.h>

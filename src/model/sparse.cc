@@ -34,7 +34,9 @@ MatrixXd EvenSubset(const MatrixXd& x, int k) {
   const Eigen::Index n = x.rows();
   MatrixXd out(k, x.cols());
   for (int i = 0; i < k; ++i) {
-    const Eigen::Index r = k == 1 ? 0 : static_cast<Eigen::Index>(std::llround(static_cast<double>(i) * static_cast<double>(n - 1) / (k - 1)));
+    const Eigen::Index r =
+        k == 1 ? 0
+               : static_cast<Eigen::Index>(std::llround(static_cast<double>(i) * static_cast<double>(n - 1) / (k - 1)));
     out.row(i) = x.row(r);
   }
   return out;
@@ -85,8 +87,8 @@ void AddInducingJitter(MatrixXd* kuu) {
   kuu->diagonal().array() += j;
 }
 
-double SparseGaussian::EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag,
-                                    const MatrixXd& y, double beta, SparseGradient* grad, JitterLog* jitter) {
+double SparseGaussian::EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag, const MatrixXd& y,
+                                    double beta, SparseGradient* grad, JitterLog* jitter) {
   const Approximation type = Approximation::kFitc;
   const Eigen::Index m = kuf.rows();
   const Eigen::Index n = kuf.cols();
@@ -100,8 +102,8 @@ double SparseGaussian::EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, co
   FactoriseWithJitter(&luu_, jitter);
   luu_.triangularView<Eigen::StrictlyUpper>().setZero();
   linv_ = MatrixXd::Identity(m, m);
-  luu_.triangularView<Eigen::Lower>().solveInPlace(linv_);  // L_uu^-1
-  v_.noalias() = linv_ * kuf;                                // V = L_uu^-1 K_uf
+  luu_.triangularView<Eigen::Lower>().solveInPlace(linv_);        // L_uu^-1
+  v_.noalias() = linv_ * kuf;                                     // V = L_uu^-1 K_uf
   const VectorXd qdiag = v_.colwise().squaredNorm().transpose();  // diag Q
   // Lambda: beta^-1 (dtc, vfe) or diag(K_ff - Q) + beta^-1 (fitc) [QR05 eq. 16, 20]
   if (type == Approximation::kFitc) {
@@ -125,7 +127,7 @@ double SparseGaussian::EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, co
   lb_.triangularView<Eigen::Lower>().solveInPlace(c_);
   const double quad = y.cwiseProduct(ly_).sum() - c_.squaredNorm();
   double value = 0.5 * d * log_det + 0.5 * quad + 0.5 * static_cast<double>(n) * d * kLog2Pi;
-  const double trace = kdiag.sum() - qdiag.sum();  // tr(K_ff - Q)
+  const double trace = kdiag.sum() - qdiag.sum();                    // tr(K_ff - Q)
   if (type == Approximation::kVfe) value += 0.5 * d * beta * trace;  // [T09 eq. 9]
   if (grad == nullptr) return value;
 
@@ -212,7 +214,7 @@ double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const M
   lb_.triangularView<Eigen::Lower>().solveInPlace(e_);  // L_B^-1 beta V Y
   const double quad = beta * y.squaredNorm() - e_.squaredNorm();
   double value = 0.5 * d * log_det + 0.5 * quad + 0.5 * static_cast<double>(n) * d * kLog2Pi;
-  const double trace = kdiag.sum() - v_.squaredNorm();  // tr(K_ff - Q)
+  const double trace = kdiag.sum() - v_.squaredNorm();               // tr(K_ff - Q)
   if (type == Approximation::kVfe) value += 0.5 * d * beta * trace;  // [T09 eq. 9]
   if (grad == nullptr) return value;
 
@@ -224,8 +226,8 @@ double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const M
   luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(ba_);
   InverseFromFactor(lb_, &binv_);
   const MatrixXd p = linv_.transpose() * (MatrixXd::Identity(m, m) - binv_) * linv_;  // K_uu^-1 - A^-1
-  const MatrixXd left =
-      type == Approximation::kVfe ? MatrixXd(-(d * beta) * p) : MatrixXd((d * beta) * (linv_.transpose() * binv_ * linv_));
+  const MatrixXd left = type == Approximation::kVfe ? MatrixXd(-(d * beta) * p)
+                                                    : MatrixXd((d * beta) * (linv_.transpose() * binv_ * linv_));
   grad->d_kuf.noalias() = left * kuf;
   grad->d_kuf.noalias() -= ba_ * alpha_.transpose();
   grad->d_kuu = -0.5 * d * p;

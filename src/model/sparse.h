@@ -54,8 +54,8 @@ MatrixXd KMeansCentres(const MatrixXd& x, int k, int iterations = 25);
 MatrixXd EvenSubset(const MatrixXd& x, int k);
 
 struct SparseGradient {
-  MatrixXd d_kuu;  // M x M, symmetric
-  MatrixXd d_kuf;  // M x N
+  MatrixXd d_kuu;    // M x M, symmetric
+  MatrixXd d_kuf;    // M x N
   VectorXd d_kdiag;  // N: dL/dk(x_i, x_i) (zero for dtc)
   MatrixXd d_y;      // N x D
   double d_log_beta = 0.0;

@@ -38,7 +38,8 @@ ModelConfig SparseVariant(const std::string& variant, Approximation type, int m,
 
 // Inducing inputs moved off their k-means start so that no gradient vanishes by symmetry.
 void Jiggle(Model* m, std::mt19937* rng, double scale) {
-  for (MatrixXd& u : m->inducing) u += mfgp::testing::RandomMatrix(static_cast<int>(u.rows()), static_cast<int>(u.cols()), *rng, scale);
+  for (MatrixXd& u : m->inducing)
+    u += mfgp::testing::RandomMatrix(static_cast<int>(u.rows()), static_cast<int>(u.cols()), *rng, scale);
   if (m->dynamics_inducing.size() > 0) {
     m->dynamics_inducing += mfgp::testing::RandomMatrix(static_cast<int>(m->dynamics_inducing.rows()),
                                                         static_cast<int>(m->dynamics_inducing.cols()), *rng, scale);
