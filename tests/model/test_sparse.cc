@@ -103,7 +103,8 @@ TEST_CASE("inducing points at the training inputs: the sparse objective and post
     ObjectiveTerms te;
     MfgpObjective(exact).Evaluate(ParameterLayout(exact).Pack(exact), nullptr, &te);
     Inputs queries = TrainingInputs(exact);
-    for (MatrixXd& q : queries) q = q.topRows(6) + mfgp::testing::RandomMatrix(6, static_cast<int>(q.cols()), rng, 0.2);
+    for (MatrixXd& q : queries)
+      q = MatrixXd(q.topRows(6)) + mfgp::testing::RandomMatrix(6, static_cast<int>(q.cols()), rng, 0.2);
     JitterLog jitter;
     const Posterior pe = MappingPosterior(exact, &jitter).At(queries);
     for (Approximation type : kSparse) {
@@ -244,7 +245,7 @@ TEST_CASE("sparse model JSON: round trip, inducing inputs saved, strict loader",
     CHECK(back.dynamics_inducing == m.dynamics_inducing);
     const Inputs q = TrainingInputs(m);
     CHECK((PredictAt(m, q).mean - PredictAt(back, q).mean).cwiseAbs().maxCoeff() <= 1e-12);
-    auto expect = [&](nlohmann::ordered_json j, const std::string& path, const std::string& msg) {
+    auto expect = [&](const nlohmann::ordered_json& j, const std::string& path, const std::string& msg) {
       try {
         io::ModelFromJson(j, "m.json");
         FAIL("no error for " << path);
