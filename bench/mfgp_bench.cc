@@ -187,14 +187,11 @@ Flops EvalFlops(const model::Model& m) {
   return f;
 }
 
-ordered_json RunEval(int n, const std::string& name, const Rates& rates, int repeats) {
-  const model::TrainingData data = SyntheticData(n, mocap::kNumFeatures);
-  const model::Model m =
-      model::InitialModel(BenchModel(name), data, std::vector<std::string>(mocap::kNumFeatures, "f"), 1);
-  const model::MfgpObjective objective(m);
-  const Eigen::VectorXd p = objective.layout().Pack(m);
+// Median milliseconds of an objective + gradient evaluation at p, after one warm-up evaluation
+// (allocations).
+double MedianEvaluationMs(const model::MfgpObjective& objective, const Eigen::VectorXd& p, int repeats) {
   Eigen::VectorXd g;
-  objective.Evaluate(p, &g, nullptr);  // warm-up (allocations)
+  objective.Evaluate(p, &g, nullptr);
   std::vector<double> times;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = Clock::now();
@@ -202,9 +199,17 @@ ordered_json RunEval(int n, const std::string& name, const Rates& rates, int rep
     times.push_back(Seconds(t0, Clock::now()) * 1e3);
   }
   std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+ordered_json RunEval(int n, const std::string& name, const Rates& rates, int repeats) {
+  const model::TrainingData data = SyntheticData(n, mocap::kNumFeatures);
+  const model::Model m =
+      model::InitialModel(BenchModel(name), data, std::vector<std::string>(mocap::kNumFeatures, "f"), 1);
+  const model::MfgpObjective objective(m);
+  const double ms = MedianEvaluationMs(objective, objective.layout().Pack(m), repeats);
   const Flops f = EvalFlops(m);
   const double floor_ms = (f.cholesky / (rates.chol_gflops * 1e9) + f.other / (rates.gemm_gflops * 1e9)) * 1e3;
-  const double ms = times[times.size() / 2];
   return {{"benchmark", "eval"},
           {"N", n},
           {"D", mocap::kNumFeatures},
@@ -250,19 +255,9 @@ ordered_json RunSparseEval(int n, int inducing, const std::string& name, const R
   const model::Model m = model::InitialModel(config, data, std::vector<std::string>(mocap::kNumFeatures, "f"), 1);
   const double init_s = Seconds(t_init, Clock::now());
   const model::MfgpObjective objective(m);
-  const Eigen::VectorXd p = objective.layout().Pack(m);
-  Eigen::VectorXd g;
-  objective.Evaluate(p, &g, nullptr);  // warm-up (allocations)
-  std::vector<double> times;
-  for (int r = 0; r < repeats; ++r) {
-    const auto t0 = Clock::now();
-    objective.Evaluate(p, &g, nullptr);
-    times.push_back(Seconds(t0, Clock::now()) * 1e3);
-  }
-  std::sort(times.begin(), times.end());
+  const double ms = MedianEvaluationMs(objective, objective.layout().Pack(m), repeats);
   const double flops = SparseFlops(m);
   const double floor_ms = flops / (rates.gemm_gflops * 1e9) * 1e3;
-  const double ms = times[times.size() / 2];
   return {{"benchmark", "sparse"},
           {"N", n},
           {"M", inducing},

@@ -7,21 +7,27 @@
 
 namespace mfgp::model {
 
-double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips, const double alpha[4], MatrixXd* dx,
-                          double d_log_alpha[4], JitterLog* jitter) {
-  const Eigen::Index q = x.cols();
-  Eigen::Index n_x = 0;
-  for (const ClipRows& c : clips) n_x += c.length - 1;
-  x_in_.resize(n_x, q);
-  x_out_.resize(n_x, q);
+double SplitTransitions(const MatrixXd& x, const std::vector<ClipRows>& clips, MatrixXd* x_in, MatrixXd* x_out) {
+  Eigen::Index n = 0;
+  for (const ClipRows& c : clips) n += c.length - 1;
+  x_in->resize(n, x.cols());
+  x_out->resize(n, x.cols());
   Eigen::Index r = 0;
   double first_prior = 0.0;
   for (const ClipRows& c : clips) {
-    x_in_.middleRows(r, c.length - 1) = x.middleRows(c.start, c.length - 1);
-    x_out_.middleRows(r, c.length - 1) = x.middleRows(c.start + 1, c.length - 1);
+    x_in->middleRows(r, c.length - 1) = x.middleRows(c.start, c.length - 1);
+    x_out->middleRows(r, c.length - 1) = x.middleRows(c.start + 1, c.length - 1);
     r += c.length - 1;
     first_prior += 0.5 * x.row(c.start).squaredNorm();
   }
+  return first_prior;
+}
+
+double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips, const double alpha[4], MatrixXd* dx,
+                          double d_log_alpha[4], JitterLog* jitter) {
+  const Eigen::Index q = x.cols();
+  const double first_prior = SplitTransitions(x, clips, &x_in_, &x_out_);
+  const Eigen::Index n_x = x_in_.rows();
   // K_X = a1 exp(-a2/2 r^2) + a3 X X^T + a4^-1 I
   RbfKernel(x_in_, alpha[1], &rbf_);
   k_ = alpha[0] * rbf_;
@@ -49,7 +55,7 @@ double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips,
   d_in_.noalias() += 2.0 * alpha[2] * (g_ * x_in_);
   // Scatter to the content rows: in-points, out-points, first-point prior.
   dx->setZero(x.rows(), q);
-  r = 0;
+  Eigen::Index r = 0;
   for (const ClipRows& c : clips) {
     dx->middleRows(c.start, c.length - 1) += d_in_.middleRows(r, c.length - 1);
     dx->middleRows(c.start + 1, c.length - 1) += a_.middleRows(r, c.length - 1);
@@ -63,18 +69,7 @@ double SparseGpdmTerm::Evaluate(Approximation type, const MatrixXd& x, const std
                                 const MatrixXd& z, const double alpha[4], MatrixXd* dx, MatrixXd* dz,
                                 double d_log_alpha[4], JitterLog* jitter) {
   const Eigen::Index q = x.cols();
-  Eigen::Index n_x = 0;
-  for (const ClipRows& c : clips) n_x += c.length - 1;
-  x_in_.resize(n_x, q);
-  x_out_.resize(n_x, q);
-  Eigen::Index r = 0;
-  double first_prior = 0.0;
-  for (const ClipRows& c : clips) {
-    x_in_.middleRows(r, c.length - 1) = x.middleRows(c.start, c.length - 1);
-    x_out_.middleRows(r, c.length - 1) = x.middleRows(c.start + 1, c.length - 1);
-    r += c.length - 1;
-    first_prior += 0.5 * x.row(c.start).squaredNorm();
-  }
+  const double first_prior = SplitTransitions(x, clips, &x_in_, &x_out_);
   // [Wang et al. 2006, eq. 11] on the inducing inputs, the cross block and the diagonal
   r_uf_ = CrossKernel(KernelType::kRbf, alpha[1], z, x_in_);
   RbfKernel(z, alpha[1], &r_uu_);
@@ -101,7 +96,7 @@ double SparseGpdmTerm::Evaluate(Approximation type, const MatrixXd& x, const std
   if (dz != nullptr) *dz = dz_rbf + dz_cross + dz_lin + 2.0 * alpha[2] * (h_uu * z);
   MatrixXd d_in = din_cross + din_lin + 2.0 * alpha[2] * (x_in_.array().colwise() * h_diag.array()).matrix();
   dx->setZero(x.rows(), q);
-  r = 0;
+  Eigen::Index r = 0;
   for (const ClipRows& c : clips) {
     dx->middleRows(c.start, c.length - 1) += d_in.middleRows(r, c.length - 1);
     dx->middleRows(c.start + 1, c.length - 1) += g_.d_y.middleRows(r, c.length - 1);

@@ -19,6 +19,11 @@
 
 namespace mfgp::model {
 
+// The GPDM's transitions inside each clip: X_in = rows x_1 .. x_{T-1}, X_out = rows x_2 .. x_T of
+// every clip, stacked (transitions never cross clips). Returns 1/2 sum_clips |x_1|^2, the first
+// points' N(0, I) prior term [Wang et al. 2006, eq. 8].
+double SplitTransitions(const MatrixXd& x, const std::vector<ClipRows>& clips, MatrixXd* x_in, MatrixXd* x_out);
+
 class GpdmTerm {
  public:
   // x: N x q content of all training points; clips give the rows of each clip. Returns L_X;

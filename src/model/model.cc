@@ -7,6 +7,7 @@
 #include "core/constants.h"
 #include "core/error.h"
 #include "mocap/motion.h"
+#include "model/dynamics.h"
 
 namespace mfgp::model {
 
@@ -240,12 +241,8 @@ void InitialiseInducing(Model* model, unsigned /*seed*/) {
   const int cf = model->content_factor();
   if (model->config.dynamics.type != DynamicsType::kGpdm || cf < 0) return;
   const int md = a.dynamics_inducing > 0 ? a.dynamics_inducing : a.inducing;
-  MatrixXd x_in(n - static_cast<Eigen::Index>(model->data.clips.size()), points[static_cast<std::size_t>(cf)].cols());
-  Eigen::Index r = 0;
-  for (const ClipRows& clip : model->data.clips) {
-    x_in.middleRows(r, clip.length - 1) = points[static_cast<std::size_t>(cf)].middleRows(clip.start, clip.length - 1);
-    r += clip.length - 1;
-  }
+  MatrixXd x_in, x_out;
+  SplitTransitions(points[static_cast<std::size_t>(cf)], model->data.clips, &x_in, &x_out);
   if (md > x_in.rows()) {
     throw Error(ErrorKind::kConfig,
                 a.dynamics_inducing > 0 ? "approximation.dynamics_inducing" : "approximation.inducing",

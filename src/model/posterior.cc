@@ -5,6 +5,7 @@
 
 #include "core/constants.h"
 #include "core/error.h"
+#include "model/dynamics.h"
 
 namespace mfgp::model {
 
@@ -437,20 +438,6 @@ Posterior PredictAt(const Model& model, const Inputs& queries, bool with_varianc
 
 namespace {
 
-// X_in = x_1 .. x_{T-1} and X_out = x_2 .. x_T of every clip (transitions never cross clips).
-void Transitions(const MatrixXd& x, const std::vector<ClipRows>& clips, MatrixXd* x_in, MatrixXd* x_out) {
-  Eigen::Index n = 0;
-  for (const ClipRows& c : clips) n += c.length - 1;
-  x_in->resize(n, x.cols());
-  x_out->resize(n, x.cols());
-  Eigen::Index r = 0;
-  for (const ClipRows& c : clips) {
-    x_in->middleRows(r, c.length - 1) = x.middleRows(c.start, c.length - 1);
-    x_out->middleRows(r, c.length - 1) = x.middleRows(c.start + 1, c.length - 1);
-    r += c.length - 1;
-  }
-}
-
 GpPosterior TrainingDynamics(const Model& model, const std::shared_ptr<const DynamicsCovariance>& covariance,
                              JitterLog* jitter) {
   const int cf = model.config.ContentFactor();
@@ -458,7 +445,7 @@ GpPosterior TrainingDynamics(const Model& model, const std::shared_ptr<const Dyn
     throw Error(ErrorKind::kModel, model.config.name, "the model has no GPDM dynamics");
   }
   MatrixXd x_in, x_out;
-  Transitions(model.Points(cf), model.data.clips, &x_in, &x_out);
+  SplitTransitions(model.Points(cf), model.data.clips, &x_in, &x_out);
   if (model.config.approximation.sparse()) {
     return GpPosterior(covariance, 1.0 / model.hyper.alpha[3], {x_in}, x_out, {model.dynamics_inducing},
                        model.config.approximation.type, jitter);

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "io/config_json.h"
 #include "io/model_json.h"
+#include "model/dynamics.h"
 #include "model/objective.h"
 #include "model/posterior.h"
 #include "model/train.h"
@@ -48,13 +49,8 @@ void Jiggle(Model* m, std::mt19937* rng, double scale) {
 
 // The GPDM's transition inputs x_1 .. x_{T-1} of every clip.
 MatrixXd TransitionInputs(const Model& m) {
-  const MatrixXd x = m.Points(m.content_factor());
-  MatrixXd in(x.rows() - static_cast<Eigen::Index>(m.data.clips.size()), x.cols());
-  Eigen::Index r = 0;
-  for (const ClipRows& c : m.data.clips) {
-    in.middleRows(r, c.length - 1) = x.middleRows(c.start, c.length - 1);
-    r += c.length - 1;
-  }
+  MatrixXd in, out;
+  SplitTransitions(m.Points(m.content_factor()), m.data.clips, &in, &out);
   return in;
 }
 
