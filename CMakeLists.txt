@@ -38,6 +38,10 @@ find_package(OpenMP REQUIRED)
 # checkout (the layout of the development and CI machines).
 get_filename_component(MFGP_DEFAULT_DATA_ROOT "${CMAKE_SOURCE_DIR}/../shared/cmu" ABSOLUTE)
 
+# The three.js npm package (scripts/setup.sh --with-node BUILD_DIR installs it there): bundled into
+# the viewer (src/CMakeLists.txt) and used by the reader and browser tests.
+set(MFGP_THREE_DIR "${CMAKE_BINARY_DIR}/node/node_modules/three" CACHE PATH "three.js package folder")
+
 # Warnings and sanitizers for the project's own targets only.
 function(mfgp_target_settings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

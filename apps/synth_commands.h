@@ -19,5 +19,7 @@ Subcommand AddGenerate(CLI::App* app);
 std::vector<Subcommand> AddPictures(CLI::App* app);
 // convert, features (synth_convert.cc).
 std::vector<Subcommand> AddConvert(CLI::App* app);
+// view (synth_view.cc).
+Subcommand AddView(CLI::App* app);
 
 }  // namespace mfgp::apps

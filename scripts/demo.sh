@@ -19,7 +19,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 start=$(date +%s)
-scripts/setup.sh
+scripts/setup.sh --with-node build
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target mfgp-train mfgp-synth mfgp-predict >/dev/null
 bin=build/apps

@@ -15,7 +15,7 @@ while [ $# -gt 0 ]; do
     *) echo "usage: scripts/large.sh [--data DIR] [--out DIR]" >&2; exit 1 ;;
   esac
 done
-scripts/setup.sh
+scripts/setup.sh --with-node build
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target mfgp-train mfgp-predict >/dev/null
 bin=build/apps

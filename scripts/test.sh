@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
-scripts/setup.sh --with-node build
+scripts/setup.sh --with-node build --with-browser
 
 echo "== Format (clang-format, .clang-format)"
 if ! git ls-files '*.cc' '*.h' | xargs clang-format --dry-run --Werror; then

@@ -1,3 +1,31 @@
+# The viewer's script (viz/viewer_script.h): viewer.js bundled with the three.js package by esbuild,
+# embedded as a string. Without three.js or esbuild the viewer is left out and says so when run.
+set(viewer_js ${CMAKE_CURRENT_SOURCE_DIR}/viz/viewer/viewer.js)
+set(viewer_embed ${CMAKE_CURRENT_SOURCE_DIR}/viz/viewer/embed.cmake)
+set(viewer_cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cc)
+find_program(MFGP_ESBUILD esbuild)
+if(MFGP_ESBUILD AND EXISTS "${MFGP_THREE_DIR}/build/three.module.js")
+  get_filename_component(three_parent "${MFGP_THREE_DIR}" DIRECTORY)
+  set(bundle ${CMAKE_CURRENT_BINARY_DIR}/viewer.bundle.js)
+  add_custom_command(OUTPUT ${viewer_cc}
+    COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${three_parent} ${MFGP_ESBUILD} ${viewer_js} --bundle --format=iife
+            --minify --target=es2020 --legal-comments=none --log-level=warning --outfile=${bundle}
+    COMMAND ${CMAKE_COMMAND} -DIN=${bundle} -DOUT=${viewer_cc} -P ${viewer_embed}
+    DEPENDS ${viewer_js} ${viewer_embed} ${MFGP_THREE_DIR}/package.json
+    COMMENT "Bundling the viewer (viewer.js + three.js) with esbuild"
+    VERBATIM)
+  set(MFGP_HAVE_VIEWER ON PARENT_SCOPE)
+  message(STATUS "mfgp: viewer with three.js from ${MFGP_THREE_DIR}")
+else()
+  add_custom_command(OUTPUT ${viewer_cc}
+    COMMAND ${CMAKE_COMMAND} -DIN= -DOUT=${viewer_cc} -P ${viewer_embed}
+    DEPENDS ${viewer_embed} VERBATIM)
+  set(MFGP_HAVE_VIEWER OFF PARENT_SCOPE)
+  message(STATUS "mfgp: no viewer (three.js at ${MFGP_THREE_DIR} or esbuild missing: scripts/setup.sh --with-node build)")
+endif()
+# A 600 kB string literal: past ISO C++'s minimum length (-Woverlength-strings), and no use to a unity batch.
+set_source_files_properties(${viewer_cc} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON COMPILE_OPTIONS -Wno-overlength-strings)
+
 add_library(mfgp_core
   core/error.cc
   core/atomic_file.cc
@@ -42,6 +70,9 @@ add_library(mfgp_core
   viz/svg.cc
   viz/contact_sheet.cc
   viz/latent_plot.cc
+  viz/viewer_page.cc
+  mocap/bvh_reader.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cc
 )
 add_library(mfgp::core ALIAS mfgp_core)
 target_include_directories(mfgp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

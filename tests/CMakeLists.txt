@@ -58,3 +58,4 @@ mfgp_unit_test(test_io io
 
 add_subdirectory(cli)
 add_subdirectory(readers)
+add_subdirectory(viewer)

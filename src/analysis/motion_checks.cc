@@ -100,6 +100,7 @@ SkateReport FootSkateOf(const mocap::JointTrajectories& j, const std::vector<int
     const double dx = j.end(t + k, 3 * b) - j.end(t, 3 * b);
     const double dz = j.end(t + k, 3 * b + 2) - j.end(t, 3 * b + 2);
     r.speeds.push_back(std::hypot(dx, dz) / (k * frame_time));
+    r.contact_at.push_back(t);
   }
   Summarise(&r);
   r.contact_fraction = pairs > 0 ? static_cast<double>(r.contact_frames) / pairs : 0.0;

@@ -106,6 +106,15 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
                                   {"contact_fraction", s.contact_fraction},
                                   {"contact_frames", s.contact_frames}};
   };
+  // The motion's own contacts, frame by frame (the viewer marks them on its timeline).
+  auto contacts = [&](const analysis::SkateReport& s) {
+    nlohmann::ordered_json j = skate(s);
+    std::vector<double> speeds(s.speeds.size());
+    for (std::size_t i = 0; i < speeds.size(); ++i) speeds[i] = std::round(s.speeds[i] * 1e4) / 1e4;
+    j["contact_at"] = s.contact_at;
+    j["speeds_m_per_s"] = speeds;
+    return j;
+  };
   nlohmann::ordered_json j;
   j["frames"] = g.motion.num_frames();
   j["frame_time"] = g.synthesis.frame_time;
@@ -128,7 +137,7 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
   const analysis::MotionReport& m = g.report;
   j["checks"] = {{"finite", m.finite},
                  {"bone_length_error_m", m.bone_length_error},
-                 {"skate", skate(m.skate)},
+                 {"skate", contacts(m.skate)},
                  {"period_frames", num(m.period_frames)},
                  {"frequency_hz", num(m.frequency_hz)},
                  {"expected_frequency_hz", num(g.expected_frequency_hz)},

@@ -224,3 +224,22 @@ mfgp_cli_test(synth-report-dev-full 4 "i/o error: /dev/full: is a character devi
               ${SYNTH} generate --model ${CDM_MODEL} --subject 02 --gait walk --frames 10 -o @TMP@/r.bvh --report /dev/full --no-reference)
 set_tests_properties(cli/synth-fps-nan cli/synth-dtheta-nan cli/synth-start-clip-cdm cli/synth-frames-limit cli/synth-outputs-atomic
                      cli/synth-outputs-atomic-amc cli/synth-report-dev-full PROPERTIES FIXTURES_REQUIRED cdm_model LABELS "cli;cmu")
+
+# mfgp-synth view: a BVH the page could not parse is refused (exit 2, file:line), before any page
+# is written; a good page already there is kept; labels and reports must fit the motions.
+foreach(case IN ITEMS "empty.bvh:1" "truncated.bvh:29" "wrong_count.bvh:29" "nonnumeric.bvh:30"
+                      "unknown_channel.bvh:9" "missing_brace.bvh:7" "duplicate_joint.bvh:14" "no_motion.bvh:25")
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 file)
+  list(GET parts 1 line)
+  mfgp_cli_test(view-bad-${file} 2 "mfgp-synth: parse error: .*bad/${file}:${line}" page.html
+                ${SYNTH} view ${FIX}/golden/tiny.bvh ${FIX}/bad/${file} -o @TMP@/page.html)
+endforeach()
+mfgp_cli_test(view-bad-keeps-good-page 2 "truncated.bvh:29" keep:page.html
+              ${SYNTH} view ${FIX}/bad/truncated.bvh -o @TMP@/page.html)
+mfgp_cli_test(view-labels-count 1 "usage error: --labels: 1 labels for 2 BVH files" page.html
+              ${SYNTH} view ${FIX}/golden/tiny.bvh ${FIX}/golden/tiny.bvh --labels one -o @TMP@/page.html)
+mfgp_cli_test(view-report-no-bvh 1 "usage error: .*bad-style-report.json: no BVH named bad-style-report.bvh" page.html
+              ${SYNTH} view ${FIX}/golden/tiny.bvh --report ${CMAKE_CURRENT_SOURCE_DIR}/bad-style-report.json -o @TMP@/page.html)
+mfgp_cli_test(view-tiny 0 "wrote .*page.html \\(2 motions, 0 reports" -
+              ${SYNTH} view ${FIX}/golden/tiny.bvh ${FIX}/golden/tiny.bvh --labels "a,b" --title "x<y" -o @TMP@/page.html)

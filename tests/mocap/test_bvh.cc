@@ -4,6 +4,7 @@
 #include "core/atomic_file.h"
 #include "mocap/amc.h"
 #include "mocap/bvh.h"
+#include "mocap/bvh_reader.h"
 #include "support/test_paths.h"
 
 using namespace mfgp;
@@ -86,4 +87,112 @@ TEST_CASE("BVH rotation channels never jump by 360 degrees", "[bvh][cmu]") {
     prev = v;
   }
   CHECK(worst < 90.0);
+}
+
+// The strict reader (mocap/bvh_reader.h), which `mfgp-synth view` runs before writing a page.
+TEST_CASE("BVH reader: the golden file, field by field", "[bvh][reader]") {
+  const BvhFile b = LoadBvh(FixturePath("golden/tiny.bvh"));
+  REQUIRE(b.joints.size() == 4);
+  CHECK(b.joints[0].name == "root");
+  CHECK(b.joints[0].parent == -1);
+  CHECK(b.joints[0].channels.size() == 6);
+  CHECK(b.joints[2].name == "thigh");
+  CHECK(b.joints[2].parent == 1);
+  CHECK(b.joints[2].offset == std::array<double, 3>{1, 0, 0});
+  CHECK(b.joints[3].has_end_site);
+  CHECK(b.joints[3].end_offset == std::array<double, 3>{0, -1.5, 0});
+  CHECK_FALSE(b.joints[2].has_end_site);
+  CHECK(b.frames == 3);
+  CHECK(b.frame_time == 0.00833333);
+  REQUIRE(b.values.rows() == 3);
+  REQUIRE(b.values.cols() == 15);
+  CHECK(b.values(0, 4) == 90.0);
+  CHECK(b.values(2, 9) == 41.460665);
+}
+
+TEST_CASE("BVH reader reads back what mfgp writes (a CMU clip)", "[bvh][reader][cmu]") {
+  const Skeleton s = LoadSkeleton(CmuRoot() + "/35/35.asf");
+  const Motion m = Downsample(LoadMotion(CmuRoot() + "/35/35_17.amc", s), 4);
+  const std::string text = FormatBvh(s, m, BvhOptions());
+  const BvhFile b = ParseBvh(text, "35_17.bvh");
+  CHECK(static_cast<int>(b.joints.size()) == s.num_bones());
+  CHECK(b.frames == m.num_frames());
+  CHECK(b.frame_time == Approx(m.frame_time).epsilon(1e-7));
+  int end_sites = 0;
+  for (const BvhJoint& j : b.joints) end_sites += j.has_end_site ? 1 : 0;
+  CHECK(end_sites == 7);
+  for (int f : {0, m.num_frames() / 2, m.num_frames() - 1}) {
+    const std::vector<double> line = MotionLine(text, f);
+    REQUIRE(static_cast<Eigen::Index>(line.size()) == b.values.cols());
+    for (std::size_t c = 0; c < line.size(); ++c) CHECK(b.values(f, static_cast<Eigen::Index>(c)) == line[c]);
+  }
+}
+
+TEST_CASE("BVH reader refuses malformed input with the line and token", "[bvh][reader]") {
+  const std::string good = ReadFile(FixturePath("golden/tiny.bvh"));
+  auto edited = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = good.find(from);
+    REQUIRE(at != std::string::npos);
+    return good.substr(0, at) + to + good.substr(at + from.size());
+  };
+  struct Case {
+    std::string text, context, message;
+  };
+  const std::vector<Case> cases = {
+      {edited("ROOT root", "ROOT"), "x.bvh:2: near 'ROOT'", "a joint name"},
+      {edited("JOINT thigh", "JOINT left thigh"), "x.bvh:10: near 'thigh'", "one token"},
+      {edited("CHANNELS 3 Zrotation Yrotation Xrotation\n    JOINT thigh", "CHANNELS 7 Zrotation\n    JOINT thigh"),
+       "x.bvh:9: near '7'", "0 to 6"},
+      {edited("CHANNELS 3 Zrotation Yrotation Xrotation\n    JOINT thigh",
+              "CHANNELS 3 Zrotation Zrotation Xrotation\n    JOINT thigh"),
+       "x.bvh:9: near 'Zrotation'", "twice"},
+      {edited("CHANNELS 3 Zrotation Yrotation Xrotation\n    JOINT thigh",
+              "CHANNELS 4 Zrotation Yrotation Xrotation\n    JOINT thigh"),
+       "x.bvh:9: near 'Xrotation'", "as many channel names"},
+      {edited("OFFSET 1.000000 0.000000 0.000000", "OFFSET 1.000000 0.000000"), "x.bvh:12: near '0.000000'",
+       "OFFSET x y z"},
+      {edited("OFFSET 1.000000 0.000000 0.000000", "OFFSET 1.000000 nan 0.000000"), "x.bvh:12: near 'nan'", "finite"},
+      {edited("        End Site", "        End Site\n        {\n          OFFSET 0 0 0\n        }\n        End Site"),
+       "x.bvh:22: near 'End'", "second End Site"},
+      {edited("MOTION", "ROOT other\nMOTION"), "x.bvh:26: near 'ROOT'", "one root"},
+      {edited("Frame Time: 0.00833333", "Frame Time: 0"), "x.bvh:28: near '0'", "positive"},
+      {edited("Frames: 3", "Frames: 2"), "x.bvh:31: near '0.500000'", "more frame lines than Frames: 2"},
+      {edited("Frames: 3", "Frames: 4"), "x.bvh:31", "Frames: 4 but 3 frame lines"},
+      {edited("Frames: 3", "Frames: -3"), "x.bvh:27: near '-3'", "1 or more"},
+      {edited("MOTION", "MOTON"), "x.bvh:26: near 'MOTON'", "expected MOTION"},
+      {edited("HIERARCHY", std::string("HIER\0ARCHY", 10)), "x.bvh:1", "binary"},
+      {"", "x.bvh:1", "empty BVH file"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.message);
+    try {
+      ParseBvh(c.text, "x.bvh");
+      FAIL("accepted");
+    } catch (const Error& e) {
+      CHECK(e.kind() == ErrorKind::kParse);
+      CHECK(e.context() == c.context);
+      CHECK_THAT(e.message(), Catch::Contains(c.message));
+    }
+  }
+}
+
+TEST_CASE("BVH reader: deep nesting is refused without recursion", "[bvh][reader]") {
+  std::string text = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n";
+  const int depth = 100000;
+  for (int i = 1; i < depth; ++i) text += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 0 0\nCHANNELS 0\n";
+  try {
+    ParseBvh(text, "deep.bvh");
+    FAIL("accepted");
+  } catch (const Error& e) {
+    CHECK_THAT(e.message(), Catch::Contains("nested too deeply"));
+  }
+  // 200 levels are a legal (if odd) skeleton.
+  std::string ok = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+  for (int i = 1; i < 200; ++i) ok += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 0 1\nCHANNELS 0\n";
+  for (int i = 0; i < 200; ++i) ok += "}\n";
+  ok += "MOTION\nFrames: 2\nFrame Time: 0.1\n1\n2\n";
+  const BvhFile b = ParseBvh(ok, "ok.bvh");
+  CHECK(b.joints.size() == 200);
+  CHECK(b.joints[199].parent == 198);
+  CHECK(b.values(1, 0) == 2.0);
 }

@@ -4,7 +4,6 @@ add_executable(mfgp-test-fk fk_dump.cc)
 target_link_libraries(mfgp-test-fk PRIVATE mfgp::core)
 mfgp_target_settings(mfgp-test-fk)
 
-set(MFGP_THREE_DIR "${CMAKE_BINARY_DIR}/node/node_modules/three" CACHE PATH "three.js package folder")
 add_test(NAME reader/threejs-bvh
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_readers.sh $<TARGET_FILE:mfgp-synth>
           $<TARGET_FILE:mfgp-test-fk> ${MFGP_THREE_DIR} ${MFGP_DEFAULT_DATA_ROOT}

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <string>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "mocap/amc.h"
 #include "support/synthetic.h"
@@ -8,6 +9,8 @@
 #include "viz/contact_sheet.h"
 #include "viz/latent_plot.h"
 #include "viz/svg.h"
+#include "viz/viewer_page.h"
+#include "viz/viewer_script.h"
 
 using namespace mfgp;
 
@@ -84,4 +87,66 @@ TEST_CASE("motion grid: one cell per pair, highlighted cells framed, sizes check
   CHECK(svg.find(">empty<") != std::string::npos);
   cells.pop_back();
   CHECK_THROWS_WITH(viz::MotionGrid(cells, o), Catch::Matchers::Contains("rows x columns cells"));
+}
+
+// The viewer page (viz/viewer_page.h). What the page does in a browser is tested in headless
+// Chromium (tests/viewer); here, what is written into it.
+TEST_CASE("Viewer page: motions as script-safe JSON, one script, no way out to the network", "[viz][viewer]") {
+  const std::string bvh = ReadFile(testing::FixturePath("golden/tiny.bvh"));
+  std::vector<viz::ViewerMotion> motions(2);
+  motions[0] = {"walk </script><b>", "a.bvh", bvh, nullptr, ""};
+  nlohmann::ordered_json report = {{"frames", 3}, {"checks", {{"skate", {{"mean_m_per_s", 0.5}}}}}};
+  motions[1] = {"b", "b.bvh", bvh, report, "b.json"};
+  viz::ViewerOptions options;
+  options.title = "T <&> \"q\"";
+  if (viz::ViewerScript().empty()) {
+    // A build without three.js says so (the browser test fails in such a build too).
+    CHECK_THROWS_WITH(viz::ViewerPage(motions, options), Catch::Contains("this build has no viewer"));
+    return;
+  }
+  const std::string page = viz::ViewerPage(motions, options);
+  CHECK(page.rfind("<!DOCTYPE html>", 0) == 0);
+  CHECK(Count(page, "<title>T &lt;&amp;&gt; &quot;q&quot;</title>") == 1);
+  CHECK(Count(page, "default-src 'none'") == 1);
+  // Exactly the two script elements end: the label's "</script>" is written as \u003c/script>.
+  CHECK(Count(page, "</script>") == 2);
+  CHECK(Count(page, "\\u003c/script>\\u003cb>") == 1);
+  CHECK(Count(page, "<script src") == 0);
+  CHECK(Count(page, "https://") == 0);
+  // The data reads back as the motions.
+  const std::string open = "<script id=\"mfgp-data\" type=\"application/json\">";
+  const std::size_t from = page.find(open) + open.size();
+  const auto data = nlohmann::json::parse(page.substr(from, page.find("</script>", from) - from));
+  REQUIRE(data["motions"].size() == 2);
+  CHECK(data["motions"][0]["label"] == "walk </script><b>");
+  CHECK(data["motions"][0]["bvh"] == bvh);
+  CHECK(data["motions"][0]["frames"] == 3);
+  CHECK(data["motions"][0]["frame_time"] == 0.00833333);
+  CHECK(data["motions"][0]["report"].is_null());
+  CHECK(data["motions"][1]["report"]["checks"]["skate"]["mean_m_per_s"] == 0.5);
+  CHECK(data["title"] == "T <&> \"q\"");
+}
+
+TEST_CASE("Viewer page: a bad BVH or a report of another motion is refused", "[viz][viewer]") {
+  const std::string bvh = ReadFile(testing::FixturePath("golden/tiny.bvh"));
+  if (viz::ViewerScript().empty()) return;  // the test above checks the refusal of such a build
+  std::vector<viz::ViewerMotion> motions(1);
+  motions[0] = {"a", "a.bvh", bvh.substr(0, bvh.size() - 20), nullptr, ""};
+  try {
+    viz::ViewerPage(motions, {});
+    FAIL("accepted");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::kParse);
+    CHECK_THAT(e.context(), Catch::StartsWith("a.bvh:"));
+  }
+  motions[0] = {"a", "a.bvh", bvh, nlohmann::ordered_json{{"frames", 240}}, "a.json"};
+  try {
+    viz::ViewerPage(motions, {});
+    FAIL("accepted");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::kConfig);
+    CHECK(e.context() == "a.json: frames");
+    CHECK_THAT(e.message(), Catch::Contains("240 frames, a.bvh has 3"));
+  }
+  CHECK_THROWS_WITH(viz::ViewerPage({}, {}), Catch::Contains("no motions"));
 }
