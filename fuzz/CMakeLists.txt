@@ -3,7 +3,7 @@
 #   MFGP_BUILD_TESTS=ON (every build): replay_<target>, the same target with replay_main.cc, and
 #     the test fuzz/<target>, which replays data-fixtures/fuzz-regressions/<target>/ and the seed
 #     corpus through it (label "fuzz"; under the sanitizers in the sanitizer build).
-set(MFGP_FUZZ_TARGETS asf amc clip_list config model roundtrip)
+set(MFGP_FUZZ_TARGETS asf amc bvh clip_list config model roundtrip)
 set(MFGP_FUZZ_SEEDS "${CMAKE_BINARY_DIR}/fuzz-seeds")
 set(MFGP_FUZZ_REGRESSIONS "${CMAKE_SOURCE_DIR}/data-fixtures/fuzz-regressions")
 

@@ -8,7 +8,7 @@
 set -euo pipefail
 out=$1 src=$2 cmu=$3
 rm -rf "$out.tmp"
-mkdir -p "$out.tmp"/{asf,amc,roundtrip,clip_list,config,model}
+mkdir -p "$out.tmp"/{asf,amc,bvh,roundtrip,clip_list,config,model}
 fx=$src/data-fixtures
 put() {  # put TARGET FILE...  (copies under a name that keeps the folder: bad_nan.amc)
   local target=$1
@@ -21,6 +21,7 @@ put() {  # put TARGET FILE...  (copies under a name that keeps the folder: bad_n
 put asf "$fx"/*.asf "$fx"/bad/*.asf
 put amc "$fx"/*.amc "$fx"/bad/*.amc
 put roundtrip "$fx"/biped.amc
+put bvh "$fx"/golden/*.bvh "$fx"/bad/*.bvh
 put clip_list "$src"/configs/paper-*.json "$fx"/bad/cliplist_*.json "$src"/tests/cli/*list*.json
 put config "$src"/configs/{gpdm,gpdm-style,bgpdm,bgpdm-style,cdm-style}.json "$fx"/bad/config_*.json \
   "$src"/tests/cli/bad-config-*.json

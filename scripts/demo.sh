@@ -5,7 +5,8 @@
 # prints the paper's Tables 1 and 2 (long and short prediction) with its values beside ours,
 # synthesises new motions [WFH07 sec. 4.2] (the three subject/gait combinations missing from
 # training, two sampled styles, walk -> run and run -> stride transitions for subject 02, a GPDM
-# run) as BVH with contact sheets and checks, draws the latent spaces, and lists the files.
+# run) as BVH with contact sheets and checks, draws the latent spaces, writes a page that plays the
+# new motions beside real training clips (out/demo/viewer.html), and lists the files.
 #   scripts/demo.sh [--data DIR] [--out DIR]      (default out/demo)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -106,6 +107,20 @@ done
 "$bin/mfgp-synth" grid --model "$m/cdm-style.json" -o "$syn/grid-cdm-style.svg" "${data_args[@]}"
 "$bin/mfgp-synth" latent --model "$m/cdm-style.json" --styles "$syn/sampled-1.json" "$syn/sampled-2.json" -o "$syn/latent-cdm-style.svg"
 "$bin/mfgp-synth" latent --model "$m/gpdm-style.json" -o "$syn/latent-gpdm-style.svg"
+echo
+echo "## Viewer: the new motions beside real training clips of the same subject or gait"
+echo
+b=$out/bvh
+"$bin/mfgp-synth" view --title "mfgp: motions from the stylistic CDM beside real training clips" \
+  "$b/02_02.bvh" "$syn/02-stride.bvh" "$syn/sampled-2.bvh" "$syn/02-walk-to-run.bvh" \
+  "$b/02_03.bvh" "$syn/08-run.bvh" \
+  "$b/35_17.bvh" "$syn/sampled-1.bvh" \
+  "$b/08_07.bvh" "$syn/35-stride.bvh" "$syn/02-run-to-stride.bvh" \
+  --labels "real 02_02 (02 walk),02 stride (new),sampled 2 (nearest 02 walk),02 walk to run,real 02_03 (02 run),08 run (new),real 35_17 (35 run),sampled 1 (nearest 35 run),real 08_07 (08 stride),35 stride (new),02 run to stride" \
+  --report "$syn/02-stride.json" "$syn/sampled-2.json" "$syn/02-walk-to-run.json" "$syn/08-run.json" \
+           "$syn/sampled-1.json" "$syn/35-stride.json" "$syn/02-run-to-stride.json" \
+  -o "$out/viewer.html" --log-level warn
+echo "$out/viewer.html: open it in a web browser (one file, works offline; space plays/pauses, arrow keys step)"
 echo
 echo "## Files"
 find "$out" -type f | sort | while read -r f; do printf '%8s  %s\n' "$(du -h "$f" | cut -f1)" "$f"; done

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Coverage-guided fuzzing of every input reader (docs/testing.md, "Fuzzing").
-#   scripts/fuzz.sh [SECONDS] [TARGET...]     # default: 60 s for each of the six targets
+#   scripts/fuzz.sh [SECONDS] [TARGET...]     # default: 60 s for each of the seven targets
 #   FUZZ_JOBS=2 scripts/fuzz.sh 600           # two targets at a time (one per core)
 # Installs clang-15 and libFuzzer (Debian) when missing, builds build-fuzz/ (clang, ASan + UBSan +
 # libFuzzer instrumentation, MFGP_FUZZ=ON), then runs each target for SECONDS with its dictionary
@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(asf amc clip_list config model roundtrip)
+[ ${#targets[@]} -gt 0 ] || targets=(asf amc bvh clip_list config model roundtrip)
 jobs=${FUZZ_JOBS:-1}
 scripts/setup.sh --with-fuzz
 dir=build-fuzz
@@ -27,7 +27,7 @@ mkdir -p $dir/logs $dir/artifacts
 
 run_one() {
   local t=$1 dict=fuzz/dict/json.dict
-  case $t in asf) dict=fuzz/dict/asf.dict ;; amc | roundtrip) dict=fuzz/dict/amc.dict ;; esac
+  case $t in asf) dict=fuzz/dict/asf.dict ;; amc | roundtrip) dict=fuzz/dict/amc.dict ;; bvh) dict=fuzz/dict/bvh.dict ;; esac
   mkdir -p $dir/corpus/$t $dir/artifacts/$t
   local start=$SECONDS
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -26,10 +26,11 @@ ln -sfn ../build/node build-asan/node
 # -O1 -g1 (line tables for the reports): ASan's recommended level, and half the compile time of
 # -O2 -g; the benchmark program is not built (nothing tests it); the end-to-end synthesis test
 # trains its models for 60 iterations and checks the contracts only (its quality bounds need a
-# converged model: the Release pass checks them).
+# converged model: the Release pass checks them). The browser test (label viewer) runs in the
+# Release pass only: it tests the page's script, and the C++ of `view` is covered by cli/view-*.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DMFGP_WERROR=ON -DMFGP_BUILD_BENCH=OFF -DMFGP_SANITIZE="address;undefined" -DMFGP_E2E_ITERATIONS=60 >/dev/null
 cmake --build build-asan -j"$jobs"
 echo "== Tests under the sanitizers"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --output-on-failure -j"$jobs")
+  ctest --output-on-failure -j"$jobs" -LE viewer)

@@ -12,7 +12,7 @@ import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
 const COLOURS = [0x1f77b4, 0xd62728, 0x2ca02c, 0x9467bd, 0xff7f0e, 0x17becf, 0x8c564b, 0xe377c2, 0x7f7f7f, 0xbcbd22];
-const LANE_SPACING = 1.5;  // metres between the start positions of neighbouring motions
+const LANE_SPACING = 2.0;  // metres between the start positions of neighbouring motions
 const BACKGROUND = 0xf4f4f0;
 
 const CSS = `
@@ -33,7 +33,7 @@ html, body { margin: 0; height: 100%; overflow: hidden; font: 13px/1.35 system-u
 #mfgp-bar .row { display: flex; align-items: center; gap: 10px; }
 #mfgp-slider { flex: 1; }
 #mfgp-timeline { display: block; width: 100%; height: 18px; margin-top: 4px; }
-#mfgp-frame { font-variant-numeric: tabular-nums; min-width: 230px; }
+#mfgp-frame { font-variant-numeric: tabular-nums; min-width: 380px; }
 .mfgp-label { position: absolute; transform: translate(-50%, -100%); pointer-events: none; white-space: nowrap;
   font-size: 12px; padding: 1px 4px; border-radius: 3px; color: #fff; }
 #mfgp-error { position: absolute; left: 20px; top: 20px; right: 350px; background: #fee; border: 1px solid #c00;
@@ -83,10 +83,17 @@ class Motion {
     this.frames = this.times.length;
     this.frameTime = spec.frame_time;  // the BVH's Frame Time (the clip's key times are float32)
     this.duration = this.frames * this.frameTime;
-    // The lane: the motion's own coordinates (the BVH's) are moved so that its first root position
-    // sits at x = lane offset, z = 0, on the floor; the API reports positions without this offset.
+    // The lane: the motion's own (BVH) coordinates live in `inner`, which is shifted so that the
+    // first root position is at the origin and the lowest point on the floor, then turned about
+    // the vertical so that the motion travels towards +z, then placed at x = lane offset. Every
+    // motion thus starts on one line and walks the same way, side by side. The API reports
+    // positions in `inner`'s (the BVH's) coordinates.
+    this.inner = new THREE.Group();
+    this.turn = new THREE.Group();
     this.lane = new THREE.Group();
-    this.lane.add(this.root);
+    this.inner.add(this.root);
+    this.turn.add(this.inner);
+    this.lane.add(this.turn);
     scene.add(this.lane);
     // Poses come straight from the clip's keyframes (one per BVH frame), not through an
     // AnimationMixer: no interpolation between frames, and no state left by earlier playback.
@@ -97,15 +104,19 @@ class Motion {
     });
     this.pose(0);
     const start = this.root.position.clone();
-    this.lane.position.set(index * LANE_SPACING - start.x, 0, -start.z);
     this.lowest = this.lowestPoint();
-    // Direction of travel (horizontal, unit): first to last root position; +z when it hardly moves.
+    // Direction of travel in the BVH (horizontal, unit): first to last root position; +z when it
+    // hardly moves.
     this.pose(this.frames - 1);
-    this.travel = this.root.position.clone().sub(start).setY(0);
-    if (this.travel.length() < 0.2) this.travel.set(0, 0, 1);
-    this.travel.normalize();
+    const travel = this.root.position.clone().sub(start).setY(0);
+    if (travel.length() < 0.2) travel.set(0, 0, 1);
+    travel.normalize();
     this.pose(0);
-    this.lane.position.y = -this.lowest;
+    this.inner.position.set(-start.x, -this.lowest, -start.z);
+    this.turn.rotation.y = Math.atan2(-travel.x, travel.z);  // R_y maps travel to +z
+    this.lane.position.set(index * LANE_SPACING, 0, 0);
+    this.travel = new THREE.Vector3(0, 0, 1);  // in the scene, after the turn
+    this.lane.updateMatrixWorld(true);
 
     const material = new THREE.MeshLambertMaterial({ color: this.colour });
     const jointMaterial = new THREE.MeshLambertMaterial({ color: 0x333333 });
@@ -151,7 +162,7 @@ class Motion {
   // A bone's position in the motion's own (BVH) coordinates.
   local(bone, out) {
     bone.getWorldPosition(out);
-    return this.lane.worldToLocal(out);
+    return this.inner.worldToLocal(out);
   }
 
   show(f) {
@@ -332,8 +343,9 @@ function start() {
     g.fillRect(x(m.frame) - 1, 0, 2, h);
   }
 
-  // Looks at the motions (or the selected one) as they are now, from their side: perpendicular to
-  // the selected motion's direction of travel, a little above and ahead.
+  // Looks at the motions as they are now. All of them: from ahead and to the side, above, so that
+  // the lanes spread across the picture. The selected one (close-up): from its side, perpendicular
+  // to its direction of travel, a little ahead and above.
   function frameCamera(all) {
     const box = new THREE.Box3();
     const p = new THREE.Vector3();
@@ -342,11 +354,10 @@ function start() {
     }
     const centre = box.getCenter(new THREE.Vector3());
     const size = box.getSize(new THREE.Vector3()).length();
-    const travel = motions[selected].travel.clone();
-    const side = new THREE.Vector3(-travel.z, 0, travel.x);
-    const direction = side.multiplyScalar(1).add(travel.multiplyScalar(0.45)).add(new THREE.Vector3(0, 0.3, 0)).normalize();
+    const direction = all ? new THREE.Vector3(0.45, 0.5, 1) : new THREE.Vector3(1, 0.3, 0.45);
+    direction.normalize();
     controls.target.copy(centre);
-    camera.position.copy(centre).add(direction.multiplyScalar(Math.max(size, 1.2) * 1.7));
+    camera.position.copy(centre).add(direction.multiplyScalar(Math.max(size, 1.2) * (all ? 1.15 : 1.7)));
     controls.update();
   }
 
@@ -377,7 +388,13 @@ function start() {
       controls.target.add(d);
     }
     slider.value = String(m.frame);
-    frameText.textContent = `${m.label}: frame ${m.frame + 1} / ${m.frames} · ${(m.frame * m.frameTime).toFixed(2)} s`;
+    let skateNow = '';
+    const skate = m.report && m.report.checks && m.report.checks.skate;
+    if (skate && Array.isArray(skate.contact_at)) {
+      const k = skate.contact_at.indexOf(m.frame);
+      skateNow = k >= 0 ? ` · foot down, skate ${skate.speeds_m_per_s[k].toFixed(2)} m/s` : ' · no contact';
+    }
+    frameText.textContent = `${m.label}: frame ${m.frame + 1} / ${m.frames} · ${(m.frame * m.frameTime).toFixed(2)} s${skateNow}`;
     drawTimeline();
   }
 
