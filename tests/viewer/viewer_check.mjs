@@ -81,7 +81,8 @@ try {
   console.log(`     ${motions.length} motions: ${motions.map((m) => `${m.label} (${m.frames} frames, ${(1 / m.frameTime).toFixed(1)} Hz)`).join(', ')}`);
 
   // 3. Playback and keyboard.
-  const f0 = await page.evaluate(() => window.mfgpViewer.frame());
+  // From frame 0, so that 0.8 s of playing cannot wrap the loop (the first motion has 75 frames).
+  const f0 = await page.evaluate(() => { window.mfgpViewer.seek(0); window.mfgpViewer.play(); return window.mfgpViewer.frame(); });
   await sleep(800);
   const f1 = await page.evaluate(() => window.mfgpViewer.frame());
   check(await page.evaluate(() => window.mfgpViewer.playing()) && f1 > f0,
