@@ -30,6 +30,8 @@ namespace {
 
 struct GenerateOptions {
   std::string model, output, amc, sheet, report, asf, data, subject, gait, transition, start_clip;
+  std::string sample_within = "hull", root_from = "feet";
+  double dtheta_margin = 0.1;
   bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false;
   int frames = 0;
   unsigned seed = 1;
@@ -71,6 +73,10 @@ synth::SynthesisRequest MakeRequest(const GenerateOptions& o) {
   r.theta0 = o.theta0;
   r.start_clip = o.start_clip;
   r.remove_vertical_drift = !o.keep_drift;
+  r.sample_within = o.sample_within == "gaussian" ? synth::SampleWithin::kGaussian
+                    : o.sample_within == "range"  ? synth::SampleWithin::kRange
+                                                  : synth::SampleWithin::kHull;
+  r.dtheta_margin = o.dtheta_margin;
   using Kind = synth::StyleChoice::Kind;
   if (!o.subject.empty()) r.styles["subject"] = {Kind::kLearned, o.subject, "", 0, 0};
   if (o.sample_subject) r.styles["subject"] = {Kind::kSampled, "", "", 0, 0};
@@ -95,10 +101,13 @@ std::vector<synth::ReferenceFigures> References(const model::Model& model, const
 
 // The library names its own fields (SynthesisRequest.frames, ...); the user typed flags.
 [[noreturn]] void RethrowWithFlags(const Error& e) {
-  static const std::map<std::string, std::string> kFlags = {
-      {"SynthesisRequest.frames", "--frames"},          {"SynthesisRequest.frame_time", "--fps"},
-      {"SynthesisRequest.dtheta", "--dtheta"},          {"SynthesisRequest.start_clip", "--start-clip"},
-      {"SynthesisRequest.styles.gait", "--transition"}, {"provenance.clips", "--asf"}};
+  static const std::map<std::string, std::string> kFlags = {{"SynthesisRequest.frames", "--frames"},
+                                                            {"SynthesisRequest.frame_time", "--fps"},
+                                                            {"SynthesisRequest.dtheta", "--dtheta"},
+                                                            {"SynthesisRequest.start_clip", "--start-clip"},
+                                                            {"SynthesisRequest.sample_within", "--sample-within"},
+                                                            {"SynthesisRequest.styles.gait", "--transition"},
+                                                            {"provenance.clips", "--asf"}};
   const std::string prefix = "SynthesisRequest.styles.";
   if (e.message().rfind("choose a value for the model's style factor", 0) == 0 && e.context().rfind(prefix, 0) == 0) {
     const std::string factor = e.context().substr(prefix.size());
@@ -135,7 +144,9 @@ int GenerateUnmapped(const GenerateOptions& o) {
                      : synth::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second);
   const std::string asf = io::ResolveInputPath(asf_arg, DataRootFor({asf_arg}, o.data));
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(asf);
-  const synth::GeneratedMotion g = synth::GenerateMotion(model, skeleton, std::move(synthesis));
+  synth::GenerationOptions generation;
+  generation.root_from_feet = o.root_from == "feet";
+  const synth::GeneratedMotion g = synth::GenerateMotion(model, skeleton, std::move(synthesis), generation);
 
   std::vector<synth::ReferenceFigures> references;
   if (!o.no_reference && model::FindFactor(model.config, "gait") >= 0) {
@@ -189,10 +200,10 @@ Subcommand AddGenerate(CLI::App* app) {
   generate->add_option("--model", gen->model, "trained model (JSON)")->required()->check(CLI::ExistingFile);
   auto* subject = generate->add_option("--subject", gen->subject, "a learned subject (e.g. 02)");
   auto* sample_subject = generate->add_flag("--sample-subject", gen->sample_subject,
-                                            "a subject sampled from the Gaussian of the learned ones");
+                                            "a sampled subject (from the learned ones: --sample-within)");
   auto* gait = generate->add_option("--gait", gen->gait, "a learned gait (e.g. stride)");
   auto* sample_gait =
-      generate->add_flag("--sample-gait", gen->sample_gait, "a gait sampled from the Gaussian of the learned ones");
+      generate->add_flag("--sample-gait", gen->sample_gait, "a sampled gait (from the learned ones: --sample-within)");
   auto* transition = generate->add_option(
       "--transition", gen->transition,
       "FROM:TO:START:END, e.g. walk:run:40:80: the gait moves linearly from FROM to TO over output frames START..END");
@@ -205,6 +216,22 @@ Subcommand AddGenerate(CLI::App* app) {
   generate->add_option("--sheet", gen->sheet, "also write a contact sheet (SVG)");
   generate->add_option("--report", gen->report, "also write the report and checks as JSON");
   generate->add_option("--seed", gen->seed, "seed of the sampled styles")->capture_default_str();
+  generate
+      ->add_option("--sample-within", gen->sample_within,
+                   "how sampled styles are drawn: hull (convex combinations of the learned values), gaussian "
+                   "(the paper's Gaussian of the learned values), range (that Gaussian, redrawn while the CDM's "
+                   "bilinear dtheta is outside the learned range widened by --dtheta-margin)")
+      ->check(CLI::IsMember({"hull", "gaussian", "range"}))
+      ->capture_default_str();
+  generate->add_option("--dtheta-margin", gen->dtheta_margin, "--sample-within range: allowed widening (0.1 = 10%)")
+      ->check(kFinite & CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  generate
+      ->add_option("--root-from", gen->root_from,
+                   "the root's horizontal travel: feet (moves with the planted foot: stride x cadence) or model "
+                   "(the regressed root velocity, as decoded)")
+      ->check(CLI::IsMember({"feet", "model"}))
+      ->capture_default_str();
   generate->add_option("--asf", gen->asf,
                        "skeleton to show the motion on (default: the subject's, or the nearest learned subject's)");
   generate

@@ -91,12 +91,16 @@ echo
 node -e '
 const fs = require("fs"), dir = process.argv[1];
 const f = (v, d) => (v === null || v === undefined ? "n/a" : v.toFixed(d));
-console.log("| motion | frames | Hz | cycle measured (Hz) | cycle from dtheta (Hz) | foot skate mean (m/s) | real clips of the gait (m/s) |");
-console.log("| --- | ---: | ---: | ---: | ---: | ---: | --- |");
+console.log("Plausibility ([WFH07] sec. 4.2 motions; real clips of the same gait beside them). Skate: mean horizontal speed of the lowest foot point while it is down; every-foot: of every foot point that is down. The root follows the feet (mfgp-synth generate --root-from feet, the default); the model-root column is the same motion with the regressed root velocity.");
+console.log("");
+console.log("| motion | frames | Hz | cycle measured (Hz) | cycle from dtheta (Hz) | dtheta (learned range) | skate, model root (m/s) | skate, root from feet (m/s) | every-foot skate (m/s) | real clips: skate / every-foot (m/s) | hull distance subject / gait |");
+console.log("| --- | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: | --- | --- |");
 for (const name of process.argv.slice(2)) {
-  const r = JSON.parse(fs.readFileSync(`${dir}/${name}.json`, "utf8")), c = r.checks;
-  const refs = r.references.map((x) => `${x.label} ${f(x.skate.mean_m_per_s, 3)}`).join(", ");
-  console.log(`| ${name} | ${r.frames} | ${f(1 / r.frame_time, 0)} | ${f(c.frequency_hz, 3)} | ${f(c.expected_frequency_hz, 3)} | ${f(c.skate.mean_m_per_s, 3)} | ${refs} |`);
+  const r = JSON.parse(fs.readFileSync(`${dir}/${name}.json`, "utf8")), c = r.checks, p = r.plausibility;
+  const refs = r.references.map((x) => `${x.label} ${f(x.skate.mean_m_per_s, 3)} / ${f(x.skate_every_foot_m_per_s, 3)}`).join(", ");
+  const range = p.learned_dtheta ? `${f(p.dtheta, 3)} (${f(p.learned_dtheta[0], 3)}..${f(p.learned_dtheta[1], 3)})` : "n/a";
+  const hull = `${f(p.hull_distance.subject, 3)} / ${f(p.hull_distance.gait, 3)}`;
+  console.log(`| ${name} | ${r.frames} | ${f(1 / r.frame_time, 0)} | ${f(c.frequency_hz, 3)} | ${f(c.expected_frequency_hz, 3)} | ${range} | ${f(p.skate_model_root_m_per_s, 3)} | ${f(p.skate_m_per_s, 3)} | ${f(p.skate_every_foot_m_per_s, 3)} | ${refs} | ${hull} |`);
 }' "$syn" 02-stride 35-stride 08-run sampled-1 sampled-2 02-walk-to-run 02-run-to-stride 02-stride-120hz gpdm-style-35-walk
 echo
 echo "## Pictures of real clips and of the latent spaces"

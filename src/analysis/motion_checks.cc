@@ -107,7 +107,47 @@ SkateReport FootSkateOf(const mocap::JointTrajectories& j, const std::vector<int
   return r;
 }
 
+SkateReport EveryFootSkateOf(const mocap::JointTrajectories& j, const std::vector<int>& feet, double frame_time,
+                             const SkateOptions& options) {
+  const Lowest low = LowestFoot(j, feet);
+  const Eigen::VectorXd ground = LocalGroundOf(low.height, Frames(options.ground_window, frame_time));
+  SkateReport r;
+  r.ground = low.height.minCoeff();
+  const int k = Frames(options.interval, frame_time);
+  const int pairs = static_cast<int>(j.end.rows()) - k;
+  int in_contact = 0;
+  for (int t = 0; t < pairs; ++t) {
+    bool any = false;
+    for (int b : feet) {
+      if (j.end(t, 3 * b + 1) - ground(t) >= options.contact_height) continue;
+      if (j.end(t + k, 3 * b + 1) - ground(t + k) >= options.contact_height) continue;
+      const double dx = j.end(t + k, 3 * b) - j.end(t, 3 * b);
+      const double dz = j.end(t + k, 3 * b + 2) - j.end(t, 3 * b + 2);
+      r.speeds.push_back(std::hypot(dx, dz) / (k * frame_time));
+      r.contact_at.push_back(t);
+      any = true;
+    }
+    in_contact += any ? 1 : 0;
+  }
+  Summarise(&r);
+  r.contact_fraction = pairs > 0 ? static_cast<double>(in_contact) / pairs : 0.0;
+  return r;
+}
+
+double HorizontalSpeed(const mocap::JointTrajectories& j, double frame_time) {
+  double distance = 0;
+  const Eigen::Index n = j.start.rows();
+  for (Eigen::Index t = 1; t < n; ++t)
+    distance += std::hypot(j.start(t, 0) - j.start(t - 1, 0), j.start(t, 2) - j.start(t - 1, 2));
+  return n > 1 ? distance / (static_cast<double>(n - 1) * frame_time) : std::numeric_limits<double>::quiet_NaN();
+}
+
 }  // namespace
+
+SkateReport EveryFootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
+  return EveryFootSkateOf(mocap::ComputeJointTrajectories(skeleton, motion), FootBones(skeleton, options),
+                          motion.frame_time, options);
+}
 
 Eigen::VectorXd LocalGround(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
   const Lowest low = LowestFoot(mocap::ComputeJointTrajectories(skeleton, motion), FootBones(skeleton, options));
@@ -173,7 +213,9 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
       report.bone_length_error = std::max(report.bone_length_error, std::abs(d - length));
     }
   }
-  report.skate = FootSkateOf(j, FootBones(skeleton, options), motion.frame_time, options);
+  const std::vector<int> feet = FootBones(skeleton, options);
+  report.skate = FootSkateOf(j, feet, motion.frame_time, options);
+  report.every_foot = EveryFootSkateOf(j, feet, motion.frame_time, options);
   const Eigen::MatrixXd features = mocap::EncodeFeatures(skeleton, motion).features;
   report.period_frames =
       CyclePeriod(features.middleCols(mocap::kFirstLimbAngle, mocap::kNumAngleFeatures - mocap::kFirstLimbAngle));
@@ -207,6 +249,44 @@ void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion
     throw Error(ErrorKind::kModel, skeleton.source(), "the root has no TY channel to place the motion on the ground");
   const Eigen::VectorXd local = LocalGround(skeleton, *motion, options);
   motion->values.col(ty).array() += (ground - local.array()) / skeleton.metres_per_unit();
+}
+
+}  // namespace mfgp::analysis
+
+namespace mfgp::analysis {
+
+RootFromFeetReport RootFromFeet(const mocap::Skeleton& skeleton, mocap::Motion* motion, const SkateOptions& options) {
+  const mocap::Bone& root = skeleton.bone(0);
+  int tx = -1, tz = -1;
+  for (std::size_t k = 0; k < root.dofs.size(); ++k) {
+    if (root.dofs[k] == mocap::Dof::kTx) tx = root.first_channel + static_cast<int>(k);
+    if (root.dofs[k] == mocap::Dof::kTz) tz = root.first_channel + static_cast<int>(k);
+  }
+  if (tx < 0 || tz < 0)
+    throw Error(ErrorKind::kModel, skeleton.source(), "the root has no TX and TZ channels to move it with the feet");
+  const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, *motion);
+  const Lowest low = LowestFoot(j, FootBones(skeleton, options));
+  const Eigen::VectorXd ground = LocalGroundOf(low.height, Frames(options.ground_window, motion->frame_time));
+  RootFromFeetReport r;
+  r.speed_before = HorizontalSpeed(j, motion->frame_time);
+  // shift(t + 1) = shift(t) - (p_b(t + 1) - p_b(t)) while b, the lowest point at t, is in contact:
+  // the moved motion's p_b then does not move from t to t + 1 (the whole body moves with the root).
+  double sx = 0, sz = 0;
+  const double unit = skeleton.metres_per_unit();
+  for (int t = 0; t + 1 < motion->num_frames(); ++t) {
+    const int b = low.bone[static_cast<std::size_t>(t)];
+    if (j.end(t, 3 * b + 1) - ground(t) < options.contact_height &&
+        j.end(t + 1, 3 * b + 1) - ground(t + 1) < options.contact_height) {
+      sx -= j.end(t + 1, 3 * b) - j.end(t, 3 * b);
+      sz -= j.end(t + 1, 3 * b + 2) - j.end(t, 3 * b + 2);
+      ++r.pinned_pairs;
+    }
+    motion->values(t + 1, tx) += sx / unit;
+    motion->values(t + 1, tz) += sz / unit;
+    r.max_offset = std::max(r.max_offset, std::hypot(sx, sz));
+  }
+  r.speed_after = HorizontalSpeed(mocap::ComputeJointTrajectories(skeleton, *motion), motion->frame_time);
+  return r;
 }
 
 }  // namespace mfgp::analysis

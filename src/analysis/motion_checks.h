@@ -49,10 +49,17 @@ double CyclePeriod(const Eigen::MatrixXd& signal);
 Eigen::VectorXd LocalGround(const mocap::Skeleton& skeleton, const mocap::Motion& motion,
                             const SkateOptions& options = {});
 
+// Foot skate of every foot point, not only the lowest: each of the points (ends of `feet`) that is
+// within `contact_height` of the local ground at t and t + k counts, with its own horizontal speed.
+// Stricter than FootSkate: in double support it also measures the foot that is not the lowest.
+SkateReport EveryFootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion,
+                           const SkateOptions& options = {});
+
 struct MotionReport {
   bool finite = true;
   double bone_length_error = 0;  // max over frames and bones of | |end - start| - length |, metres
   SkateReport skate;
+  SkateReport every_foot;        // EveryFootSkate
   double period_frames = 0;      // CyclePeriod of the limb angle features (89-D columns 21..42)
   double frequency_hz = 0;       // 1 / (period_frames frame_time)
   double root_height_drift = 0;  // metres: mean root height over the last cycle minus the first (NaN: no cycle)
@@ -66,5 +73,19 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
 // metres (for a periodic motion: one shift, the lowest foot point of the motion on the floor).
 void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion* motion,
                    const SkateOptions& options = {});
+
+// The root's horizontal travel made to follow the feet: from frame t to t + 1, while the lowest foot
+// point (FootSkate's contact rule, with k = 1 frame) is in contact, the root's horizontal translation
+// from t + 1 on is moved back by that point's horizontal displacement, so the point stays where it
+// is; in flight the root keeps its own velocity. The travel speed is then stride length x cadence
+// of the motion's own legs. Heights, rotations and every joint angle are unchanged.
+struct RootFromFeetReport {
+  int pinned_pairs = 0;     // frame pairs whose displacement was taken from the feet
+  double speed_before = 0;  // m/s, the root's horizontal path over time, as given
+  double speed_after = 0;   // m/s, after
+  double max_offset = 0;    // metres: the largest horizontal move of a frame's root
+};
+RootFromFeetReport RootFromFeet(const mocap::Skeleton& skeleton, mocap::Motion* motion,
+                                const SkateOptions& options = {});
 
 }  // namespace mfgp::analysis

@@ -11,7 +11,8 @@
 
 namespace mfgp::synth {
 
-GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton& skeleton, Synthesis synthesis) {
+GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton& skeleton, Synthesis synthesis,
+                               const GenerationOptions& options) {
   if (model.data.num_dims() != mocap::kNumFeatures) {
     throw Error(ErrorKind::kModel, "",
                 "the model has " + std::to_string(model.data.num_dims()) +
@@ -26,7 +27,14 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
   g.motion = mocap::DecodeFeatures(skeleton, g.synthesis.features, mocap::StartState{}, g.synthesis.frame_time);
   if (!g.motion.values.allFinite()) throw Error(ErrorKind::kNumeric, "", "the decoded motion has non-finite values");
   analysis::PlaceOnGround(skeleton, 0.0, &g.motion);
-  g.report = analysis::CheckMotion(skeleton, g.motion);
+  g.model_root = analysis::CheckMotion(skeleton, g.motion);
+  g.root_from_feet = options.root_from_feet;
+  if (options.root_from_feet) {
+    g.footing = analysis::RootFromFeet(skeleton, &g.motion);
+    g.report = analysis::CheckMotion(skeleton, g.motion);
+  } else {
+    g.report = g.model_root;
+  }
   const VectorXd& d = g.synthesis.dtheta;
   g.expected_frequency_hz = d.size() > 0 && d.maxCoeff() - d.minCoeff() <= 1e-12 * std::abs(d(0))
                                 ? std::abs(d(0)) / (kTwoPi * g.synthesis.model_frame_time)
@@ -50,19 +58,21 @@ std::string DefaultSkeletonAsf(const model::Model& model, const std::string& sub
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips) {
   ReferenceFigures r;
   r.label = label;
-  std::vector<analysis::SkateReport> skates;
+  std::vector<analysis::SkateReport> skates, every;
   double sum = 0, distance = 0, seconds = 0;
   int n = 0;
   for (const ReferenceClip& c : clips) {
     const analysis::MotionReport m = analysis::CheckMotion(*c.skeleton, *c.motion);
     r.clips.push_back(c.name);
     skates.push_back(m.skate);
+    every.push_back(m.every_foot);
     if (std::isfinite(m.frequency_hz)) sum += m.frequency_hz, ++n;
     distance += m.distance;
     seconds += (c.motion->num_frames() - 1) * c.motion->frame_time;
   }
   r.speed = seconds > 0 ? distance / seconds : std::numeric_limits<double>::quiet_NaN();
   r.skate = analysis::PoolSkate(skates);
+  r.every_foot = analysis::PoolSkate(every);
   r.frequency_hz = n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
   return r;
 }

@@ -14,10 +14,22 @@
 
 namespace mfgp::synth {
 
+struct GenerationOptions {
+  // The root's horizontal travel follows the feet (analysis::RootFromFeet): while a foot is down
+  // the figure moves by its own stride, not by the separately regressed root velocity. Off: the
+  // model's root velocity as decoded.
+  bool root_from_feet = true;
+};
+
 struct GeneratedMotion {
   Synthesis synthesis;
   mocap::Motion motion;
   analysis::MotionReport report;
+  // The checks of the motion with the model's root velocity (before RootFromFeet; equal to
+  // `report` when root_from_feet is off), and what RootFromFeet changed.
+  analysis::MotionReport model_root;
+  bool root_from_feet = false;
+  analysis::RootFromFeetReport footing;
   // Cycle frequency the model asks for, dtheta / (2 pi model frame time), when dtheta is constant
   // over the motion (CDM); NaN otherwise.
   double expected_frequency_hz = 0;
@@ -26,7 +38,8 @@ struct GeneratedMotion {
 // Decodes `synthesis` (from Synthesise) on `skeleton`. Error(kModel) when the model's outputs are
 // not the 89-D feature or the skeleton lacks a bone the feature needs; Error(kNumeric) when the
 // motion has non-finite values.
-GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton& skeleton, Synthesis synthesis);
+GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton& skeleton, Synthesis synthesis,
+                               const GenerationOptions& options = {});
 
 // The skeleton a motion of `subject` is shown on by default: the recorded ASF (relative to the
 // data folder) of the first training clip with that subject label, or of the first clip when no
@@ -44,8 +57,9 @@ struct ReferenceFigures {
   std::string label;  // e.g. "gait walk"
   std::vector<std::string> clips;
   analysis::SkateReport skate;
-  double frequency_hz = 0;  // mean of the clips' measured frequencies
-  double speed = 0;         // m/s: total horizontal root path over total time
+  analysis::SkateReport every_foot;  // analysis::EveryFootSkate, pooled
+  double frequency_hz = 0;           // mean of the clips' measured frequencies
+  double speed = 0;                  // m/s: total horizontal root path over total time
 };
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips);
 

@@ -46,7 +46,11 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
     if (s.style[f].rows() > 1 && (s.style[f].row(0) - s.style[f].row(s.style[f].rows() - 1)).norm() > 0) {
       out += " -> " + VectorText(s.style[f].row(s.style[f].rows() - 1).transpose());
     }
-    out += " (nearest learned value at the start: " + s.nearest.at(name) + ")\n";
+    out += " (nearest learned value at the start: " + s.nearest.at(name);
+    const auto hull = s.hull_distance.find(name);
+    if (hull != s.hull_distance.end() && hull->second > 1e-9)
+      out += "; distance to the learned values' hull " + Fixed(hull->second, 3);
+    out += ")\n";
   }
   if (s.step_model) {
     out += "- bilinear step model: fitted to " + std::to_string(model.data.clips.size()) + " clips, rank " +
@@ -55,8 +59,11 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
   if (s.dtheta.size() > 0) {
     out += "- dtheta: " + Fixed(FirstLastDtheta(g, false), 4);
     if (FirstLastDtheta(g, true) != FirstLastDtheta(g, false)) out += " -> " + Fixed(FirstLastDtheta(g, true), 4);
-    out += " rad per model frame\n";
+    out += " rad per model frame (learned " + Fixed(s.learned_dtheta_lo, 4) + " .. " + Fixed(s.learned_dtheta_hi, 4) +
+           ")\n";
   }
+  if (s.rejected_samples > 0)
+    out += "- " + std::to_string(s.rejected_samples) + " Gaussian samples redrawn (dtheta outside the learned range)\n";
   for (const std::string& w : s.warnings) out += "- warning: " + w + "\n";
   if (!s.start_clip.empty())
     out += "- dynamics started at the first content point of training clip " + s.start_clip + "\n";
@@ -84,6 +91,11 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
       [](const ReferenceFigures& r) { return Fixed(r.skate.mean_speed, 3); });
   row("foot skate, median (m/s)", Fixed(m.skate.median_speed, 3),
       [](const ReferenceFigures& r) { return Fixed(r.skate.median_speed, 3); });
+  if (g.root_from_feet) {
+    row("foot skate with the model's root velocity, mean (m/s)", Fixed(g.model_root.skate.mean_speed, 3), none);
+  }
+  row("foot skate, every foot point in contact, mean (m/s)", Fixed(m.every_foot.mean_speed, 3),
+      [](const ReferenceFigures& r) { return Fixed(r.every_foot.mean_speed, 3); });
   row("frames with a foot on the ground", Fixed(100 * m.skate.contact_fraction, 0) + "%",
       [](const ReferenceFigures& r) { return Fixed(100 * r.skate.contact_fraction, 0) + "%"; });
   row("cycle frequency, measured (Hz)", Fixed(m.frequency_hz, 3),
@@ -93,13 +105,18 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
   row(std::string("rise from the vertical velocity's bias (m), ") + (s.vertical_drift_removed ? "removed" : "kept"),
       Fixed(s.vertical_drift, 3), none);
   row("distance travelled (m)", Fixed(m.distance, 2), none);
-  row("mean speed (m/s)", Fixed(m.speed, 3), [](const ReferenceFigures& r) { return Fixed(r.speed, 3); });
+  row(g.root_from_feet ? "mean speed, root following the feet (m/s)" : "mean speed (m/s)", Fixed(m.speed, 3),
+      [](const ReferenceFigures& r) { return Fixed(r.speed, 3); });
+  if (g.root_from_feet) row("mean speed with the model's root velocity (m/s)", Fixed(g.model_root.speed, 3), none);
   return out;
 }
 
 nlohmann::ordered_json GenerationReportJson(const model::Model& model, const GeneratedMotion& g,
                                             const std::vector<ReferenceFigures>& references) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
+  auto s_dtheta_range = [&](double lo, double hi) {
+    return lo == 0 && hi == 0 ? nlohmann::ordered_json() : nlohmann::ordered_json::array({lo, hi});
+  };
   auto skate = [&](const analysis::SkateReport& s) {
     return nlohmann::ordered_json{{"mean_m_per_s", num(s.mean_speed)},
                                   {"median_m_per_s", num(s.median_speed)},
@@ -152,10 +169,34 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
     refs.push_back({{"label", r.label},
                     {"clips", r.clips},
                     {"skate", skate(r.skate)},
+                    {"skate_every_foot_m_per_s", num(r.every_foot.mean_speed)},
                     {"frequency_hz", num(r.frequency_hz)},
                     {"speed_m_per_s", num(r.speed)}});
   }
   j["references"] = refs;
+  // What an animator would check first: skate before and after the root follows the feet, the
+  // cadence, dtheta against the learned range, how far sampled styles are from the learned ones.
+  nlohmann::ordered_json hull = nlohmann::ordered_json::object();
+  for (const auto& [factor, d] : g.synthesis.hull_distance) hull[factor] = d;
+  const double d0 = FirstLastDtheta(g, false);
+  const double lo = g.synthesis.learned_dtheta_lo, hi = g.synthesis.learned_dtheta_hi;
+  j["plausibility"] = {
+      {"root_from_feet", g.root_from_feet},
+      {"skate_model_root_m_per_s", num(g.model_root.skate.mean_speed)},
+      {"skate_m_per_s", num(g.report.skate.mean_speed)},
+      {"skate_every_foot_model_root_m_per_s", num(g.model_root.every_foot.mean_speed)},
+      {"skate_every_foot_m_per_s", num(g.report.every_foot.mean_speed)},
+      {"speed_model_root_m_per_s", num(g.model_root.speed)},
+      {"speed_m_per_s", num(g.report.speed)},
+      {"root_offset_max_m", g.footing.max_offset},
+      {"cadence_hz", num(g.report.frequency_hz)},
+      {"dtheta", num(d0)},
+      {"learned_dtheta", s_dtheta_range(lo, hi)},
+      {"dtheta_in_learned_range",
+       std::isfinite(d0) && lo != 0 && std::abs(d0) >= std::abs(lo) - 1e-12 && std::abs(d0) <= std::abs(hi) + 1e-12},
+      {"hull_distance", hull},
+      {"rejected_samples", g.synthesis.rejected_samples},
+      {"bone_length_error_m", g.report.bone_length_error}};
   return j;
 }
 

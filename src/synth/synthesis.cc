@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "analysis/motion_checks.h"
@@ -35,16 +36,27 @@ std::string FactorNames(const model::ModelConfig& c) {
 }
 
 // Per output row: the factor's vector under its choice.
-MatrixXd StyleTrack(const model::Model& model, int f, const StyleChoice& choice, int rows, std::mt19937_64* rng) {
+MatrixXd StyleTrack(const model::Model& model, int f, const StyleChoice& choice, SampleWithin within, int rows,
+                    std::mt19937_64* rng) {
   const int dim = model.config.factors[static_cast<std::size_t>(f)].dim;
   MatrixXd track(rows, dim);
   switch (choice.kind) {
     case StyleChoice::Kind::kLearned:
       track.rowwise() = model::LearnedValue(model, f, choice.value).transpose();
       break;
-    case StyleChoice::Kind::kSampled:
-      track.rowwise() = FitStyleGaussian(model.factors[static_cast<std::size_t>(f)].latent).Sample(rng).transpose();
+    case StyleChoice::Kind::kSampled: {
+      const MatrixXd& learned = model.factors[static_cast<std::size_t>(f)].latent;
+      if (within == SampleWithin::kHull) {
+        // Dirichlet(1, ..., 1) weights: normalised Exp(1) draws.
+        std::exponential_distribution<double> exponential(1.0);
+        VectorXd w(learned.rows());
+        for (Eigen::Index i = 0; i < w.size(); ++i) w(i) = exponential(*rng);
+        track.rowwise() = (learned.transpose() * (w / w.sum())).transpose();
+      } else {
+        track.rowwise() = FitStyleGaussian(learned).Sample(rng).transpose();
+      }
       break;
+    }
     case StyleChoice::Kind::kTransition: {
       const VectorXd a = model::LearnedValue(model, f, choice.value);
       const VectorXd b = model::LearnedValue(model, f, choice.to);
@@ -148,6 +160,66 @@ VectorXd StyleGaussian::Sample(std::mt19937_64* rng) const {
   return mean + eig.eigenvectors() * scale.cwiseProduct(z);
 }
 
+VectorXd ProjectToSimplex(const VectorXd& u) {
+  // [Duchi et al. 2008, Fig. 1]: sort u descending; rho = max{j : u_j - (sum_{i<=j} u_i - 1) / j > 0};
+  // theta = (sum_{i<=rho} u_i - 1) / rho; w = max(u - theta, 0).
+  std::vector<double> sorted(u.data(), u.data() + u.size());
+  std::sort(sorted.begin(), sorted.end(), std::greater<double>());
+  double sum = 0, theta = 0;
+  for (std::size_t j = 0; j < sorted.size(); ++j) {
+    sum += sorted[j];
+    const double t = (sum - 1.0) / static_cast<double>(j + 1);
+    if (sorted[j] - t > 0) theta = t;
+  }
+  return (u.array() - theta).cwiseMax(0.0).matrix();
+}
+
+double HullDistance(const MatrixXd& points, const VectorXd& v) {
+  const Eigen::Index n = points.rows();
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  if (n <= 12) {
+    // Exactly: the nearest point of the hull is the nearest point of the affine hull of some subset
+    // of the points (a face) with all weights >= 0; try every subset (2^n - 1 small least-squares
+    // problems: 7 for the paper's three subjects).
+    double best = std::numeric_limits<double>::infinity();
+    for (unsigned mask = 1; mask < (1u << n); ++mask) {
+      std::vector<Eigen::Index> idx;
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (mask & (1u << i)) idx.push_back(i);
+      const VectorXd p0 = points.row(idx[0]).transpose();
+      if (idx.size() == 1) {
+        best = std::min(best, (p0 - v).norm());
+        continue;
+      }
+      // x = p0 + sum_{k>0} w_k (p_k - p0), w_0 = 1 - sum_{k>0} w_k.
+      MatrixXd a(points.cols(), static_cast<Eigen::Index>(idx.size()) - 1);
+      for (std::size_t k = 1; k < idx.size(); ++k)
+        a.col(static_cast<Eigen::Index>(k) - 1) = points.row(idx[k]).transpose() - p0;
+      const Eigen::ColPivHouseholderQR<MatrixXd> qr(a);
+      if (qr.rank() < a.cols()) continue;  // a degenerate face: its points' smaller faces cover it
+      const VectorXd w = qr.solve(v - p0);
+      if (w.minCoeff() < -1e-12 || 1.0 - w.sum() < -1e-12) continue;  // the nearest point lies outside the face
+      best = std::min(best, (a * w - (v - p0)).norm());
+    }
+    return best;
+  }
+  // f(w) = 1/2 ||P^T w - v||^2, gradient P (P^T w - v), Lipschitz constant lambda_max(P P^T).
+  const MatrixXd gram = points * points.transpose();
+  const double lipschitz = std::max(Eigen::SelfAdjointEigenSolver<MatrixXd>(gram).eigenvalues().maxCoeff(), 1e-300);
+  const VectorXd pv = points * v;
+  VectorXd w = VectorXd::Constant(n, 1.0 / static_cast<double>(n)), y = w;
+  double t = 1;
+  // FISTA [Beck & Teboulle 2009]: w_k = proj(y - grad(y) / L); y = w_k + (t_k - 1) / t_{k+1} (w_k - w_{k-1}).
+  for (int k = 0; k < 100000; ++k) {
+    const VectorXd next = ProjectToSimplex(y - (gram * y - pv) / lipschitz);
+    const double t_next = 0.5 * (1 + std::sqrt(1 + 4 * t * t));
+    y = next + ((t - 1) / t_next) * (next - w);
+    w = next;
+    t = t_next;
+  }
+  return (points.transpose() * w - v).norm();
+}
+
 std::string NearestValue(const model::Model& model, int factor, const VectorXd& v) {
   const model::FactorState& s = model.factors[static_cast<std::size_t>(factor)];
   Eigen::Index best = 0;
@@ -202,15 +274,61 @@ void SynthesisRequest::Validate(const model::Model& model) const {
 
 namespace {
 
-// Step 1: each tied factor's vector per output row, and its nearest learned value at row 0.
+// The learned direction of the CDM's phase (a gauge: all clips share it) and range of |dtheta|.
+struct DthetaRange {
+  double sign = 1, mean_abs = 1;
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;  // |dtheta|
+};
+DthetaRange LearnedDtheta(const model::Model& model) {
+  DthetaRange d;
+  double sum = 0;
+  for (const model::ClipPhase& p : model.phases) {
+    sum += p.dtheta, d.lo = std::min(d.lo, std::abs(p.dtheta)), d.hi = std::max(d.hi, std::abs(p.dtheta));
+  }
+  d.sign = sum < 0 ? -1.0 : 1.0;
+  d.mean_abs = model.phases.empty() ? 1.0 : std::abs(sum) / static_cast<double>(model.phases.size());
+  return d;
+}
+
+// Step 1: each tied factor's vector per output row, its nearest learned value and its distance to
+// the learned values' hull at row 0. SampleWithin::kRange redraws the sampled factors while the
+// bilinear dtheta at row 0 is outside the learned range (widened by the margin).
 void StyleTracks(const model::Model& model, const SynthesisRequest& request, int rows, Synthesis* out) {
   const model::ModelConfig& c = model.config;
   std::mt19937_64 rng(request.seed);
   out->style.resize(c.factors.size());
-  for (int f : TiedFactors(c)) {
+  const std::vector<int> tied = TiedFactors(c);
+  bool any_sampled = false;
+  for (const auto& [name, choice] : request.styles) any_sampled |= choice.kind == StyleChoice::Kind::kSampled;
+  const bool check_range = request.sample_within == SampleWithin::kRange && any_sampled &&
+                           c.dynamics.type == DynamicsType::kCdm && tied.size() == 2 && !model.phases.empty();
+  std::optional<BilinearStepModel> step;
+  DthetaRange range;
+  if (check_range) step = FitStepModel(model), range = LearnedDtheta(model);
+  constexpr int kMaxDraws = 1000;
+  for (int draw = 0;; ++draw) {
+    for (int f : tied) {
+      const std::string& name = c.factors[static_cast<std::size_t>(f)].name;
+      out->style[static_cast<std::size_t>(f)] =
+          StyleTrack(model, f, request.styles.at(name), request.sample_within, rows, &rng);
+    }
+    if (!check_range) break;
+    const double d = range.sign * step->Predict(out->style[static_cast<std::size_t>(tied[0])].row(0).transpose(),
+                                                out->style[static_cast<std::size_t>(tied[1])].row(0).transpose());
+    if (d >= range.lo * (1 - request.dtheta_margin) && d <= range.hi * (1 + request.dtheta_margin)) break;
+    if (draw + 1 == kMaxDraws) {
+      throw Error(ErrorKind::kNumeric, "SynthesisRequest.sample_within",
+                  StringPrintf("no Gaussian sample in %d draws has its dtheta within the learned %.4f .. %.4f "
+                               "(margin %.0f%%): sample within the hull instead",
+                               kMaxDraws, range.sign * range.lo, range.sign * range.hi, 100 * request.dtheta_margin));
+    }
+    ++out->rejected_samples;
+  }
+  for (int f : tied) {
     const std::string& name = c.factors[static_cast<std::size_t>(f)].name;
-    out->style[static_cast<std::size_t>(f)] = StyleTrack(model, f, request.styles.at(name), rows, &rng);
-    out->nearest[name] = NearestValue(model, f, out->style[static_cast<std::size_t>(f)].row(0).transpose());
+    const VectorXd v = out->style[static_cast<std::size_t>(f)].row(0).transpose();
+    out->nearest[name] = NearestValue(model, f, v);
+    out->hull_distance[name] = HullDistance(model.factors[static_cast<std::size_t>(f)].latent, v);
   }
 }
 
@@ -229,12 +347,10 @@ VectorXd CdmContent(const model::Model& model, const SynthesisRequest& request, 
                 "this CDM has no two style factors for the bilinear step model (style factors: " + FactorNames(c) +
                     "): give a step size (SynthesisRequest.dtheta)");
   }
-  // The learned direction of the phase (a gauge: all clips share it) and range of |dtheta|.
-  double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
-  for (const model::ClipPhase& p : model.phases)
-    sum += p.dtheta, lo = std::min(lo, std::abs(p.dtheta)), hi = std::max(hi, std::abs(p.dtheta));
-  const double sign = sum < 0 ? -1.0 : 1.0;
-  const double mean_abs = model.phases.empty() ? 1.0 : std::abs(sum) / static_cast<double>(model.phases.size());
+  const DthetaRange learned = LearnedDtheta(model);
+  const double sign = learned.sign, mean_abs = learned.mean_abs, lo = learned.lo, hi = learned.hi;
+  out->learned_dtheta_lo = sign * lo;
+  out->learned_dtheta_hi = sign * hi;
   out->dtheta.resize(rows);
   out->content.resize(rows, 2);
   double theta = request.theta0, slowest = std::numeric_limits<double>::infinity(), fastest = -slowest;

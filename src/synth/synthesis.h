@@ -54,6 +54,24 @@ struct StyleGaussian {
 };
 StyleGaussian FitStyleGaussian(const MatrixXd& values);
 
+// Distance from v to the convex hull of the rows of `points` (Euclidean): min ||P^T w - v|| over
+// w >= 0, sum w = 1; 0 inside the hull. Exact for up to 12 points (the nearest point of every face,
+// by least squares); beyond, accelerated projected gradient [Beck & Teboulle 2009] with the simplex
+// projection of [Duchi et al. 2008].
+double HullDistance(const MatrixXd& points, const VectorXd& v);
+// Euclidean projection of u onto the probability simplex {w >= 0, sum w = 1} [Duchi et al. 2008].
+VectorXd ProjectToSimplex(const VectorXd& u);
+
+// How sampled styles are drawn (SynthesisRequest::sample_within).
+enum class SampleWithin {
+  kHull,      // a convex combination of the learned values, weights uniform on the simplex
+              // (Dirichlet(1, ..., 1)): inside their convex hull, where [WFH07 sec. 4.2] finds
+              // "convex combinations of styles produce reasonable motions"
+  kGaussian,  // the paper's: the maximum-likelihood Gaussian of the learned values (StyleGaussian)
+  kRange,     // the paper's Gaussian, redrawn (up to 1000 times) while the bilinear dtheta of the
+              // sampled styles lies outside the learned range widened by `dtheta_margin` (CDM)
+};
+
 struct StyleChoice {
   enum class Kind { kLearned, kSampled, kTransition };
   Kind kind = Kind::kLearned;
@@ -74,9 +92,11 @@ struct SynthesisRequest {
   // features scale by |dtheta| / |dtheta_step| (faster cadence, same stride). Default: the step
   // model's dtheta at each frame's style.
   std::optional<double> dtheta;
-  double theta0 = 0;                  // CDM start phase
-  std::string start_clip;             // GPDM: start at this training clip ("" = chosen)
-  bool remove_vertical_drift = true;  // see Synthesis::vertical_drift
+  double theta0 = 0;                                 // CDM start phase
+  std::string start_clip;                            // GPDM: start at this training clip ("" = chosen)
+  bool remove_vertical_drift = true;                 // see Synthesis::vertical_drift
+  SampleWithin sample_within = SampleWithin::kHull;  // for kSampled styles
+  double dtheta_margin = 0.1;  // kRange: |dtheta| within [lo (1 - margin), hi (1 + margin)] of the learned
   // Error(kUsage) naming the problem.
   void Validate(const model::Model& model) const;
 };
@@ -91,6 +111,12 @@ struct Synthesis {
   std::map<std::string, std::string> nearest;  // per tied factor: nearest learned value at row 0
   std::string start_clip;                      // GPDM
   std::vector<std::string> warnings;           // e.g. a sampled style whose dtheta is far outside the learned range
+  std::map<std::string, double>
+      hull_distance;         // per tied factor: HullDistance of its row-0 vector to the learned values
+  int rejected_samples = 0;  // SampleWithin::kRange: draws refused before the one used
+  // CDM: the learned |dtheta| range of the training clips (radians per model frame; signed as the
+  // model's phase direction, lo closer to 0).
+  double learned_dtheta_lo = 0, learned_dtheta_hi = 0;
   // Vertical drift: the root's height integrates the predicted vertical velocity, whose mean over
   // a gait cycle is not exactly 0 (GP regression error), so the figure would rise or sink.
   // Removed (request.remove_vertical_drift): CDM subtracts the cycle mean of the vertical velocity

@@ -118,3 +118,44 @@ TEST_CASE("checks of a real walk: constant bones, low skate, a cycle near 1 Hz",
   broken.values(3, 5) = std::nan("");
   CHECK_FALSE(CheckMotion(s, broken).finite);
 }
+
+TEST_CASE("every-foot skate: zero when planted, the sliding speed when sliding", "[cmu][checks]") {
+  const mocap::Skeleton s = Cmu02();
+  const SkateReport still = EveryFootSkate(s, Sliding(s, 40, 0.0, [](int) { return 0.0; }));
+  CHECK(still.mean_speed < 1e-12);
+  const SkateReport slide = EveryFootSkate(s, Sliding(s, 40, 0.7, [](int) { return 0.0; }));
+  CHECK(std::abs(slide.mean_speed - 0.7) < 1e-9);
+  // In the rest pose every foot point is down: more contact speeds than frames.
+  CHECK(slide.contact_frames > 39);
+  CHECK(slide.contact_fraction == 1.0);
+}
+
+TEST_CASE("RootFromFeet: a walk on a treadmill gets its travel back from its legs", "[cmu][checks]") {
+  const mocap::Skeleton s = Cmu02();
+  const mocap::Motion walk = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
+  const MotionReport real = CheckMotion(s, walk);
+  // The same legs with the root held in place horizontally: the feet slide at the walking speed.
+  mocap::Motion treadmill = walk;
+  const int tx = Channel(s, "root", mocap::Dof::kTx), tz = Channel(s, "root", mocap::Dof::kTz);
+  treadmill.values.col(tx).setConstant(walk.values(0, tx));
+  treadmill.values.col(tz).setConstant(walk.values(0, tz));
+  const double skate_before = FootSkate(s, treadmill).mean_speed;
+  mocap::Motion fixed = treadmill;
+  const RootFromFeetReport r = RootFromFeet(s, &fixed);
+  const MotionReport after = CheckMotion(s, fixed);
+  INFO("real walk " << real.speed << " m/s, skate " << real.skate.mean_speed << "; treadmill skate " << skate_before
+                    << "; from the feet " << r.speed_after << " m/s, skate " << after.skate.mean_speed);
+  CHECK(skate_before > 0.8);
+  CHECK(r.speed_before < 1e-12);
+  CHECK(r.pinned_pairs > walk.num_frames() / 2);
+  // The travel comes back within 10% of the captured speed, and the lowest foot no longer slides.
+  CHECK(std::abs(r.speed_after - real.speed) < 0.1 * real.speed);
+  CHECK(after.skate.mean_speed < 0.25 * real.skate.mean_speed);
+  // Only the root's horizontal translation changed.
+  for (int c = 0; c < s.num_channels(); ++c) {
+    if (c == tx || c == tz) continue;
+    CHECK((fixed.values.col(c) - treadmill.values.col(c)).cwiseAbs().maxCoeff() == 0.0);
+  }
+  CHECK(after.bone_length_error < 1e-9);
+  CHECK(std::abs(r.speed_after - after.speed) < 1e-9);
+}

@@ -66,6 +66,22 @@ if quality; then
 fi
 # Options change the output: the seed, the skeleton, the speed.
 ! cmp -s "$out/sampled-1.bvh" "$out/sampled-2.bvh" || fail "--seed does not change the motion"
+# Sampled styles lie in the learned values' hull by default; the paper's Gaussian can leave it.
+plaus() { node -e "const p=require(process.argv[1]).plausibility; console.log(eval('p.' + process.argv[2]))" "$1" "$2"; }
+within "$(plaus "$out/sampled-1.json" hull_distance.subject)" 0 1e-9 || fail "hull sample outside the hull"
+within "$(plaus "$out/sampled-1.json" hull_distance.gait)" 0 1e-9 || fail "hull sample outside the hull"
+"$synth" generate --model "$out/cdm.json" --sample-subject --sample-gait --seed 1 --sample-within gaussian --frames 200 \
+  -o "$out/sampled-1-gaussian.bvh" --report "$out/sampled-1-gaussian.json" --log-level warn >/dev/null
+! cmp -s "$out/sampled-1.bvh" "$out/sampled-1-gaussian.bvh" || fail "--sample-within does not change the motion"
+# The root follows the feet by default: the lowest foot point does not slide while it is down. With
+# --root-from model the same motion keeps the regressed root velocity, and skates.
+[ "$(plaus "$out/02-stride.json" root_from_feet)" = true ] || fail "root from feet is not the default"
+within "$(plaus "$out/02-stride.json" skate_m_per_s)" 0 1e-6 || fail "root from feet: the lowest foot still slides"
+"$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --root-from model \
+  -o "$out/02-stride-model-root.bvh" --report "$out/02-stride-model-root.json" --log-level warn >/dev/null
+! cmp -s "$out/02-stride.bvh" "$out/02-stride-model-root.bvh" || fail "--root-from does not change the motion"
+within "$(plaus "$out/02-stride-model-root.json" skate_m_per_s)" "$(plaus "$out/02-stride.json" skate_model_root_m_per_s)" 1e-9 \
+  || fail "--root-from model: its skate differs from the model-root figure of the default run"
 "$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --asf 35/35.asf -o "$out/02-on-35.bvh" --log-level warn >/dev/null
 ! cmp -s "$out/02-on-35.bvh" "$out/02-stride.bvh" || fail "--asf does not change the skeleton"
 "$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --dtheta 0.3 -o "$out/fast.bvh" \

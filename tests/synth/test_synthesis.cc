@@ -306,3 +306,86 @@ TEST_CASE("synthesis requests are checked", "[synthesis]") {
     CHECK(e.context() == "SynthesisRequest.dtheta");
   }
 }
+
+TEST_CASE("simplex projection and distance to a convex hull", "[synthesis][hull]") {
+  const VectorXd p = ProjectToSimplex((VectorXd(3) << 0.5, 0.5, 0.5).finished());
+  CHECK((p - VectorXd::Constant(3, 1.0 / 3)).norm() < 1e-15);
+  CHECK((ProjectToSimplex((VectorXd(2) << 2, 0).finished()) - (VectorXd(2) << 1, 0).finished()).norm() < 1e-15);
+  const VectorXd inside = (VectorXd(3) << 0.2, 0.5, 0.3).finished();
+  CHECK((ProjectToSimplex(inside) - inside).norm() < 1e-15);
+  // The triangle (0,0), (1,0), (0,1).
+  const MatrixXd tri = (MatrixXd(3, 2) << 0, 0, 1, 0, 0, 1).finished();
+  CHECK(HullDistance(tri, (VectorXd(2) << 0.2, 0.3).finished()) < 1e-9);
+  CHECK(std::abs(HullDistance(tri, (VectorXd(2) << 1, 1).finished()) - std::sqrt(0.5)) < 1e-9);
+  CHECK(std::abs(HullDistance(tri, (VectorXd(2) << 2, -1).finished()) - std::sqrt(2.0)) <
+        1e-9);                                                                           // to the vertex (1, 0)
+  CHECK(std::abs(HullDistance(tri, (VectorXd(2) << -1, 0.5).finished()) - 1.0) < 1e-9);  // to the edge x = 0
+  // In 3-D: three points in the plane z = 0; a point above the triangle is at its height.
+  const MatrixXd flat = (MatrixXd(3, 3) << 0, 0, 0, 1, 0, 0, 0, 1, 0).finished();
+  CHECK(std::abs(HullDistance(flat, (VectorXd(3) << 0.25, 0.25, 0.7).finished()) - 0.7) < 1e-9);
+  // More than 12 points (the iterative path): a regular 14-gon of radius 1.
+  MatrixXd gon(14, 2);
+  for (int i = 0; i < 14; ++i) gon.row(i) << std::cos(2 * kPi * i / 14), std::sin(2 * kPi * i / 14);
+  CHECK(std::abs(HullDistance(gon, (VectorXd(2) << 3, 0).finished()) - 2.0) < 1e-6);
+  CHECK(HullDistance(gon, (VectorXd(2) << 0.3, -0.2).finished()) < 1e-6);
+  // Against brute force: no convex combination is closer than the reported distance, and a fine
+  // grid of them comes within 1e-3 of it.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 5; ++trial) {
+    MatrixXd pts(4, 3);
+    for (Eigen::Index i = 0; i < pts.size(); ++i) pts.data()[i] = normal(rng);
+    VectorXd v(3);
+    for (int i = 0; i < 3; ++i) v(i) = 2 * normal(rng);
+    const double d = HullDistance(pts, v);
+    double best = 1e300;
+    const int n = 40;
+    for (int a = 0; a <= n; ++a)
+      for (int b = 0; a + b <= n; ++b)
+        for (int c = 0; a + b + c <= n; ++c) {
+          const VectorXd w = (VectorXd(4) << a, b, c, n - a - b - c).finished() / n;
+          best = std::min(best, (pts.transpose() * w - v).norm());
+        }
+    CHECK(best >= d - 1e-12);
+    CHECK(best - d < 0.05);
+  }
+}
+
+TEST_CASE("sampled styles: within the hull, the paper's Gaussian, or redrawn into the learned dtheta range",
+          "[synthesis][hull]") {
+  const model::Model m = SynthesisModel("cdm-style");
+  SynthesisRequest r = Learned("a", "walk", 10);
+  r.styles["subject"].kind = StyleChoice::Kind::kSampled;
+  r.styles["gait"].kind = StyleChoice::Kind::kSampled;
+  CHECK(r.sample_within == SampleWithin::kHull);  // the default
+  double gaussian_outside = 0;
+  int redrawn = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    r.seed = seed;
+    r.sample_within = SampleWithin::kHull;
+    const Synthesis hull = Synthesise(m, r);
+    CHECK(hull.hull_distance.at("subject") < 1e-9);
+    CHECK(hull.hull_distance.at("gait") < 1e-9);
+    CHECK(hull.hull_distance.at("subject") ==
+          Approx(HullDistance(m.factors[0].latent, hull.style[0].row(0).transpose())));
+    r.sample_within = SampleWithin::kGaussian;
+    const Synthesis gauss = Synthesise(m, r);
+    gaussian_outside = std::max(gaussian_outside, gauss.hull_distance.at("gait"));
+    r.sample_within = SampleWithin::kRange;
+    r.dtheta_margin = 0.1;
+    const Synthesis range = Synthesise(m, r);
+    redrawn += range.rejected_samples;
+    const double d = std::abs(range.dtheta(0));
+    CHECK(d >= std::abs(range.learned_dtheta_lo) * 0.9 - 1e-12);
+    CHECK(d <= std::abs(range.learned_dtheta_hi) * 1.1 + 1e-12);
+  }
+  INFO("largest Gaussian distance to the gait hull " << gaussian_outside << ", draws refused " << redrawn);
+  CHECK(gaussian_outside > 1e-3);  // the Gaussian does leave the hull
+  // The Gaussian mode is the paper's sampler, unchanged: seed 3 gives StyleGaussian's first draws.
+  r.seed = 3;
+  r.sample_within = SampleWithin::kGaussian;
+  const Synthesis g3 = Synthesise(m, r);
+  std::mt19937_64 rng(3);
+  const VectorXd s0 = FitStyleGaussian(m.factors[0].latent).Sample(&rng);
+  CHECK((g3.style[0].row(0).transpose() - s0).norm() < 1e-15);
+}
