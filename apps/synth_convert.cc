@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "analysis/motion_checks.h"
 #include "cli_common.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -16,6 +17,7 @@
 #include "mocap/bvh.h"
 #include "mocap/features.h"
 #include "mocap/rotation.h"
+#include "synth/foot_lock.h"
 #include "synth_commands.h"
 
 namespace mfgp::apps {
@@ -24,7 +26,7 @@ namespace {
 
 struct ConvertOptions {
   std::string asf, amc, output, data, order = "ZYX", units = "metres";
-  bool via_features = false;
+  bool via_features = false, foot_lock = false;
   int downsample = 1;
 };
 
@@ -42,6 +44,20 @@ int Convert(const ConvertOptions& o) {
     motion.first_frame_number = first;
     motion.frame_step = step;
     spdlog::info("through the 89-D features: {} feature rows", encoded.features.rows());
+  }
+  if (o.foot_lock) {
+    const analysis::MotionReport before = analysis::CheckMotion(skeleton, motion);
+    const synth::FootLockReport r = synth::FootLock(skeleton, &motion);
+    const analysis::MotionReport after = analysis::CheckMotion(skeleton, motion);
+    spdlog::info(
+        "foot lock: {} contacts, {} frames solved; skate {:.3f} -> {:.3f} m/s, every foot {:.3f} -> {:.3f} m/s; "
+        "largest "
+        "change hip {:.1f}, knee {:.1f}, ankle {:.1f} degrees (95th percentile hip/knee {:.1f}); root lowered {:.3f} "
+        "m; "
+        "{} targets out of reach, ankles at most {:.3f} m from their targets",
+        r.contacts, r.frames_changed, before.skate.mean_speed, after.skate.mean_speed, before.every_foot.mean_speed,
+        after.every_foot.mean_speed, r.max_hip_change_deg, r.max_knee_change_deg, r.max_ankle_change_deg,
+        r.p95_hip_knee_change_deg, r.max_root_drop, r.unreachable, r.max_target_miss);
   }
   const std::string ext = mfgp::ToLower(std::filesystem::path(o.output).extension().string());
   if (ext == ".amc") {
@@ -90,6 +106,8 @@ std::vector<Subcommand> AddConvert(CLI::App* app) {
   convert->add_option("--amc", conv->amc, "motion (.amc); a path, or relative to the data folder")->required();
   convert->add_option("-o,--output", conv->output, "output .bvh or .amc (written atomically)")->required();
   convert->add_flag("--via-features", conv->via_features, "encode to the 89-D features and decode back before writing");
+  convert->add_flag("--foot-lock", conv->foot_lock,
+                    "clean foot contacts (pin each contact's foot, legs by two-bone IK) and log what changed");
   convert->add_option("--downsample", conv->downsample, "keep every N-th frame (the paper uses 4)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();

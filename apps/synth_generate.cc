@@ -32,7 +32,7 @@ struct GenerateOptions {
   std::string model, output, amc, sheet, report, asf, data, subject, gait, transition, start_clip;
   std::string sample_within = "hull", root_from = "feet";
   double dtheta_margin = 0.1;
-  bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false;
+  bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false, foot_lock = false;
   int frames = 0;
   unsigned seed = 1;
   double fps = 0, theta0 = 0, dtheta = 0;
@@ -146,6 +146,7 @@ int GenerateUnmapped(const GenerateOptions& o) {
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(asf);
   synth::GenerationOptions generation;
   generation.root_from_feet = o.root_from == "feet";
+  generation.foot_lock = o.foot_lock;
   const synth::GeneratedMotion g = synth::GenerateMotion(model, skeleton, std::move(synthesis), generation);
 
   std::vector<synth::ReferenceFigures> references;
@@ -247,6 +248,8 @@ Subcommand AddGenerate(CLI::App* app) {
   generate->add_option("--theta0", gen->theta0, "CDM: start phase (radians)")->check(kFinite)->capture_default_str();
   generate->add_option("--start-clip", gen->start_clip,
                        "GPDM: run the dynamics from this training clip's first content point");
+  generate->add_flag("--foot-lock", gen->foot_lock,
+                     "clean foot contacts: pin each contact's foot, legs solved by two-bone IK (docs/synthesis.md)");
   generate->add_flag("--keep-vertical-drift", gen->keep_drift,
                      "do not remove the drift of the root height (docs/synthesis.md)");
   generate->add_flag("--no-reference", gen->no_reference, "skip the real training clips' reference figures");

@@ -35,6 +35,12 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
   } else {
     g.report = g.model_root;
   }
+  g.foot_locked = options.foot_lock;
+  if (options.foot_lock) {
+    g.before_lock = g.report;
+    g.lock = FootLock(skeleton, &g.motion);
+    g.report = analysis::CheckMotion(skeleton, g.motion);
+  }
   const VectorXd& d = g.synthesis.dtheta;
   g.expected_frequency_hz = d.size() > 0 && d.maxCoeff() - d.minCoeff() <= 1e-12 * std::abs(d(0))
                                 ? std::abs(d(0)) / (kTwoPi * g.synthesis.model_frame_time)

@@ -10,6 +10,7 @@
 #include "analysis/motion_checks.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
+#include "synth/foot_lock.h"
 #include "synth/synthesis.h"
 
 namespace mfgp::synth {
@@ -19,6 +20,8 @@ struct GenerationOptions {
   // the figure moves by its own stride, not by the separately regressed root velocity. Off: the
   // model's root velocity as decoded.
   bool root_from_feet = true;
+  // Foot-contact cleanup (synth/foot_lock.h) after the root: pins each contact's foot by IK.
+  bool foot_lock = false;
 };
 
 struct GeneratedMotion {
@@ -30,6 +33,10 @@ struct GeneratedMotion {
   analysis::MotionReport model_root;
   bool root_from_feet = false;
   analysis::RootFromFeetReport footing;
+  // With foot_lock: the checks before the cleanup (after the root), and what it changed.
+  bool foot_locked = false;
+  analysis::MotionReport before_lock;
+  FootLockReport lock;
   // Cycle frequency the model asks for, dtheta / (2 pi model frame time), when dtheta is constant
   // over the motion (CDM); NaN otherwise.
   double expected_frequency_hz = 0;

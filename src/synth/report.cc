@@ -197,6 +197,20 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
       {"hull_distance", hull},
       {"rejected_samples", g.synthesis.rejected_samples},
       {"bone_length_error_m", g.report.bone_length_error}};
+  if (g.foot_locked) {
+    const FootLockReport& l = g.lock;
+    j["plausibility"]["before_foot_lock"] = {{"skate_m_per_s", num(g.before_lock.skate.mean_speed)},
+                                             {"skate_every_foot_m_per_s", num(g.before_lock.every_foot.mean_speed)}};
+    j["plausibility"]["foot_lock_changes"] = {{"contacts", l.contacts},
+                                              {"frames_changed", l.frames_changed},
+                                              {"max_hip_change_deg", l.max_hip_change_deg},
+                                              {"max_knee_change_deg", l.max_knee_change_deg},
+                                              {"max_ankle_change_deg", l.max_ankle_change_deg},
+                                              {"p95_hip_knee_change_deg", l.p95_hip_knee_change_deg},
+                                              {"max_root_drop_m", l.max_root_drop},
+                                              {"unreachable", l.unreachable},
+                                              {"max_target_miss_m", l.max_target_miss}};
+  }
   return j;
 }
 

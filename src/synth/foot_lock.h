@@ -1,0 +1,60 @@
+// Foot-contact cleanup ("foot lock") of a motion on an ASF skeleton, after Kovar, Schreiner &
+// Gleicher, "Footskate cleanup for motion capture editing" (SCA 2002), with analytic two-bone IK:
+//
+// 1. Contacts, per leg: frames where the leg's lowest foot point (the ends of its foot and toes
+//    bones) is within `contact_height` of the local ground (analysis::LocalGround) and moves slower
+//    than `max_contact_speed`, in runs of at least `min_contact` seconds.
+// 2. Pins: in a contact the leg's lowest foot point must not move horizontally. The leg's
+//    correction starts at 0 and accumulates minus that point's horizontal displacement from frame
+//    to frame (the point lowest at each frame, so heel-to-toe roll pivots about the point on the
+//    floor; heights are left as they are). After the contact it returns to 0 linearly over
+//    `blend` seconds while the foot lifts.
+// 3. The ankle target of a frame is its ankle moved by the leg's correction; the foot's world
+//    orientation is kept (as far as its DOFs allow), so the whole foot moves with the ankle.
+// 4. Two-bone IK on the femur / tibia chain, per frame and leg:
+//    - knee: the tibia's hinge angle theta that gives |ankle - hip| = |target - hip|. With
+//      w = dir_femur l_femur, u = dir_tibia l_tibia in the tibia's axis frame and e its hinge axis,
+//      |w + R_e(theta) u|^2 = |w|^2 + |u|^2 + 2 (A + B cos theta + C sin theta),
+//      A = (w.e)(e.u), B = w.u - A, C = w.(e x u)  (Rodrigues), solved in closed form; of the two
+//      solutions the one nearer the current angle;
+//    - hip: the femur's world rotation turned by the smallest rotation that takes the new
+//      hip->ankle vector onto hip->target, decomposed into the femur's DOFs;
+//    - foot: its local rotation re-solved so that its world rotation is the original one (the DOFs
+//      it lacks, e.g. ry of a rx rz foot, are dropped).
+//    Every DOF is clamped to the ASF's limits where the ASF gives them.
+// 5. Where a target is out of the leg's reach, the root is lowered (at most `max_root_drop`),
+//    the drop smoothed over `blend` seconds; what is still out of reach is counted.
+// Only the legs' femur, tibia and foot DOFs and the root's TY change.
+#pragma once
+
+#include "mocap/motion.h"
+#include "mocap/skeleton.h"
+
+namespace mfgp::synth {
+
+struct FootLockOptions {
+  double contact_height = 0.05;    // metres above the local ground (as analysis::SkateOptions)
+  double max_contact_speed = 1.0;  // m/s over 1/30 s: a faster foot is swinging, not down
+  double min_contact = 0.1;      // seconds: shorter runs are not contacts
+  double blend = 0.1;            // seconds of linear ramp at each end of a contact
+  double max_root_drop = 0.05;   // metres
+  bool limits = true;            // clamp to the ASF's limits (off: the bare IK, for its tests)
+};
+
+struct FootLockReport {
+  int contacts = 0;                    // pinned contact intervals, both legs
+  int frames_changed = 0;              // frames where some leg was solved
+  double max_hip_change_deg = 0;       // largest change of a femur's local rotation (geodesic angle)
+  double max_knee_change_deg = 0;      // of a tibia's
+  double max_ankle_change_deg = 0;     // of a foot's
+  double p95_hip_knee_change_deg = 0;  // 95th percentile over solved (frame, leg) of max(hip, knee)
+  double max_root_drop = 0;            // metres
+  int unreachable = 0;                 // (frame, leg) targets the leg could not reach even so
+  double max_target_miss = 0;          // metres: largest ankle distance from its target after IK
+};
+
+// Error(kModel) when the skeleton lacks lfemur/ltibia/lfoot or the r... bones, a tibia has not
+// exactly one rotation DOF, or the root has no TY channel.
+FootLockReport FootLock(const mocap::Skeleton& skeleton, mocap::Motion* motion, const FootLockOptions& options = {});
+
+}  // namespace mfgp::synth
