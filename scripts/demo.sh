@@ -118,9 +118,8 @@ b=$out/bvh
 "$bin/mfgp-synth" view --title "mfgp: motions from the stylistic CDM beside real training clips" \
   "$b/02_02.bvh" "$syn/02-stride.bvh" "$syn/sampled-2.bvh" "$syn/02-walk-to-run.bvh" \
   "$b/02_03.bvh" "$syn/08-run.bvh" \
-  "$b/35_17.bvh" "$syn/sampled-1.bvh" \
-  "$b/08_07.bvh" "$syn/35-stride.bvh" "$syn/02-run-to-stride.bvh" \
-  --labels "real 02_02 (02 walk),02 stride (new),sampled 2 (nearest 02 walk),02 walk to run,real 02_03 (02 run),08 run (new),real 35_17 (35 run),sampled 1 (nearest 35 run),real 08_07 (08 stride),35 stride (new),02 run to stride" \
+  "$b/08_07.bvh" "$syn/sampled-1.bvh" "$syn/35-stride.bvh" "$syn/02-run-to-stride.bvh" \
+  --labels "real 02_02 (02 walk),02 stride (new),sampled 2 (nearest 02 walk),02 walk to run,real 02_03 (02 run),08 run (new),real 08_07 (08 stride),sampled 1 (nearest 08 stride),35 stride (new),02 run to stride" \
   --report "$syn/02-stride.json" "$syn/sampled-2.json" "$syn/02-walk-to-run.json" "$syn/08-run.json" \
            "$syn/sampled-1.json" "$syn/35-stride.json" "$syn/02-run-to-stride.json" \
   -o "$out/viewer.html" --log-level warn

@@ -35,10 +35,10 @@ namespace mfgp::synth {
 struct FootLockOptions {
   double contact_height = 0.05;    // metres above the local ground (as analysis::SkateOptions)
   double max_contact_speed = 1.0;  // m/s over 1/30 s: a faster foot is swinging, not down
-  double min_contact = 0.1;      // seconds: shorter runs are not contacts
-  double blend = 0.1;            // seconds of linear ramp at each end of a contact
-  double max_root_drop = 0.05;   // metres
-  bool limits = true;            // clamp to the ASF's limits (off: the bare IK, for its tests)
+  double min_contact = 0.1;        // seconds: shorter runs are not contacts
+  double blend = 0.1;              // seconds of linear ramp at each end of a contact
+  double max_root_drop = 0.05;     // metres
+  bool limits = true;              // clamp to the ASF's limits (off: the bare IK, for its tests)
 };
 
 struct FootLockReport {

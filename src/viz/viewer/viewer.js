@@ -27,7 +27,7 @@ html, body { margin: 0; height: 100%; overflow: hidden; font: 13px/1.35 system-u
 .mfgp-motion table { border-collapse: collapse; font-size: 12px; }
 .mfgp-motion td { padding: 0 6px 0 0; vertical-align: top; }
 .mfgp-motion td:first-child { white-space: nowrap; color: #555; }
-.mfgp-motion td:last-child { word-break: break-all; }
+.mfgp-motion td:last-child { overflow-wrap: anywhere; }
 #mfgp-bar { position: absolute; left: 0; right: 0; bottom: 0; height: 86px; background: #fafafa;
   border-top: 1px solid #ccc; box-sizing: border-box; padding: 6px 10px; }
 #mfgp-bar .row { display: flex; align-items: center; gap: 10px; }
@@ -231,7 +231,23 @@ function reportRows(report) {
     ['contact frames', String(s.contact_frames ?? '–')],
     ['dtheta first → last', fixed(report.dtheta_first, 3) + ' → ' + fixed(report.dtheta_last, 3)],
     ['speed', fixed(c.speed_m_per_s, 2) + ' m/s'],
+    ...plausibilityRows(report.plausibility),
   ];
+}
+
+// The plausibility block of newer reports: the skate of every foot that is down (the lowest-point
+// skate above is 0 by construction when the root follows the feet), and with the model's root.
+function plausibilityRows(p) {
+  if (!p) return [];
+  const rows = [['skate, every foot down', fixed(p.skate_every_foot_m_per_s, 3) + ' m/s']];
+  if (p.root_from_feet) rows.push(['skate with the model root', fixed(p.skate_model_root_m_per_s, 3) + ' m/s']);
+  const hull = p.hull_distance || {};
+  const far = Object.entries(hull).filter(([, d]) => d > 1e-9);
+  if (far.length) rows.push(['distance to the learned hull', far.map(([k, d]) => `${k} ${fixed(d, 3)}`).join(', ')]);
+  if (p.foot_lock && p.foot_lock_changes) {
+    rows.push(['foot lock, largest hip / knee change', `${fixed(p.foot_lock_changes.max_hip_change_deg, 1)}° / ${fixed(p.foot_lock_changes.max_knee_change_deg, 1)}°`]);
+  }
+  return rows;
 }
 
 function start() {
