@@ -85,30 +85,11 @@ void Summarise(SkateReport* r) {
   r->median_speed = Median(r->speeds);
 }
 
-SkateReport FootSkateOf(const mocap::JointTrajectories& j, const std::vector<int>& feet, double frame_time,
-                        const SkateOptions& options) {
-  const Lowest low = LowestFoot(j, feet);
-  const Eigen::VectorXd ground = LocalGroundOf(low.height, Frames(options.ground_window, frame_time));
-  SkateReport r;
-  r.ground = low.height.minCoeff();
-  const int k = Frames(options.interval, frame_time);
-  const int pairs = static_cast<int>(j.end.rows()) - k;
-  for (int t = 0; t < pairs; ++t) {
-    const int b = low.bone[static_cast<std::size_t>(t)];
-    if (j.end(t, 3 * b + 1) - ground(t) >= options.contact_height) continue;
-    if (j.end(t + k, 3 * b + 1) - ground(t + k) >= options.contact_height) continue;
-    const double dx = j.end(t + k, 3 * b) - j.end(t, 3 * b);
-    const double dz = j.end(t + k, 3 * b + 2) - j.end(t, 3 * b + 2);
-    r.speeds.push_back(std::hypot(dx, dz) / (k * frame_time));
-    r.contact_at.push_back(t);
-  }
-  Summarise(&r);
-  r.contact_fraction = pairs > 0 ? static_cast<double>(r.contact_frames) / pairs : 0.0;
-  return r;
-}
-
-SkateReport EveryFootSkateOf(const mocap::JointTrajectories& j, const std::vector<int>& feet, double frame_time,
-                             const SkateOptions& options) {
+// Skate of the lowest foot point (FootSkate) or of every foot point (EveryFootSkate): each counted
+// point is within the contact height of the local ground at t and at t + k, and its horizontal
+// speed between them is one contact speed.
+SkateReport SkateOf(const mocap::JointTrajectories& j, const std::vector<int>& feet, double frame_time,
+                    const SkateOptions& options, bool every_foot) {
   const Lowest low = LowestFoot(j, feet);
   const Eigen::VectorXd ground = LocalGroundOf(low.height, Frames(options.ground_window, frame_time));
   SkateReport r;
@@ -118,14 +99,19 @@ SkateReport EveryFootSkateOf(const mocap::JointTrajectories& j, const std::vecto
   int in_contact = 0;
   for (int t = 0; t < pairs; ++t) {
     bool any = false;
-    for (int b : feet) {
-      if (j.end(t, 3 * b + 1) - ground(t) >= options.contact_height) continue;
-      if (j.end(t + k, 3 * b + 1) - ground(t + k) >= options.contact_height) continue;
+    auto count = [&](int b) {
+      if (j.end(t, 3 * b + 1) - ground(t) >= options.contact_height) return;
+      if (j.end(t + k, 3 * b + 1) - ground(t + k) >= options.contact_height) return;
       const double dx = j.end(t + k, 3 * b) - j.end(t, 3 * b);
       const double dz = j.end(t + k, 3 * b + 2) - j.end(t, 3 * b + 2);
       r.speeds.push_back(std::hypot(dx, dz) / (k * frame_time));
       r.contact_at.push_back(t);
       any = true;
+    };
+    if (every_foot) {
+      for (int b : feet) count(b);
+    } else {
+      count(low.bone[static_cast<std::size_t>(t)]);
     }
     in_contact += any ? 1 : 0;
   }
@@ -145,8 +131,8 @@ double HorizontalSpeed(const mocap::JointTrajectories& j, double frame_time) {
 }  // namespace
 
 SkateReport EveryFootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
-  return EveryFootSkateOf(mocap::ComputeJointTrajectories(skeleton, motion), FootBones(skeleton, options),
-                          motion.frame_time, options);
+  return SkateOf(mocap::ComputeJointTrajectories(skeleton, motion), FootBones(skeleton, options), motion.frame_time,
+                 options, true);
 }
 
 Eigen::VectorXd LocalGround(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
@@ -155,8 +141,8 @@ Eigen::VectorXd LocalGround(const mocap::Skeleton& skeleton, const mocap::Motion
 }
 
 SkateReport FootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
-  return FootSkateOf(mocap::ComputeJointTrajectories(skeleton, motion), FootBones(skeleton, options), motion.frame_time,
-                     options);
+  return SkateOf(mocap::ComputeJointTrajectories(skeleton, motion), FootBones(skeleton, options), motion.frame_time,
+                 options, false);
 }
 
 SkateReport PoolSkate(const std::vector<SkateReport>& reports) {
@@ -214,8 +200,8 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
     }
   }
   const std::vector<int> feet = FootBones(skeleton, options);
-  report.skate = FootSkateOf(j, feet, motion.frame_time, options);
-  report.every_foot = EveryFootSkateOf(j, feet, motion.frame_time, options);
+  report.skate = SkateOf(j, feet, motion.frame_time, options, false);
+  report.every_foot = SkateOf(j, feet, motion.frame_time, options, true);
   const Eigen::MatrixXd features = mocap::EncodeFeatures(skeleton, motion).features;
   report.period_frames =
       CyclePeriod(features.middleCols(mocap::kFirstLimbAngle, mocap::kNumAngleFeatures - mocap::kFirstLimbAngle));
@@ -241,10 +227,7 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
 
 void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion* motion, const SkateOptions& options) {
   const mocap::Bone& root = skeleton.bone(0);
-  int ty = -1;
-  for (std::size_t k = 0; k < root.dofs.size(); ++k) {
-    if (root.dofs[k] == mocap::Dof::kTy) ty = root.first_channel + static_cast<int>(k);
-  }
+  const int ty = root.Channel(mocap::Dof::kTy);
   if (ty < 0)
     throw Error(ErrorKind::kModel, skeleton.source(), "the root has no TY channel to place the motion on the ground");
   const Eigen::VectorXd local = LocalGround(skeleton, *motion, options);
@@ -257,11 +240,7 @@ namespace mfgp::analysis {
 
 RootFromFeetReport RootFromFeet(const mocap::Skeleton& skeleton, mocap::Motion* motion, const SkateOptions& options) {
   const mocap::Bone& root = skeleton.bone(0);
-  int tx = -1, tz = -1;
-  for (std::size_t k = 0; k < root.dofs.size(); ++k) {
-    if (root.dofs[k] == mocap::Dof::kTx) tx = root.first_channel + static_cast<int>(k);
-    if (root.dofs[k] == mocap::Dof::kTz) tz = root.first_channel + static_cast<int>(k);
-  }
+  const int tx = root.Channel(mocap::Dof::kTx), tz = root.Channel(mocap::Dof::kTz);
   if (tx < 0 || tz < 0)
     throw Error(ErrorKind::kModel, skeleton.source(), "the root has no TX and TZ channels to move it with the feet");
   const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, *motion);

@@ -30,7 +30,7 @@ struct SkateReport {
   int contact_frames = 0;
   double ground = 0;            // metres (world Y): the lowest foot height of the motion
   std::vector<double> speeds;   // per contact frame, m/s
-  std::vector<int> contact_at;  // the frame t of each speed (FootSkate only; PoolSkate leaves it empty)
+  std::vector<int> contact_at;  // the frame t of each speed (PoolSkate leaves it empty)
 };
 // Error(kModel) when the skeleton has none of the feet.
 SkateReport FootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options = {});

@@ -44,6 +44,12 @@ struct Bone {
 
   // Bone vector direction * length in file units.
   Eigen::Vector3d Offset() const { return direction * length; }
+  // The frame channel of one of the bone's DOFs, or -1 when the bone lacks it.
+  int Channel(Dof dof) const {
+    for (std::size_t k = 0; k < dofs.size(); ++k)
+      if (dofs[k] == dof) return first_channel + static_cast<int>(k);
+    return -1;
+  }
 };
 
 class Skeleton {

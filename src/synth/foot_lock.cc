@@ -209,9 +209,7 @@ FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const F
       throw Error(ErrorKind::kModel, s.source(), "foot lock needs a one-DOF (hinge) " + p + "tibia");
   }
   const mocap::Bone& root = s.bone(0);
-  int ty = -1;
-  for (std::size_t k = 0; k < root.dofs.size(); ++k)
-    if (root.dofs[k] == mocap::Dof::kTy) ty = root.first_channel + static_cast<int>(k);
+  const int ty = root.Channel(mocap::Dof::kTy);
   if (ty < 0) throw Error(ErrorKind::kModel, s.source(), "foot lock needs the root's TY channel");
 
   const double unit = s.metres_per_unit();

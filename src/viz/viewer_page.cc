@@ -2,35 +2,10 @@
 
 #include "core/error.h"
 #include "mocap/bvh_reader.h"
+#include "viz/svg.h"
 #include "viz/viewer_script.h"
 
 namespace mfgp::viz {
-namespace {
-
-std::string EscapeHtml(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 std::string ScriptSafeJson(const nlohmann::ordered_json& value) {
   // Replace invalid UTF-8 rather than throw: labels and paths come from the user.
@@ -86,7 +61,7 @@ std::string ViewerPage(const std::vector<ViewerMotion>& motions, const ViewerOpt
       "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'unsafe-inline'; "
       "style-src 'unsafe-inline'; img-src data: blob:\">\n"
       "<meta name=\"generator\" content=\"mfgp-synth view\">\n<title>";
-  page += EscapeHtml(options.title);
+  page += EscapeXml(options.title);
   page += "</title>\n</head>\n<body>\n<script id=\"mfgp-data\" type=\"application/json\">";
   page += ScriptSafeJson(data);
   page += "</script>\n<script>\n";
