@@ -107,10 +107,12 @@ set_tests_properties(cli/train-dump-config PROPERTIES LABELS "cli" PASS_REGULAR_
 # mfgp-predict end to end on real clips, and its error messages.
 add_test(NAME cli/predict-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/predict_e2e.sh ${TRAIN} ${PREDICT}
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/predict-e2e)
-set_tests_properties(cli/predict-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 600)
+set_tests_properties(cli/predict-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 600 COST 20)
 add_test(NAME cli/sparse-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sparse_e2e.sh ${TRAIN} ${PREDICT} ${SYNTH}
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/sparse-e2e)
-set_tests_properties(cli/sparse-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 600)
+# COST: the longest tests start first, so that two jobs finish together (a fresh clone has no
+# timings for ctest to schedule by; under the sanitizers these two take 40-50 s each).
+set_tests_properties(cli/sparse-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 600 COST 100)
 mfgp_cli_test(predict-other-layout 2 "model error: the clip has 89 feature dimensions, the model 4" pred.csv
               ${PREDICT} clip --model ${FIX}/models/model_v1_cdm.json --asf 07/07.asf --amc 07/07_02.amc -o @TMP@/pred.csv)
 set(CDM_MODEL ${CMAKE_BINARY_DIR}/test-tmp/cli/train-cdm-style/model.json)  # from cli/train-cdm-style
@@ -137,7 +139,7 @@ set_tests_properties(cli/train-interrupted PROPERTIES LABELS "cli;cmu" TIMEOUT 1
 set(MFGP_E2E_ITERATIONS 0 CACHE STRING "Iteration cap of the end-to-end synthesis test's training (0: as configured)")
 add_test(NAME cli/synth-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/synth_e2e.sh ${TRAIN} ${SYNTH}
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e ${MFGP_E2E_ITERATIONS})
-set_tests_properties(cli/synth-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 900 FIXTURES_SETUP synth_models)
+set_tests_properties(cli/synth-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 900 FIXTURES_SETUP synth_models COST 100)
 set(SYNTH_CDM ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e/cdm.json)
 mfgp_cli_test(synth-unknown-subject 2 "model error: factor 'subject' has no learned value '99' \\(learned: 02, 35, 08\\)" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 99 --gait walk --frames 10 -o @TMP@/out.bvh)
