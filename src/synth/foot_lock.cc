@@ -194,6 +194,27 @@ Hinge HingeOf(const Vector3d& w, const Vector3d& u, const Vector3d& e) {
   return h;
 }
 
+// What the IK needs of one leg, fixed by the skeleton.
+struct Chain {
+  RotationDofs femur, tibia, foot;
+  Vector3d w, u, e;  // femur and tibia vectors (metres) and the knee's hinge axis, rest frame
+  Hinge hinge;
+  double reach = 0;  // 0.999 of the longest hip -> ankle distance the knee allows
+};
+Chain ChainOf(const mocap::Skeleton& s, const Leg& leg) {
+  Chain c;
+  c.femur = Rotations(s.bone(leg.femur));
+  c.tibia = Rotations(s.bone(leg.tibia));
+  c.foot = Rotations(s.bone(leg.foot));
+  const double unit = s.metres_per_unit();
+  c.w = s.bone(leg.femur).Offset() * unit;
+  c.u = s.bone(leg.tibia).Offset() * unit;
+  c.e = s.bone(leg.tibia).axis.col(c.tibia.axis[0]);  // C e_axis: the tibia's DOF axis in the rest frame
+  c.hinge = HingeOf(c.w, c.u, c.e);
+  c.reach = 0.999 * c.hinge.Reach();
+  return c;
+}
+
 }  // namespace
 
 FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const FootLockOptions& o) {
@@ -208,6 +229,7 @@ FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const F
     if (Rotations(s.bone(legs[i].tibia)).channel.size() != 1)
       throw Error(ErrorKind::kModel, s.source(), "foot lock needs a one-DOF (hinge) " + p + "tibia");
   }
+  const std::array<Chain, 2> chains = {ChainOf(s, legs[0]), ChainOf(s, legs[1])};
   const mocap::Bone& root = s.bone(0);
   const int ty = root.Channel(mocap::Dof::kTy);
   if (ty < 0) throw Error(ErrorKind::kModel, s.source(), "foot lock needs the root's TY channel");
@@ -223,10 +245,12 @@ FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const F
     report.contacts += pins[i].contacts;
   }
 
-  // Ankle targets: the ankle moved by its leg's correction.
+  // The input's ankle, and the planned target: the ankle moved by its leg's correction.
+  auto ankle = [&](int i, int t) {
+    return Vector3d(j.end.block<1, 3>(t, 3 * legs[static_cast<std::size_t>(i)].tibia).transpose());
+  };
   auto target = [&](int i, int t) {
-    return Vector3d(j.end.block<1, 3>(t, 3 * legs[static_cast<std::size_t>(i)].tibia).transpose() +
-                    pins[static_cast<std::size_t>(i)].offset[static_cast<std::size_t>(t)]);
+    return Vector3d(ankle(i, t) + pins[static_cast<std::size_t>(i)].offset[static_cast<std::size_t>(t)]);
   };
 
   // Root drops where a target is out of reach: |target - (hip - drop y)| = 0.999 reach.
@@ -237,12 +261,8 @@ FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const F
     mocap::ForwardKinematics(s, motion->values.row(t).data(), unit, &pose);
     for (int i = 0; i < 2; ++i) {
       if (!pins[i].active[static_cast<std::size_t>(t)]) continue;
-      const Leg& leg = legs[static_cast<std::size_t>(i)];
-      const mocap::Bone& tib = s.bone(leg.tibia);
-      const Vector3d e = tib.axis.col(Rotations(tib).axis[0]);
-      const Hinge h = HingeOf(s.bone(leg.femur).Offset() * unit, tib.Offset() * unit, e);
-      const double r = 0.999 * h.Reach();
-      const Vector3d q = target(i, t) - pose.start[static_cast<std::size_t>(leg.femur)];
+      const double r = chains[static_cast<std::size_t>(i)].reach;
+      const Vector3d q = target(i, t) - pose.start[static_cast<std::size_t>(legs[static_cast<std::size_t>(i)].femur)];
       if (q.norm() <= r) continue;
       const double disc = q.y() * q.y() - q.squaredNorm() + r * r;
       const double need = disc >= 0 ? -q.y() - std::sqrt(disc) : drop_cap;
@@ -271,10 +291,10 @@ FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const F
       if (!pins[i].active[static_cast<std::size_t>(t)]) continue;
       const Leg& leg = legs[static_cast<std::size_t>(i)];
       mocap::ForwardKinematics(s, frame, unit, &pose);
+      const Chain& chain = chains[static_cast<std::size_t>(i)];
       const mocap::Bone& fem = s.bone(leg.femur);
-      const mocap::Bone& tib = s.bone(leg.tibia);
       const mocap::Bone& foot = s.bone(leg.foot);
-      const RotationDofs fem_dofs = Rotations(fem), tib_dofs = Rotations(tib), foot_dofs = Rotations(foot);
+      const RotationDofs &fem_dofs = chain.femur, &tib_dofs = chain.tibia, &foot_dofs = chain.foot;
       const Matrix3d parent = pose.rotation[static_cast<std::size_t>(fem.parent)];
       const Matrix3d femur_world = pose.rotation[static_cast<std::size_t>(leg.femur)];
       const Matrix3d foot_world = pose.rotation[static_cast<std::size_t>(leg.foot)];
@@ -289,13 +309,12 @@ FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const F
       const Vector3d correction = pin.kind[ft] == PinKind::kStart     ? Vector3d::Zero()
                                   : pin.kind[ft] == PinKind::kContact ? Vector3d(achieved[i] + pin.step[ft])
                                                                       : Vector3d(at_end[i] * pin.scale[ft]);
-      const Vector3d planned = target(i, t) - pin.offset[ft] + correction;  // the original ankle + correction
+      const Vector3d planned = ankle(i, t) + correction;
       Vector3d goal = planned;
-      const Vector3d w = fem.Offset() * unit, u = tib.Offset() * unit;
-      const Vector3d e = tib.axis.col(tib_dofs.axis[0]);  // the hinge axis in the tibia's parent frame
+      const Vector3d &w = chain.w, &u = chain.u, &e = chain.e;
       // Knee [Rodrigues]: |w + R_e(theta) u|^2 = base + 2 (A + B cos theta + C sin theta) = d^2.
-      const Hinge h = HingeOf(w, u, e);
-      const double reach = 0.999 * h.Reach();
+      const Hinge& h = chain.hinge;
+      const double reach = chain.reach;
       if ((goal - hip).norm() > reach) {
         ++report.unreachable;
         goal = hip + (goal - hip).normalized() * reach;
@@ -342,7 +361,7 @@ FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const F
       hip_knee.push_back(std::max(hip_change, knee_change));
       report.max_target_miss =
           std::max(report.max_target_miss, (pose.end[static_cast<std::size_t>(leg.tibia)] - planned).norm());
-      achieved[i] = pose.end[static_cast<std::size_t>(leg.tibia)] - (target(i, t) - pin.offset[ft]);
+      achieved[i] = pose.end[static_cast<std::size_t>(leg.tibia)] - ankle(i, t);
       achieved[i].y() = 0;
       if (pin.kind[ft] != PinKind::kRelease) at_end[i] = achieved[i];
     }
