@@ -30,7 +30,7 @@ namespace {
 
 struct GenerateOptions {
   std::string model, output, amc, sheet, report, asf, data, subject, gait, transition, start_clip;
-  std::string sample_within = "hull", root_from = "feet";
+  std::string sample_within = "hull", root_from = "feet", contacts = "learned";
   double dtheta_margin = 0.1;
   bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false, foot_lock = false;
   int frames = 0;
@@ -147,6 +147,8 @@ int GenerateUnmapped(const GenerateOptions& o) {
   synth::GenerationOptions generation;
   generation.root_from_feet = o.root_from == "feet";
   generation.foot_lock = o.foot_lock;
+  generation.contacts = o.contacts == "learned" ? synth::GenerationOptions::Contacts::kLearned
+                                                : synth::GenerationOptions::Contacts::kDetected;
   const synth::GeneratedMotion g = synth::GenerateMotion(model, skeleton, std::move(synthesis), generation);
 
   std::vector<synth::ReferenceFigures> references;
@@ -250,6 +252,12 @@ Subcommand AddGenerate(CLI::App* app) {
                        "GPDM: run the dynamics from this training clip's first content point");
   generate->add_flag("--foot-lock", gen->foot_lock,
                      "clean foot contacts: pin each contact's foot, legs solved by two-bone IK (docs/synthesis.md)");
+  generate
+      ->add_option("--contacts", gen->contacts,
+                   "which contacts --foot-lock pins: learned from the training clips, or detected in the motion "
+                   "(low and slow)")
+      ->check(CLI::IsMember({"learned", "detected"}))
+      ->capture_default_str();
   generate->add_flag("--keep-vertical-drift", gen->keep_drift,
                      "do not remove the drift of the root height (docs/synthesis.md)");
   generate->add_flag("--no-reference", gen->no_reference, "skip the real training clips' reference figures");

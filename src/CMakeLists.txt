@@ -67,6 +67,7 @@ add_library(mfgp_core
   synth/generate.cc
   synth/report.cc
   synth/grid.cc
+  synth/contacts.cc
   synth/foot_lock.cc
   viz/svg.cc
   viz/contact_sheet.cc

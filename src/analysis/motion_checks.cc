@@ -75,8 +75,9 @@ Eigen::VectorXd LocalGroundOf(const Eigen::VectorXd& lowest, int w) {
   return ground;
 }
 
-// Mean and median of the contact speeds.
-void Summarise(SkateReport* r) {
+}  // namespace
+
+void SummariseSkate(SkateReport* r) {
   r->contact_frames = static_cast<int>(r->speeds.size());
   double sum = 0;
   for (double v : r->speeds) sum += v;
@@ -84,6 +85,8 @@ void Summarise(SkateReport* r) {
       r->speeds.empty() ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(r->speeds.size());
   r->median_speed = Median(r->speeds);
 }
+
+namespace {
 
 // Skate of the lowest foot point (FootSkate) or of every foot point (EveryFootSkate): each counted
 // point is within the contact height of the local ground at t and at t + k, and its horizontal
@@ -115,7 +118,7 @@ SkateReport SkateOf(const mocap::JointTrajectories& j, const std::vector<int>& f
     }
     in_contact += any ? 1 : 0;
   }
-  Summarise(&r);
+  SummariseSkate(&r);
   r.contact_fraction = pairs > 0 ? static_cast<double>(in_contact) / pairs : 0.0;
   return r;
 }
@@ -129,6 +132,13 @@ double HorizontalSpeed(const mocap::JointTrajectories& j, double frame_time) {
 }
 
 }  // namespace
+
+std::array<std::vector<int>, 2> LegFootBones(const mocap::Skeleton& skeleton, const SkateOptions& options) {
+  SkateOptions left = options, right = options;
+  left.feet = options.left_feet;
+  right.feet = options.right_feet;
+  return {FootBones(skeleton, left), FootBones(skeleton, right)};
+}
 
 SkateReport EveryFootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
   return SkateOf(mocap::ComputeJointTrajectories(skeleton, motion), FootBones(skeleton, options), motion.frame_time,
@@ -152,7 +162,7 @@ SkateReport PoolSkate(const std::vector<SkateReport>& reports) {
     pooled.speeds.insert(pooled.speeds.end(), r.speeds.begin(), r.speeds.end());
     fraction += r.contact_fraction;
   }
-  Summarise(&pooled);
+  SummariseSkate(&pooled);
   pooled.contact_fraction = reports.empty() ? 0.0 : fraction / static_cast<double>(reports.size());
   return pooled;
 }
@@ -238,7 +248,8 @@ void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion
 
 namespace mfgp::analysis {
 
-RootFromFeetReport RootFromFeet(const mocap::Skeleton& skeleton, mocap::Motion* motion, const SkateOptions& options) {
+RootFromFeetReport RootFromFeet(const mocap::Skeleton& skeleton, mocap::Motion* motion, const SkateOptions& options,
+                                const LegContactMask* contacts) {
   const mocap::Bone& root = skeleton.bone(0);
   const int tx = root.Channel(mocap::Dof::kTx), tz = root.Channel(mocap::Dof::kTz);
   if (tx < 0 || tz < 0)
@@ -252,12 +263,42 @@ RootFromFeetReport RootFromFeet(const mocap::Skeleton& skeleton, mocap::Motion* 
   // the moved motion's p_b then does not move from t to t + 1 (the whole body moves with the root).
   double sx = 0, sz = 0;
   const double unit = skeleton.metres_per_unit();
+  std::array<std::vector<int>, 2> legs;
+  if (contacts != nullptr) {
+    legs = LegFootBones(skeleton, options);
+    for (const std::vector<bool>& d : *contacts) {
+      if (d.size() != static_cast<std::size_t>(motion->num_frames()))
+        throw Error(ErrorKind::kUsage, "",
+                    "RootFromFeet: " + std::to_string(d.size()) + " contact flags for a motion of " +
+                        std::to_string(motion->num_frames()) + " frames");
+    }
+  }
   for (int t = 0; t + 1 < motion->num_frames(); ++t) {
-    const int b = low.bone[static_cast<std::size_t>(t)];
-    if (j.end(t, 3 * b + 1) - ground(t) < options.contact_height &&
-        j.end(t + 1, 3 * b + 1) - ground(t + 1) < options.contact_height) {
-      sx -= j.end(t + 1, 3 * b) - j.end(t, 3 * b);
-      sz -= j.end(t + 1, 3 * b + 2) - j.end(t, 3 * b + 2);
+    // The displacement of point b from t to t + 1, and how many legs' points are averaged.
+    double dx = 0, dz = 0;
+    int down = 0;
+    auto add = [&](int b) {
+      dx += j.end(t + 1, 3 * b) - j.end(t, 3 * b);
+      dz += j.end(t + 1, 3 * b + 2) - j.end(t, 3 * b + 2);
+      ++down;
+    };
+    if (contacts == nullptr) {
+      const int b = low.bone[static_cast<std::size_t>(t)];
+      if (j.end(t, 3 * b + 1) - ground(t) < options.contact_height &&
+          j.end(t + 1, 3 * b + 1) - ground(t + 1) < options.contact_height)
+        add(b);
+    } else {
+      for (std::size_t leg = 0; leg < 2; ++leg) {
+        if (!(*contacts)[leg][static_cast<std::size_t>(t)] || !(*contacts)[leg][static_cast<std::size_t>(t + 1)])
+          continue;
+        int b = legs[leg][0];
+        for (int q : legs[leg]) b = j.end(t, 3 * q + 1) < j.end(t, 3 * b + 1) ? q : b;
+        add(b);
+      }
+    }
+    if (down > 0) {
+      sx -= dx / down;
+      sz -= dz / down;
       ++r.pinned_pairs;
     }
     motion->values(t + 1, tx) += sx / unit;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,12 @@ struct SkateOptions {
   double interval = 1.0 / 30.0;  // seconds between the two positions of a speed
   double ground_window = 1.2;    // seconds (longer than a gait cycle)
   std::vector<std::string> feet = {"lfoot", "ltoes", "rfoot", "rtoes"};
+  // The same points by leg, for the checks that ask which leg is down (RootFromFeet with contacts).
+  std::vector<std::string> left_feet = {"lfoot", "ltoes"}, right_feet = {"rfoot", "rtoes"};
 };
+
+// Per leg (0 left, 1 right) and frame: whether the leg's foot is down.
+using LegContactMask = std::array<std::vector<bool>, 2>;
 
 struct SkateReport {
   double mean_speed = 0;        // m/s over contact frames
@@ -34,6 +40,12 @@ struct SkateReport {
 };
 // Error(kModel) when the skeleton has none of the feet.
 SkateReport FootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options = {});
+// The bones of `left_feet` and `right_feet` (the ends are the foot points), per leg. Error(kModel)
+// when a leg has none.
+std::array<std::vector<int>, 2> LegFootBones(const mocap::Skeleton& skeleton, const SkateOptions& options = {});
+
+// Sets contact_frames, mean_speed and median_speed from `speeds` (NaN when there are none).
+void SummariseSkate(SkateReport* report);
 // Pools several clips' contact frames (mean and median over all of them).
 SkateReport PoolSkate(const std::vector<SkateReport>& reports);
 
@@ -85,7 +97,10 @@ struct RootFromFeetReport {
   double speed_after = 0;   // m/s, after
   double max_offset = 0;    // metres: the largest horizontal move of a frame's root
 };
+// With `contacts` (one flag per frame and leg, e.g. synth/contacts.h's learned ones) those decide
+// instead: from t to t + 1 the root follows the lowest foot point of the leg that is down at both,
+// the mean of the two legs' displacements when both are.
 RootFromFeetReport RootFromFeet(const mocap::Skeleton& skeleton, mocap::Motion* motion,
-                                const SkateOptions& options = {});
+                                const SkateOptions& options = {}, const LegContactMask* contacts = nullptr);
 
 }  // namespace mfgp::analysis

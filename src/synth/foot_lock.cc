@@ -116,17 +116,14 @@ struct Pins {
   int contacts = 0;
 };
 
-// In a contact [a, b] the leg's lowest foot point should not move: the correction accumulates
-// minus its horizontal displacement, c(a) = 0, c(t + 1) = c(t) - (p(t + 1) - p(t)), p the point
-// that is lowest at t (so heel-to-toe roll pivots about the point on the ground); after b it
-// returns to 0 linearly over the blend, while the foot lifts.
-Pins LegPins(const mocap::JointTrajectories& j, const Leg& leg, const Eigen::VectorXd& ground, double frame_time,
-             const FootLockOptions& o) {
+// Down: the leg's lowest foot point is low, and slow (a swinging foot that skims the floor moves at
+// several m/s).
+std::vector<bool> LegContacts(const mocap::JointTrajectories& j, const Leg& leg, const Eigen::VectorXd& ground,
+                              double frame_time, const FootLockOptions& o) {
   const int n = static_cast<int>(j.end.rows());
   auto height = [&](int t, int b) { return j.end(t, 3 * b + 1); };
   auto lowest = [&](int t) { return leg.toes >= 0 && height(t, leg.toes) < height(t, leg.foot) ? leg.toes : leg.foot; };
   std::vector<bool> down(static_cast<std::size_t>(n));
-  // Down: low, and slow (a swinging foot that skims the floor moves at several m/s).
   const int span = std::max(1, static_cast<int>(std::lround(1.0 / 30 / frame_time)));
   for (int t = 0; t < n; ++t) {
     const int q = lowest(t), u = std::min(n - 1, t + span), v = std::max(0, u - span);
@@ -134,6 +131,18 @@ Pins LegPins(const mocap::JointTrajectories& j, const Leg& leg, const Eigen::Vec
                          (std::max(1, u - v) * frame_time);
     down[static_cast<std::size_t>(t)] = height(t, q) - ground(t) < o.contact_height && speed < o.max_contact_speed;
   }
+  return down;
+}
+
+// In a contact [a, b] the leg's lowest foot point should not move: the correction accumulates
+// minus its horizontal displacement, c(a) = 0, c(t + 1) = c(t) - (p(t + 1) - p(t)), p the point
+// that is lowest at t (so heel-to-toe roll pivots about the point on the ground); after b it
+// returns to 0 linearly over the blend, while the foot lifts.
+Pins LegPins(const std::vector<bool>& down, double frame_time, const mocap::JointTrajectories& j, const Leg& leg,
+             const FootLockOptions& o) {
+  const int n = static_cast<int>(j.end.rows());
+  auto height = [&](int t, int b) { return j.end(t, 3 * b + 1); };
+  auto lowest = [&](int t) { return leg.toes >= 0 && height(t, leg.toes) < height(t, leg.foot) ? leg.toes : leg.foot; };
   const int min_run = std::max(2, static_cast<int>(std::lround(o.min_contact / frame_time)));
   const int ramp = std::max(1, static_cast<int>(std::lround(o.blend / frame_time)));
   const std::size_t size = static_cast<std::size_t>(n);
@@ -215,9 +224,7 @@ Chain ChainOf(const mocap::Skeleton& s, const Leg& leg) {
   return c;
 }
 
-}  // namespace
-
-FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const FootLockOptions& o) {
+std::array<Leg, 2> LegsOf(const mocap::Skeleton& s) {
   std::array<Leg, 2> legs;
   const char* side[2] = {"l", "r"};
   for (int i = 0; i < 2; ++i) {
@@ -229,6 +236,21 @@ FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const F
     if (Rotations(s.bone(legs[i].tibia)).channel.size() != 1)
       throw Error(ErrorKind::kModel, s.source(), "foot lock needs a one-DOF (hinge) " + p + "tibia");
   }
+  return legs;
+}
+
+}  // namespace
+
+LegContactMask DetectContacts(const mocap::Skeleton& s, const mocap::Motion& motion, const FootLockOptions& o) {
+  const std::array<Leg, 2> legs = LegsOf(s);
+  const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(s, motion);
+  const Eigen::VectorXd ground = analysis::LocalGround(s, motion);
+  return {LegContacts(j, legs[0], ground, motion.frame_time, o), LegContacts(j, legs[1], ground, motion.frame_time, o)};
+}
+
+FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const FootLockOptions& o,
+                        const LegContactMask* contacts) {
+  const std::array<Leg, 2> legs = LegsOf(s);
   const std::array<Chain, 2> chains = {ChainOf(s, legs[0]), ChainOf(s, legs[1])};
   const mocap::Bone& root = s.bone(0);
   const int ty = root.Channel(mocap::Dof::kTy);
@@ -241,8 +263,16 @@ FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const F
   std::array<Pins, 2> pins;
   FootLockReport report;
   for (int i = 0; i < 2; ++i) {
-    pins[i] = LegPins(j, legs[i], ground, motion->frame_time, o);
-    report.contacts += pins[i].contacts;
+    const std::size_t leg = static_cast<std::size_t>(i);
+    if (contacts != nullptr && (*contacts)[leg].size() != static_cast<std::size_t>(n)) {
+      throw Error(ErrorKind::kUsage, "",
+                  "foot lock: " + std::to_string((*contacts)[leg].size()) + " contact flags for a motion of " +
+                      std::to_string(n) + " frames");
+    }
+    const std::vector<bool> down =
+        contacts != nullptr ? (*contacts)[leg] : LegContacts(j, legs[leg], ground, motion->frame_time, o);
+    pins[leg] = LegPins(down, motion->frame_time, j, legs[leg], o);
+    report.contacts += pins[leg].contacts;
   }
 
   // The input's ankle, and the planned target: the ankle moved by its leg's correction.

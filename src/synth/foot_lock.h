@@ -3,7 +3,8 @@
 //
 // 1. Contacts, per leg: frames where the leg's lowest foot point (the ends of its foot and toes
 //    bones) is within `contact_height` of the local ground (analysis::LocalGround) and moves slower
-//    than `max_contact_speed`, in runs of at least `min_contact` seconds.
+//    than `max_contact_speed`, in runs of at least `min_contact` seconds; or the contacts given
+//    (a generated motion's, learned from its model's training clips: synth/contacts.h).
 // 2. Pins: in a contact the leg's lowest foot point must not move horizontally. The leg's
 //    correction starts at 0 and accumulates minus that point's horizontal displacement from frame
 //    to frame (the point lowest at each frame, so heel-to-toe roll pivots about the point on the
@@ -27,6 +28,7 @@
 // Only the legs' femur, tibia and foot DOFs and the root's TY change.
 #pragma once
 
+#include "analysis/motion_checks.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
 
@@ -53,8 +55,19 @@ struct FootLockReport {
   double max_target_miss = 0;          // metres: largest ankle distance from its target after IK
 };
 
+using analysis::LegContactMask;
+
+// Step 1 alone: the contacts the foot lock finds in the motion itself (low and slow). On captured
+// motion, where a planted foot does not slide, this is a reliable contact label; on a generated
+// motion a foot that slides faster than `max_contact_speed` is not seen as down (synth/contacts.h
+// learns the contacts from the training clips instead).
+LegContactMask DetectContacts(const mocap::Skeleton& skeleton, const mocap::Motion& motion,
+                              const FootLockOptions& options = {});
+
 // Error(kModel) when the skeleton lacks lfemur/ltibia/lfoot or the r... bones, a tibia has not
-// exactly one rotation DOF, or the root has no TY channel.
-FootLockReport FootLock(const mocap::Skeleton& skeleton, mocap::Motion* motion, const FootLockOptions& options = {});
+// exactly one rotation DOF, or the root has no TY channel. With `contacts` (one flag per frame and
+// leg) those replace step 1's detection; runs shorter than `min_contact` are still not pinned.
+FootLockReport FootLock(const mocap::Skeleton& skeleton, mocap::Motion* motion, const FootLockOptions& options = {},
+                        const LegContactMask* contacts = nullptr);
 
 }  // namespace mfgp::synth

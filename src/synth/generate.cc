@@ -27,10 +27,13 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
   g.motion = mocap::DecodeFeatures(skeleton, g.synthesis.features, mocap::StartState{}, g.synthesis.frame_time);
   if (!g.motion.values.allFinite()) throw Error(ErrorKind::kNumeric, "", "the decoded motion has non-finite values");
   analysis::PlaceOnGround(skeleton, 0.0, &g.motion);
+  g.contacts = LearnContacts(model, skeleton, g.synthesis);
   g.model_root = analysis::CheckMotion(skeleton, g.motion);
+  g.contact_skate_model_root = SkateAtContacts(skeleton, g.motion, g.contacts.down);
   g.root_from_feet = options.root_from_feet;
   if (options.root_from_feet) {
-    g.footing = analysis::RootFromFeet(skeleton, &g.motion);
+    const bool learned = options.contacts == GenerationOptions::Contacts::kLearned;
+    g.footing = analysis::RootFromFeet(skeleton, &g.motion, {}, learned ? &g.contacts.down : nullptr);
     g.report = analysis::CheckMotion(skeleton, g.motion);
   } else {
     g.report = g.model_root;
@@ -38,9 +41,12 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
   g.foot_locked = options.foot_lock;
   if (options.foot_lock) {
     g.before_lock = g.report;
-    g.lock = FootLock(skeleton, &g.motion);
+    g.contact_skate_before_lock = SkateAtContacts(skeleton, g.motion, g.contacts.down);
+    const bool learned = options.contacts == GenerationOptions::Contacts::kLearned;
+    g.lock = FootLock(skeleton, &g.motion, FootLockOptions{}, learned ? &g.contacts.down : nullptr);
     g.report = analysis::CheckMotion(skeleton, g.motion);
   }
+  g.contact_skate = SkateAtContacts(skeleton, g.motion, g.contacts.down);
   const VectorXd& d = g.synthesis.dtheta;
   g.expected_frequency_hz = d.size() > 0 && d.maxCoeff() - d.minCoeff() <= 1e-12 * std::abs(d(0))
                                 ? std::abs(d(0)) / (kTwoPi * g.synthesis.model_frame_time)
@@ -64,7 +70,7 @@ std::string DefaultSkeletonAsf(const model::Model& model, const std::string& sub
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips) {
   ReferenceFigures r;
   r.label = label;
-  std::vector<analysis::SkateReport> skates, every;
+  std::vector<analysis::SkateReport> skates, every, planted;
   double sum = 0, distance = 0, seconds = 0;
   int n = 0;
   for (const ReferenceClip& c : clips) {
@@ -72,6 +78,7 @@ ReferenceFigures MeasureReference(const std::string& label, const std::vector<Re
     r.clips.push_back(c.name);
     skates.push_back(m.skate);
     every.push_back(m.every_foot);
+    planted.push_back(SkateAtContacts(*c.skeleton, *c.motion, DetectContacts(*c.skeleton, *c.motion)));
     if (std::isfinite(m.frequency_hz)) sum += m.frequency_hz, ++n;
     distance += m.distance;
     seconds += (c.motion->num_frames() - 1) * c.motion->frame_time;
@@ -79,6 +86,7 @@ ReferenceFigures MeasureReference(const std::string& label, const std::vector<Re
   r.speed = seconds > 0 ? distance / seconds : std::numeric_limits<double>::quiet_NaN();
   r.skate = analysis::PoolSkate(skates);
   r.every_foot = analysis::PoolSkate(every);
+  r.contact_skate = analysis::PoolSkate(planted);
   r.frequency_hz = n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
   return r;
 }

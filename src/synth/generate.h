@@ -10,6 +10,7 @@
 #include "analysis/motion_checks.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
+#include "synth/contacts.h"
 #include "synth/foot_lock.h"
 #include "synth/synthesis.h"
 
@@ -22,6 +23,10 @@ struct GenerationOptions {
   bool root_from_feet = true;
   // Foot-contact cleanup (synth/foot_lock.h) after the root: pins each contact's foot by IK.
   bool foot_lock = false;
+  // Which contacts the foot lock pins: learned from the model's training clips (synth/contacts.h),
+  // or detected in the generated motion itself (low and slow: misses a sliding foot).
+  enum class Contacts { kLearned, kDetected };
+  Contacts contacts = Contacts::kLearned;
 };
 
 struct GeneratedMotion {
@@ -37,6 +42,11 @@ struct GeneratedMotion {
   bool foot_locked = false;
   analysis::MotionReport before_lock;
   FootLockReport lock;
+  // The contacts learned from the training clips (always computed), and the skate of the output,
+  // of the motion with the model's root and (with foot_lock) before the lock at those contacts
+  // (SkateAtContacts).
+  LearnedContacts contacts;
+  analysis::SkateReport contact_skate, contact_skate_model_root, contact_skate_before_lock;
   // Cycle frequency the model asks for, dtheta / (2 pi model frame time), when dtheta is constant
   // over the motion (CDM); NaN otherwise.
   double expected_frequency_hz = 0;
@@ -65,8 +75,11 @@ struct ReferenceFigures {
   std::vector<std::string> clips;
   analysis::SkateReport skate;
   analysis::SkateReport every_foot;  // analysis::EveryFootSkate, pooled
-  double frequency_hz = 0;           // mean of the clips' measured frequencies
-  double speed = 0;                  // m/s: total horizontal root path over total time
+  // SkateAtContacts at the clips' own contacts (DetectContacts), pooled: how still a planted foot
+  // of captured motion is.
+  analysis::SkateReport contact_skate;
+  double frequency_hz = 0;  // mean of the clips' measured frequencies
+  double speed = 0;         // m/s: total horizontal root path over total time
 };
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips);
 

@@ -27,6 +27,13 @@ std::string VectorText(const VectorXd& v) {
   return s + "]";
 }
 
+// One character per frame: '1' where the leg is down.
+std::string Flags(const std::vector<bool>& down) {
+  std::string out;
+  for (bool d : down) out += d ? '1' : '0';
+  return out;
+}
+
 double FirstLastDtheta(const GeneratedMotion& g, bool last) {
   const VectorXd& d = g.synthesis.dtheta;
   if (d.size() == 0) return std::numeric_limits<double>::quiet_NaN();
@@ -87,12 +94,21 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
   auto none = [](const ReferenceFigures&) { return std::string(); };
   row("all values finite", m.finite ? "yes" : "NO", none);
   row("bone length error (m)", Sci(m.bone_length_error), none);
-  row("foot skate, mean (m/s)", Fixed(m.skate.mean_speed, 3),
+  // The skate at the contacts learned from the training clips (synth/contacts.h); the real clips'
+  // at their own contacts.
+  row("foot skate at the learned contacts, mean (m/s)", Fixed(g.contact_skate.mean_speed, 3),
+      [](const ReferenceFigures& r) { return Fixed(r.contact_skate.mean_speed, 3); });
+  row("foot skate at the learned contacts with the model's root velocity, mean (m/s)",
+      Fixed(g.contact_skate_model_root.mean_speed, 3), none);
+  row("frames with the leg down (learned), left / right",
+      Fixed(100 * g.contacts.down_fraction[0], 0) + "% / " + Fixed(100 * g.contacts.down_fraction[1], 0) + "%", none);
+  row("foot skate of the lowest foot point, mean (m/s)", Fixed(m.skate.mean_speed, 3),
       [](const ReferenceFigures& r) { return Fixed(r.skate.mean_speed, 3); });
-  row("foot skate, median (m/s)", Fixed(m.skate.median_speed, 3),
+  row("foot skate of the lowest foot point, median (m/s)", Fixed(m.skate.median_speed, 3),
       [](const ReferenceFigures& r) { return Fixed(r.skate.median_speed, 3); });
   if (g.root_from_feet) {
-    row("foot skate with the model's root velocity, mean (m/s)", Fixed(g.model_root.skate.mean_speed, 3), none);
+    row("foot skate of the lowest foot point with the model's root velocity, mean (m/s)",
+        Fixed(g.model_root.skate.mean_speed, 3), none);
   }
   row("foot skate, every foot point in contact, mean (m/s)", Fixed(m.every_foot.mean_speed, 3),
       [](const ReferenceFigures& r) { return Fixed(r.every_foot.mean_speed, 3); });
@@ -170,6 +186,7 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
                     {"clips", r.clips},
                     {"skate", skate(r.skate)},
                     {"skate_every_foot_m_per_s", num(r.every_foot.mean_speed)},
+                    {"skate_at_contacts_m_per_s", num(r.contact_skate.mean_speed)},
                     {"frequency_hz", num(r.frequency_hz)},
                     {"speed_m_per_s", num(r.speed)}});
   }
@@ -186,6 +203,12 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
       {"skate_m_per_s", num(g.report.skate.mean_speed)},
       {"skate_every_foot_model_root_m_per_s", num(g.model_root.every_foot.mean_speed)},
       {"skate_every_foot_m_per_s", num(g.report.every_foot.mean_speed)},
+      {"skate_at_learned_contacts_model_root_m_per_s", num(g.contact_skate_model_root.mean_speed)},
+      {"skate_at_learned_contacts_m_per_s", num(g.contact_skate.mean_speed)},
+      {"learned_contacts",
+       {{"label_fraction", {g.contacts.label_fraction[0], g.contacts.label_fraction[1]}},
+        {"down_fraction", {g.contacts.down_fraction[0], g.contacts.down_fraction[1]}},
+        {"down", {Flags(g.contacts.down[0]), Flags(g.contacts.down[1])}}}},
       {"speed_model_root_m_per_s", num(g.model_root.speed)},
       {"speed_m_per_s", num(g.report.speed)},
       {"root_offset_max_m", g.footing.max_offset},
@@ -199,8 +222,10 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
       {"bone_length_error_m", g.report.bone_length_error}};
   if (g.foot_locked) {
     const FootLockReport& l = g.lock;
-    j["plausibility"]["before_foot_lock"] = {{"skate_m_per_s", num(g.before_lock.skate.mean_speed)},
-                                             {"skate_every_foot_m_per_s", num(g.before_lock.every_foot.mean_speed)}};
+    j["plausibility"]["before_foot_lock"] = {
+        {"skate_m_per_s", num(g.before_lock.skate.mean_speed)},
+        {"skate_every_foot_m_per_s", num(g.before_lock.every_foot.mean_speed)},
+        {"skate_at_learned_contacts_m_per_s", num(g.contact_skate_before_lock.mean_speed)}};
     j["plausibility"]["foot_lock_changes"] = {{"contacts", l.contacts},
                                               {"frames_changed", l.frames_changed},
                                               {"max_hip_change_deg", l.max_hip_change_deg},

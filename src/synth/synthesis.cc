@@ -406,18 +406,12 @@ void GpdmContent(const model::Model& model, const SynthesisRequest& request, int
 // Step 3: the posterior mean at (style_j, x_j) [WFH07 eq. 6], in chunks of rows (their matrices
 // stay in the cache), un-normalised.
 void Poses(const model::Model& model, const model::MappingPosterior& posterior, int rows, Synthesis* out) {
-  const model::ModelConfig& c = model.config;
-  const int content_factor = c.ContentFactor();
   out->features.resize(rows, model.data.num_dims());
   constexpr int kPoseChunk = 256;
   for (int begin = 0; begin < rows; begin += kPoseChunk) {
     const int n = std::min(kPoseChunk, rows - begin);
-    model::Inputs inputs(c.factors.size());
-    for (std::size_t f = 0; f < c.factors.size(); ++f) {
-      inputs[f] = static_cast<int>(f) == content_factor ? MatrixXd(out->content.middleRows(begin, n))
-                                                        : MatrixXd(out->style[f].middleRows(begin, n));
-    }
-    out->features.middleRows(begin, n) = model.data.normalisation.Undo(posterior.At(inputs, false).mean);
+    out->features.middleRows(begin, n) =
+        model.data.normalisation.Undo(posterior.At(RowInputs(model, *out, begin, n), false).mean);
   }
 }
 
@@ -481,6 +475,16 @@ VectorXd VerticalDrift(const model::Model& model, const model::MappingPosterior&
 }
 
 }  // namespace
+
+model::Inputs RowInputs(const model::Model& model, const Synthesis& synthesis, int begin, int n) {
+  const model::ModelConfig& c = model.config;
+  model::Inputs inputs(c.factors.size());
+  for (std::size_t f = 0; f < c.factors.size(); ++f) {
+    inputs[f] = static_cast<int>(f) == c.ContentFactor() ? MatrixXd(synthesis.content.middleRows(begin, n))
+                                                         : MatrixXd(synthesis.style[f].middleRows(begin, n));
+  }
+  return inputs;
+}
 
 Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request) {
   request.Validate(model);

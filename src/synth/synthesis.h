@@ -23,6 +23,7 @@
 
 #include "model/linalg.h"
 #include "model/model.h"
+#include "model/posterior.h"
 
 namespace mfgp::synth {
 
@@ -130,6 +131,10 @@ struct Synthesis {
 
 // The motion's feature rows; decoding them (mocap::DecodeFeatures) gives `frames` frames.
 Synthesis Synthesise(const model::Model& model, const SynthesisRequest& request);
+
+// The mapping's inputs of rows [begin, begin + n) of a synthesis: per factor, its style rows or the
+// content rows.
+model::Inputs RowInputs(const model::Model& model, const Synthesis& synthesis, int begin, int n);
 
 // Nearest learned value of factor f to vector v (Euclidean).
 std::string NearestValue(const model::Model& model, int factor, const VectorXd& v);

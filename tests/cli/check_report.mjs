@@ -4,8 +4,8 @@
 // `contracts` (a model trained for a few iterations): the root height back where it started after
 // whole cycles (|drift| < 0.03 m) and a positive speed. `frequency`: the cycle frequency
 // measured from the output within 2% of dtheta / (2 pi model frame time). `skate`: the mean foot
-// skate at most three times that of the real training clips of the gait (the fitted model, and so
-// the figure, varies with the build: 2.2x for 08 run in the sanitizer build, 0.5-1.5x in Release).
+// skate at the learned contacts (synth/contacts.h) at most three times that of the real training
+// clips of the gait at their own contacts.
 import { readFileSync } from 'node:fs';
 
 const [file, framesArg, freq, skate] = process.argv.slice(2);
@@ -26,13 +26,14 @@ if (freq === 'frequency') {
 if (skate === 'skate') {
   const ref = r.references[0];
   if (!ref) fail.push('no reference clips');
-  else if (!(c.skate.mean_m_per_s <= 3 * ref.skate.mean_m_per_s)) {
-    fail.push(`skate ${c.skate.mean_m_per_s} m/s, real ${ref.label} ${ref.skate.mean_m_per_s} m/s`);
+  else {
+    const at = r.plausibility.skate_at_learned_contacts_m_per_s, real = ref.skate_at_contacts_m_per_s;
+    if (!(at <= 3 * real)) fail.push(`skate at the learned contacts ${at} m/s, real ${ref.label} at their contacts ${real} m/s`);
   }
 }
 const ref = r.references.map((x) => `${x.label} skate ${x.skate.mean_m_per_s.toFixed(3)} m/s`).join(', ');
 console.log(`${file}: ${r.frames} frames, cycle ${c.frequency_hz?.toFixed(3)} Hz (dtheta: ${c.expected_frequency_hz?.toFixed(3)}), ` +
-            `skate ${c.skate.mean_m_per_s?.toFixed(3)} m/s; ${ref}`);
+            `skate at the learned contacts ${r.plausibility.skate_at_learned_contacts_m_per_s?.toFixed(3)} m/s, of the lowest point ${c.skate.mean_m_per_s?.toFixed(3)} m/s; ${ref}`);
 if (fail.length) {
   console.error(`FAIL ${file}: ${fail.join('; ')}`);
   process.exit(1);

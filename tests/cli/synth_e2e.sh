@@ -32,7 +32,7 @@ gen() {  # name frames check... -- generate args
   shift
   "$synth" generate --frames "$frames" -o "$out/$name.bvh" --sheet "$out/$name.svg" --report "$out/$name.json" \
     --log-level warn "$@" >"$out/$name.md"
-  grep -q '^| foot skate, mean (m/s) | [0-9]' "$out/$name.md" || fail "$name: no skate row in the printed checks"
+  grep -q '^| foot skate at the learned contacts, mean (m/s) | [0-9]' "$out/$name.md" || fail "$name: no skate row in the printed checks"
   grep -q '^| cycle frequency, measured (Hz) |' "$out/$name.md" || fail "$name: no frequency row"
   grep -q "^Frames: $frames\$" "$out/$name.bvh" || fail "$name: BVH does not hold $frames frames"
   if [ "$quick" = 1 ]; then checks=(contracts); fi
@@ -73,10 +73,15 @@ within "$(plaus "$out/sampled-1.json" hull_distance.gait)" 0 1e-9 || fail "hull 
 "$synth" generate --model "$out/cdm.json" --sample-subject --sample-gait --seed 1 --sample-within gaussian --frames 200 \
   -o "$out/sampled-1-gaussian.bvh" --report "$out/sampled-1-gaussian.json" --log-level warn >/dev/null
 ! cmp -s "$out/sampled-1.bvh" "$out/sampled-1-gaussian.bvh" || fail "--sample-within does not change the motion"
-# The root follows the feet by default: the lowest foot point does not slide while it is down. With
-# --root-from model the same motion keeps the regressed root velocity, and skates.
+# The root follows the feet by default, at the contacts learned from the training clips: a leg that
+# is down alone does not slide (in double support the root follows the mean of the two, so a little
+# remains). With --contacts detected it follows the lowest foot point, which then does not slide.
+# With --root-from model the same motion keeps the regressed root velocity, and skates.
 [ "$(plaus "$out/02-stride.json" root_from_feet)" = true ] || fail "root from feet is not the default"
-within "$(plaus "$out/02-stride.json" skate_m_per_s)" 0 1e-6 || fail "root from feet: the lowest foot still slides"
+within "$(plaus "$out/02-stride.json" skate_at_learned_contacts_m_per_s)" 0 0.05 || fail "root from feet: the planted feet still slide"
+"$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --contacts detected \
+  -o "$out/02-stride-detected.bvh" --report "$out/02-stride-detected.json" --log-level warn >/dev/null
+within "$(plaus "$out/02-stride-detected.json" skate_m_per_s)" 0 1e-6 || fail "--contacts detected: the lowest foot still slides"
 "$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --root-from model \
   -o "$out/02-stride-model-root.bvh" --report "$out/02-stride-model-root.json" --log-level warn >/dev/null
 ! cmp -s "$out/02-stride.bvh" "$out/02-stride-model-root.bvh" || fail "--root-from does not change the motion"

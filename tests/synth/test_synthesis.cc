@@ -14,6 +14,7 @@
 #include "model/train.h"
 #include "support/synthetic.h"
 #include "support/test_paths.h"
+#include "synth/contacts.h"
 #include "synth/foot_lock.h"
 #include "synth/synthesis.h"
 
@@ -430,4 +431,100 @@ TEST_CASE("foot lock: two-bone IK reaches its targets, changes only the legs, pl
   for (int c = 0; c < s.num_channels(); ++c) {
     if (!may[static_cast<std::size_t>(c)]) CHECK((m.values.col(c) - walk.values.col(c)).cwiseAbs().maxCoeff() == 0.0);
   }
+}
+
+namespace {
+
+// A GPDM briefly trained on the features of CMU 02_01 (walk), at 30 Hz.
+model::Model RealWalkModel(const mocap::Skeleton& s, const mocap::Motion& walk) {
+  model::ClipFeatures clip;
+  clip.name = "02_01";
+  clip.labels = {{"subject", "02"}, {"gait", "walk"}};
+  clip.features = mocap::EncodeFeatures(s, walk).features;
+  model::TrainOptions options;
+  options.max_iterations = 40;
+  model::Model m =
+      model::Train(PaperVariant("gpdm"), model::BuildTrainingData({clip}, 0.05), mocap::FeatureNames(), options, {})
+          .model;
+  m.provenance.downsample = 4;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("learned contacts: a real walk's labels come back at its own inputs; skate measured at them",
+          "[synthesis][contacts][cmu]") {
+  const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
+  const mocap::Motion walk = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
+  const model::Model m = RealWalkModel(s, walk);
+  // A "synthesis" at the training points themselves: the regression must give the labels back.
+  Synthesis at_training;
+  at_training.content = m.Points(m.config.ContentFactor());
+  at_training.style.resize(m.config.factors.size());
+  const LearnedContacts c = LearnContacts(m, s, at_training);
+  const int rows = m.data.num_points();
+  REQUIRE(c.labels.rows() == rows);
+  REQUIRE(c.probability.rows() == rows + 1);
+  int agree = 0;
+  for (int r = 0; r < rows; ++r)
+    for (int leg = 0; leg < 2; ++leg) agree += (c.probability(r + 1, leg) > 0.5) == (c.labels(r, leg) > 0.5) ? 1 : 0;
+  INFO("label fractions " << c.label_fraction[0] << ", " << c.label_fraction[1] << "; agreement " << agree << " of "
+                          << 2 * rows);
+  // Each leg of a walk is down for a good part of the clip (low and slow), and not all of it.
+  for (int leg = 0; leg < 2; ++leg) {
+    CHECK(c.label_fraction[leg] > 0.15);
+    CHECK(c.label_fraction[leg] < 0.8);
+  }
+  CHECK(agree >= 0.9 * 2 * rows);
+  // The labels are DetectContacts of the decoded clip: the clip itself but for its toes, which the
+  // feature drops (they decode to their rest pose), so a few frames differ.
+  const LegContactMask own = DetectContacts(s, walk);
+  int same = 0;
+  for (int r = 0; r < rows; ++r)
+    for (int leg = 0; leg < 2; ++leg)
+      same += (c.labels(r, leg) > 0.5) == own[static_cast<std::size_t>(leg)][static_cast<std::size_t>(r + 1)] ? 1 : 0;
+  CHECK(same >= 0.9 * 2 * rows);
+  // Skate at contacts: a captured planted foot barely moves; the same legs on a treadmill slide at
+  // about the walking speed, and RootFromFeet at those contacts brings them back to rest.
+  const SkateReport planted = SkateAtContacts(s, walk, own);
+  CHECK(planted.contact_frames > rows / 4);
+  CHECK(planted.mean_speed < 0.3);
+  mocap::Motion treadmill = walk;
+  for (int ch : {0, 2}) treadmill.values.col(ch).setConstant(walk.values(0, ch));  // root TX, TZ
+  const MotionReport real = CheckMotion(s, walk);
+  const SkateReport sliding = SkateAtContacts(s, treadmill, own);
+  CHECK(sliding.mean_speed > 0.7 * real.speed);
+  mocap::Motion fixed = treadmill;
+  const RootFromFeetReport back = RootFromFeet(s, &fixed, {}, &own);
+  const SkateReport after = SkateAtContacts(s, fixed, own);
+  INFO("planted " << planted.mean_speed << ", treadmill " << sliding.mean_speed << ", root from the contacts "
+                  << after.mean_speed << " m/s; speed " << back.speed_after << " against " << real.speed);
+  CHECK(after.mean_speed < 0.5 * planted.mean_speed);
+  CHECK(std::abs(back.speed_after - real.speed) < 0.15 * real.speed);
+  // Flags of the wrong length are refused.
+  LegContactMask short_mask = own;
+  short_mask[1].pop_back();
+  CHECK_THROWS_AS(SkateAtContacts(s, walk, short_mask), Error);
+  CHECK_THROWS_AS(RootFromFeet(s, &fixed, {}, &short_mask), Error);
+  mocap::Motion locked = walk;
+  CHECK_THROWS_AS(FootLock(s, &locked, {}, &short_mask), Error);
+}
+
+TEST_CASE("foot lock at given contacts pins both feet in double support", "[synthesis][footlock][contacts][cmu]") {
+  const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
+  const mocap::Motion walk = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
+  // The walk's own contacts, with its root moved 4 cm/s off course: every planted foot slides.
+  const LegContactMask own = DetectContacts(s, walk);
+  mocap::Motion drift = walk;
+  for (int t = 0; t < drift.num_frames(); ++t) drift.values(t, 0) += 0.04 * t * drift.frame_time / s.metres_per_unit();
+  const SkateReport before = SkateAtContacts(s, drift, own);
+  FootLockOptions bare;
+  bare.limits = false;
+  mocap::Motion m = drift;
+  const FootLockReport r = FootLock(s, &m, bare, &own);
+  const SkateReport after = SkateAtContacts(s, m, own);
+  INFO("skate at the contacts " << before.mean_speed << " -> " << after.mean_speed << " m/s; p95 change "
+                                << r.p95_hip_knee_change_deg << " deg");
+  CHECK(after.mean_speed < 0.2 * before.mean_speed);
+  CHECK(r.p95_hip_knee_change_deg < 15);
 }

@@ -1,0 +1,49 @@
+// Foot contacts of a generated motion, learned from its model's training clips.
+//
+// A generated motion cannot say itself when a foot is down: a foot that slides is exactly what a
+// detector that asks "low and slow?" misses, and a foot that swings low over the floor (a shuffling
+// gait) is what "low?" alone mistakes for a contact. Captured motion can: a planted foot there
+// does not slide, so the foot lock's own detector (DetectContacts, low and slow) labels it
+// reliably. So the labels come from the training clips and are carried to the new motion by the
+// model itself:
+// 1. Labels: every training clip's feature rows decoded on `skeleton` (mocap::DecodeFeatures; row r
+//    is frame r + 1) and labelled per leg by DetectContacts: c_r in {0, 1}.
+// 2. Regression: the mapping GP's posterior mean of the labels at the generated rows' inputs, with
+//    the model's own kernel and noise, as one more output [WFH07 eq. 6]:
+//      p(x*) = 1/2 + k(x*, X) (K + beta^-1 I)^-1 (c - 1/2)
+//    (a sparse model through its inducing points, as its mapping). The label is centred on 1/2 so
+//    that far from the training data the figure falls back to "don't know".
+// 3. A leg is down at a frame when p > 1/2 (frame f takes row max(f - 1, 0)).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "analysis/motion_checks.h"
+#include "mocap/motion.h"
+#include "mocap/skeleton.h"
+#include "model/model.h"
+#include "synth/foot_lock.h"
+#include "synth/synthesis.h"
+
+namespace mfgp::synth {
+
+struct LearnedContacts {
+  Eigen::MatrixXd labels;             // N x 2: the training rows' labels (0 / 1), left and right leg
+  Eigen::MatrixXd probability;        // frames x 2: p at the generated frames
+  LegContactMask down;                // p > 1/2
+  double label_fraction[2] = {0, 0};  // of training rows with the leg down
+  double down_fraction[2] = {0, 0};   // of generated frames with the leg down
+};
+
+// Error(kModel) when the model's outputs are not the 89-D feature or the skeleton lacks the legs.
+LearnedContacts LearnContacts(const model::Model& model, const mocap::Skeleton& skeleton, const Synthesis& synthesis,
+                              const FootLockOptions& options = {});
+
+// Foot skate at given contacts: for each leg and frame t where the leg is down at t and at t + k
+// (k frames = options.interval seconds), the horizontal speed of the leg's lowest foot point (the
+// ends of its foot and toes bones) from t to t + k. Unlike analysis::FootSkate it does not decide
+// contacts by height, so a low swing does not count and a sliding planted foot does.
+analysis::SkateReport SkateAtContacts(const mocap::Skeleton& skeleton, const mocap::Motion& motion,
+                                      const LegContactMask& down, const analysis::SkateOptions& options = {});
+
+}  // namespace mfgp::synth
