@@ -32,7 +32,7 @@ struct GenerateOptions {
   std::string model, output, amc, sheet, report, asf, data, subject, gait, transition, start_clip;
   std::string sample_within = "hull", root_from = "feet", contacts = "learned";
   double dtheta_margin = 0.1;
-  bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false, foot_lock = false;
+  bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false, foot_lock = true;
   int frames = 0;
   unsigned seed = 1;
   double fps = 0, theta0 = 0, dtheta = 0;
@@ -250,8 +250,9 @@ Subcommand AddGenerate(CLI::App* app) {
   generate->add_option("--theta0", gen->theta0, "CDM: start phase (radians)")->check(kFinite)->capture_default_str();
   generate->add_option("--start-clip", gen->start_clip,
                        "GPDM: run the dynamics from this training clip's first content point");
-  generate->add_flag("--foot-lock", gen->foot_lock,
-                     "clean foot contacts: pin each contact's foot, legs solved by two-bone IK (docs/synthesis.md)");
+  generate->add_flag("--foot-lock,!--no-foot-lock", gen->foot_lock,
+                     "clean foot contacts (the default): pin each leg while it is down, the leg solved by two-bone "
+                     "IK (docs/synthesis.md); --no-foot-lock leaves the legs as the model made them");
   generate
       ->add_option("--contacts", gen->contacts,
                    "which contacts --foot-lock pins: learned from the training clips, or detected in the motion "

@@ -2,12 +2,15 @@
 # Plausibility of sampled styles (issue "motions an animator can use"): `mfgp-synth generate
 # --sample-subject --sample-gait` for seeds 1..N (default 100), 240 frames at 30 Hz, from the main
 # job's stylistic CDM, for each sampler (--sample-within hull, gaussian, range), with the root
-# following the feet; each report also holds the figures with the model's root velocity. Prints,
-# per sampler: the cadence range and how many motions leave 0.6..2.0 Hz, the foot skate with the
-# model's root and with the root following the feet (mean, 95th percentile, max) and against the
-# real clips of the nearest gait, the every-foot skate, and the distance to the learned hull.
-# Two more rows: hull with --foot-lock, and the paper's Gaussian with the model's root and --foot-lock.
-# Usage: bench/sampled_styles.sh [--model M] [--seeds N] [--data DIR] [--out DIR]   (about 1 min)
+# following the feet at the contacts learned from the training clips and the foot lock pinning them
+# (the defaults; synth/contacts.h); each report also holds the figures with the model's root
+# velocity and before the lock. Prints, per variant: the cadence range and how many motions leave
+# 0.6..2.0 Hz, the foot skate at the learned contacts with the model's root and of the output (mean,
+# 95th percentile, max) and against the real clips of the nearest gait at their own contacts, the
+# lowest-point and every-foot skate, the foot clearance, the distance to the learned hull and what
+# the lock changed. Variants: +nolock (--no-foot-lock), +detected (--contacts detected: the root
+# follows the lowest foot point, the lock pins what it detects), +model-root (--root-from model).
+# Usage: bench/sampled_styles.sh [--model M] [--seeds N] [--data DIR] [--out DIR]   (about 3 min)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data_args=()
@@ -27,39 +30,54 @@ done
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target mfgp-synth >/dev/null
 rm -rf "$out" && mkdir -p "$out"
-for mode in hull gaussian range hull+lock gaussian+model-root+lock; do
+modes=(hull hull+nolock hull+detected hull+detected+nolock gaussian gaussian+nolock range gaussian+model-root
+       gaussian+model-root+nolock)
+for mode in "${modes[@]}"; do
   flags=(--sample-within "${mode%%+*}")
-  case $mode in *lock) flags+=(--foot-lock) ;; esac
+  case $mode in *nolock*) flags+=(--no-foot-lock) ;; esac
   case $mode in *model-root*) flags+=(--root-from model) ;; esac
+  case $mode in *detected*) flags+=(--contacts detected) ;; esac
   for seed in $(seq 1 "$seeds"); do
     build/apps/mfgp-synth generate --model "$model" --sample-subject --sample-gait --seed "$seed" --frames 240 \
       "${flags[@]}" -o "$out/$mode-$seed.bvh" --report "$out/$mode-$seed.json" --log-level error \
       "${data_args[@]}" >/dev/null
   done
 done
-node - "$out" "$seeds" <<'JS'
+node - "$out" "$seeds" "${modes[@]}" <<'JS'
 const fs = require('fs');
 const [dir, n] = [process.argv[2], Number(process.argv[3])];
 const q = (a, p) => { const s = [...a].sort((x, y) => x - y); return s[Math.min(s.length - 1, Math.floor(p * (s.length - 1) + 0.5))]; };
 const f = (v, d = 3) => (v === null || v === undefined || Number.isNaN(v) ? 'n/a' : v.toFixed(d));
 const stats = (a) => `${f(a.reduce((x, y) => x + y, 0) / a.length)} / ${f(q(a, 0.95))} / ${f(Math.max(...a))}`;
 console.log(`Sampled styles, seeds 1..${n}, 240 frames at 30 Hz. Skate: mean / 95th percentile / max over the motions of each motion's mean skate (m/s).\n`);
-console.log('| sampler | cadence min..max (Hz) | outside 0.6..2.0 Hz | skate, model root | skate, output | every-foot skate, output | ratio to real clips of the nearest gait, output (max) | over 1.5x | hull distance subject / gait (max) | redrawn | foot lock: p95 hip/knee change (deg), max | max root drop (m) |');
-console.log('| --- | --- | ---: | --- | --- | --- | ---: | ---: | --- | ---: | --- | ---: |');
-for (const mode of ['hull', 'gaussian', 'range', 'hull+lock', 'gaussian+model-root+lock']) {
+console.log('| sampler | cadence min..max (Hz) | outside 0.6..2.0 Hz | skate at the learned contacts, model root | skate at the learned contacts, output | ratio to real clips of the nearest gait at their contacts, output (max) | over 1.5x | lowest-point skate, output | every-foot skate, output | hull distance subject / gait (max) | redrawn | clearance, min of the two legs: mean / min (m) | foot lock: p95 hip/knee change (deg), max | max root drop (m) |');
+console.log('| --- | --- | ---: | --- | --- | ---: | ---: | --- | --- | --- | ---: | --- | --- | ---: |');
+for (const mode of process.argv.slice(4)) {
   const r = [];
   for (let s = 1; s <= n; ++s) r.push(JSON.parse(fs.readFileSync(`${dir}/${mode}-${s}.json`, 'utf8')));
   const cad = r.map((x) => x.plausibility.cadence_hz).filter((v) => v !== null);
   const outside = r.filter((x) => x.plausibility.cadence_hz === null || x.plausibility.cadence_hz < 0.6 || x.plausibility.cadence_hz > 2.0).length;
-  const before = r.map((x) => x.plausibility.skate_model_root_m_per_s);
-  const after = r.map((x) => x.plausibility.skate_m_per_s);
+  const before = r.map((x) => x.plausibility.skate_at_learned_contacts_model_root_m_per_s);
+  const after = r.map((x) => x.plausibility.skate_at_learned_contacts_m_per_s);
+  const lowest = r.map((x) => x.plausibility.skate_m_per_s);
   const every = r.map((x) => x.plausibility.skate_every_foot_m_per_s);
-  const ratio = r.map((x) => x.plausibility.skate_m_per_s / x.references[0].skate.mean_m_per_s);
+  const ratio = r.map((x) => x.plausibility.skate_at_learned_contacts_m_per_s / x.references[0].skate_at_contacts_m_per_s);
   const hs = r.map((x) => x.plausibility.hull_distance.subject), hg = r.map((x) => x.plausibility.hull_distance.gait);
+  const clear = r.map((x) => Math.min(...x.plausibility.clearance_m));
   const redrawn = r.reduce((a, x) => a + x.plausibility.rejected_samples, 0);
   const lock = r.filter((x) => x.plausibility.foot_lock_changes).map((x) => x.plausibility.foot_lock_changes);
   const lockText = lock.length ? `${f(q(lock.map((l) => l.p95_hip_knee_change_deg), 0.95), 1)}, ${f(Math.max(...lock.map((l) => Math.max(l.max_hip_change_deg, l.max_knee_change_deg))), 1)}` : '';
   const dropText = lock.length ? f(Math.max(...lock.map((l) => l.max_root_drop_m))) : '';
-  console.log(`| ${mode} | ${f(Math.min(...cad), 2)}..${f(Math.max(...cad), 2)} | ${outside} | ${stats(before)} | ${stats(after)} | ${stats(every)} | ${f(Math.max(...ratio), 2)} | ${ratio.filter((v) => v > 1.5).length} | ${f(Math.max(...hs))} / ${f(Math.max(...hg))} | ${redrawn} | ${lockText} | ${dropText} |`);
+  console.log(`| ${mode} | ${f(Math.min(...cad), 2)}..${f(Math.max(...cad), 2)} | ${outside} | ${stats(before)} | ${stats(after)} | ${f(Math.max(...ratio), 2)} | ${ratio.filter((v) => v > 1.5).length} | ${stats(lowest)} | ${stats(every)} | ${f(Math.max(...hs))} / ${f(Math.max(...hg))} | ${redrawn} | ${f(clear.reduce((a, b) => a + b, 0) / clear.length)} / ${f(Math.min(...clear))} | ${lockText} | ${dropText} |`);
+}
+const refs = new Map();
+for (let s = 1; s <= n; ++s) {
+  for (const x of JSON.parse(fs.readFileSync(`${dir}/hull-${s}.json`, 'utf8')).references) refs.set(x.label, x);
+}
+console.log('\nThe real training clips of each gait (the references of the reports): skate at their own contacts / of the lowest point / of every foot point (m/s), clearance left / right (m).\n');
+console.log('| clips | skate at contacts | lowest point | every foot | clearance |');
+console.log('| --- | ---: | ---: | ---: | --- |');
+for (const [label, x] of [...refs].sort()) {
+  console.log(`| ${label} (${x.clips.join(', ')}) | ${f(x.skate_at_contacts_m_per_s)} | ${f(x.skate.mean_m_per_s)} | ${f(x.skate_every_foot_m_per_s)} | ${f(x.clearance_m[0])} / ${f(x.clearance_m[1])} |`);
 }
 JS

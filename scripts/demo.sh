@@ -91,16 +91,17 @@ echo
 node -e '
 const fs = require("fs"), dir = process.argv[1];
 const f = (v, d) => (v === null || v === undefined ? "n/a" : v.toFixed(d));
-console.log("Plausibility ([WFH07] sec. 4.2 motions; real clips of the same gait beside them). Skate: mean horizontal speed of the lowest foot point while it is down; every-foot: of every foot point that is down. The root follows the feet (mfgp-synth generate --root-from feet, the default); the model-root column is the same motion with the regressed root velocity.");
+console.log("Plausibility ([WFH07] sec. 4.2 motions; real clips of the same gait beside them). Skate at the learned contacts: mean horizontal speed of each leg\x27s lowest foot point while the model says that leg is down (contacts learned from the training clips, docs/synthesis.md); the real clips\x27 at their own contacts. Lowest point: of the lowest foot point whenever it is within 5 cm of the floor; every-foot: of every foot point within 5 cm (both also count a foot that swings low). The root follows the learned contacts (mfgp-synth generate --root-from feet, the default); the model-root column is the same motion with the regressed root velocity.");
 console.log("");
-console.log("| motion | frames | Hz | cycle measured (Hz) | cycle from dtheta (Hz) | dtheta (learned range) | skate, model root (m/s) | skate, root from feet (m/s) | every-foot skate (m/s) | real clips: skate / every-foot (m/s) | hull distance subject / gait |");
-console.log("| --- | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: | --- | --- |");
+console.log("| motion | frames | Hz | cycle measured (Hz) | cycle from dtheta (Hz) | dtheta (learned range) | skate at the learned contacts, model root (m/s) | skate at the learned contacts, root from feet (m/s) | legs down (learned) L / R | lowest-point skate (m/s) | every-foot skate (m/s) | real clips: at contacts / lowest point / every-foot (m/s) | hull distance subject / gait |");
+console.log("| --- | ---: | ---: | ---: | ---: | --- | ---: | ---: | --- | ---: | ---: | --- | --- |");
 for (const name of process.argv.slice(2)) {
   const r = JSON.parse(fs.readFileSync(`${dir}/${name}.json`, "utf8")), c = r.checks, p = r.plausibility;
-  const refs = r.references.map((x) => `${x.label} ${f(x.skate.mean_m_per_s, 3)} / ${f(x.skate_every_foot_m_per_s, 3)}`).join(", ");
+  const refs = r.references.map((x) => `${x.label} ${f(x.skate_at_contacts_m_per_s, 3)} / ${f(x.skate.mean_m_per_s, 3)} / ${f(x.skate_every_foot_m_per_s, 3)}`).join(", ");
   const range = p.learned_dtheta ? `${f(p.dtheta, 3)} (${f(p.learned_dtheta[0], 3)}..${f(p.learned_dtheta[1], 3)})` : "n/a";
   const hull = `${f(p.hull_distance.subject, 3)} / ${f(p.hull_distance.gait, 3)}`;
-  console.log(`| ${name} | ${r.frames} | ${f(1 / r.frame_time, 0)} | ${f(c.frequency_hz, 3)} | ${f(c.expected_frequency_hz, 3)} | ${range} | ${f(p.skate_model_root_m_per_s, 3)} | ${f(p.skate_m_per_s, 3)} | ${f(p.skate_every_foot_m_per_s, 3)} | ${refs} | ${hull} |`);
+  const down = p.learned_contacts.down_fraction.map((v) => `${f(100 * v, 0)}%`).join(" / ");
+  console.log(`| ${name} | ${r.frames} | ${f(1 / r.frame_time, 0)} | ${f(c.frequency_hz, 3)} | ${f(c.expected_frequency_hz, 3)} | ${range} | ${f(p.skate_at_learned_contacts_model_root_m_per_s, 3)} | ${f(p.skate_at_learned_contacts_m_per_s, 3)} | ${down} | ${f(p.skate_m_per_s, 3)} | ${f(p.skate_every_foot_m_per_s, 3)} | ${refs} | ${hull} |`);
 }' "$syn" 02-stride 35-stride 08-run sampled-1 sampled-2 02-walk-to-run 02-run-to-stride 02-stride-120hz gpdm-style-35-walk
 echo
 echo "## Pictures of real clips and of the latent spaces"

@@ -212,6 +212,17 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
   const std::vector<int> feet = FootBones(skeleton, options);
   report.skate = SkateOf(j, feet, motion.frame_time, options, false);
   report.every_foot = SkateOf(j, feet, motion.frame_time, options, true);
+  const std::array<std::vector<int>, 2> legs = LegFootBones(skeleton, options);
+  const Eigen::VectorXd ground =
+      LocalGroundOf(LowestFoot(j, feet).height, Frames(options.ground_window, motion.frame_time));
+  for (std::size_t leg = 0; leg < 2 && motion.num_frames() > 0; ++leg) {
+    const Lowest low = LowestFoot(j, legs[leg]);
+    std::vector<double> h(static_cast<std::size_t>(motion.num_frames()));
+    for (int t = 0; t < motion.num_frames(); ++t) h[static_cast<std::size_t>(t)] = low.height(t) - ground(t);
+    const std::size_t at = std::min(h.size() - 1, static_cast<std::size_t>(0.95 * static_cast<double>(h.size())));
+    std::nth_element(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(at), h.end());
+    report.clearance[leg] = h[at];
+  }
   const Eigen::MatrixXd features = mocap::EncodeFeatures(skeleton, motion).features;
   report.period_frames =
       CyclePeriod(features.middleCols(mocap::kFirstLimbAngle, mocap::kNumAngleFeatures - mocap::kFirstLimbAngle));

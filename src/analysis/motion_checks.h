@@ -71,7 +71,12 @@ struct MotionReport {
   bool finite = true;
   double bone_length_error = 0;  // max over frames and bones of | |end - start| - length |, metres
   SkateReport skate;
-  SkateReport every_foot;        // EveryFootSkate
+  SkateReport every_foot;  // EveryFootSkate
+  // Foot clearance, per leg (left, right): the 95th percentile over frames of the height of the
+  // leg's lowest foot point above the local ground, in metres: how high the foot lifts in swing.
+  // A shuffling gait has a low figure (and then its swinging foot counts as "down" for the
+  // height-based skate figures).
+  std::array<double, 2> clearance = {0, 0};
   double period_frames = 0;      // CyclePeriod of the limb angle features (89-D columns 21..42)
   double frequency_hz = 0;       // 1 / (period_frames frame_time)
   double root_height_drift = 0;  // metres: mean root height over the last cycle minus the first (NaN: no cycle)

@@ -80,6 +80,7 @@ ReferenceFigures MeasureReference(const std::string& label, const std::vector<Re
     every.push_back(m.every_foot);
     planted.push_back(SkateAtContacts(*c.skeleton, *c.motion, DetectContacts(*c.skeleton, *c.motion)));
     if (std::isfinite(m.frequency_hz)) sum += m.frequency_hz, ++n;
+    for (std::size_t leg = 0; leg < 2; ++leg) r.clearance[leg] += m.clearance[leg] / static_cast<double>(clips.size());
     distance += m.distance;
     seconds += (c.motion->num_frames() - 1) * c.motion->frame_time;
   }

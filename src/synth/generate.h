@@ -21,8 +21,10 @@ struct GenerationOptions {
   // the figure moves by its own stride, not by the separately regressed root velocity. Off: the
   // model's root velocity as decoded.
   bool root_from_feet = true;
-  // Foot-contact cleanup (synth/foot_lock.h) after the root: pins each contact's foot by IK.
-  bool foot_lock = false;
+  // Foot-contact cleanup (synth/foot_lock.h) after the root: pins each contact's foot by IK. On by
+  // default: after the root follows the learned contacts it only has the double-support frames
+  // left to fix (docs/synthesis.md), with small joint changes.
+  bool foot_lock = true;
   // Which contacts the foot lock pins: learned from the model's training clips (synth/contacts.h),
   // or detected in the generated motion itself (low and slow: misses a sliding foot).
   enum class Contacts { kLearned, kDetected };
@@ -78,8 +80,9 @@ struct ReferenceFigures {
   // SkateAtContacts at the clips' own contacts (DetectContacts), pooled: how still a planted foot
   // of captured motion is.
   analysis::SkateReport contact_skate;
-  double frequency_hz = 0;  // mean of the clips' measured frequencies
-  double speed = 0;         // m/s: total horizontal root path over total time
+  std::array<double, 2> clearance = {0, 0};  // m, per leg: mean of the clips' (MotionReport)
+  double frequency_hz = 0;                   // mean of the clips' measured frequencies
+  double speed = 0;                          // m/s: total horizontal root path over total time
 };
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips);
 

@@ -112,6 +112,9 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
   }
   row("foot skate, every foot point in contact, mean (m/s)", Fixed(m.every_foot.mean_speed, 3),
       [](const ReferenceFigures& r) { return Fixed(r.every_foot.mean_speed, 3); });
+  auto legs = [](const std::array<double, 2>& c) { return Fixed(c[0], 3) + " / " + Fixed(c[1], 3); };
+  row("foot clearance (95th percentile height, m), left / right", legs(m.clearance),
+      [&](const ReferenceFigures& r) { return legs(r.clearance); });
   row("frames with a foot on the ground", Fixed(100 * m.skate.contact_fraction, 0) + "%",
       [](const ReferenceFigures& r) { return Fixed(100 * r.skate.contact_fraction, 0) + "%"; });
   row("cycle frequency, measured (Hz)", Fixed(m.frequency_hz, 3),
@@ -187,6 +190,7 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
                     {"skate", skate(r.skate)},
                     {"skate_every_foot_m_per_s", num(r.every_foot.mean_speed)},
                     {"skate_at_contacts_m_per_s", num(r.contact_skate.mean_speed)},
+                    {"clearance_m", {r.clearance[0], r.clearance[1]}},
                     {"frequency_hz", num(r.frequency_hz)},
                     {"speed_m_per_s", num(r.speed)}});
   }
@@ -205,6 +209,7 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
       {"skate_every_foot_m_per_s", num(g.report.every_foot.mean_speed)},
       {"skate_at_learned_contacts_model_root_m_per_s", num(g.contact_skate_model_root.mean_speed)},
       {"skate_at_learned_contacts_m_per_s", num(g.contact_skate.mean_speed)},
+      {"clearance_m", {g.report.clearance[0], g.report.clearance[1]}},
       {"learned_contacts",
        {{"label_fraction", {g.contacts.label_fraction[0], g.contacts.label_fraction[1]}},
         {"down_fraction", {g.contacts.down_fraction[0], g.contacts.down_fraction[1]}},

@@ -114,6 +114,15 @@ TEST_CASE("checks of a real walk: constant bones, low skate, a cycle near 1 Hz",
   CHECK(r.skate.median_speed < 0.2);  // planted feet barely move
   CHECK(r.frequency_hz > 0.7);        // a walking stride cycle, ~1 s
   CHECK(r.frequency_hz < 1.3);
+  // Each foot lifts clear of the floor in swing (02_01: 0.075 and 0.085 m); in the rest pose,
+  // sliding, neither does.
+  INFO("clearance " << r.clearance[0] << " / " << r.clearance[1] << " m");
+  for (double c : r.clearance) {
+    CHECK(c > 0.05);
+    CHECK(c < 0.3);
+  }
+  const MotionReport rest = CheckMotion(s, Sliding(s, 40, 0.5, [](int) { return 0.0; }));
+  for (double c : rest.clearance) CHECK(std::abs(c) < 0.02);
   mocap::Motion broken = m;
   broken.values(3, 5) = std::nan("");
   CHECK_FALSE(CheckMotion(s, broken).finite);

@@ -79,10 +79,13 @@ within "$(plaus "$out/sampled-1.json" hull_distance.gait)" 0 1e-9 || fail "hull 
 # With --root-from model the same motion keeps the regressed root velocity, and skates.
 [ "$(plaus "$out/02-stride.json" root_from_feet)" = true ] || fail "root from feet is not the default"
 within "$(plaus "$out/02-stride.json" skate_at_learned_contacts_m_per_s)" 0 0.05 || fail "root from feet: the planted feet still slide"
-"$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --contacts detected \
+"$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --contacts detected --no-foot-lock \
   -o "$out/02-stride-detected.bvh" --report "$out/02-stride-detected.json" --log-level warn >/dev/null
 within "$(plaus "$out/02-stride-detected.json" skate_m_per_s)" 0 1e-6 || fail "--contacts detected: the lowest foot still slides"
-"$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --root-from model \
+# The foot lock is on by default and pins the contacts; --no-foot-lock leaves the legs alone.
+[ "$(plaus "$out/02-stride.json" 'foot_lock_changes !== undefined')" = true ] || fail "the foot lock is not the default"
+[ "$(plaus "$out/02-stride-detected.json" 'foot_lock_changes === undefined')" = true ] || fail "--no-foot-lock still locks"
+"$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --root-from model --no-foot-lock \
   -o "$out/02-stride-model-root.bvh" --report "$out/02-stride-model-root.json" --log-level warn >/dev/null
 ! cmp -s "$out/02-stride.bvh" "$out/02-stride-model-root.bvh" || fail "--root-from does not change the motion"
 within "$(plaus "$out/02-stride-model-root.json" skate_m_per_s)" "$(plaus "$out/02-stride.json" skate_model_root_m_per_s)" 1e-9 \
