@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,9 @@ struct SkateReport {
   double ground = 0;            // metres (world Y): the lowest foot height of the motion
   std::vector<double> speeds;   // per contact frame, m/s
   std::vector<int> contact_at;  // the frame t of each speed (PoolSkate leaves it empty)
+  // synth::SkateAtContacts only (NaN elsewhere): the 95th percentile, over the measured points, of
+  // their height above the local ground at t, metres: how far off the floor a foot said to be down is.
+  double height_p95 = std::numeric_limits<double>::quiet_NaN();
 };
 // Error(kModel) when the skeleton has none of the feet.
 SkateReport FootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options = {});

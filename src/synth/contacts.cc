@@ -71,8 +71,10 @@ analysis::SkateReport SkateAtContacts(const mocap::Skeleton& skeleton, const moc
                   std::to_string(d.size()) + " contact flags for a motion of " + std::to_string(frames) + " frames");
   }
   const int k = std::max(1, static_cast<int>(std::lround(options.interval / motion.frame_time)));
+  const Eigen::VectorXd local = analysis::LocalGround(skeleton, motion, options);
   analysis::SkateReport r;
   r.ground = std::numeric_limits<double>::infinity();
+  std::vector<double> heights;
   int in_contact = 0;
   for (int t = 0; t + k < frames; ++t) {
     bool any = false;
@@ -85,11 +87,18 @@ analysis::SkateReport SkateAtContacts(const mocap::Skeleton& skeleton, const moc
           std::hypot(j.end(t + k, 3 * q) - j.end(t, 3 * q), j.end(t + k, 3 * q + 2) - j.end(t, 3 * q + 2)) /
           (k * motion.frame_time));
       r.contact_at.push_back(t);
+      heights.push_back(j.end(t, 3 * q + 1) - local(t));
       any = true;
     }
     in_contact += any ? 1 : 0;
   }
   analysis::SummariseSkate(&r);
+  if (!heights.empty()) {
+    const std::size_t at =
+        std::min(heights.size() - 1, static_cast<std::size_t>(0.95 * static_cast<double>(heights.size())));
+    std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(at), heights.end());
+    r.height_p95 = heights[at];
+  }
   r.contact_fraction = frames > k ? static_cast<double>(in_contact) / (frames - k) : 0.0;
   return r;
 }

@@ -1,5 +1,6 @@
 #include "synth/generate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -88,6 +89,11 @@ ReferenceFigures MeasureReference(const std::string& label, const std::vector<Re
   r.skate = analysis::PoolSkate(skates);
   r.every_foot = analysis::PoolSkate(every);
   r.contact_skate = analysis::PoolSkate(planted);
+  for (const analysis::SkateReport& p : planted) {
+    if (std::isfinite(p.height_p95))
+      r.contact_skate.height_p95 =
+          std::isfinite(r.contact_skate.height_p95) ? std::max(r.contact_skate.height_p95, p.height_p95) : p.height_p95;
+  }
   r.frequency_hz = n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
   return r;
 }

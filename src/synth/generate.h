@@ -78,7 +78,7 @@ struct ReferenceFigures {
   analysis::SkateReport skate;
   analysis::SkateReport every_foot;  // analysis::EveryFootSkate, pooled
   // SkateAtContacts at the clips' own contacts (DetectContacts), pooled: how still a planted foot
-  // of captured motion is.
+  // of captured motion is (height_p95: the largest of the clips').
   analysis::SkateReport contact_skate;
   std::array<double, 2> clearance = {0, 0};  // m, per leg: mean of the clips' (MotionReport)
   double frequency_hz = 0;                   // mean of the clips' measured frequencies

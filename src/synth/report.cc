@@ -100,6 +100,8 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
       [](const ReferenceFigures& r) { return Fixed(r.contact_skate.mean_speed, 3); });
   row("foot skate at the learned contacts with the model's root velocity, mean (m/s)",
       Fixed(g.contact_skate_model_root.mean_speed, 3), none);
+  row("height of a foot that is down (learned), 95th percentile (m)", Fixed(g.contact_skate.height_p95, 3),
+      [](const ReferenceFigures& r) { return Fixed(r.contact_skate.height_p95, 3); });
   row("frames with the leg down (learned), left / right",
       Fixed(100 * g.contacts.down_fraction[0], 0) + "% / " + Fixed(100 * g.contacts.down_fraction[1], 0) + "%", none);
   row("foot skate of the lowest foot point, mean (m/s)", Fixed(m.skate.mean_speed, 3),
@@ -209,6 +211,7 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
       {"skate_every_foot_m_per_s", num(g.report.every_foot.mean_speed)},
       {"skate_at_learned_contacts_model_root_m_per_s", num(g.contact_skate_model_root.mean_speed)},
       {"skate_at_learned_contacts_m_per_s", num(g.contact_skate.mean_speed)},
+      {"learned_contact_height_p95_m", num(g.contact_skate.height_p95)},
       {"clearance_m", {g.report.clearance[0], g.report.clearance[1]}},
       {"learned_contacts",
        {{"label_fraction", {g.contacts.label_fraction[0], g.contacts.label_fraction[1]}},

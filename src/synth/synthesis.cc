@@ -210,7 +210,12 @@ double HullDistance(const MatrixXd& points, const VectorXd& v) {
   VectorXd w = VectorXd::Constant(n, 1.0 / static_cast<double>(n)), y = w;
   double t = 1;
   // FISTA [Beck & Teboulle 2009]: w_k = proj(y - grad(y) / L); y = w_k + (t_k - 1) / t_{k+1} (w_k - w_{k-1}).
+  // Stops when the Frank-Wolfe gap grad(w)^T w - min_i grad(w)_i, which bounds f(w) - f* from above
+  // [Jaggi 2013, sec. 2], is below 1e-16 L (a distance error of about 1e-8 for unit-sized points),
+  // or after 100000 iterations.
   for (int k = 0; k < 100000; ++k) {
+    const VectorXd grad = gram * w - pv;
+    if (grad.dot(w) - grad.minCoeff() <= 1e-16 * lipschitz) break;
     const VectorXd next = ProjectToSimplex(y - (gram * y - pv) / lipschitz);
     const double t_next = 0.5 * (1 + std::sqrt(1 + 4 * t * t));
     y = next + ((t - 1) / t_next) * (next - w);
