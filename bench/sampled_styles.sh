@@ -12,23 +12,19 @@
 # follows the lowest foot point, the lock pins what it detects), +model-root (--root-from model).
 # Usage: bench/sampled_styles.sh [--model M] [--seeds N] [--data DIR] [--out DIR]   (about 3 min)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-data_args=()
+source "$(dirname "$0")/../scripts/common.sh"
 model=out/demo/models/cdm-style.json
 seeds=100
-out=out/sampled-styles
-while [ $# -gt 0 ]; do
+mfgp_option() {
   case "$1" in
-    --model) model=$2; shift 2 ;;
-    --seeds) seeds=$2; shift 2 ;;
-    --data) data_args=(--data "$2"); shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    *) echo "usage: bench/sampled_styles.sh [--model M] [--seeds N] [--data DIR] [--out DIR]" >&2; exit 1 ;;
+    --model) model=$2 ;;
+    --seeds) seeds=$2 ;;
+    *) return 1 ;;
   esac
-done
+}
+mfgp_options "bench/sampled_styles.sh [--model M] [--seeds N] [--data DIR] [--out DIR]" out/sampled-styles "$@"
 [ -f "$model" ] || { echo "no model at $model: run scripts/demo.sh first (or give --model)" >&2; exit 1; }
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target mfgp-synth >/dev/null
+mfgp_build mfgp-synth
 rm -rf "$out" && mkdir -p "$out"
 modes=(hull hull+nolock hull+detected hull+detected+nolock gaussian gaussian+nolock range gaussian+model-root
        gaussian+model-root+nolock)
@@ -38,7 +34,7 @@ for mode in "${modes[@]}"; do
   case $mode in *model-root*) flags+=(--root-from model) ;; esac
   case $mode in *detected*) flags+=(--contacts detected) ;; esac
   for seed in $(seq 1 "$seeds"); do
-    build/apps/mfgp-synth generate --model "$model" --sample-subject --sample-gait --seed "$seed" --frames 240 \
+    "$bin/mfgp-synth" generate --model "$model" --sample-subject --sample-gait --seed "$seed" --frames 240 \
       "${flags[@]}" -o "$out/$mode-$seed.bvh" --report "$out/$mode-$seed.json" --log-level error \
       "${data_args[@]}" >/dev/null
   done

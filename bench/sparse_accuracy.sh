@@ -4,19 +4,9 @@
 # learned; the GPDM variants' dynamics get as many), then Table 1 (long protocol) for all fifteen.
 # Usage: bench/sparse_accuracy.sh [--data DIR] [--out DIR]   (about 15 min on the 2-core machine)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-data_args=()
-out=out/sparse-accuracy
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --data) data_args=(--data "$2"); shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    *) echo "usage: bench/sparse_accuracy.sh [--data DIR] [--out DIR]" >&2; exit 1 ;;
-  esac
-done
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target mfgp-train mfgp-predict >/dev/null
-bin=build/apps
+source "$(dirname "$0")/../scripts/common.sh"
+mfgp_options "bench/sparse_accuracy.sh [--data DIR] [--out DIR]" out/sparse-accuracy "$@"
+mfgp_build mfgp-train mfgp-predict
 mkdir -p "$out/models"
 models=()
 for v in gpdm gpdm-style bgpdm bgpdm-style cdm-style; do

@@ -9,21 +9,11 @@
 # new motions beside real training clips (out/demo/viewer.html), and lists the files.
 #   scripts/demo.sh [--data DIR] [--out DIR]      (default out/demo)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-data_args=()
-out=out/demo
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --data) data_args=(--data "$2"); shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    *) echo "usage: scripts/demo.sh [--data DIR] [--out DIR]" >&2; exit 1 ;;
-  esac
-done
+source "$(dirname "$0")/common.sh"
+mfgp_options "scripts/demo.sh [--data DIR] [--out DIR]" out/demo "$@"
 start=$(date +%s)
 scripts/setup.sh --with-node build
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target mfgp-train mfgp-synth mfgp-predict >/dev/null
-bin=build/apps
+mfgp_build mfgp-train mfgp-synth mfgp-predict
 mkdir -p "$out/bvh" "$out/models"
 
 echo "## 89-D features"

@@ -5,20 +5,10 @@
 # (configs/unseen-test.json), beside the paper models trained on the paper's 314 frames.
 # Usage: scripts/large.sh [--data DIR] [--out DIR]     (about 10 min on the 2-core machine)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-data_args=()
-out=out/large
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --data) data_args=(--data "$2"); shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    *) echo "usage: scripts/large.sh [--data DIR] [--out DIR]" >&2; exit 1 ;;
-  esac
-done
+source "$(dirname "$0")/common.sh"
+mfgp_options "scripts/large.sh [--data DIR] [--out DIR]" out/large "$@"
 scripts/setup.sh --with-node build
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target mfgp-train mfgp-predict >/dev/null
-bin=build/apps
+mfgp_build mfgp-train mfgp-predict
 threads=$(nproc 2>/dev/null || echo 2)
 mkdir -p "$out/models"
 echo "## Training on the paper's clips (configs/paper-train.json, 314 frames) and on configs/cmu-locomotion.json"

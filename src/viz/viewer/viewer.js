@@ -235,16 +235,22 @@ function reportRows(report) {
   ];
 }
 
-// The plausibility block of newer reports: the skate of every foot that is down (the lowest-point
-// skate above is 0 by construction when the root follows the feet), and with the model's root.
+// The plausibility block of newer reports: the skate at the contacts learned from the training
+// clips (what the root and the foot lock pin), the skate of every foot point within 5 cm of the
+// floor (it also counts a foot that swings low), with the model's root, and the foot clearance.
 function plausibilityRows(p) {
   if (!p) return [];
-  const rows = [['skate, every foot down', fixed(p.skate_every_foot_m_per_s, 3) + ' m/s']];
-  if (p.root_from_feet) rows.push(['skate with the model root', fixed(p.skate_model_root_m_per_s, 3) + ' m/s']);
+  const rows = [];
+  if (p.skate_at_learned_contacts_m_per_s !== undefined) {
+    rows.push(['skate at the learned contacts', fixed(p.skate_at_learned_contacts_m_per_s, 3) + ' m/s']);
+    rows.push(['… with the model root', fixed(p.skate_at_learned_contacts_model_root_m_per_s, 3) + ' m/s']);
+  }
+  rows.push(['skate, every foot point low', fixed(p.skate_every_foot_m_per_s, 3) + ' m/s']);
+  if (Array.isArray(p.clearance_m)) rows.push(['foot clearance L / R', p.clearance_m.map((c) => fixed(c, 3)).join(' / ') + ' m']);
   const hull = p.hull_distance || {};
   const far = Object.entries(hull).filter(([, d]) => d > 1e-9);
   if (far.length) rows.push(['distance to the learned hull', far.map(([k, d]) => `${k} ${fixed(d, 3)}`).join(', ')]);
-  if (p.foot_lock && p.foot_lock_changes) {
+  if (p.foot_lock_changes) {
     rows.push(['foot lock, largest hip / knee change', `${fixed(p.foot_lock_changes.max_hip_change_deg, 1)}° / ${fixed(p.foot_lock_changes.max_knee_change_deg, 1)}°`]);
   }
   return rows;

@@ -1,0 +1,41 @@
+# Sourced by the project's long-running scripts (scripts/demo.sh, scripts/large.sh, bench/*.sh):
+# the options every one of them takes and the Release build they run from.
+#   source "$(dirname "$0")/../scripts/common.sh"
+#   mfgp_options "scripts/demo.sh [--data DIR] [--out DIR]" out/demo "$@"
+#   mfgp_build mfgp-train mfgp-synth
+# After mfgp_options: the working directory is the repository's root, `out` holds --out (or the
+# default), `data_args` holds (--data DIR) or nothing, and `bin` is build/apps. A script with more
+# options defines mfgp_option NAME VALUE before calling it: it returns 0 when it took NAME (which
+# takes one value), 1 otherwise.
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+data_args=()
+bin=build/apps
+
+mfgp_options() {
+  local usage=$1
+  out=$2
+  shift 2
+  while [ $# -gt 0 ]; do
+    if [ $# -lt 2 ]; then
+      echo "usage: $usage" >&2
+      exit 1
+    fi
+    case "$1" in
+      --data) data_args=(--data "$2") ;;
+      --out) out=$2 ;;
+      *)
+        if ! declare -F mfgp_option >/dev/null || ! mfgp_option "$1" "$2"; then
+          echo "usage: $usage" >&2
+          exit 1
+        fi
+        ;;
+    esac
+    shift 2
+  done
+}
+
+# The Release build of the given targets, quietly.
+mfgp_build() {
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target "$@" >/dev/null
+}
