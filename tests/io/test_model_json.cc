@@ -7,6 +7,7 @@
 #include "io/model_json.h"
 #include "model/posterior.h"
 #include "model/train.h"
+#include "support/config_errors.h"
 #include "support/synthetic.h"
 #include "support/test_paths.h"
 
@@ -134,17 +135,7 @@ TEST_CASE("the five paper configurations load - bad configurations name their ke
       {"name": "subject", "tie": "subject", "kernel": "linear", "dim": 3},
       {"name": "content", "tie": "frame", "kernel": "rbf", "dim": 2}], "dynamics": {"type": "cdm"}})";
   auto expect = [&](const std::string& from, const std::string& to, const std::string& path, const std::string& msg) {
-    std::string text = base;
-    REQUIRE(text.find(from) != std::string::npos);
-    text.replace(text.find(from), from.size(), to);
-    try {
-      io::ParseConfig(text, "c.json");
-      FAIL("no error for " << path);
-    } catch (const Error& e) {
-      CHECK(e.kind() == ErrorKind::kConfig);
-      CHECK(e.context() == "c.json: " + path);
-      CHECK_THAT(e.message(), Catch::Matchers::Contains(msg));
-    }
+    testing::ExpectConfigError(base, from, to, path, msg);
   };
   expect("\"dim\": 3", "\"dim\": 0", "factors[0].dim", "must be 1..100");
   expect("\"kernel\": \"linear\"", "\"kernel\": \"cubic\"", "factors[0].kernel", "expected \"linear\" or \"rbf\"");

@@ -14,6 +14,7 @@
 #include "model/objective.h"
 #include "model/posterior.h"
 #include "model/train.h"
+#include "support/config_errors.h"
 #include "support/fd_check.h"
 #include "support/random.h"
 #include "support/synthetic.h"
@@ -273,17 +274,7 @@ TEST_CASE("approximation keys: parsed, written back, bad values named", "[sparse
   CHECK(dumped.at("approximation").at("type") == "vfe");
   CHECK(io::ModelConfigFromJson(nlohmann::json::parse(dumped.dump()), "").approximation.inducing == 50);
   auto expect = [&](const std::string& from, const std::string& to, const std::string& path, const std::string& msg) {
-    std::string text = base;
-    REQUIRE(text.find(from) != std::string::npos);
-    text.replace(text.find(from), from.size(), to);
-    try {
-      io::ParseConfig(text, "c.json");
-      FAIL("no error for " << path);
-    } catch (const Error& e) {
-      CHECK(e.kind() == ErrorKind::kConfig);
-      CHECK(e.context() == "c.json: " + path);
-      CHECK_THAT(e.message(), Catch::Matchers::Contains(msg));
-    }
+    testing::ExpectConfigError(base, from, to, path, msg);
   };
   expect("\"type\": \"vfe\"", "\"type\": \"pitc\"", "approximation.type", "expected \"exact\"");
   expect("\"inducing\": 50", "\"inducing\": -1", "approximation.inducing", "must be 0..100000");
