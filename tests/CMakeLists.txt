@@ -20,9 +20,12 @@ function(mfgp_unit_test name module)
   # "<module>" and "cmu", so `ctest -LE cmu` runs everything that needs no data folder.
   # (Catch2 2.13's catch_discover_tests cannot pass a label list, so a script run after its own
   # sets the second label on the tests it lists.)
-  catch_discover_tests(${name} TEST_SPEC "~[cmu]~[.]" TEST_PREFIX "${module}/" PROPERTIES LABELS "${module}")
-  catch_discover_tests(${name} TEST_SPEC "[cmu]~[.]" TEST_PREFIX "${module}/" PROPERTIES LABELS "${module}"
-                       TEST_LIST ${name}_cmu_tests)
+  # `--warn NoTests`: a registered test whose name matches no test case fails instead of passing
+  # having run nothing (CTest splits a name at ';', so such a test case would never run).
+  catch_discover_tests(${name} TEST_SPEC "~[cmu]~[.]" TEST_PREFIX "${module}/" EXTRA_ARGS --warn NoTests
+                       PROPERTIES LABELS "${module}")
+  catch_discover_tests(${name} TEST_SPEC "[cmu]~[.]" TEST_PREFIX "${module}/" EXTRA_ARGS --warn NoTests
+                       PROPERTIES LABELS "${module}" TEST_LIST ${name}_cmu_tests)
   set(labels_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_cmu_labels.cmake")
   file(WRITE "${labels_script}"
        "foreach(t IN LISTS ${name}_cmu_tests)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${module};cmu\")\nendforeach()\n")

@@ -60,6 +60,31 @@ LearnedContacts LearnContacts(const model::Model& model, const mocap::Skeleton& 
   return out;
 }
 
+void DropRaisedContacts(const mocap::Skeleton& skeleton, const mocap::Motion& motion, double max_height,
+                        LearnedContacts* contacts) {
+  const std::array<std::vector<int>, 2> feet = analysis::LegFootBones(skeleton);
+  const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, motion);
+  const Eigen::VectorXd ground = analysis::LocalGround(skeleton, motion);
+  const int frames = motion.num_frames();
+  for (std::size_t leg = 0; leg < 2; ++leg) {
+    std::vector<bool>& d = contacts->down[leg];
+    if (d.size() != static_cast<std::size_t>(frames))
+      throw Error(ErrorKind::kUsage, "",
+                  std::to_string(d.size()) + " contact flags for a motion of " + std::to_string(frames) + " frames");
+    int count = 0;
+    for (int t = 0; t < frames; ++t) {
+      double low = std::numeric_limits<double>::infinity();
+      for (int b : feet[leg]) low = std::min(low, j.end(t, 3 * b + 1));
+      if (d[static_cast<std::size_t>(t)] && low - ground(t) > max_height) {
+        d[static_cast<std::size_t>(t)] = false;
+        ++contacts->raised;
+      }
+      count += d[static_cast<std::size_t>(t)] ? 1 : 0;
+    }
+    contacts->down_fraction[leg] = frames > 0 ? static_cast<double>(count) / frames : 0.0;
+  }
+}
+
 analysis::SkateReport SkateAtContacts(const mocap::Skeleton& skeleton, const mocap::Motion& motion,
                                       const LegContactMask& down, const analysis::SkateOptions& options) {
   const std::array<std::vector<int>, 2> feet = analysis::LegFootBones(skeleton, options);

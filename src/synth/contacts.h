@@ -14,6 +14,9 @@
 //    (a sparse model through its inducing points, as its mapping). The label is centred on 1/2 so
 //    that far from the training data the figure falls back to "don't know".
 // 3. A leg is down at a frame when p > 1/2 (frame f takes row max(f - 1, 0)).
+// 4. And, once the motion is decoded (DropRaisedContacts), when its lowest foot point is within
+//    `max_height` of the local ground: far from the learned styles the regression can say "down"
+//    for a foot in the air.
 #pragma once
 
 #include <Eigen/Core>
@@ -32,12 +35,19 @@ struct LearnedContacts {
   Eigen::MatrixXd probability;        // frames x 2: p at the generated frames
   LegContactMask down;                // p > 1/2
   double label_fraction[2] = {0, 0};  // of training rows with the leg down
-  double down_fraction[2] = {0, 0};   // of generated frames with the leg down
+  double down_fraction[2] = {0, 0};   // of generated frames with the leg down (after step 4)
+  int raised = 0;                     // (frame, leg) flags step 4 cleared
 };
 
 // Error(kModel) when the model's outputs are not the 89-D feature or the skeleton lacks the legs.
 LearnedContacts LearnContacts(const model::Model& model, const mocap::Skeleton& skeleton, const Synthesis& synthesis,
                               const FootLockOptions& options = {});
+
+// Step 4: clears the flags of frames where the leg's lowest foot point (analysis::LegFootBones) is
+// more than `max_height` metres above the local ground (analysis::LocalGround) of `motion`, and
+// updates down_fraction and raised.
+void DropRaisedContacts(const mocap::Skeleton& skeleton, const mocap::Motion& motion, double max_height,
+                        LearnedContacts* contacts);
 
 // Foot skate at given contacts: for each leg and frame t where the leg is down at t and at t + k
 // (k frames = options.interval seconds), the horizontal speed of the leg's lowest foot point (the

@@ -29,6 +29,7 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
   if (!g.motion.values.allFinite()) throw Error(ErrorKind::kNumeric, "", "the decoded motion has non-finite values");
   analysis::PlaceOnGround(skeleton, 0.0, &g.motion);
   g.contacts = LearnContacts(model, skeleton, g.synthesis);
+  DropRaisedContacts(skeleton, g.motion, options.max_contact_height, &g.contacts);
   g.model_root = analysis::CheckMotion(skeleton, g.motion);
   g.contact_skate_model_root = SkateAtContacts(skeleton, g.motion, g.contacts.down);
   g.root_from_feet = options.root_from_feet;

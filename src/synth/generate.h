@@ -29,6 +29,9 @@ struct GenerationOptions {
   // or detected in the generated motion itself (low and slow: misses a sliding foot).
   enum class Contacts { kLearned, kDetected };
   Contacts contacts = Contacts::kLearned;
+  // A learned contact whose foot is higher than this above the floor is dropped (metres; twice
+  // the 5 cm contact height: the real clips' planted feet are within 0.05 m, 95th percentile).
+  double max_contact_height = 0.1;
 };
 
 struct GeneratedMotion {

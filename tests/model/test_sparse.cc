@@ -133,7 +133,7 @@ TEST_CASE("inducing points at the training inputs: the sparse objective and post
   }
 }
 
-TEST_CASE("vfe is a lower bound on the exact marginal likelihood; dtc and fitc are not bounds", "[sparse]") {
+TEST_CASE("vfe is a lower bound on the exact marginal likelihood, dtc and fitc are not bounds", "[sparse]") {
   const TrainingData data = SyntheticData(8, 4);
   Model exact = InitialModel(PaperVariant("cdm-style"), data, std::vector<std::string>(4, "f"), 1);
   exact.hyper.beta = 30.0;
@@ -209,7 +209,7 @@ TEST_CASE("sparse posterior: conditional likelihood gradients by central differe
   }
 }
 
-TEST_CASE("k-means centres: separated clusters are found; the even subset spans the rows", "[sparse]") {
+TEST_CASE("k-means centres: separated clusters are found, the even subset spans the rows", "[sparse]") {
   std::mt19937 rng(3);
   MatrixXd x(60, 2);
   for (int i = 0; i < 60; ++i) {

@@ -452,7 +452,7 @@ model::Model RealWalkModel(const mocap::Skeleton& s, const mocap::Motion& walk) 
 
 }  // namespace
 
-TEST_CASE("learned contacts: a real walk's labels come back at its own inputs; skate measured at them",
+TEST_CASE("learned contacts: a real walk's labels come back at its own inputs, skate measured at them",
           "[synthesis][contacts][cmu]") {
   const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
   const mocap::Motion walk = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
@@ -501,6 +501,24 @@ TEST_CASE("learned contacts: a real walk's labels come back at its own inputs; s
                   << after.mean_speed << " m/s; speed " << back.speed_after << " against " << real.speed);
   CHECK(after.mean_speed < 0.5 * planted.mean_speed);
   CHECK(std::abs(back.speed_after - real.speed) < 0.15 * real.speed);
+  // Step 4: a leg said to be down at every frame keeps only the frames where its foot is low (3 cm
+  // here; a walk's swinging foot is mostly under the default 10 cm); the clip's own contacts
+  // (within 5 cm) lose none to the default.
+  LearnedContacts all_down;
+  all_down.down = {std::vector<bool>(walk.num_frames(), true), std::vector<bool>(walk.num_frames(), true)};
+  DropRaisedContacts(s, walk, 0.03, &all_down);
+  LearnedContacts own_down;
+  own_down.down = own;
+  DropRaisedContacts(s, walk, 0.1, &own_down);
+  INFO("raised: " << all_down.raised << " of " << 2 * walk.num_frames() << "; down " << all_down.down_fraction[0]
+                  << ", " << all_down.down_fraction[1]);
+  CHECK(all_down.raised > walk.num_frames() / 4);
+  for (double f : all_down.down_fraction) {
+    CHECK(f > 0.1);
+    CHECK(f < 0.9);
+  }
+  CHECK(SkateAtContacts(s, walk, all_down.down).height_p95 <= 0.03);
+  CHECK(own_down.raised == 0);
   // Flags of the wrong length are refused.
   LegContactMask short_mask = own;
   short_mask[1].pop_back();
@@ -508,6 +526,9 @@ TEST_CASE("learned contacts: a real walk's labels come back at its own inputs; s
   CHECK_THROWS_AS(RootFromFeet(s, &fixed, {}, &short_mask), Error);
   mocap::Motion locked = walk;
   CHECK_THROWS_AS(FootLock(s, &locked, {}, &short_mask), Error);
+  LearnedContacts short_contacts;
+  short_contacts.down = short_mask;
+  CHECK_THROWS_AS(DropRaisedContacts(s, walk, 0.1, &short_contacts), Error);
 }
 
 TEST_CASE("foot lock at given contacts pins both feet in double support", "[synthesis][footlock][contacts][cmu]") {
