@@ -212,6 +212,7 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
       {"skate_at_learned_contacts_model_root_m_per_s", num(g.contact_skate_model_root.mean_speed)},
       {"skate_at_learned_contacts_m_per_s", num(g.contact_skate.mean_speed)},
       {"learned_contact_height_p95_m", num(g.contact_skate.height_p95)},
+      {"learned_contact_skate", contacts(g.contact_skate)},
       {"clearance_m", {g.report.clearance[0], g.report.clearance[1]}},
       {"learned_contacts",
        {{"label_fraction", {g.contacts.label_fraction[0], g.contacts.label_fraction[1]}},

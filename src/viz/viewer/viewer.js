@@ -220,15 +220,24 @@ function groundGrid(size) {
   return new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ vertexColors: true }));
 }
 
+// The contact frames to mark: the learned contacts of newer reports (what the root and the foot
+// lock pin), else the lowest-point contacts.
+function contactSkate(report) {
+  if (!report) return null;
+  const p = report.plausibility;
+  if (p && p.learned_contact_skate) return p.learned_contact_skate;
+  return report.checks && report.checks.skate;
+}
+
 function reportRows(report) {
   if (!report) return [];
   const c = report.checks || {};
   const s = c.skate || {};
   return [
     ['cycle frequency', fixed(c.frequency_hz, 2) + ' Hz'],
-    ['foot skate mean', fixed(s.mean_m_per_s, 3) + ' m/s'],
-    ['foot skate median', fixed(s.median_m_per_s, 3) + ' m/s'],
-    ['contact frames', String(s.contact_frames ?? '–')],
+    ['lowest-point skate mean', fixed(s.mean_m_per_s, 3) + ' m/s'],
+    ['lowest-point skate median', fixed(s.median_m_per_s, 3) + ' m/s'],
+    ['lowest-point contact frames', String(s.contact_frames ?? '–')],
     ['dtheta first → last', fixed(report.dtheta_first, 3) + ' → ' + fixed(report.dtheta_last, 3)],
     ['speed', fixed(c.speed_m_per_s, 2) + ' m/s'],
     ...plausibilityRows(report.plausibility),
@@ -351,7 +360,7 @@ function start() {
     g.fillStyle = '#e8e8e8';
     g.fillRect(0, 0, w, h);
     const x = (f) => (f + 0.5) / m.frames * w;
-    const skate = m.report && m.report.checks && m.report.checks.skate;
+    const skate = contactSkate(m.report);
     if (skate && Array.isArray(skate.contact_at)) {
       // Contact frames, coloured by skate speed: green 0, amber 0.5 m/s, red 1 m/s and more.
       const width = Math.max(1, w / m.frames);
@@ -411,10 +420,12 @@ function start() {
     }
     slider.value = String(m.frame);
     let skateNow = '';
-    const skate = m.report && m.report.checks && m.report.checks.skate;
+    const skate = contactSkate(m.report);
     if (skate && Array.isArray(skate.contact_at)) {
-      const k = skate.contact_at.indexOf(m.frame);
-      skateNow = k >= 0 ? ` · foot down, skate ${skate.speeds_m_per_s[k].toFixed(2)} m/s` : ' · no contact';
+      // The fastest of the feet down at this frame (with learned contacts both legs can be).
+      let v = -1;
+      skate.contact_at.forEach((f, k) => { if (f === m.frame) v = Math.max(v, skate.speeds_m_per_s[k]); });
+      skateNow = v >= 0 ? ` · foot down, skate ${v.toFixed(2)} m/s` : ' · no contact';
     }
     frameText.textContent = `${m.label}: frame ${m.frame + 1} / ${m.frames} · ${(m.frame * m.frameTime).toFixed(2)} s${skateNow}`;
     drawTimeline();
