@@ -77,6 +77,13 @@ Eigen::VectorXd LocalGroundOf(const Eigen::VectorXd& lowest, int w) {
 
 }  // namespace
 
+double Quantile(std::vector<double> values, double p) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const std::size_t at = std::min(values.size() - 1, static_cast<std::size_t>(p * static_cast<double>(values.size())));
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(at), values.end());
+  return values[at];
+}
+
 void SummariseSkate(SkateReport* r) {
   r->contact_frames = static_cast<int>(r->speeds.size());
   double sum = 0;
@@ -219,9 +226,7 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
     const Lowest low = LowestFoot(j, legs[leg]);
     std::vector<double> h(static_cast<std::size_t>(motion.num_frames()));
     for (int t = 0; t < motion.num_frames(); ++t) h[static_cast<std::size_t>(t)] = low.height(t) - ground(t);
-    const std::size_t at = std::min(h.size() - 1, static_cast<std::size_t>(0.95 * static_cast<double>(h.size())));
-    std::nth_element(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(at), h.end());
-    report.clearance[leg] = h[at];
+    report.clearance[leg] = Quantile(std::move(h), 0.95);
   }
   const Eigen::MatrixXd features = mocap::EncodeFeatures(skeleton, motion).features;
   report.period_frames =

@@ -48,6 +48,10 @@ SkateReport FootSkate(const mocap::Skeleton& skeleton, const mocap::Motion& moti
 // when a leg has none.
 std::array<std::vector<int>, 2> LegFootBones(const mocap::Skeleton& skeleton, const SkateOptions& options = {});
 
+// The element of rank floor(p n) (the last for p n >= n) of n values, by partial sort; NaN when
+// there are none. Quantile(v, 0.95) is the 95th percentile of the reports.
+double Quantile(std::vector<double> values, double p);
+
 // Sets contact_frames, mean_speed and median_speed from `speeds` (NaN when there are none).
 void SummariseSkate(SkateReport* report);
 // Pools several clips' contact frames (mean and median over all of them).

@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -118,12 +119,7 @@ analysis::SkateReport SkateAtContacts(const mocap::Skeleton& skeleton, const moc
     in_contact += any ? 1 : 0;
   }
   analysis::SummariseSkate(&r);
-  if (!heights.empty()) {
-    const std::size_t at =
-        std::min(heights.size() - 1, static_cast<std::size_t>(0.95 * static_cast<double>(heights.size())));
-    std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(at), heights.end());
-    r.height_p95 = heights[at];
-  }
+  r.height_p95 = analysis::Quantile(std::move(heights), 0.95);
   r.contact_fraction = frames > k ? static_cast<double>(in_contact) / (frames - k) : 0.0;
   return r;
 }

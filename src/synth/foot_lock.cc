@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/motion_checks.h"
@@ -396,12 +397,7 @@ FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const F
       if (pin.kind[ft] != PinKind::kRelease) at_end[i] = achieved[i];
     }
   }
-  if (!hip_knee.empty()) {
-    const std::size_t at =
-        std::min(hip_knee.size() - 1, static_cast<std::size_t>(0.95 * static_cast<double>(hip_knee.size())));
-    std::nth_element(hip_knee.begin(), hip_knee.begin() + static_cast<std::ptrdiff_t>(at), hip_knee.end());
-    report.p95_hip_knee_change_deg = hip_knee[at];
-  }
+  if (!hip_knee.empty()) report.p95_hip_knee_change_deg = analysis::Quantile(std::move(hip_knee), 0.95);
   return report;
 }
 
