@@ -7,12 +7,13 @@
 #include "io/model_json.h"
 #include "model/posterior.h"
 #include "model/train.h"
-#include "support/config_errors.h"
+#include "support/expect_errors.h"
 #include "support/synthetic.h"
 #include "support/test_paths.h"
 
 using namespace mfgp;
 using namespace mfgp::model;
+using mfgp::testing::ExpectModelError;
 using mfgp::testing::FixturePath;
 using mfgp::testing::PaperVariant;
 using mfgp::testing::SyntheticData;
@@ -40,17 +41,6 @@ MatrixXd Predictions(const Model& m) {
   MatrixXd out(a.rows() + b.rows(), a.cols());
   out << a, b;
   return out;
-}
-
-void ExpectModelError(const json& j, const std::string& path, const std::string& message) {
-  try {
-    io::ModelFromJson(j, "m.json");
-    FAIL("no error for " << path);
-  } catch (const Error& e) {
-    CHECK(e.kind() == ErrorKind::kModel);
-    CHECK(e.context() == "m.json: " + path);
-    CHECK_THAT(e.message(), Catch::Matchers::Contains(message));
-  }
 }
 
 }  // namespace

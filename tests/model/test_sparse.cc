@@ -14,7 +14,7 @@
 #include "model/objective.h"
 #include "model/posterior.h"
 #include "model/train.h"
-#include "support/config_errors.h"
+#include "support/expect_errors.h"
 #include "support/fd_check.h"
 #include "support/random.h"
 #include "support/synthetic.h"
@@ -242,21 +242,12 @@ TEST_CASE("sparse model JSON: round trip, inducing inputs saved, strict loader",
     CHECK(back.dynamics_inducing == m.dynamics_inducing);
     const Inputs q = TrainingInputs(m);
     CHECK((PredictAt(m, q).mean - PredictAt(back, q).mean).cwiseAbs().maxCoeff() <= 1e-12);
-    auto expect = [&](const nlohmann::ordered_json& j, const std::string& path, const std::string& msg) {
-      try {
-        io::ModelFromJson(j, "m.json");
-        FAIL("no error for " << path);
-      } catch (const Error& e) {
-        CHECK(e.context() == "m.json: " + path);
-        CHECK_THAT(e.message(), Catch::Matchers::Contains(msg));
-      }
-    };
     nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
     j.erase("inducing");
-    expect(j, "inducing", "needs its inducing inputs");
+    testing::ExpectModelError(j, "inducing", "needs its inducing inputs");
     j = nlohmann::ordered_json::parse(text);
     j["inducing"]["mapping"]["content"].erase(0);
-    expect(j, "inducing.mapping.content", "expected 9 rows, found 8");
+    testing::ExpectModelError(j, "inducing.mapping.content", "expected 9 rows, found 8");
   }
 }
 
