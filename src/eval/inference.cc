@@ -29,6 +29,8 @@ bool ParseFramesLikelihood(const std::string& text, FramesLikelihood* l) {
 }
 
 FramesLikelihood DefaultFramesLikelihood(const model::Model& model) {
+  FramesLikelihood chosen;
+  if (ParseFramesLikelihood(model.config.inference_likelihood, &chosen)) return chosen;  // the config's choice
   return model.config.dynamics.type == DynamicsType::kGpdm ? FramesLikelihood::kFrames : FramesLikelihood::kJoint;
 }
 

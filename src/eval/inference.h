@@ -116,7 +116,9 @@ class InferenceObjective : public ceres::FirstOrderFunction {
   mutable int evaluations_ = 0;
 };
 
-// The likelihood inference uses for `model` when InferenceOptions::likelihood is unset.
+// The likelihood inference uses for `model` when InferenceOptions::likelihood is unset: the
+// model config's "inference": {"likelihood"} when it names one, else joint for the CDM and frames
+// for the GPDM family.
 FramesLikelihood DefaultFramesLikelihood(const model::Model& model);
 
 // Several starts, L-BFGS each, the best kept. Error(kModel) when the features do not fit the model

@@ -33,7 +33,9 @@ model::FactorConfig FactorFromJson(const JsonReader& r, const json& j, const std
 
 model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
   const JsonReader r(file, ErrorKind::kConfig);
-  r.Keys(j, "", {"name", "description", "factors", "dynamics", "noise", "std_floor", "init", "approximation", "train"},
+  r.Keys(j, "",
+         {"name", "description", "factors", "dynamics", "noise", "std_floor", "init", "approximation", "inference",
+          "train"},
          {"name", "factors"});
   model::ModelConfig c;
   c.name = r.String(j, "", "name");
@@ -44,7 +46,7 @@ model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
   }
   if (j.contains("dynamics")) {
     const json& d = j.at("dynamics");
-    r.Keys(d, "dynamics", {"type", "weight", "alpha", "learn_alpha", "alpha_prior"}, {"type"});
+    r.Keys(d, "dynamics", {"type", "weight", "alpha", "learn_alpha", "alpha_prior", "phase"}, {"type"});
     const std::string type = r.String(d, "dynamics", "type");
     if (type == "none") {
       c.dynamics.type = model::DynamicsType::kNone;
@@ -69,6 +71,17 @@ model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
         if (!a[k].is_number()) r.Fail(JsonReader::Index("dynamics.alpha", k), "expected a number");
         c.dynamics.alpha[k] = a[k].get<double>();
       }
+    }
+    if (d.contains("phase")) {
+      const std::string p = r.String(d, "dynamics", "phase");
+      if (p == "angle") {
+        c.dynamics.phase = model::PhaseMethod::kAngle;
+      } else if (p == "period") {
+        c.dynamics.phase = model::PhaseMethod::kPeriod;
+      } else {
+        r.Fail("dynamics.phase", "expected \"angle\" or \"period\"");
+      }
+      if (c.dynamics.type != model::DynamicsType::kCdm) r.Fail("dynamics.phase", "only a \"cdm\" has phases");
     }
     if (d.contains("learn_alpha")) c.dynamics.learn_alpha = r.Bool(d, "dynamics", "learn_alpha");
     if (d.contains("alpha_prior")) {
@@ -108,6 +121,15 @@ model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
     count("dynamics_inducing", &c.approximation.dynamics_inducing);
     if (a.contains("learn_inducing")) c.approximation.learn_inducing = r.Bool(a, "approximation", "learn_inducing");
     if (a.contains("init")) c.approximation.init = r.String(a, "approximation", "init");
+  }
+  if (j.contains("inference")) {
+    const json& in = j.at("inference");
+    r.Keys(in, "inference", {"likelihood"}, {});
+    if (in.contains("likelihood")) {
+      c.inference_likelihood = r.String(in, "inference", "likelihood");
+      if (c.inference_likelihood != "auto" && c.inference_likelihood != "joint" && c.inference_likelihood != "frames")
+        r.Fail("inference.likelihood", "expected \"auto\", \"joint\" or \"frames\"");
+    }
   }
   ValidateConfig(c, file);
   return c;
@@ -187,6 +209,8 @@ ordered_json ModelConfigToJson(const model::ModelConfig& c) {
   d["alpha"] = {c.dynamics.alpha[0], c.dynamics.alpha[1], c.dynamics.alpha[2], c.dynamics.alpha[3]};
   d["learn_alpha"] = c.dynamics.learn_alpha;
   d["alpha_prior"] = c.dynamics.alpha_inverse_prior ? "inverse" : "uniform";
+  // Absent means "angle", so models written before the key existed stay byte-identical.
+  if (c.dynamics.phase != model::PhaseMethod::kAngle) d["phase"] = model::PhaseMethodName(c.dynamics.phase);
   j["dynamics"] = d;
   j["noise"] = {{"beta", c.beta}, {"learn", c.learn_beta}};
   j["std_floor"] = c.std_floor;
@@ -198,6 +222,7 @@ ordered_json ModelConfigToJson(const model::ModelConfig& c) {
                           {"learn_inducing", c.approximation.learn_inducing},
                           {"init", c.approximation.init}};
   }
+  if (c.inference_likelihood != "auto") j["inference"] = {{"likelihood", c.inference_likelihood}};
   return j;
 }
 

@@ -8,6 +8,8 @@
 
 namespace mfgp::model {
 
+const char* PhaseMethodName(PhaseMethod method) { return method == PhaseMethod::kPeriod ? "period" : "angle"; }
+
 const char* DynamicsName(DynamicsType type) {
   switch (type) {
     case DynamicsType::kNone:

@@ -26,8 +26,20 @@ struct FactorConfig {
 enum class DynamicsType { kNone, kGpdm, kCdm };
 const char* DynamicsName(DynamicsType type);
 
+// How the CDM's phases start and are held in the optimiser [WFH07 sec. 3 leaves both open].
+//   kAngle  (mfgp 0.1, the paper configs): the rate is the least-squares slope of the unwrapped
+//           angle in the first two principal components shared by every clip; held as dtheta.
+//   kPeriod (the large-set configs): the rate is 2 pi over the clip's own cycle period
+//           (autocorrelation), the sign and theta0 by circular regression on that shared angle;
+//           held as the clip's whole phase advance (T - 1) dtheta, on theta0's scale. With 48
+//           clips one plane no longer shows every cycle, and dtheta's gradient (about T times
+//           theta0's) let L-BFGS's first steps throw the rates to aliases (docs/sparse.md).
+enum class PhaseMethod { kAngle, kPeriod };
+const char* PhaseMethodName(PhaseMethod method);
+
 struct DynamicsConfig {
   DynamicsType type = DynamicsType::kNone;
+  PhaseMethod phase = PhaseMethod::kAngle;  // CDM only
   // Weight of the dynamics log-likelihood: 1 for the GPDM; D/d for the B-GPDM [Urtasun et al.
   // 2006a]. weight_d_over_q = true means "D / content dimension" (set by "weight": "D/d").
   double weight = 1.0;
@@ -75,6 +87,10 @@ struct ModelConfig {
   double std_floor = 0.05;
   InitConfig init;
   ApproximationConfig approximation;
+  // How mfgp-predict's inference weighs a new clip's given frames when asked for "auto":
+  // "auto" (the joint conditional for the CDM, each frame's own density for the GPDM family;
+  // eval/inference.h), "joint" or "frames". Config key "inference": {"likelihood": ...}.
+  std::string inference_likelihood = "auto";
 
   // Index of the factor tied to "frame" (the content); -1 if none.
   int ContentFactor() const;

@@ -1,6 +1,7 @@
 #include "model/model.h"
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -32,11 +33,46 @@ MatrixXd ClipCentred(const TrainingData& data) {
   return y;
 }
 
-// Phase per clip from the angle of the first two principal components of the clip-centred
-// features (shared by all clips, so phase 0 means the same pose everywhere): theta_t is the
-// unwrapped angle, fitted by least squares theta0 + t dtheta.
-std::vector<ClipPhase> EstimatePhases(const TrainingData& data) {
-  const MatrixXd pcs = PrincipalProjections(ClipCentred(data), 2);
+// Cycle period of one clip in frames, from the normalised autocorrelation r(lag) of its
+// clip-centred features. Lags up to the first r < 0 are skipped (the trivial peak at lag 0; the
+// half-cycle peak is low because left and right limbs are separate features). The period is the
+// first local maximum of r within 90% of the largest one (multiples of the period peak as high on
+// a clean cycle, the usual rule of pitch detectors), refined by a parabola through its neighbours.
+// 0 when no lag qualifies (a clip shorter than about 1.5 cycles).
+double CyclePeriod(const MatrixXd& centred) {
+  const Eigen::Index n = centred.rows();
+  const double energy = centred.squaredNorm() / static_cast<double>(n);
+  if (!(energy > 0)) return 0.0;
+  const Eigen::Index max_lag = (2 * n) / 3;  // at least a third of the clip overlaps
+  if (max_lag < 3) return 0.0;
+  VectorXd r(max_lag + 1);
+  for (Eigen::Index lag = 0; lag <= max_lag; ++lag) {
+    const Eigen::Index m = n - lag;
+    r[lag] = (centred.topRows(m).cwiseProduct(centred.bottomRows(m))).sum() / (static_cast<double>(m) * energy);
+  }
+  Eigen::Index first = 1;
+  while (first < max_lag && r[first] > 0) ++first;
+  double best = 0.0;
+  for (Eigen::Index lag = first; lag < max_lag; ++lag) best = std::max(best, r[lag]);
+  if (!(best > 0)) return 0.0;
+  for (Eigen::Index lag = std::max<Eigen::Index>(first, 1); lag < max_lag; ++lag) {
+    if (r[lag] < 0.9 * best || r[lag] < r[lag - 1] || r[lag] < r[lag + 1]) continue;
+    const double den = r[lag - 1] - 2 * r[lag] + r[lag + 1];
+    return den < 0 ? static_cast<double>(lag) + 0.5 * (r[lag - 1] - r[lag + 1]) / den : static_cast<double>(lag);
+  }
+  return 0.0;
+}
+
+// Phase per clip, the CDM's start [WFH07 sec. 3 leaves it open; config.h PhaseMethod]. Both
+// methods read the angle a_t of the first two principal components of the clip-centred features,
+// shared by all clips so that phase 0 means the same pose everywhere.
+//   kAngle:  theta0 + t dtheta is the least-squares line through the unwrapped a_t.
+//   kPeriod: |dtheta| = 2 pi / CyclePeriod(clip); the sign s and theta0 maximise
+//            |sum_t exp(i (a_t - s |dtheta| t))| (circular regression with a known rate). Clips
+//            without a period (shorter than about 1.5 cycles) fall back to kAngle's line.
+std::vector<ClipPhase> EstimatePhases(const TrainingData& data, PhaseMethod method) {
+  const MatrixXd centred = ClipCentred(data);
+  const MatrixXd pcs = PrincipalProjections(centred, 2);
   std::vector<ClipPhase> phases;
   for (const ClipRows& c : data.clips) {
     std::vector<double> angle(static_cast<std::size_t>(c.length));
@@ -44,6 +80,27 @@ std::vector<ClipPhase> EstimatePhases(const TrainingData& data) {
       double a = std::atan2(pcs(c.start + t, 1), pcs(c.start + t, 0));
       if (t > 0) a += 2 * kPi * std::round((angle[t - 1] - a) / (2 * kPi));
       angle[static_cast<std::size_t>(t)] = a;
+    }
+    const double period = method == PhaseMethod::kPeriod ? CyclePeriod(centred.middleRows(c.start, c.length)) : 0.0;
+    if (period > 0) {
+      const double rate = 2 * kPi / period;
+      ClipPhase best;
+      double best_r = -1.0;
+      for (double sign : {1.0, -1.0}) {
+        double sc = 0, ss = 0;
+        for (int t = 0; t < c.length; ++t) {
+          const double r = angle[static_cast<std::size_t>(t)] - sign * rate * t;
+          sc += std::cos(r);
+          ss += std::sin(r);
+        }
+        const double resultant = std::hypot(sc, ss);
+        if (resultant > best_r) {
+          best_r = resultant;
+          best = {std::atan2(ss, sc), sign * rate};
+        }
+      }
+      phases.push_back(best);
+      continue;
     }
     // Least squares line through (t, angle).
     double st = 0, sa = 0, stt = 0, sta = 0;
@@ -138,12 +195,12 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data, const st
       s.index.resize(static_cast<std::size_t>(n));
       for (int i = 0; i < n; ++i) s.index[static_cast<std::size_t>(i)] = i;
       if (config.dynamics.type == DynamicsType::kCdm) {
-        m.phases = EstimatePhases(data);
+        m.phases = EstimatePhases(data, config.dynamics.phase);
         s.latent = CircleContent(m.phases, data.clips);
       } else if (config.init.content == "phase") {
         // Every clip on one shared unit circle at its estimated phase (the CDM's estimate), the
         // other dimensions 0: corresponding poses of different clips start at the same content.
-        const MatrixXd circle = CircleContent(EstimatePhases(data), data.clips);
+        const MatrixXd circle = CircleContent(EstimatePhases(data, PhaseMethod::kAngle), data.clips);
         s.latent = MatrixXd::Zero(n, fc.dim);
         s.latent.leftCols(std::min(2, fc.dim)) = circle.leftCols(std::min(2, fc.dim));
       } else {

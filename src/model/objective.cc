@@ -90,6 +90,8 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
         dtheta.push_back(ph.dtheta);
       }
       CircleBackprop(theta0, dtheta, work_.data.clips, mg.d_points[static_cast<std::size_t>(s.factor)], out);
+      for (std::size_t k = 0; k < work_.data.clips.size(); ++k)
+        out[2 * k + 1] /= PhaseScale(work_.config, work_.data.clips[k]);
     } else if (s.kind == SliceKind::kFactor) {
       const std::size_t f = static_cast<std::size_t>(s.factor);
       MatrixXd d_points = mg.d_points[f];

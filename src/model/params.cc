@@ -1,8 +1,13 @@
 #include "model/params.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mfgp::model {
+
+double PhaseScale(const ModelConfig& config, const ClipRows& clip) {
+  return config.dynamics.phase == PhaseMethod::kPeriod ? std::max(1.0, static_cast<double>(clip.length - 1)) : 1.0;
+}
 
 ParameterLayout::ParameterLayout(const Model& model) {
   const ModelConfig& c = model.config;
@@ -70,9 +75,9 @@ Eigen::VectorXd ParameterLayout::Pack(const Model& model) const {
   for (const Slice& s : slices_) {
     double* out = p.data() + s.offset;
     if (s.kind == SliceKind::kPhase) {
-      for (const ClipPhase& ph : model.phases) {
-        *out++ = ph.theta0;
-        *out++ = ph.dtheta;
+      for (std::size_t c = 0; c < model.phases.size(); ++c) {
+        *out++ = model.phases[c].theta0;
+        *out++ = model.phases[c].dtheta * PhaseScale(model.config, model.data.clips[c]);
       }
     } else if (s.kind == SliceKind::kFactor) {
       ToFlat(model.factors[static_cast<std::size_t>(s.factor)].latent, out);
@@ -100,9 +105,9 @@ void ParameterLayout::Unpack(const Eigen::VectorXd& p, Model* model) const {
   for (const Slice& s : slices_) {
     const double* in = p.data() + s.offset;
     if (s.kind == SliceKind::kPhase) {
-      for (ClipPhase& ph : model->phases) {
-        ph.theta0 = *in++;
-        ph.dtheta = *in++;
+      for (std::size_t c = 0; c < model->phases.size(); ++c) {
+        model->phases[c].theta0 = *in++;
+        model->phases[c].dtheta = *in++ / PhaseScale(model->config, model->data.clips[c]);
       }
     } else if (s.kind == SliceKind::kFactor) {
       FactorState& f = model->factors[static_cast<std::size_t>(s.factor)];

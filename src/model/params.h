@@ -5,7 +5,9 @@
 //     "factor:<name>"  its latent vectors, row-major (values x dim, or N x dim for the content);
 //                      for linear factors these are the unnormalised z of the gauge
 //                      s = sqrt(V) z / ||z||_F (model.h, NormaliseGauge)
-//     "phase"          instead, for CDM content: theta0, dtheta per clip
+//     "phase"          instead, for CDM content: theta0 and dtheta per clip, or with
+//                      "dynamics": {"phase": "period"} theta0 and (T - 1) dtheta for a clip of T
+//                      frames (its whole phase advance, on theta0's scale; config.h PhaseMethod)
 //   "log_beta"         log noise precision
 //   "log_gamma:<name>" log RBF inverse width, per RBF factor with learn_gamma
 //   "log_w"            log output scales w_d, D values
@@ -33,6 +35,10 @@ struct Slice {
   int factor = -1;  // factor index for factor/phase/gamma slices
   SliceKind kind = SliceKind::kFactor;
 };
+
+// What the phase slice holds dtheta times: T - 1 for a clip of T frames (at least 1) with
+// PhaseMethod::kPeriod, else 1.
+double PhaseScale(const ModelConfig& config, const ClipRows& clip);
 
 class ParameterLayout {
  public:

@@ -254,6 +254,22 @@ TEST_CASE("future-content objectives: gradients, and the optimised trajectories 
   }
 }
 
+TEST_CASE(
+    "the default likelihood: the model config's inference.likelihood, else joint for the CDM and frames for the GPDM",
+    "[inference]") {
+  Model cdm = Trained("cdm-style", 10, 5);
+  Model gpdm = Trained("gpdm-style", 10, 5);
+  CHECK(DefaultFramesLikelihood(cdm) == FramesLikelihood::kJoint);
+  CHECK(DefaultFramesLikelihood(gpdm) == FramesLikelihood::kFrames);
+  cdm.config.inference_likelihood = "frames";
+  gpdm.config.inference_likelihood = "joint";
+  CHECK(DefaultFramesLikelihood(cdm) == FramesLikelihood::kFrames);
+  CHECK(DefaultFramesLikelihood(gpdm) == FramesLikelihood::kJoint);
+  // InferClip uses it when the options leave the likelihood unset.
+  const MatrixXd given = cdm.data.y.topRows(5);
+  CHECK(InferClip(cdm, given, InferenceOptions()).summary.likelihood == "frames");
+}
+
 TEST_CASE("inference and extrapolation options are validated, naming the field", "[inference][bad]") {
   const Model m = Trained("cdm-style", 10, 5);
   InferenceOptions i;

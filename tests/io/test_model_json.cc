@@ -134,4 +134,31 @@ TEST_CASE("the five paper configurations load - bad configurations name their ke
   expect("\"type\": \"cdm\"", "\"type\": \"hmm\"", "dynamics.type", "expected");
   expect("\"name\": \"x\",", "\"name\": \"x\", \"colour\": 1,", "colour", "unknown key");
   expect("{\"type\": \"cdm\"}", "{\"type\": \"gpdm\", \"alpha\": [1, 2]}", "dynamics.alpha", "expected 4 elements");
+  expect("{\"type\": \"cdm\"}", "{\"type\": \"cdm\", \"phase\": \"pca\"}", "dynamics.phase", "expected \"angle\" or");
+  expect("{\"type\": \"cdm\"}", "{\"type\": \"gpdm\", \"phase\": \"period\"}", "dynamics.phase", "only a \"cdm\"");
+  expect("\"name\": \"x\",", "\"name\": \"x\", \"inference\": {\"likelihood\": \"both\"},", "inference.likelihood",
+         "expected \"auto\", \"joint\" or \"frames\"");
+  expect("\"name\": \"x\",", "\"name\": \"x\", \"inference\": {\"starts\": 3},", "inference.starts", "unknown key");
+}
+
+TEST_CASE("dynamics.phase and inference.likelihood: parsed, written back, absent means the defaults", "[io][config]") {
+  const std::string base = R"({"name": "x", "factors": [
+      {"name": "subject", "tie": "subject", "kernel": "linear", "dim": 3},
+      {"name": "content", "tie": "frame", "kernel": "rbf", "dim": 2}], "dynamics": {"type": "cdm"}})";
+  const model::ModelConfig plain = io::ParseConfig(base, "c.json").model;
+  CHECK(plain.dynamics.phase == model::PhaseMethod::kAngle);
+  CHECK(plain.inference_likelihood == "auto");
+  CHECK_FALSE(io::ModelConfigToJson(plain).contains("inference"));  // older model files stay byte-identical
+  std::string text = base;
+  text.replace(text.find("{\"type\": \"cdm\"}"), 15, "{\"type\": \"cdm\", \"phase\": \"period\"}");
+  text.replace(text.find("\"name\": \"x\","), 12, "\"name\": \"x\", \"inference\": {\"likelihood\": \"frames\"},");
+  const model::ModelConfig c = io::ParseConfig(text, "c.json").model;
+  CHECK(c.dynamics.phase == model::PhaseMethod::kPeriod);
+  CHECK(c.inference_likelihood == "frames");
+  const nlohmann::ordered_json j = io::ModelConfigToJson(c);
+  CHECK(j["dynamics"]["phase"] == "period");
+  CHECK(j["inference"]["likelihood"] == "frames");
+  const model::ModelConfig back = io::ModelConfigFromJson(nlohmann::json::parse(j.dump()), "m.json");
+  CHECK(back.dynamics.phase == model::PhaseMethod::kPeriod);
+  CHECK(back.inference_likelihood == "frames");
 }

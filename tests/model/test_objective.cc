@@ -33,6 +33,34 @@ TEST_CASE("whole objective: analytic gradient matches central differences for al
   }
 }
 
+TEST_CASE(
+    "whole objective: the CDM with \"phase\": \"period\" (phases held as (T - 1) dtheta) matches central differences",
+    "[grad][objective]") {
+  const TrainingData data = SyntheticData(8, 4);
+  ModelConfig config = PaperVariant("cdm-style");
+  config.dynamics.phase = PhaseMethod::kPeriod;
+  config.init.noise = 0.3;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    Model model = InitialModel(config, data, std::vector<std::string>(4, "f"), seed);
+    model.hyper.beta = 5.0 + seed;
+    const MfgpObjective objective(model);
+    const Eigen::VectorXd p = objective.layout().Pack(model);
+    // The phase slice holds theta0 and (T - 1) dtheta; unpacking gives dtheta back.
+    const int phase = objective.layout().Offset("phase");
+    REQUIRE(phase >= 0);
+    CHECK(p[phase + 1] == Approx(model.phases[0].dtheta * (data.clips[0].length - 1)));
+    Model back = model;
+    objective.layout().Unpack(p, &back);
+    CHECK(back.phases[0].dtheta == Approx(model.phases[0].dtheta).epsilon(1e-14));
+    Eigen::VectorXd g;
+    objective.Evaluate(p, &g, nullptr);
+    auto f = [&](const Eigen::VectorXd& x) { return objective.Evaluate(x, nullptr, nullptr); };
+    const auto r = CheckGradient(f, p, g, 1e-5, 1e-3, [&](int i) { return objective.layout().SliceAt(i).name; });
+    INFO("seed " << seed << "\n" << r.report);
+    CHECK(r.max_relative_error < 1e-5);
+  }
+}
+
 TEST_CASE("priors: (beta gamma)^-1 adds log beta + log gamma, nothing for fixed ones", "[objective][prior]") {
   const TrainingData data = SyntheticData(8, 4);
   ModelConfig config = PaperVariant("cdm-style");

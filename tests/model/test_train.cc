@@ -3,11 +3,17 @@
 #include <limits>
 #include <random>
 
+#include "core/constants.h"
 #include "core/error.h"
+#include "io/clip_list.h"
+#include "io/config_json.h"
+#include "io/training_set.h"
+#include "mocap/features.h"
 #include "model/objective.h"
 #include "model/posterior.h"
 #include "model/train.h"
 #include "support/synthetic.h"
+#include "support/test_paths.h"
 
 using namespace mfgp;
 using namespace mfgp::model;
@@ -212,5 +218,54 @@ TEST_CASE("a factor tied to a label the clips lack is refused, naming the key", 
     CHECK(e.kind() == ErrorKind::kConfig);
     CHECK(e.context() == "factors[1].tie");
     CHECK_THAT(e.message(), Catch::Matchers::Contains("speed"));
+  }
+}
+
+// dtheta as a rate in (-pi, pi] rad/frame: the circle content cos, sin of theta cannot tell a rate
+// from its aliases dtheta + 2 pi k.
+static double WrappedRate(double dtheta) { return std::remainder(dtheta, 2 * kPi); }
+
+TEST_CASE("CDM \"phase\": \"period\" starts each clip at its own cycle's rate", "[train][phase]") {
+  // SyntheticData: walks and the stride advance 0.3 rad/frame, the run 0.5; 40 frames is about two
+  // walking cycles.
+  const TrainingData data = SyntheticData(40, 5, 3, 0.02);
+  ModelConfig config = PaperVariant("cdm-style");
+  config.dynamics.phase = PhaseMethod::kPeriod;
+  const Model m = InitialModel(config, data, std::vector<std::string>(5, "f"), 1);
+  const double truth[] = {0.3, 0.5, 0.3, 0.3};
+  for (std::size_t c = 0; c < 4; ++c) {
+    INFO("clip " << c << ": dtheta " << m.phases[c].dtheta);
+    CHECK(std::abs(std::abs(m.phases[c].dtheta) - truth[c]) < 0.05 * truth[c]);
+  }
+}
+
+TEST_CASE("CDM \"phase\": \"period\" learns gait rates when a fourth subject joins the paper's set",
+          "[train][phase][cmu]") {
+  // The paper's six windows plus one of subject 16's walks: with "angle" the learned rates of this
+  // set included 2.1 and 4.2 rad/frame (docs/sparse.md); every clip here walks or runs at
+  // 0.15..0.35 rad/frame at 30 Hz.
+  io::ClipList list = io::LoadClipList(std::string(MFGP_SOURCE_DIR) + "/configs/paper-train.json");
+  io::ClipSpec extra;
+  extra.json_path = "clips[6]";
+  extra.amc = "16/16_15.amc";
+  extra.asf = "16/16.asf";
+  extra.name = "16_15";
+  extra.labels = {{"subject", "16"}, {"gait", "walk"}};
+  extra.first = 20;
+  extra.last = 80;
+  list.clips.push_back(extra);
+  io::ConfigFile config = io::LoadConfig(std::string(MFGP_SOURCE_DIR) + "/configs/cdm-style.json");
+  config.model.dynamics.phase = PhaseMethod::kPeriod;
+  const io::LoadedTrainingSet set = io::LoadTrainingSet(list, testing::CmuRoot(), config.model.std_floor);
+  TrainOptions options = config.train;
+  options.max_iterations = 3000;
+  options.threads = 2;
+  const TrainResult r = Train(config.model, set.data, mocap::FeatureNames(), options, {});
+  REQUIRE(r.model.phases.size() == 7);
+  for (std::size_t c = 0; c < 7; ++c) {
+    const double rate = std::abs(WrappedRate(r.model.phases[c].dtheta));
+    INFO(set.data.clips[c].name << ": dtheta " << r.model.phases[c].dtheta);
+    CHECK(rate > 0.15);
+    CHECK(rate < 0.35);
   }
 }
