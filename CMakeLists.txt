@@ -6,6 +6,7 @@ option(MFGP_WERROR "Treat warnings in the project's own targets as errors" OFF)
 option(MFGP_NATIVE "Compile for this machine's CPU (-march=native: AVX2/FMA for Eigen)" ON)
 option(MFGP_BUILD_BENCH "Build the benchmark program (bench/)" ON)
 option(MFGP_UNITY "Unity build (sources compiled in batches): about a third less compile time on 2 cores" ON)
+option(MFGP_PCH "Precompile the heavy third-party headers (Eigen, nlohmann-json) once, in mfgp_core, for every project target" ON)
 option(MFGP_FUZZ "Build the libFuzzer targets fuzz/fuzz_* (clang only; scripts/fuzz.sh)" OFF)
 set(MFGP_SANITIZE "" CACHE STRING "Sanitizers for the project's targets, e.g. address;undefined")
 
@@ -73,6 +74,9 @@ function(mfgp_target_settings target)
     target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer
                                               -fno-sanitize-recover=all)
     target_link_options(${target} PRIVATE -fsanitize=${_san})
+  endif()
+  if(MFGP_PCH AND NOT MFGP_FUZZ AND NOT target STREQUAL "mfgp_pch")
+    target_precompile_headers(${target} REUSE_FROM mfgp_pch)  # src/CMakeLists.txt
   endif()
   if(MFGP_FUZZ)
     # Coverage instrumentation for libFuzzer in every project target; the fuzz executables add

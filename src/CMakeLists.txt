@@ -26,6 +26,21 @@ endif()
 # A 600 kB string literal: past ISO C++'s minimum length (-Woverlength-strings), and no use to a unity batch.
 set_source_files_properties(${viewer_cc} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON COMPILE_OPTIONS -Wno-overlength-strings)
 
+# The precompiled header (MFGP_PCH) every project target reuses: Eigen and nlohmann-json, built
+# once on an empty source with only the flags all targets share (-march, -O, sanitizers, OpenMP,
+# JSON_DIAGNOSTICS), because GCC rejects a PCH made with a macro the user does not define.
+if(MFGP_PCH AND NOT MFGP_FUZZ)
+  set(pch_cc ${CMAKE_CURRENT_BINARY_DIR}/pch.cc)
+  if(NOT EXISTS ${pch_cc})
+    file(WRITE ${pch_cc} "// The object that carries the precompiled header (CMakeLists.txt, MFGP_PCH).\n")
+  endif()
+  add_library(mfgp_pch OBJECT ${pch_cc})
+  target_link_libraries(mfgp_pch PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  target_compile_definitions(mfgp_pch PRIVATE JSON_DIAGNOSTICS=1)
+  target_precompile_headers(mfgp_pch PRIVATE <Eigen/Dense> <nlohmann/json.hpp> <map> <memory> <string> <vector>)
+  mfgp_target_settings(mfgp_pch)
+endif()
+
 add_library(mfgp_core
   core/error.cc
   core/atomic_file.cc
