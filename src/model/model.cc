@@ -55,7 +55,7 @@ double CyclePeriod(const MatrixXd& centred) {
   double best = 0.0;
   for (Eigen::Index lag = first; lag < max_lag; ++lag) best = std::max(best, r[lag]);
   if (!(best > 0)) return 0.0;
-  for (Eigen::Index lag = std::max<Eigen::Index>(first, 1); lag < max_lag; ++lag) {
+  for (Eigen::Index lag = first; lag < max_lag; ++lag) {  // first >= 1, so r[lag - 1] exists
     if (r[lag] < 0.9 * best || r[lag] < r[lag - 1] || r[lag] < r[lag + 1]) continue;
     const double den = r[lag - 1] - 2 * r[lag] + r[lag + 1];
     return den < 0 ? static_cast<double>(lag) + 0.5 * (r[lag - 1] - r[lag + 1]) / den : static_cast<double>(lag);
