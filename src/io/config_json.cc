@@ -81,7 +81,6 @@ model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
       } else {
         r.Fail("dynamics.phase", "expected \"angle\" or \"period\"");
       }
-      if (c.dynamics.type != model::DynamicsType::kCdm) r.Fail("dynamics.phase", "only a \"cdm\" has phases");
     }
     if (d.contains("learn_alpha")) c.dynamics.learn_alpha = r.Bool(d, "dynamics", "learn_alpha");
     if (d.contains("alpha_prior")) {
@@ -125,11 +124,7 @@ model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
   if (j.contains("inference")) {
     const json& in = j.at("inference");
     r.Keys(in, "inference", {"likelihood"}, {});
-    if (in.contains("likelihood")) {
-      c.inference_likelihood = r.String(in, "inference", "likelihood");
-      if (c.inference_likelihood != "auto" && c.inference_likelihood != "joint" && c.inference_likelihood != "frames")
-        r.Fail("inference.likelihood", "expected \"auto\", \"joint\" or \"frames\"");
-    }
+    if (in.contains("likelihood")) c.inference_likelihood = r.String(in, "inference", "likelihood");
   }
   ValidateConfig(c, file);
   return c;

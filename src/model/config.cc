@@ -75,6 +75,8 @@ void ValidateConfig(const ModelConfig& c) {
     if (cf.dim != 2)
       Fail(Factor(static_cast<std::size_t>(content), "dim"), "CDM content lies on a circle: dim must be 2");
   }
+  if (c.dynamics.phase != PhaseMethod::kAngle && c.dynamics.type != DynamicsType::kCdm)
+    Fail("dynamics.phase", "only a \"cdm\" has phases");
   Range("dynamics.weight", c.dynamics.weight, 1e-8, 1e8);
   for (int k = 0; k < 4; ++k) Range("dynamics.alpha[" + std::to_string(k) + "]", c.dynamics.alpha[k], 1e-8, 1e8);
   Range("noise.beta", c.beta, 1e-8, 1e12);
@@ -85,6 +87,9 @@ void ValidateConfig(const ModelConfig& c) {
   if (c.init.style != "orthogonal" && c.init.style != "svd")
     Fail("init.style", "expected \"orthogonal\" or \"svd\", got \"" + c.init.style + "\"");
   Range("init.noise", c.init.noise, 0.0, 10.0);
+  const std::string& l = c.inference_likelihood;
+  if (l != "auto" && l != "joint" && l != "frames")
+    Fail("inference.likelihood", "expected \"auto\", \"joint\" or \"frames\", got \"" + l + "\"");
   if (c.approximation.sparse()) {
     if (c.approximation.inducing < 1) Fail("approximation.inducing", "a sparse model needs at least 1 inducing point");
     if (c.approximation.init != "kmeans" && c.approximation.init != "subset")

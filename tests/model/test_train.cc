@@ -258,7 +258,9 @@ TEST_CASE("CDM \"phase\": \"period\" learns gait rates when a fourth subject joi
   config.model.dynamics.phase = PhaseMethod::kPeriod;
   const io::LoadedTrainingSet set = io::LoadTrainingSet(list, testing::CmuRoot(), config.model.std_floor);
   TrainOptions options = config.train;
-  options.max_iterations = 3000;
+  // The angle start's rates go astray in L-BFGS's first steps (with "angle" all seven fail here,
+  // already at 100 iterations); 100 keep the test short under the sanitizers.
+  options.max_iterations = 100;
   options.threads = 2;
   const TrainResult r = Train(config.model, set.data, mocap::FeatureNames(), options, {});
   REQUIRE(r.model.phases.size() == 7);
