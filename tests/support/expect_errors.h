@@ -11,6 +11,21 @@
 
 namespace mfgp::testing {
 
+// Runs `call` and checks that it throws an Error of `kind` with the context `context` and a
+// message containing `message`; `what` names the case in the failure report.
+template <typename Call>
+void ExpectError(Call&& call, ErrorKind kind, const std::string& context, const std::string& message,
+                 const std::string& what) {
+  try {
+    call();
+    FAIL("no error for " << what);
+  } catch (const Error& e) {
+    CHECK(e.kind() == kind);
+    CHECK(e.context() == context);
+    CHECK_THAT(e.message(), Catch::Matchers::Contains(message));
+  }
+}
+
 // Replaces the first `from` in `base` by `to`, parses the result as "c.json" and checks that it is
 // refused with ErrorKind::kConfig, the context "c.json: <path>" and a message containing `message`.
 inline void ExpectConfigError(const std::string& base, const std::string& from, const std::string& to,
@@ -18,27 +33,13 @@ inline void ExpectConfigError(const std::string& base, const std::string& from, 
   std::string text = base;
   REQUIRE(text.find(from) != std::string::npos);
   text.replace(text.find(from), from.size(), to);
-  try {
-    io::ParseConfig(text, "c.json");
-    FAIL("no error for " << path);
-  } catch (const Error& e) {
-    CHECK(e.kind() == ErrorKind::kConfig);
-    CHECK(e.context() == "c.json: " + path);
-    CHECK_THAT(e.message(), Catch::Matchers::Contains(message));
-  }
+  ExpectError([&] { io::ParseConfig(text, "c.json"); }, ErrorKind::kConfig, "c.json: " + path, message, path);
 }
 
 // Reads `j` as the model file "m.json" and checks that it is refused with ErrorKind::kModel, the
 // context "m.json: <path>" and a message containing `message`.
 inline void ExpectModelError(const nlohmann::ordered_json& j, const std::string& path, const std::string& message) {
-  try {
-    io::ModelFromJson(j, "m.json");
-    FAIL("no error for " << path);
-  } catch (const Error& e) {
-    CHECK(e.kind() == ErrorKind::kModel);
-    CHECK(e.context() == "m.json: " + path);
-    CHECK_THAT(e.message(), Catch::Matchers::Contains(message));
-  }
+  ExpectError([&] { io::ModelFromJson(j, "m.json"); }, ErrorKind::kModel, "m.json: " + path, message, path);
 }
 
 }  // namespace mfgp::testing
