@@ -187,19 +187,41 @@ Flops EvalFlops(const model::Model& m) {
   return f;
 }
 
-// Median milliseconds of an objective + gradient evaluation at p, after one warm-up evaluation
-// (allocations).
-double MedianEvaluationMs(const model::MfgpObjective& objective, const Eigen::VectorXd& p, int repeats) {
+// Timings of an objective + gradient evaluation at p. The first evaluation pays for its memory:
+// every M x N temporary is a fresh page the kernel must fault in, and the heap settles only after
+// the second evaluation (measured at N = 20000, M = 200: 276, 202, 197, 194 ms). Training runs
+// thousands of evaluations, so the steady state is the median of `repeats` evaluations after two
+// warm-ups; the first one is reported beside it, with the minor page faults of a steady one.
+struct EvalTiming {
+  double cold_ms = 0.0;          // the first evaluation
+  double ms = 0.0;               // median after two warm-ups
+  double faults_per_eval = 0.0;  // minor page faults per steady evaluation
+};
+
+long MinorFaults() {
+  struct rusage u {};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
+EvalTiming TimeEvaluations(const model::MfgpObjective& objective, const Eigen::VectorXd& p, int repeats) {
   Eigen::VectorXd g;
+  EvalTiming t;
+  auto t0 = Clock::now();
+  objective.Evaluate(p, &g, nullptr);
+  t.cold_ms = Seconds(t0, Clock::now()) * 1e3;
   objective.Evaluate(p, &g, nullptr);
   std::vector<double> times;
+  const long faults0 = MinorFaults();
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = Clock::now();
+    t0 = Clock::now();
     objective.Evaluate(p, &g, nullptr);
     times.push_back(Seconds(t0, Clock::now()) * 1e3);
   }
+  t.faults_per_eval = static_cast<double>(MinorFaults() - faults0) / repeats;
   std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  t.ms = times[times.size() / 2];
+  return t;
 }
 
 ordered_json RunEval(int n, const std::string& name, const Rates& rates, int repeats) {
@@ -207,7 +229,8 @@ ordered_json RunEval(int n, const std::string& name, const Rates& rates, int rep
   const model::Model m =
       model::InitialModel(BenchModel(name), data, std::vector<std::string>(mocap::kNumFeatures, "f"), 1);
   const model::MfgpObjective objective(m);
-  const double ms = MedianEvaluationMs(objective, objective.layout().Pack(m), repeats);
+  const EvalTiming t = TimeEvaluations(objective, objective.layout().Pack(m), repeats);
+  const double ms = t.ms;
   const Flops f = EvalFlops(m);
   const double floor_ms = (f.cholesky / (rates.chol_gflops * 1e9) + f.other / (rates.gemm_gflops * 1e9)) * 1e3;
   return {{"benchmark", "eval"},
@@ -216,6 +239,7 @@ ordered_json RunEval(int n, const std::string& name, const Rates& rates, int rep
           {"model", name},
           {"parameters", objective.NumParameters()},
           {"ms_per_eval", ms},
+          {"cold_ms", t.cold_ms},
           {"floor_ms", floor_ms},
           {"ratio_to_floor", ms / floor_ms},
           {"gflop", (f.cholesky + f.other) / 1e9}};
@@ -255,7 +279,8 @@ ordered_json RunSparseEval(int n, int inducing, const std::string& name, const R
   const model::Model m = model::InitialModel(config, data, std::vector<std::string>(mocap::kNumFeatures, "f"), 1);
   const double init_s = Seconds(t_init, Clock::now());
   const model::MfgpObjective objective(m);
-  const double ms = MedianEvaluationMs(objective, objective.layout().Pack(m), repeats);
+  const EvalTiming t = TimeEvaluations(objective, objective.layout().Pack(m), repeats);
+  const double ms = t.ms;
   const double flops = SparseFlops(m);
   const double floor_ms = flops / (rates.gemm_gflops * 1e9) * 1e3;
   return {{"benchmark", "sparse"},
@@ -264,6 +289,8 @@ ordered_json RunSparseEval(int n, int inducing, const std::string& name, const R
           {"model", name},
           {"parameters", objective.NumParameters()},
           {"ms_per_eval", ms},
+          {"cold_ms", t.cold_ms},
+          {"faults_per_eval", t.faults_per_eval},
           {"us_per_eval_per_N", ms * 1e3 / n},
           {"floor_ms", floor_ms},
           {"ratio_to_floor", ms / floor_ms},
@@ -427,7 +454,7 @@ int main(int argc, char** argv) {
         for (const std::string& name : sparse_models) {
           for (int mm : inducing) {
             if (mm > n / 2) continue;
-            rows.push_back(RunSparseEval(n, mm, name, rates, n >= 20000 ? std::max(1, repeats / 3) : repeats));
+            rows.push_back(RunSparseEval(n, mm, name, rates, n >= 20000 ? std::max(3, repeats / 3) : repeats));
           }
         }
       }
