@@ -31,6 +31,7 @@ namespace {
 struct GenerateOptions {
   std::string model, output, amc, sheet, report, asf, data, subject, gait, transition, start_clip;
   std::string sample_within = "hull", root_from = "feet", contacts = "learned";
+  std::vector<std::string> styles;  // --style NAME=VALUE
   double dtheta_margin = 0.1;
   bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false, foot_lock = true;
   int frames = 0;
@@ -78,6 +79,22 @@ synth::SynthesisRequest MakeRequest(const GenerateOptions& o) {
                                                   : synth::SampleWithin::kHull;
   r.dtheta_margin = o.dtheta_margin;
   using Kind = synth::StyleChoice::Kind;
+  for (const std::string& item : o.styles) {
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+      throw Error(ErrorKind::kUsage, "--style", "expected NAME=VALUE (e.g. trial=mean), got '" + item + "'");
+    const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+    if (r.styles.count(name)) throw Error(ErrorKind::kUsage, "--style", "factor '" + name + "' given twice");
+    r.styles[name] = value == "mean"     ? synth::StyleChoice{Kind::kMean, "", "", 0, 0}
+                     : value == "sample" ? synth::StyleChoice{Kind::kSampled, "", "", 0, 0}
+                                         : synth::StyleChoice{Kind::kLearned, value, "", 0, 0};
+  }
+  auto once = [&](const std::string& name, const char* flag) {
+    if (r.styles.count(name)) throw Error(ErrorKind::kUsage, flag, "factor '" + name + "' is also given by --style");
+  };
+  if (!o.subject.empty() || o.sample_subject) once("subject", o.sample_subject ? "--sample-subject" : "--subject");
+  if (!o.gait.empty() || o.sample_gait || !o.transition.empty())
+    once("gait", o.sample_gait ? "--sample-gait" : !o.transition.empty() ? "--transition" : "--gait");
   if (!o.subject.empty()) r.styles["subject"] = {Kind::kLearned, o.subject, "", 0, 0};
   if (o.sample_subject) r.styles["subject"] = {Kind::kSampled, "", "", 0, 0};
   if (!o.gait.empty()) r.styles["gait"] = {Kind::kLearned, o.gait, "", 0, 0};
@@ -111,7 +128,9 @@ std::vector<synth::ReferenceFigures> References(const model::Model& model, const
   const std::string prefix = "SynthesisRequest.styles.";
   if (e.message().rfind("choose a value for the model's style factor", 0) == 0 && e.context().rfind(prefix, 0) == 0) {
     const std::string factor = e.context().substr(prefix.size());
-    throw Error(e.kind(), "", e.message() + " (--" + factor + " or --sample-" + factor + ")");
+    if (factor == "subject" || factor == "gait")
+      throw Error(e.kind(), "", e.message() + " (--" + factor + " or --sample-" + factor + ")");
+    throw Error(e.kind(), "", e.message() + " (--style " + factor + "=VALUE, or =mean, or =sample)");
   }
   const auto it = kFlags.find(e.context());
   throw Error(e.kind(), it == kFlags.end() ? e.context() : it->second, e.message());
@@ -210,6 +229,9 @@ Subcommand AddGenerate(CLI::App* app) {
   auto* transition = generate->add_option(
       "--transition", gen->transition,
       "FROM:TO:START:END, e.g. walk:run:40:80: the gait moves linearly from FROM to TO over output frames START..END");
+  generate->add_option("--style", gen->styles,
+                       "NAME=VALUE for any style factor: a learned value, mean (the mean of the learned vectors) or "
+                       "sample; a factor tied to \"clip\" (one vector per training clip) defaults to mean");
   subject->excludes(sample_subject);
   gait->excludes(sample_gait)->excludes(transition);
   sample_gait->excludes(transition);

@@ -16,7 +16,8 @@ inline const char* const kTieFrame = "frame";
 
 struct FactorConfig {
   std::string name;             // e.g. "subject", "gait", "content"
-  std::string tie = kTieFrame;  // a clip label (one vector per value) or "frame" (one per frame)
+  std::string tie = kTieFrame;  // a clip label (one vector per value), "clip" (one per clip, data.h)
+                                // or "frame" (one per frame)
   KernelType kernel = KernelType::kRbf;
   int dim = 3;
   double gamma = 1.0;       // RBF inverse width, initial (or fixed) value

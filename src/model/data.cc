@@ -7,6 +7,12 @@
 
 namespace mfgp::model {
 
+const std::string* TieValue(const ClipRows& c, const std::string& tie) {
+  const auto it = c.labels.find(tie);
+  if (it != c.labels.end()) return &it->second;
+  return tie == kTieClip ? &c.name : nullptr;
+}
+
 MatrixXd Normalisation::Apply(const MatrixXd& y) const {
   if (y.cols() != mean.size()) {
     throw Error(

@@ -41,6 +41,14 @@ struct ClipRows {
   int length = 0;  // rows
 };
 
+// The tie "clip": one vector per clip, named by the clip (a per-trial factor). A clip label called
+// "clip" takes precedence, so a clip list can still group clips under one value.
+inline const char* const kTieClip = "clip";
+
+// The value of the label `tie` for clip c (its name for "clip", see above); nullptr when the clip
+// has no such label.
+const std::string* TieValue(const ClipRows& c, const std::string& tie);
+
 struct TrainingData {
   MatrixXd y;  // N x D, normalised
   std::vector<ClipRows> clips;

@@ -167,7 +167,7 @@ void CheckFactorLabels(const ModelConfig& config, const TrainingData& data, cons
     const FactorConfig& fc = config.factors[f];
     if (fc.tie == kTieFrame) continue;
     for (const ClipRows& c : data.clips) {
-      if (c.labels.count(fc.tie)) continue;
+      if (TieValue(c, fc.tie) != nullptr) continue;
       std::string have;
       for (const auto& [key, value] : c.labels) have += (have.empty() ? "" : ", ") + key;
       const std::string path = "factors[" + std::to_string(f) + "].tie";
@@ -211,15 +211,15 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data, const st
       }
     } else {
       for (const ClipRows& c : data.clips) {
-        const auto it = c.labels.find(fc.tie);
-        if (it == c.labels.end()) CheckFactorLabels(config, data, "");
+        const std::string* value = TieValue(c, fc.tie);
+        if (value == nullptr) CheckFactorLabels(config, data, "");
         int v = -1;
         for (std::size_t k = 0; k < s.values.size(); ++k) {
-          if (s.values[k] == it->second) v = static_cast<int>(k);
+          if (s.values[k] == *value) v = static_cast<int>(k);
         }
         if (v < 0) {
           v = static_cast<int>(s.values.size());
-          s.values.push_back(it->second);
+          s.values.push_back(*value);
         }
         for (int t = 0; t < c.length; ++t) s.index.push_back(v);
       }

@@ -29,6 +29,27 @@ std::vector<int> TiedFactors(const model::ModelConfig& c) {
   return tied;
 }
 
+// The style factors of the bilinear step model: the tied factors that are not per clip (a factor
+// tied to "clip" describes one trial, not a style one would choose; its vector defaults to the
+// mean of the learned ones).
+std::vector<int> StepFactors(const model::ModelConfig& c) {
+  std::vector<int> step;
+  for (int f : TiedFactors(c)) {
+    if (c.factors[static_cast<std::size_t>(f)].tie != model::kTieClip) step.push_back(f);
+  }
+  return step;
+}
+
+// The request's choice for factor f: a per-clip factor not named in the request takes the mean.
+StyleChoice ChoiceFor(const model::ModelConfig& c, int f, const SynthesisRequest& request) {
+  const model::FactorConfig& fc = c.factors[static_cast<std::size_t>(f)];
+  const auto it = request.styles.find(fc.name);
+  if (it != request.styles.end()) return it->second;
+  StyleChoice mean;
+  mean.kind = StyleChoice::Kind::kMean;
+  return mean;
+}
+
 std::string FactorNames(const model::ModelConfig& c) {
   std::string names;
   for (int f : TiedFactors(c)) names += (names.empty() ? "" : ", ") + c.factors[static_cast<std::size_t>(f)].name;
@@ -43,6 +64,9 @@ MatrixXd StyleTrack(const model::Model& model, int f, const StyleChoice& choice,
   switch (choice.kind) {
     case StyleChoice::Kind::kLearned:
       track.rowwise() = model::LearnedValue(model, f, choice.value).transpose();
+      break;
+    case StyleChoice::Kind::kMean:
+      track.rowwise() = model.factors[static_cast<std::size_t>(f)].latent.colwise().mean();
       break;
     case StyleChoice::Kind::kSampled: {
       const MatrixXd& learned = model.factors[static_cast<std::size_t>(f)].latent;
@@ -89,8 +113,8 @@ int ChooseStartClip(const model::Model& model, const SynthesisRequest& request,
     int score = 0;
     for (const auto& [factor, value] : nearest) {
       const int f = model::FindFactor(model.config, factor);
-      const auto it = clips[c].labels.find(model.config.factors[static_cast<std::size_t>(f)].tie);
-      score += it != clips[c].labels.end() && it->second == value;
+      const std::string* label = model::TieValue(clips[c], model.config.factors[static_cast<std::size_t>(f)].tie);
+      score += label != nullptr && *label == value;
     }
     if (score > best_score) best = static_cast<int>(c), best_score = score;
   }
@@ -101,10 +125,11 @@ int ChooseStartClip(const model::Model& model, const SynthesisRequest& request,
 
 BilinearStepModel FitStepModel(const model::Model& model) {
   const model::ModelConfig& c = model.config;
-  const std::vector<int> tied = TiedFactors(c);
+  const std::vector<int> tied = StepFactors(c);
   if (c.dynamics.type != DynamicsType::kCdm || tied.size() != 2) {
     throw Error(ErrorKind::kModel, "",
-                std::string("the bilinear step model needs a CDM model with two style factors (this model: ") +
+                std::string("the bilinear step model needs a CDM model with two style factors not tied to \"clip\" "
+                            "(this model: ") +
                     model::DynamicsName(c.dynamics.type) + " dynamics, style factors: " + FactorNames(c) + ")");
   }
   const model::FactorState& s = model.factors[static_cast<std::size_t>(tied[0])];
@@ -259,7 +284,7 @@ void SynthesisRequest::Validate(const model::Model& model) const {
   }
   for (int f : TiedFactors(c)) {
     const std::string& name = c.factors[static_cast<std::size_t>(f)].name;
-    if (!styles.count(name))
+    if (!styles.count(name) && c.factors[static_cast<std::size_t>(f)].tie != model::kTieClip)
       throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name,
                   "choose a value for the model's style factor '" + name + "'");
   }
@@ -302,24 +327,24 @@ void StyleTracks(const model::Model& model, const SynthesisRequest& request, int
   const model::ModelConfig& c = model.config;
   std::mt19937_64 rng(request.seed);
   out->style.resize(c.factors.size());
-  const std::vector<int> tied = TiedFactors(c);
+  const std::vector<int> tied = TiedFactors(c), step_factors = StepFactors(c);
   bool any_sampled = false;
   for (const auto& [name, choice] : request.styles) any_sampled |= choice.kind == StyleChoice::Kind::kSampled;
   const bool check_range = request.sample_within == SampleWithin::kRange && any_sampled &&
-                           c.dynamics.type == DynamicsType::kCdm && tied.size() == 2 && !model.phases.empty();
+                           c.dynamics.type == DynamicsType::kCdm && step_factors.size() == 2 && !model.phases.empty();
   std::optional<BilinearStepModel> step;
   DthetaRange range;
   if (check_range) step = FitStepModel(model), range = LearnedDtheta(model);
   constexpr int kMaxDraws = 1000;
   for (int draw = 0;; ++draw) {
     for (int f : tied) {
-      const std::string& name = c.factors[static_cast<std::size_t>(f)].name;
       out->style[static_cast<std::size_t>(f)] =
-          StyleTrack(model, f, request.styles.at(name), request.sample_within, rows, &rng);
+          StyleTrack(model, f, ChoiceFor(c, f, request), request.sample_within, rows, &rng);
     }
     if (!check_range) break;
-    const double d = range.sign * step->Predict(out->style[static_cast<std::size_t>(tied[0])].row(0).transpose(),
-                                                out->style[static_cast<std::size_t>(tied[1])].row(0).transpose());
+    const double d =
+        range.sign * step->Predict(out->style[static_cast<std::size_t>(step_factors[0])].row(0).transpose(),
+                                   out->style[static_cast<std::size_t>(step_factors[1])].row(0).transpose());
     if (d >= range.lo * (1 - request.dtheta_margin) && d <= range.hi * (1 + request.dtheta_margin)) break;
     if (draw + 1 == kMaxDraws) {
       throw Error(ErrorKind::kNumeric, "SynthesisRequest.sample_within",
@@ -343,14 +368,15 @@ void StyleTracks(const model::Model& model, const SynthesisRequest& request, int
 VectorXd CdmContent(const model::Model& model, const SynthesisRequest& request, int rows, double r, Synthesis* out) {
   const model::ModelConfig& c = model.config;
   VectorXd velocity_scale = VectorXd::Constant(rows, r);
-  const std::vector<int> tied = TiedFactors(c);
+  const std::vector<int> tied = StepFactors(c);
   const bool have_step = tied.size() == 2;
   if (have_step) {
     out->step_model = FitStepModel(model);
   } else if (!request.dtheta) {
-    throw Error(ErrorKind::kModel, "",
-                "this CDM has no two style factors for the bilinear step model (style factors: " + FactorNames(c) +
-                    "): give a step size (SynthesisRequest.dtheta)");
+    throw Error(
+        ErrorKind::kModel, "",
+        "this CDM has no two style factors (not tied to \"clip\") for the bilinear step model (style factors: " +
+            FactorNames(c) + "): give a step size (SynthesisRequest.dtheta)");
   }
   const DthetaRange learned = LearnedDtheta(model);
   const double sign = learned.sign, mean_abs = learned.mean_abs, lo = learned.lo, hi = learned.hi;

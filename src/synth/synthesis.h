@@ -40,7 +40,8 @@ struct BilinearStepModel {
   int rank = 0;             // rank of the least-squares design (clips x dim(s) dim(g))
   double Predict(const VectorXd& s, const VectorXd& g) const { return s.dot(w * g); }
 };
-// Error(kModel) unless the model has CDM dynamics and exactly two style factors.
+// Error(kModel) unless the model has CDM dynamics and exactly two style factors not tied to "clip"
+// (a per-clip factor is left out of the step model: its trials' rates are the residual).
 BilinearStepModel FitStepModel(const model::Model& model);
 // The least-squares fit itself: row k of s and g are the pair whose target is target(k).
 BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target);
@@ -74,7 +75,8 @@ enum class SampleWithin {
 };
 
 struct StyleChoice {
-  enum class Kind { kLearned, kSampled, kTransition };
+  // kMean: the mean of the learned vectors (the default of a factor tied to "clip").
+  enum class Kind { kLearned, kSampled, kTransition, kMean };
   Kind kind = Kind::kLearned;
   std::string value;       // kLearned; kTransition: from
   std::string to;          // kTransition
@@ -85,7 +87,8 @@ struct StyleChoice {
 inline constexpr int kMaxFrames = 100000;
 
 struct SynthesisRequest {
-  std::map<std::string, StyleChoice> styles;  // by factor name; one for every tied factor
+  std::map<std::string, StyleChoice> styles;  // by factor name; one for every tied factor (a factor
+                                              // tied to "clip" may be left out: kMean)
   int frames = 0;                             // output frames, 2..kMaxFrames
   double frame_time = 0;                      // seconds; 0 = the model's
   unsigned seed = 1;                          // for sampled styles

@@ -149,6 +149,14 @@ mfgp_cli_test(synth-transition-order 1 "usage error: --transition: a transition 
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --transition walk:run:50:40 --frames 10 -o @TMP@/out.bvh)
 mfgp_cli_test(synth-no-gait 1 "usage error: choose a value for the model's style factor 'gait' \\(--gait or --sample-gait\\)" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-style-syntax 1 "usage error: --style: expected NAME=VALUE \\(e.g. trial=mean\\), got 'trial'" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --gait walk --style trial --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-style-twice 1 "usage error: --gait: factor 'gait' is also given by --style" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --gait walk --style gait=run --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-style-unknown 1 "usage error: the model has no style factor 'trial' \\(style factors: subject, gait\\)" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --gait walk --style trial=mean --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-style-value 2 "model error: factor 'gait' has no learned value 'jog'" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --style gait=jog --frames 10 -o @TMP@/out.bvh)
 mfgp_cli_test(synth-exclusive 1 "usage error: .*--subject excludes --sample-subject" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --sample-subject --gait walk --frames 10 -o @TMP@/out.bvh)
 mfgp_cli_test(synth-not-pose-model 2 "model error: the model has 4 output dimensions. decoding a motion needs the 89-D pose feature" out.bvh
@@ -161,7 +169,8 @@ mfgp_cli_test(synth-negative-dtheta 1 "usage error: --dtheta: the step size must
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --gait walk --dtheta -0.2 --frames 10 -o @TMP@/out.bvh)
 set_tests_properties(cli/synth-latent-bad-style cli/synth-negative-dtheta PROPERTIES FIXTURES_REQUIRED synth_models)
 set_tests_properties(cli/synth-unknown-subject cli/synth-bad-transition cli/synth-transition-order cli/synth-no-gait
-                     cli/synth-exclusive cli/synth-keeps-good-file PROPERTIES FIXTURES_REQUIRED synth_models)
+                     cli/synth-exclusive cli/synth-keeps-good-file cli/synth-style-syntax cli/synth-style-twice
+                     cli/synth-style-unknown cli/synth-style-value PROPERTIES FIXTURES_REQUIRED synth_models)
 
 # Tests on models trained from the CMU clips need the data folder too.
 foreach(fixture IN ITEMS cdm_model synth_models)

@@ -63,6 +63,27 @@ TEST_CASE("model JSON: save -> load -> save is byte-identical, predictions equal
   }
 }
 
+TEST_CASE("model JSON: a per-clip factor (tie \"clip\") round-trips, its vectors are named by clip", "[io][model]") {
+  TrainOptions options;
+  options.max_iterations = 20;
+  Model m = Train(mfgp::testing::WithTrialFactor(PaperVariant("cdm-style")), SyntheticData(8, 4),
+                  {"f0", "f1", "f2", "f3"}, options, {})
+                .model;
+  m.provenance.mfgp_version = "test";
+  m.provenance.clip_list = "synthetic";
+  m.provenance.downsample = 1;
+  const std::string text = io::FormatModel(m);
+  const json j = json::parse(text);
+  CHECK(j.at("factors").at("trial").contains("clip2"));
+  const Model back = io::ModelFromJson(j, "m.json");
+  CHECK(io::FormatModel(back) == text);
+  CHECK((Predictions(m) - Predictions(back)).cwiseAbs().maxCoeff() <= 1e-12);
+  // A clip without a vector of its own is refused by name.
+  json bad = j;
+  bad["factors"]["trial"].erase("clip2");
+  ExpectModelError(bad, "factors.trial", "no vector for clip 'clip2' of clip clip2");
+}
+
 TEST_CASE("model JSON: unknown keys, missing fields and wrong shapes are named by path", "[io][model][bad]") {
   const json good = json::parse(io::FormatModel(SmallModel("cdm-style", 3)));
   json j = good;

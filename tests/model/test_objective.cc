@@ -33,6 +33,29 @@ TEST_CASE("whole objective: analytic gradient matches central differences for al
   }
 }
 
+TEST_CASE("whole objective: a per-clip RBF factor (tie \"clip\") in the product matches central differences",
+          "[grad][objective]") {
+  const TrainingData data = SyntheticData(8, 4);
+  for (const char* variant : {"cdm-style", "bgpdm-style"}) {
+    ModelConfig config = mfgp::testing::WithTrialFactor(PaperVariant(variant));
+    config.init.noise = 0.3;
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      Model model = InitialModel(config, data, std::vector<std::string>(4, "f"), seed);
+      REQUIRE(model.factors[2].values.size() == data.clips.size());
+      model.hyper.beta = 5.0 + seed;
+      model.hyper.gamma[2] = 0.5 + 0.3 * seed;
+      const MfgpObjective objective(model);
+      const Eigen::VectorXd p = objective.layout().Pack(model);
+      Eigen::VectorXd g;
+      objective.Evaluate(p, &g, nullptr);
+      auto f = [&](const Eigen::VectorXd& x) { return objective.Evaluate(x, nullptr, nullptr); };
+      const auto r = CheckGradient(f, p, g, 1e-5, 1e-3, [&](int i) { return objective.layout().SliceAt(i).name; });
+      INFO(variant << " seed " << seed << "\n" << r.report);
+      CHECK(r.max_relative_error < 1e-5);
+    }
+  }
+}
+
 TEST_CASE(
     "whole objective: the CDM with \"phase\": \"period\" (phases held as (T - 1) dtheta) matches central differences",
     "[grad][objective]") {

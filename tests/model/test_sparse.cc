@@ -87,6 +87,30 @@ TEST_CASE("sparse objective: analytic gradient matches central differences, five
   }
 }
 
+TEST_CASE("sparse objective with a per-clip RBF factor (four factors in the product): central differences",
+          "[grad][sparse]") {
+  const TrainingData data = SyntheticData(8, 4);
+  std::mt19937 rng(7);
+  for (Approximation type : kSparse) {
+    ModelConfig config = mfgp::testing::WithTrialFactor(SparseVariant("cdm-style", type, 7));
+    config.init.noise = 0.3;
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      Model model = InitialModel(config, data, std::vector<std::string>(4, "f"), seed);
+      REQUIRE(model.inducing.size() == 4);  // one M x dim block per factor
+      Jiggle(&model, &rng, 0.2);
+      model.hyper.beta = 5.0 + seed;
+      const MfgpObjective objective(model);
+      const Eigen::VectorXd p = objective.layout().Pack(model);
+      Eigen::VectorXd g;
+      objective.Evaluate(p, &g, nullptr);
+      auto f = [&](const Eigen::VectorXd& x) { return objective.Evaluate(x, nullptr, nullptr); };
+      const auto r = CheckGradient(f, p, g, 1e-5, 1e-3, [&](int i) { return objective.layout().SliceAt(i).name; });
+      INFO(ApproximationName(type) << " seed " << seed << "\n" << r.report);
+      CHECK(r.max_relative_error < 1e-5);
+    }
+  }
+}
+
 TEST_CASE("inducing points at the training inputs: the sparse objective and posterior equal the exact ones",
           "[sparse]") {
   const TrainingData data = SyntheticData(8, 4);

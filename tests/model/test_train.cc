@@ -221,6 +221,24 @@ TEST_CASE("a factor tied to a label the clips lack is refused, naming the key", 
   }
 }
 
+TEST_CASE("a factor tied to \"clip\" has one vector per clip, a label named clip groups clips", "[train][config]") {
+  TrainingData data = SyntheticData(8, 4);
+  const ModelConfig config = mfgp::testing::WithTrialFactor(PaperVariant("cdm-style"));
+  const Model m = InitialModel(config, data, std::vector<std::string>(4, "f"), 1);
+  const FactorState& trial = m.factors[2];
+  REQUIRE(trial.values == std::vector<std::string>{"clip0", "clip1", "clip2", "clip3"});
+  for (std::size_t c = 0; c < data.clips.size(); ++c) {
+    const std::size_t first = static_cast<std::size_t>(data.clips[c].start);
+    CHECK(trial.index[first] == static_cast<int>(c));
+    CHECK(trial.index[first + static_cast<std::size_t>(data.clips[c].length) - 1] == static_cast<int>(c));
+  }
+  // Two clips labelled clip=pair share one vector.
+  data.clips[1].labels["clip"] = "pair";
+  data.clips[2].labels["clip"] = "pair";
+  const Model grouped = InitialModel(config, data, std::vector<std::string>(4, "f"), 1);
+  CHECK(grouped.factors[2].values == std::vector<std::string>{"clip0", "pair", "clip3"});
+}
+
 // dtheta as a rate in (-pi, pi] rad/frame: the circle content cos, sin of theta cannot tell a rate
 // from its aliases dtheta + 2 pi k.
 static double WrappedRate(double dtheta) { return std::remainder(dtheta, 2 * kPi); }

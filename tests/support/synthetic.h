@@ -61,6 +61,14 @@ inline model::ModelConfig PaperVariant(const std::string& name) {
   return c;
 }
 
+// `c` with a per-clip RBF factor "trial" (tie "clip", 2-D) before the content, as in
+// configs/cdm-style-sparse.json.
+inline model::ModelConfig WithTrialFactor(model::ModelConfig c) {
+  const auto content = c.factors.begin() + c.ContentFactor();
+  c.factors.insert(content, {"trial", model::kTieClip, model::KernelType::kRbf, 2, 1.0, true});
+  return c;
+}
+
 // The five variants' names, in the order of the paper's Table 1.
 inline constexpr const char* kPaperVariants[] = {"gpdm", "gpdm-style", "bgpdm", "bgpdm-style", "cdm-style"};
 

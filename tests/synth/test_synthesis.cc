@@ -549,3 +549,37 @@ TEST_CASE("foot lock at given contacts pins both feet in double support", "[synt
   CHECK(after.mean_speed < 0.2 * before.mean_speed);
   CHECK(r.p95_hip_knee_change_deg < 15);
 }
+
+TEST_CASE("a per-clip factor (tie \"clip\") defaults to its mean, the step model uses the other two", "[synthesis]") {
+  model::ModelConfig config = PaperVariant("cdm-style");
+  config.factors.insert(config.factors.begin() + 2, {"trial", model::kTieClip, model::KernelType::kRbf, 2, 1.0, true});
+  model::TrainOptions options;
+  options.max_iterations = 30;
+  const model::Model m = model::Train(config, SyntheticData(12, mocap::kNumFeatures),
+                                      std::vector<std::string>(mocap::kNumFeatures, "f"), options, {})
+                             .model;
+  REQUIRE(m.factors[2].values.size() == 4);  // one vector per clip
+  const Synthesis s = Synthesise(m, Learned("a", "run", 20));
+  REQUIRE(s.step_model.has_value());
+  // The step model is bilinear in subject and gait; the trial's track is the mean trial vector.
+  CHECK(std::abs(s.dtheta(0) -
+                 s.step_model->Predict(model::LearnedValue(m, 0, "a"), model::LearnedValue(m, 1, "run"))) < 1e-14);
+  const VectorXd mean = m.factors[2].latent.colwise().mean().transpose();
+  CHECK((s.style[2].row(0).transpose() - mean).norm() < 1e-14);
+  CHECK((s.style[2].row(18).transpose() - mean).norm() < 1e-14);
+  // Named explicitly as the mean: the same motion; as a learned clip: a different one.
+  SynthesisRequest explicit_mean = Learned("a", "run", 20);
+  explicit_mean.styles["trial"] = {StyleChoice::Kind::kMean, "", "", 0, 0};
+  CHECK((Synthesise(m, explicit_mean).features - s.features).norm() == 0.0);
+  SynthesisRequest one_clip = Learned("a", "run", 20);
+  one_clip.styles["trial"] = {StyleChoice::Kind::kLearned, "clip1", "", 0, 0};
+  const Synthesis c1 = Synthesise(m, one_clip);
+  CHECK((c1.style[2].row(0).transpose() - model::LearnedValue(m, 2, "clip1")).norm() < 1e-14);
+  CHECK((c1.features - s.features).norm() > 1e-6);
+  CHECK(c1.nearest.at("trial") == "clip1");
+  // Subject and gait must still be chosen.
+  SynthesisRequest no_gait = Learned("a", "run", 20);
+  no_gait.styles.erase("gait");
+  CHECK_THROWS_WITH(Synthesise(m, no_gait),
+                    Catch::Matchers::Contains("choose a value for the model's style factor 'gait'"));
+}
