@@ -51,8 +51,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--progress-every", progress_every, "iterations between progress lines")
       ->check(CLI::Range(1, 1000000));
-  std::string approximation;
+  std::string approximation, name;
   int inducing = 0;
+  auto* name_opt = app.add_option("--name", name,
+                                  "override the config's name (the model's column in prediction tables), e.g. to "
+                                  "tell two trainings of one config apart");
   app.add_option("--approximation", approximation,
                  "override the config's approximation.type: exact, vfe, fitc or dtc (inducing points)")
       ->check(CLI::IsMember({"exact", "vfe", "fitc", "dtc"}));
@@ -70,6 +73,10 @@ int main(int argc, char** argv) {
     if (max_iterations > 0) config.train.max_iterations = max_iterations;
     if (progress_every > 0) config.train.progress_every = progress_every;
     config.train.threads = threads;
+    if (name_opt->count() > 0) {
+      if (name.empty()) throw Error(ErrorKind::kUsage, "--name", "must not be empty");
+      config.model.name = name;
+    }
     if (!approximation.empty()) model::ParseApproximation(approximation, &config.model.approximation.type);
     if (inducing > 0) {
       config.model.approximation.inducing = inducing;

@@ -15,10 +15,11 @@ mfgp_build mfgp-train mfgp-predict
 threads=$(nproc 2>/dev/null || echo 2)
 mkdir -p "$out/models"
 m=$out/models
-train() {  # config clip-list output progress-every
+train() {  # config clip-list output progress-every: the model is named after its output file
   echo
   echo "### $(basename "$3" .json) ($(basename "$2"))"
-  "$bin/mfgp-train" --config "$1" --clips "$2" -o "$3" --threads "$threads" --progress-every "$4" "${data_args[@]}"
+  "$bin/mfgp-train" --config "$1" --clips "$2" -o "$3" --name "$(basename "$3" .json)" --threads "$threads" \
+    --progress-every "$4" "${data_args[@]}"
 }
 echo "## Training on the paper's clips (configs/paper-train.json, 314 frames), on configs/cmu-locomotion.json and on configs/cmu-locomotion-pairs.json"
 train configs/cdm-style.json configs/paper-train.json "$m/cdm-style.json" 5000

@@ -103,6 +103,15 @@ add_test(NAME cli/train-dump-config
          COMMAND bash -c "set -e; mkdir -p \"$2\"; \"$0\" --config \"$1\" --max-iterations 77 --dump-config > \"$2/d.json\"; grep -q '\"max_iterations\": 77' \"$2/d.json\"; grep -q '\"parameter_tolerance\": 1e-10' \"$2/d.json\"; \"$0\" --config \"$2/d.json\" --dump-config | cmp - \"$2/d.json\"; echo passed"
                  ${TRAIN} ${CMAKE_SOURCE_DIR}/configs/cdm-style.json ${CMAKE_BINARY_DIR}/test-tmp/cli/dump-config)
 set_tests_properties(cli/train-dump-config PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "passed")
+add_test(NAME cli/train-name
+         COMMAND bash -c "\"$0\" --config \"$1\" --name cdm-48 --dump-config | grep -q '\"name\": \"cdm-48\"' && echo passed"
+                 ${TRAIN} ${CMAKE_SOURCE_DIR}/configs/cdm-style.json)
+set_tests_properties(cli/train-name PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "passed")
+add_test(NAME cli/train-name-empty  # CMake drops an empty argument, bash passes it
+         COMMAND bash -c "\"$0\" --config \"$1\" --name '' --dump-config 2>&1; test $? = 1 && echo exit-1"
+                 ${TRAIN} ${CMAKE_SOURCE_DIR}/configs/cdm-style.json)
+set_tests_properties(cli/train-name-empty PROPERTIES LABELS "cli"
+                     PASS_REGULAR_EXPRESSION "mfgp-train: usage error: --name: must not be empty\nexit-1")
 
 # mfgp-predict end to end on real clips, and its error messages.
 add_test(NAME cli/predict-e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/predict_e2e.sh ${TRAIN} ${PREDICT}
