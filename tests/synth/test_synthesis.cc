@@ -283,8 +283,9 @@ TEST_CASE("synthesis requests are checked", "[synthesis]") {
   r.styles["gait"] = {StyleChoice::Kind::kTransition, "walk", "run", 5, 5};
   CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("0 <= START < END"));
   const model::Model gpdm = SynthesisModel("gpdm-style", 4);
-  CHECK_THROWS_WITH(FitStepModel(gpdm),
-                    Catch::Contains("needs a CDM model with two style factors (this model: gpdm dynamics"));
+  CHECK_THROWS_WITH(
+      FitStepModel(gpdm),
+      Catch::Contains("needs a CDM model with two style factors not tied to \"clip\" (this model: gpdm dynamics"));
   r = Learned("a", "walk", 10);
   r.dtheta = 0.1;
   CHECK_THROWS_WITH(Synthesise(gpdm, r), Catch::Contains("only for CDM"));
