@@ -125,15 +125,15 @@ int ChooseStartClip(const model::Model& model, const SynthesisRequest& request,
 
 BilinearStepModel FitStepModel(const model::Model& model) {
   const model::ModelConfig& c = model.config;
-  const std::vector<int> tied = StepFactors(c);
-  if (c.dynamics.type != DynamicsType::kCdm || tied.size() != 2) {
+  const std::vector<int> step = StepFactors(c);
+  if (c.dynamics.type != DynamicsType::kCdm || step.size() != 2) {
     throw Error(ErrorKind::kModel, "",
                 std::string("the bilinear step model needs a CDM model with two style factors not tied to \"clip\" "
                             "(this model: ") +
                     model::DynamicsName(c.dynamics.type) + " dynamics, style factors: " + FactorNames(c) + ")");
   }
-  const model::FactorState& s = model.factors[static_cast<std::size_t>(tied[0])];
-  const model::FactorState& g = model.factors[static_cast<std::size_t>(tied[1])];
+  const model::FactorState& s = model.factors[static_cast<std::size_t>(step[0])];
+  const model::FactorState& g = model.factors[static_cast<std::size_t>(step[1])];
   const Eigen::Index clips = static_cast<Eigen::Index>(model.data.clips.size());
   MatrixXd sv(clips, s.latent.cols()), gv(clips, g.latent.cols());
   VectorXd target(clips);
@@ -368,8 +368,8 @@ void StyleTracks(const model::Model& model, const SynthesisRequest& request, int
 VectorXd CdmContent(const model::Model& model, const SynthesisRequest& request, int rows, double r, Synthesis* out) {
   const model::ModelConfig& c = model.config;
   VectorXd velocity_scale = VectorXd::Constant(rows, r);
-  const std::vector<int> tied = StepFactors(c);
-  const bool have_step = tied.size() == 2;
+  const std::vector<int> step_factors = StepFactors(c);
+  const bool have_step = step_factors.size() == 2;
   if (have_step) {
     out->step_model = FitStepModel(model);
   } else if (!request.dtheta) {
@@ -386,10 +386,10 @@ VectorXd CdmContent(const model::Model& model, const SynthesisRequest& request, 
   out->content.resize(rows, 2);
   double theta = request.theta0, slowest = std::numeric_limits<double>::infinity(), fastest = -slowest;
   for (int j = 0; j < rows; ++j) {
-    const double step = have_step
-                            ? out->step_model->Predict(out->style[static_cast<std::size_t>(tied[0])].row(j).transpose(),
-                                                       out->style[static_cast<std::size_t>(tied[1])].row(j).transpose())
-                            : sign * mean_abs;
+    const double step =
+        have_step ? out->step_model->Predict(out->style[static_cast<std::size_t>(step_factors[0])].row(j).transpose(),
+                                             out->style[static_cast<std::size_t>(step_factors[1])].row(j).transpose())
+                  : sign * mean_abs;
     slowest = std::min(slowest, step * sign);
     fastest = std::max(fastest, step * sign);
     out->dtheta(j) = request.dtheta ? sign * *request.dtheta : step;
