@@ -2,6 +2,7 @@
 
 #include "model/objective.h"
 #include "support/fd_check.h"
+#include "support/objective_fd.h"
 #include "support/synthetic.h"
 
 using namespace mfgp::model;
@@ -23,10 +24,7 @@ TEST_CASE("whole objective: analytic gradient matches central differences for al
       model.hyper.w = VectorXd::LinSpaced(4, 0.8, 1.3);
       const MfgpObjective objective(model);
       const Eigen::VectorXd p = objective.layout().Pack(model);
-      Eigen::VectorXd g;
-      objective.Evaluate(p, &g, nullptr);
-      auto f = [&](const Eigen::VectorXd& x) { return objective.Evaluate(x, nullptr, nullptr); };
-      const auto r = CheckGradient(f, p, g, 1e-5, 1e-3, [&](int i) { return objective.layout().SliceAt(i).name; });
+      const auto r = mfgp::testing::CheckObjectiveGradient(objective, p);
       INFO(variant << " seed " << seed << " (" << p.size() << " parameters)\n" << r.report);
       CHECK(r.max_relative_error < 1e-5);
     }
@@ -46,10 +44,7 @@ TEST_CASE("whole objective: a per-clip RBF factor (tie \"clip\") in the product 
       model.hyper.gamma[2] = 0.5 + 0.3 * seed;
       const MfgpObjective objective(model);
       const Eigen::VectorXd p = objective.layout().Pack(model);
-      Eigen::VectorXd g;
-      objective.Evaluate(p, &g, nullptr);
-      auto f = [&](const Eigen::VectorXd& x) { return objective.Evaluate(x, nullptr, nullptr); };
-      const auto r = CheckGradient(f, p, g, 1e-5, 1e-3, [&](int i) { return objective.layout().SliceAt(i).name; });
+      const auto r = mfgp::testing::CheckObjectiveGradient(objective, p);
       INFO(variant << " seed " << seed << "\n" << r.report);
       CHECK(r.max_relative_error < 1e-5);
     }
@@ -75,10 +70,7 @@ TEST_CASE(
     Model back = model;
     objective.layout().Unpack(p, &back);
     CHECK(back.phases[0].dtheta == Approx(model.phases[0].dtheta).epsilon(1e-14));
-    Eigen::VectorXd g;
-    objective.Evaluate(p, &g, nullptr);
-    auto f = [&](const Eigen::VectorXd& x) { return objective.Evaluate(x, nullptr, nullptr); };
-    const auto r = CheckGradient(f, p, g, 1e-5, 1e-3, [&](int i) { return objective.layout().SliceAt(i).name; });
+    const auto r = mfgp::testing::CheckObjectiveGradient(objective, p);
     INFO("seed " << seed << "\n" << r.report);
     CHECK(r.max_relative_error < 1e-5);
   }

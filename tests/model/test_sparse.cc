@@ -16,6 +16,7 @@
 #include "model/train.h"
 #include "support/expect_errors.h"
 #include "support/fd_check.h"
+#include "support/objective_fd.h"
 #include "support/random.h"
 #include "support/synthetic.h"
 
@@ -75,10 +76,7 @@ TEST_CASE("sparse objective: analytic gradient matches central differences, five
         REQUIRE(objective.layout().Offset("inducing") >= 0);
         if (config.dynamics.type == DynamicsType::kGpdm) REQUIRE(objective.layout().Offset("dynamics_inducing") >= 0);
         const Eigen::VectorXd p = objective.layout().Pack(model);
-        Eigen::VectorXd g;
-        objective.Evaluate(p, &g, nullptr);
-        auto f = [&](const Eigen::VectorXd& x) { return objective.Evaluate(x, nullptr, nullptr); };
-        const auto r = CheckGradient(f, p, g, 1e-5, 1e-3, [&](int i) { return objective.layout().SliceAt(i).name; });
+        const auto r = mfgp::testing::CheckObjectiveGradient(objective, p);
         INFO(variant << " " << ApproximationName(type) << " seed " << seed << " (" << p.size() << " parameters)\n"
                      << r.report);
         CHECK(r.max_relative_error < 1e-5);
@@ -101,10 +99,7 @@ TEST_CASE("sparse objective with a per-clip RBF factor (four factors in the prod
       model.hyper.beta = 5.0 + seed;
       const MfgpObjective objective(model);
       const Eigen::VectorXd p = objective.layout().Pack(model);
-      Eigen::VectorXd g;
-      objective.Evaluate(p, &g, nullptr);
-      auto f = [&](const Eigen::VectorXd& x) { return objective.Evaluate(x, nullptr, nullptr); };
-      const auto r = CheckGradient(f, p, g, 1e-5, 1e-3, [&](int i) { return objective.layout().SliceAt(i).name; });
+      const auto r = mfgp::testing::CheckObjectiveGradient(objective, p);
       INFO(ApproximationName(type) << " seed " << seed << "\n" << r.report);
       CHECK(r.max_relative_error < 1e-5);
     }
