@@ -6,21 +6,32 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
+# Each stage ends with its wall time, and the run with a summary, so a slow run shows where it went.
+stage_name="" stage_start=$SECONDS times=()
+stage() {  # stage NAME: ends the running stage (if any) and starts NAME
+  if [ -n "$stage_name" ]; then
+    times+=("$stage_name: $((SECONDS - stage_start)) s")
+    echo "   ($stage_name: $((SECONDS - stage_start)) s)"
+  fi
+  stage_name=$1 stage_start=$SECONDS
+  [ -z "$1" ] || echo "== $1"
+}
+stage "Setup (scripts/setup.sh)"
 scripts/setup.sh --with-node build --with-browser
 
-echo "== Format (clang-format, .clang-format)"
+stage "Format (clang-format, .clang-format)"
 if ! git ls-files '*.cc' '*.h' | xargs clang-format --dry-run --Werror; then
   echo "format check failed: run  git ls-files '*.cc' '*.h' | xargs clang-format -i" >&2
   exit 1
 fi
 
-echo "== Release build (warnings are errors)"
+stage "Release build (warnings are errors)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMFGP_WERROR=ON >/dev/null
 cmake --build build -j"$jobs"
-echo "== Tests"
+stage "Tests"
 (cd build && ctest --output-on-failure -j"$jobs")
 
-echo "== Sanitizer build (address, undefined)"
+stage "Sanitizer build (address, undefined)"
 mkdir -p build-asan
 ln -sfn ../build/node build-asan/node
 # -O1 -g1 (line tables for the reports): ASan's recommended level, and half the compile time of
@@ -31,6 +42,8 @@ ln -sfn ../build/node build-asan/node
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DMFGP_WERROR=ON -DMFGP_BUILD_BENCH=OFF -DMFGP_SANITIZE="address;undefined" -DMFGP_E2E_ITERATIONS=60 >/dev/null
 cmake --build build-asan -j"$jobs"
-echo "== Tests under the sanitizers"
+stage "Tests under the sanitizers"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --output-on-failure -j"$jobs" -LE viewer)
+stage ""
+echo "== Done in $SECONDS s: $(IFS=';'; echo "${times[*]}" | sed 's/;/, /g')"

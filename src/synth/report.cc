@@ -60,8 +60,13 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
     out += ")\n";
   }
   if (s.step_model) {
-    out += "- bilinear step model: fitted to " + std::to_string(model.data.clips.size()) + " clips, rank " +
-           std::to_string(s.step_model->rank) + ", RMS residual " + Sci(s.step_model->rms_residual) + " rad/frame\n";
+    const BilinearStepModel& step = *s.step_model;
+    const std::string entries = std::to_string(step.w.size());
+    out += "- bilinear step model: fitted to " + std::to_string(model.data.clips.size()) + " clips, " +
+           (step.fit == StepFit::kFull ? "all " + entries + " entries of W"
+                                       : "separable W = a b^T (the clips fix " + std::to_string(step.rank) +
+                                             " of the " + entries + " entries)") +
+           ", RMS residual " + Sci(step.rms_residual) + " rad/frame\n";
   }
   if (s.dtheta.size() > 0) {
     out += "- dtheta: " + Fixed(FirstLastDtheta(g, false), 4);

@@ -146,7 +146,7 @@ BilinearStepModel FitStepModel(const model::Model& model) {
   return FitBilinear(sv, gv, target);
 }
 
-BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
+BilinearStepModel FitFullBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
   const Eigen::Index n = target.size(), ds = s.cols(), dg = g.cols();
   if (s.rows() != n || g.rows() != n || n == 0)
     throw Error(ErrorKind::kModel, "", "bilinear fit: mismatched or empty inputs");
@@ -164,6 +164,46 @@ BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const Vector
       Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(vec_w.data(), ds, dg);
   out.rank = static_cast<int>(cod.rank());
   out.rms_residual = std::sqrt((design * vec_w - target).squaredNorm() / static_cast<double>(n));
+  return out;
+}
+
+BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
+  const BilinearStepModel full = FitFullBilinear(s, g, target);
+  if (full.rank == s.cols() * g.cols()) return full;
+  return FitSeparable(s, g, target);
+}
+
+BilinearStepModel FitSeparable(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
+  const BilinearStepModel full = FitFullBilinear(s, g, target);
+  const double n = static_cast<double>(target.size());
+  // Start: the leading singular pair of the minimum-norm W (W ~ sigma u v^T: a = sigma u, b = v).
+  const Eigen::JacobiSVD<MatrixXd> svd(full.w, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  VectorXd a = svd.singularValues()(0) * svd.matrixU().col(0), b = svd.matrixV().col(0);
+  auto residual = [&] {
+    return ((s * a).cwiseProduct(g * b) - target).squaredNorm();  // sum_k (t_k - (a.s_k)(b.g_k))^2
+  };
+  double last = residual();
+  // Alternating least squares: with b fixed the model is linear in a (design rows s_k (b.g_k)),
+  // and vice versa. Each half-step cannot raise the residual.
+  for (int iteration = 0; iteration < 1000 && last > 0; ++iteration) {
+    const MatrixXd da = (g * b).asDiagonal() * s;
+    a = Eigen::CompleteOrthogonalDecomposition<MatrixXd>(da).solve(target);
+    const MatrixXd db = (s * a).asDiagonal() * g;
+    b = Eigen::CompleteOrthogonalDecomposition<MatrixXd>(db).solve(target);
+    const double scale = b.norm();  // keep |b| = 1 (a b^T is unchanged)
+    if (scale > 0) b /= scale, a *= scale;
+    const double now = residual();
+    if (last - now <= 1e-14 * last) {
+      last = now;
+      break;
+    }
+    last = now;
+  }
+  BilinearStepModel out;
+  out.w = a * b.transpose();
+  out.rank = full.rank;
+  out.fit = StepFit::kSeparable;
+  out.rms_residual = std::sqrt(last / n);
   return out;
 }
 

@@ -32,19 +32,34 @@ using Eigen::VectorXd;
 
 // Bilinear model of the CDM step sizes [WFH07 sec. 4.2]:
 //   dtheta(s, g) = s^T W g = sum_ij W_ij s_i g_j,
-// W fitted by least squares to the learned (s_c, g_c, dtheta_c) of the training clips (the
-// minimum-norm solution when the clips do not determine W).
+// W fitted by least squares to the learned (s_c, g_c, dtheta_c) of the training clips.
+//   kFull:      every entry of W, when the clips determine it (the design has full column rank).
+//   kSeparable: W = a b^T, dtheta = (a^T s)(b^T g), when they do not (the paper's 6 clips hold 6
+//               of the 9 subject-gait pairs): a subject's tempo times a gait's rate, which the
+//               observed pairs determine as long as they connect every subject and gait. The
+//               minimum-norm full W would instead set a missing pair's rate by the accident of
+//               how the learned vectors overlap (measured: from -0.04 to -0.32 rad/frame for 02
+//               stride over 8 trainings; docs/synthesis.md).
+enum class StepFit { kFull, kSeparable };
 struct BilinearStepModel {
   MatrixXd w;               // dim(s) x dim(g)
   double rms_residual = 0;  // over the training clips, radians per model frame
-  int rank = 0;             // rank of the least-squares design (clips x dim(s) dim(g))
+  int rank = 0;             // rank of the full least-squares design (clips x dim(s) dim(g))
+  StepFit fit = StepFit::kFull;
   double Predict(const VectorXd& s, const VectorXd& g) const { return s.dot(w * g); }
 };
 // Error(kModel) unless the model has CDM dynamics and exactly two style factors not tied to "clip"
 // (a per-clip factor is left out of the step model: its trials' rates are the residual).
 BilinearStepModel FitStepModel(const model::Model& model);
-// The least-squares fit itself: row k of s and g are the pair whose target is target(k).
+// The least-squares fit itself: row k of s and g are the pair whose target is target(k). kFull
+// when the design has rank dim(s) dim(g), else FitSeparable.
 BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target);
+// Every entry of W: the minimum-norm least-squares solution on the design rows vec(s_k g_k^T).
+BilinearStepModel FitFullBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target);
+// The rank-1 fit W = a b^T: minimises sum_k (target_k - (a^T s_k)(b^T g_k))^2 by alternating least
+// squares (each half-step is linear in a or in b), started from the leading singular pair of the
+// minimum-norm full W.
+BilinearStepModel FitSeparable(const MatrixXd& s, const MatrixXd& g, const VectorXd& target);
 
 // Maximum-likelihood Gaussian of the learned values of a factor (rows of `values`): mean and
 // covariance (1/n); samples mean + V diag(sqrt(lambda)) z, z ~ N(0, I), from the eigen-

@@ -99,13 +99,17 @@ node -e "const r=require('$out/fast.json'); const f=r.checks.expected_frequency_
 # --dtheta sets the cadence, and at the same stride the speed: both scale with |dtheta|. The
 # model's root velocity scales exactly (its features are rescaled); the travel of the root that
 # follows the feet does so as far as the legs' contacts are the same, which needs a converged model.
+# The tolerances are relative (3% of the expected ratio): at 0.3 rad/frame a cycle has about 21
+# frames, so the contacts are placed on a coarser grid than at the model's own step.
 step=$(node -e "console.log(Math.abs(require('$out/02-stride.json').dtheta_first))")
+expected=$(node -e "console.log(0.3/$step)")
+tolerance=$(node -e "console.log(0.03*$expected)")
 model_speed() { node -e "console.log(require(process.argv[1]).plausibility.speed_model_root_m_per_s)" "$1"; }
 within "$(node -e "console.log($(model_speed "$out/fast.json") / $(model_speed "$out/02-stride.json"))")" \
-  "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the model's root speed"
+  "$expected" "$tolerance" || fail "--dtheta does not scale the model's root speed"
 if quality; then
-  within "$(ratio "$out/fast.json" "$out/02-stride.json" speed_m_per_s)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the speed"
-  within "$(ratio "$out/fast.json" "$out/02-stride.json" frequency_hz)" "$(node -e "console.log(0.3/$step)")" 0.03 || fail "--dtheta does not scale the cycle"
+  within "$(ratio "$out/fast.json" "$out/02-stride.json" speed_m_per_s)" "$expected" "$tolerance" || fail "--dtheta does not scale the speed"
+  within "$(ratio "$out/fast.json" "$out/02-stride.json" frequency_hz)" "$expected" "$tolerance" || fail "--dtheta does not scale the cycle"
 fi
 "$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 -o "$out/02-stride.amc" --log-level warn >/dev/null
 grep -q ':DEGREES' "$out/02-stride.amc" || fail "AMC output"

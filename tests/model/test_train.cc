@@ -272,8 +272,9 @@ TEST_CASE("CDM \"phase\": \"period\" learns gait rates when a fourth subject joi
   extra.first = 20;
   extra.last = 80;
   list.clips.push_back(extra);
-  io::ConfigFile config = io::LoadConfig(std::string(MFGP_SOURCE_DIR) + "/configs/cdm-style.json");
-  config.model.dynamics.phase = PhaseMethod::kPeriod;
+  // The paper's config itself (no override): it selects "period", which this set needs.
+  const io::ConfigFile config = io::LoadConfig(std::string(MFGP_SOURCE_DIR) + "/configs/cdm-style.json");
+  REQUIRE(config.model.dynamics.phase == PhaseMethod::kPeriod);
   const io::LoadedTrainingSet set = io::LoadTrainingSet(list, testing::CmuRoot(), config.model.std_floor);
   TrainOptions options = config.train;
   // The angle start's rates go astray in L-BFGS's first steps (with "angle" all seven fail here,
