@@ -30,7 +30,7 @@ for seed in $(seq 1 "$seeds"); do
   models=()
   for v in gpdm gpdm-style bgpdm bgpdm-style cdm-style; do
     for a in "${approximations[@]}"; do
-      args=(--seed "$seed")
+      args=(--seed "$seed" --restarts 1)  # one start per seed (configs/cdm-style.json keeps the best of 4)
       [ "$a" != exact ] && args+=(--approximation vfe --inducing "${a#vfe-}")
       "$bin/mfgp-train" --config "configs/$v.json" --clips configs/paper-train.json -o "$out/models/$v-$a$suffix.json" \
         "${args[@]}" --threads "$(nproc 2>/dev/null || echo 2)" --log-level warn "${data_args[@]}" | tail -1 |

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <utility>
 
 #include "analysis/motion_checks.h"
 #include "core/constants.h"
@@ -167,43 +168,65 @@ BilinearStepModel FitFullBilinear(const MatrixXd& s, const MatrixXd& g, const Ve
   return out;
 }
 
+namespace {
+
+// The distinct rows of m (learned values appear once per clip) and, per row of m, its index there.
+std::pair<MatrixXd, std::vector<int>> DistinctRows(const MatrixXd& m) {
+  std::vector<int> index(static_cast<std::size_t>(m.rows()));
+  std::vector<Eigen::Index> first;
+  for (Eigen::Index k = 0; k < m.rows(); ++k) {
+    std::size_t v = 0;
+    while (v < first.size() && m.row(first[v]) != m.row(k)) ++v;
+    if (v == first.size()) first.push_back(k);
+    index[static_cast<std::size_t>(k)] = static_cast<int>(v);
+  }
+  MatrixXd values(static_cast<Eigen::Index>(first.size()), m.cols());
+  for (std::size_t v = 0; v < first.size(); ++v) values.row(static_cast<Eigen::Index>(v)) = m.row(first[v]);
+  return {values, index};
+}
+
+}  // namespace
+
 BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
   const BilinearStepModel full = FitFullBilinear(s, g, target);
   if (full.rank == s.cols() * g.cols()) return full;
+  // The separable fit needs rates of one sign (log |dtheta|); otherwise the minimum-norm W.
+  if (!(target.array() > 0).all() && !(target.array() < 0).all()) return full;
   return FitSeparable(s, g, target);
 }
 
 BilinearStepModel FitSeparable(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
-  const BilinearStepModel full = FitFullBilinear(s, g, target);
-  const double n = static_cast<double>(target.size());
-  // Start: the leading singular pair of the minimum-norm W (W ~ sigma u v^T: a = sigma u, b = v).
-  const Eigen::JacobiSVD<MatrixXd> svd(full.w, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  VectorXd a = svd.singularValues()(0) * svd.matrixU().col(0), b = svd.matrixV().col(0);
-  auto residual = [&] {
-    return ((s * a).cwiseProduct(g * b) - target).squaredNorm();  // sum_k (t_k - (a.s_k)(b.g_k))^2
-  };
-  double last = residual();
-  // Alternating least squares: with b fixed the model is linear in a (design rows s_k (b.g_k)),
-  // and vice versa. Each half-step cannot raise the residual.
-  for (int iteration = 0; iteration < 1000 && last > 0; ++iteration) {
-    const MatrixXd da = (g * b).asDiagonal() * s;
-    a = Eigen::CompleteOrthogonalDecomposition<MatrixXd>(da).solve(target);
-    const MatrixXd db = (s * a).asDiagonal() * g;
-    b = Eigen::CompleteOrthogonalDecomposition<MatrixXd>(db).solve(target);
-    const double scale = b.norm();  // keep |b| = 1 (a b^T is unchanged)
-    if (scale > 0) b /= scale, a *= scale;
-    const double now = residual();
-    if (last - now <= 1e-14 * last) {
-      last = now;
-      break;
-    }
-    last = now;
+  const Eigen::Index n = target.size();
+  if (s.rows() != n || g.rows() != n || n == 0)
+    throw Error(ErrorKind::kModel, "", "bilinear fit: mismatched or empty inputs");
+  const double sign = target(0) < 0 ? -1.0 : 1.0;
+  if (!((sign * target.array()) > 0).all())
+    throw Error(ErrorKind::kModel, "", "separable step fit: the learned rates must all have one sign");
+  const auto [subjects, si] = DistinctRows(s);
+  const auto [gaits, gi] = DistinctRows(g);
+  const Eigen::Index ns = subjects.rows(), ng = gaits.rows();
+  // Tempo x rate per learned value: dtheta_k = sign exp(alpha_subject(k) + beta_gait(k)), so
+  // log |dtheta_k| = alpha_i + beta_j, a two-way additive model solved by (minimum-norm) linear
+  // least squares; alpha + c, beta - c is the same fit.
+  MatrixXd design = MatrixXd::Zero(n, ns + ng);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    design(k, si[static_cast<std::size_t>(k)]) = 1.0;
+    design(k, ns + gi[static_cast<std::size_t>(k)]) = 1.0;
   }
+  const VectorXd log_rate = (sign * target.array()).log().matrix();
+  const VectorXd effects = Eigen::CompleteOrthogonalDecomposition<MatrixXd>(design).solve(log_rate);
+  // The linear functionals a, b that give each learned value its factor: subjects a = tempo,
+  // gaits b = sign rate (minimum-norm where the values leave them free). W = a b^T, so
+  // dtheta(s, g) = s^T W g = (a^T s)(b^T g) [WFH07 sec. 4.2, a bilinear model of rank 1].
+  const VectorXd tempo = effects.head(ns).array().exp().matrix();
+  const VectorXd rate = sign * effects.tail(ng).array().exp().matrix();
+  const VectorXd a = Eigen::CompleteOrthogonalDecomposition<MatrixXd>(subjects).solve(tempo);
+  const VectorXd b = Eigen::CompleteOrthogonalDecomposition<MatrixXd>(gaits).solve(rate);
   BilinearStepModel out;
   out.w = a * b.transpose();
-  out.rank = full.rank;
+  out.rank = FitFullBilinear(s, g, target).rank;
   out.fit = StepFit::kSeparable;
-  out.rms_residual = std::sqrt(last / n);
+  out.rms_residual = std::sqrt(((s * a).cwiseProduct(g * b) - target).squaredNorm() / static_cast<double>(n));
   return out;
 }
 

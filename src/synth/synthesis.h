@@ -35,11 +35,14 @@ using Eigen::VectorXd;
 // W fitted by least squares to the learned (s_c, g_c, dtheta_c) of the training clips.
 //   kFull:      every entry of W, when the clips determine it (the design has full column rank).
 //   kSeparable: W = a b^T, dtheta = (a^T s)(b^T g), when they do not (the paper's 6 clips hold 6
-//               of the 9 subject-gait pairs): a subject's tempo times a gait's rate, which the
-//               observed pairs determine as long as they connect every subject and gait. The
+//               of the 9 subject-gait pairs): each learned subject a tempo and each learned gait a
+//               rate, log |dtheta| = log tempo + log rate fitted by least squares, then a and b the
+//               linear functionals that give the learned values their tempo and rate. The observed
+//               pairs fix every missing pair as long as they connect every subject and gait. The
 //               minimum-norm full W would instead set a missing pair's rate by the accident of
-//               how the learned vectors overlap (measured: from -0.04 to -0.32 rad/frame for 02
-//               stride over 8 trainings; docs/synthesis.md).
+//               how the learned vectors overlap (measured: from -0.32 to +0.24 rad/frame for 02
+//               stride over 9 trainings; docs/synthesis.md). Needs rates of one sign; with mixed
+//               signs FitBilinear keeps the minimum-norm full W.
 enum class StepFit { kFull, kSeparable };
 struct BilinearStepModel {
   MatrixXd w;               // dim(s) x dim(g)
@@ -52,13 +55,12 @@ struct BilinearStepModel {
 // (a per-clip factor is left out of the step model: its trials' rates are the residual).
 BilinearStepModel FitStepModel(const model::Model& model);
 // The least-squares fit itself: row k of s and g are the pair whose target is target(k). kFull
-// when the design has rank dim(s) dim(g), else FitSeparable.
+// when the design has rank dim(s) dim(g), else FitSeparable (if the targets have one sign).
 BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target);
 // Every entry of W: the minimum-norm least-squares solution on the design rows vec(s_k g_k^T).
 BilinearStepModel FitFullBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target);
-// The rank-1 fit W = a b^T: minimises sum_k (target_k - (a^T s_k)(b^T g_k))^2 by alternating least
-// squares (each half-step is linear in a or in b), started from the leading singular pair of the
-// minimum-norm full W.
+// The separable fit (kSeparable above). Rows of s (of g) that are equal are one learned value.
+// Error(kModel) when the targets do not all have one sign.
 BilinearStepModel FitSeparable(const MatrixXd& s, const MatrixXd& g, const VectorXd& target);
 
 // Maximum-likelihood Gaussian of the learned values of a factor (rows of `values`): mean and

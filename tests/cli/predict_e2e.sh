@@ -7,7 +7,7 @@ train=$1 predict=$2 src=$3 out=$4
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAIL: $*"; exit 1; }
 "$train" --config "$src/configs/cdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/m.json" \
-  --max-iterations 15 --log-level warn >/dev/null
+  --max-iterations 15 --restarts 1 --log-level warn >/dev/null
 "$predict" table --models "$out/m.json" --clips "$src/tests/cli/predict-list.json" --protocol long \
   --max-iterations 10 --starts 1 -o "$out/long" >"$out/long.md" 2>"$out/long.err"
 cat "$out/long.md"

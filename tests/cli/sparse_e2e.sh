@@ -9,7 +9,7 @@ train=$1 predict=$2 synth=$3 src=$4 out=$5
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAIL: $*"; exit 1; }
 "$train" --config "$src/configs/cdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/cdm.json" \
-  --approximation vfe --inducing 40 --max-iterations 300 --log-level info 2>"$out/cdm.log" >/dev/null
+  --approximation vfe --inducing 40 --max-iterations 300 --restarts 1 --log-level info 2>"$out/cdm.log" >/dev/null
 grep -q "approximation vfe: M = 40 inducing points (kmeans, learned)" "$out/cdm.log" || fail "train log names the approximation"
 "$train" --config "$src/configs/bgpdm-style-sparse.json" --clips "$src/configs/paper-train.json" -o "$out/bgpdm.json" \
   --approximation fitc --inducing 30 --max-iterations 100 --log-level warn >/dev/null

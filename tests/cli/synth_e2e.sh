@@ -4,7 +4,7 @@
 # 120 Hz and a GPDM run; each motion's printed checks and JSON report are checked
 # (check_report.mjs), its contact sheet drawn, and the options shown to change the output.
 #   synth_e2e.sh TRAIN SYNTH SOURCE_DIR OUT_DIR [ITERATIONS]
-# With ITERATIONS > 0 (the sanitizer pass) the models train for at most that many iterations and
+# With ITERATIONS > 0 (the sanitizer pass) the models train from one start for at most that many iterations and
 # only the contracts are checked (frames, finite values, bone lengths, files, options): the
 # quality bounds (cycle frequency, skate, drift) need a converged model and are checked in the
 # Release pass.
@@ -17,7 +17,7 @@ quick=0
 cap=()
 if [ "$iterations" -gt 0 ]; then
   quick=1
-  cap=(--max-iterations "$iterations")
+  cap=(--max-iterations "$iterations" --restarts 1)
   echo "models trained for at most $iterations iterations: contracts only (quality bounds are checked in the Release pass)"
 fi
 "$train" --config "$src/configs/cdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/cdm.json" --log-level warn \

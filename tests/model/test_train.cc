@@ -277,6 +277,7 @@ TEST_CASE("CDM \"phase\": \"period\" learns gait rates when a fourth subject joi
   REQUIRE(config.model.dynamics.phase == PhaseMethod::kPeriod);
   const io::LoadedTrainingSet set = io::LoadTrainingSet(list, testing::CmuRoot(), config.model.std_floor);
   TrainOptions options = config.train;
+  options.restarts = 1;  // the config's restarts pick the best of several; one start is the test
   // The angle start's rates go astray in L-BFGS's first steps (with "angle" all seven fail here,
   // already at 100 iterations); 100 keep the test short under the sanitizers.
   options.max_iterations = 100;

@@ -67,7 +67,6 @@ TEST_CASE("bilinear fit recovers a known W, and the full fit is minimum-norm whe
 
   // 4 pairs, 6 unknowns: exact at the pairs, and vec(W) lies in the row space of the design.
   const BilinearStepModel few = FitFullBilinear(s.topRows(4), g.topRows(4), target.head(4));
-  CHECK(FitBilinear(s.topRows(4), g.topRows(4), target.head(4)).fit == StepFit::kSeparable);
   CHECK(few.rms_residual < 1e-12);
   MatrixXd design(4, 6);
   for (int k = 0; k < 4; ++k) {
@@ -86,12 +85,13 @@ TEST_CASE("separable step fit: the paper's 6 of 9 subject-gait pairs fix a tempo
           "[synthesis]") {
   std::mt19937 rng(11);
   std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> positive(0.5, 2.0);
   for (int trial = 0; trial < 3; ++trial) {
     MatrixXd subjects(3, 3), gaits(3, 3);  // rows: learned vectors, not orthogonal
     for (Eigen::Index i = 0; i < 9; ++i) subjects.data()[i] = n(rng), gaits.data()[i] = n(rng);
-    VectorXd a(3), b(3);
-    for (int i = 0; i < 3; ++i) a(i) = n(rng), b(i) = n(rng);
-    const auto rate = [&](int si, int gi) { return subjects.row(si).dot(a) * gaits.row(gi).dot(b); };
+    VectorXd tempo(3), rate(3);
+    for (int i = 0; i < 3; ++i) tempo(i) = positive(rng), rate(i) = -0.2 * positive(rng);  // rates < 0, as learned
+    const auto truth = [&](int si, int gi) { return tempo(si) * rate(gi); };
     // Observed as in configs/paper-train.json: subjects 0, 1 walk (0) and run (1); subject 2 walks
     // and strides (2). Missing: (0, 2), (1, 2), (2, 1).
     const int observed[6][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 0}, {2, 2}};
@@ -100,40 +100,41 @@ TEST_CASE("separable step fit: the paper's 6 of 9 subject-gait pairs fix a tempo
     for (int k = 0; k < 6; ++k) {
       s.row(k) = subjects.row(observed[k][0]);
       g.row(k) = gaits.row(observed[k][1]);
-      target(k) = rate(observed[k][0], observed[k][1]);
+      target(k) = truth(observed[k][0], observed[k][1]);
     }
     const BilinearStepModel fit = FitBilinear(s, g, target);
     const BilinearStepModel full = FitFullBilinear(s, g, target);
     INFO("trial " << trial);
     CHECK(fit.fit == StepFit::kSeparable);
     CHECK(fit.rank == 6);
-    CHECK(fit.rms_residual < 1e-10);
+    CHECK(fit.rms_residual < 1e-12);
     CHECK(full.rms_residual < 1e-12);  // the full fit is exact at the pairs too...
     double full_error = 0;
     for (const auto& [si, gi] : {std::pair{0, 2}, std::pair{1, 2}, std::pair{2, 1}}) {
-      CHECK(std::abs(fit.Predict(subjects.row(si).transpose(), gaits.row(gi).transpose()) - rate(si, gi)) < 1e-8);
-      full_error = std::max(
-          full_error, std::abs(full.Predict(subjects.row(si).transpose(), gaits.row(gi).transpose()) - rate(si, gi)));
+      const VectorXd sv = subjects.row(si).transpose(), gv = gaits.row(gi).transpose();
+      CHECK(std::abs(fit.Predict(sv, gv) - truth(si, gi)) < 1e-12);
+      full_error = std::max(full_error, std::abs(full.Predict(sv, gv) - truth(si, gi)));
     }
     CHECK(full_error > 1e-3);  // ...but not at the missing ones
-    // With noise the fit is the rank-1 least-squares one: no rank-1 W does better than its
-    // residual at a nearby start (alternating least squares stops at a stationary point).
+    // With noise: least squares on log |dtheta| = log tempo + log rate, so the log residuals sum
+    // to zero over each subject's clips and over each gait's (the normal equations).
     VectorXd noisy = target;
-    for (int k = 0; k < 6; ++k) noisy(k) += 0.01 * n(rng);
+    for (int k = 0; k < 6; ++k) noisy(k) *= std::exp(0.05 * n(rng));
     const BilinearStepModel rough = FitSeparable(s, g, noisy);
-    const auto rms = [&](const MatrixXd& w) {
-      double sum = 0;
-      for (int k = 0; k < 6; ++k) sum += std::pow(s.row(k).dot(w * g.row(k).transpose()) - noisy(k), 2);
-      return std::sqrt(sum / 6);
-    };
-    CHECK(std::abs(rms(rough.w) - rough.rms_residual) < 1e-12);
-    const Eigen::JacobiSVD<MatrixXd> svd(rough.w, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const VectorXd u = svd.matrixU().col(0) * svd.singularValues()(0), v = svd.matrixV().col(0);
-    for (int probe = 0; probe < 20; ++probe) {
-      VectorXd du(3), dv(3);
-      for (int i = 0; i < 3; ++i) du(i) = 1e-4 * n(rng), dv(i) = 1e-4 * n(rng);
-      CHECK(rms((u + du) * (v + dv).transpose()) >= rough.rms_residual - 1e-12);
+    CHECK(rough.rms_residual > 1e-6);  // 6 clips, 5 free effects: one residual degree of freedom
+    VectorXd by_subject = VectorXd::Zero(3), by_gait = VectorXd::Zero(3);
+    for (int k = 0; k < 6; ++k) {
+      const double r = std::log(rough.Predict(s.row(k).transpose(), g.row(k).transpose()) / noisy(k));
+      by_subject(observed[k][0]) += r;
+      by_gait(observed[k][1]) += r;
     }
+    CHECK(by_subject.cwiseAbs().maxCoeff() < 1e-12);
+    CHECK(by_gait.cwiseAbs().maxCoeff() < 1e-12);
+    // Rates of both signs: no log, the minimum-norm full W.
+    VectorXd mixed = target;
+    mixed(5) = -mixed(5);
+    CHECK(FitBilinear(s, g, mixed).fit == StepFit::kFull);
+    CHECK_THROWS_WITH(FitSeparable(s, g, mixed), Catch::Contains("one sign"));
   }
 }
 
