@@ -147,28 +147,14 @@ BilinearStepModel FitStepModel(const model::Model& model) {
   return FitBilinear(sv, gv, target);
 }
 
-BilinearStepModel FitFullBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
-  const Eigen::Index n = target.size(), ds = s.cols(), dg = g.cols();
+namespace {
+
+// Row k of s and g with target(k): one learned pair per row.
+void CheckFitInputs(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
+  const Eigen::Index n = target.size();
   if (s.rows() != n || g.rows() != n || n == 0)
     throw Error(ErrorKind::kModel, "", "bilinear fit: mismatched or empty inputs");
-  // Design row k: vec(s_k g_k^T) (row-major), so that row . vec(W) = s_k^T W g_k [WFH07 sec. 4.2].
-  MatrixXd design(n, ds * dg);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    for (Eigen::Index i = 0; i < ds; ++i) {
-      for (Eigen::Index j = 0; j < dg; ++j) design(k, i * dg + j) = s(k, i) * g(k, j);
-    }
-  }
-  const Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(design);
-  const VectorXd vec_w = cod.solve(target);  // minimum-norm least squares
-  BilinearStepModel out;
-  out.w =
-      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(vec_w.data(), ds, dg);
-  out.rank = static_cast<int>(cod.rank());
-  out.rms_residual = std::sqrt((design * vec_w - target).squaredNorm() / static_cast<double>(n));
-  return out;
 }
-
-namespace {
 
 // The distinct rows of m (learned values appear once per clip) and, per row of m, its index there.
 std::pair<MatrixXd, std::vector<int>> DistinctRows(const MatrixXd& m) {
@@ -187,6 +173,26 @@ std::pair<MatrixXd, std::vector<int>> DistinctRows(const MatrixXd& m) {
 
 }  // namespace
 
+BilinearStepModel FitFullBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
+  const Eigen::Index n = target.size(), ds = s.cols(), dg = g.cols();
+  CheckFitInputs(s, g, target);
+  // Design row k: vec(s_k g_k^T) (row-major), so that row . vec(W) = s_k^T W g_k [WFH07 sec. 4.2].
+  MatrixXd design(n, ds * dg);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (Eigen::Index i = 0; i < ds; ++i) {
+      for (Eigen::Index j = 0; j < dg; ++j) design(k, i * dg + j) = s(k, i) * g(k, j);
+    }
+  }
+  const Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(design);
+  const VectorXd vec_w = cod.solve(target);  // minimum-norm least squares
+  BilinearStepModel out;
+  out.w =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(vec_w.data(), ds, dg);
+  out.rank = static_cast<int>(cod.rank());
+  out.rms_residual = std::sqrt((design * vec_w - target).squaredNorm() / static_cast<double>(n));
+  return out;
+}
+
 BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
   const BilinearStepModel full = FitFullBilinear(s, g, target);
   if (full.rank == s.cols() * g.cols()) return full;
@@ -197,8 +203,7 @@ BilinearStepModel FitBilinear(const MatrixXd& s, const MatrixXd& g, const Vector
 
 BilinearStepModel FitSeparable(const MatrixXd& s, const MatrixXd& g, const VectorXd& target) {
   const Eigen::Index n = target.size();
-  if (s.rows() != n || g.rows() != n || n == 0)
-    throw Error(ErrorKind::kModel, "", "bilinear fit: mismatched or empty inputs");
+  CheckFitInputs(s, g, target);
   const double sign = target(0) < 0 ? -1.0 : 1.0;
   if (!((sign * target.array()) > 0).all())
     throw Error(ErrorKind::kModel, "", "separable step fit: the learned rates must all have one sign");

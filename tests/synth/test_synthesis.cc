@@ -135,6 +135,8 @@ TEST_CASE("separable step fit: the paper's 6 of 9 subject-gait pairs fix a tempo
     mixed(5) = -mixed(5);
     CHECK(FitBilinear(s, g, mixed).fit == StepFit::kFull);
     CHECK_THROWS_WITH(FitSeparable(s, g, mixed), Catch::Contains("one sign"));
+    for (const auto& fitter : {FitBilinear, FitFullBilinear, FitSeparable})
+      CHECK_THROWS_WITH(fitter(s.topRows(5), g, target), Catch::Contains("mismatched or empty inputs"));
   }
 }
 
