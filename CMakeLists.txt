@@ -3,7 +3,12 @@ project(mfgp VERSION 0.1.0 LANGUAGES C CXX)
 
 option(MFGP_BUILD_TESTS "Build the test suite" ON)
 option(MFGP_WERROR "Treat warnings in the project's own targets as errors" OFF)
-option(MFGP_NATIVE "Compile for this machine's CPU (-march=native: AVX2/FMA for Eigen)" ON)
+# The instruction-set baseline every build targets, so that trained models and tables are the same
+# on every x86-64 machine that can run the build (x86-64-v3: AVX2 + FMA, Haswell 2013 / Zen 2015
+# and later). MFGP_NATIVE=ON compiles for this machine's CPU instead (-march=native, e.g. AVX-512):
+# faster on some machines, but its models and tables are its own (docs/results.md, Reproducibility).
+set(MFGP_ARCH "x86-64-v3" CACHE STRING "-march= of the default (portable) build")
+option(MFGP_NATIVE "Compile for this machine's CPU (-march=native) instead of MFGP_ARCH" OFF)
 option(MFGP_BUILD_BENCH "Build the benchmark program (bench/)" ON)
 option(MFGP_UNITY "Unity build (sources compiled in batches): about a third less compile time on 2 cores" ON)
 option(MFGP_PCH "Precompile the heavy third-party headers (Eigen, nlohmann-json) once, in mfgp_core, for every project target" ON)
@@ -52,8 +57,10 @@ function(mfgp_target_settings target)
     # nlohmann::json objects are built (GCC bug 106199 family); it is not in our code.
     target_compile_options(${target} PRIVATE -Wno-array-bounds)
   endif()
+  if(NOT MFGP_NATIVE AND MFGP_ARCH)
+    target_compile_options(${target} PRIVATE -march=${MFGP_ARCH})
+  endif()
   if(MFGP_NATIVE)
-    # AVX-512 doubles Eigen's rates on the development machine (66 vs 31 GFlop/s GEMM).
     target_compile_options(${target} PRIVATE -march=native)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
       # GCC 12's own AVX-512 intrinsics (_mm512_undefined_*) trip -W(maybe-)uninitialized inside

@@ -42,6 +42,8 @@ struct Common {
   std::string condition = "given";
   std::string future = "joint";
   std::string likelihood = "auto";
+  int samples = 100;
+  std::uint64_t sample_seed = 1;
 };
 
 eval::PredictionOptions Prediction(const Common& c) {
@@ -55,14 +57,36 @@ eval::PredictionOptions Prediction(const Common& c) {
   o.extrapolation.max_iterations = c.max_iterations;
   eval::ParseConditioning(c.condition, &o.extrapolation.condition);  // values checked by CLI11
   eval::ParseFutureContent(c.future, &o.extrapolation.future);
+  o.extrapolation.samples = c.samples;
+  o.extrapolation.seed = c.sample_seed;
   return o;
 }
 
+// --unit: a 1-based position in --models, or a model file whose normalisation the table uses.
+void SetUnit(const std::string& unit, const std::vector<std::string>& model_paths,
+             const std::vector<model::Ensemble>& models, eval::TableOptions* options) {
+  if (unit.empty()) return;
+  const std::vector<std::string> names = eval::ColumnNames(models);
+  if (unit.find_first_not_of("0123456789") == std::string::npos) {
+    const std::size_t k = std::stoul(unit);
+    if (k < 1 || k > models.size()) {
+      throw Error(ErrorKind::kUsage, "--unit", "expected 1.." + std::to_string(models.size()) + " or a model file");
+    }
+    options->unit = models[k - 1].best().data.normalisation;
+    options->unit_name = names[k - 1] + " (" + model_paths[k - 1] + ")";
+    return;
+  }
+  const model::Model m = io::LoadModel(unit);
+  options->unit = m.data.normalisation;
+  options->unit_name = m.config.name + " (" + unit + ")";
+}
+
 int Table(const std::vector<std::string>& model_paths, const std::string& clips_path, eval::TableOptions options,
-          const Common& common, const std::string& out_dir, bool calibration) {
+          const Common& common, const std::string& out_dir, bool calibration, const std::string& unit) {
   options.prediction = Prediction(common);
-  std::vector<model::Model> models;
-  for (const std::string& p : model_paths) models.push_back(io::LoadModel(p));
+  std::vector<model::Ensemble> models;
+  for (const std::string& p : model_paths) models.push_back(io::LoadEnsemble(p));
+  SetUnit(unit, model_paths, models, &options);
   const io::ClipList list = io::LoadClipList(clips_path);
   const io::LoadedClips loaded = io::LoadClips(list, apps::DataRootFrom(common.data), io::MissingClips::kSkip);
   std::vector<eval::TestClip> clips;
@@ -95,13 +119,15 @@ int Table(const std::vector<std::string>& model_paths, const std::string& clips_
 
 int Clip(const std::string& model_path, const std::string& asf, const std::string& amc, int start, int given,
          int predict, int downsample, const Common& common, const std::string& output) {
-  const model::Model m = io::LoadModel(model_path);
+  const model::Ensemble ensemble = io::LoadEnsemble(model_path);
+  const model::Model& m = ensemble.best();
   const std::string root = apps::DataRootFor({asf, amc}, common.data);
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(io::ResolveInputPath(asf, root));
   const int ds = downsample > 0 ? downsample : m.provenance.downsample;
   const mocap::Motion motion = mocap::Downsample(mocap::LoadMotion(io::ResolveInputPath(amc, root), skeleton), ds);
-  const Eigen::MatrixXd y = m.data.normalisation.Apply(mocap::EncodeFeatures(skeleton, motion).features);
-  const eval::CaseResult r = eval::RunCase(m, y, {start, given, predict}, eval::Method::kModel, Prediction(common));
+  const Eigen::MatrixXd raw = mocap::EncodeFeatures(skeleton, motion).features;
+  const eval::CaseResult r = eval::RunCase(ensemble, raw, {start, given, predict}, eval::Method::kModel,
+                                           Prediction(common), m.data.normalisation);
   io::FeatureBlock block;
   block.clip = std::filesystem::path(amc).stem().string();
   std::vector<std::string> names = {"rms", "latent_distance"};
@@ -167,7 +193,7 @@ void AddInference(CLI::App* cmd, Common* c) {
          "--gpdm-future", c->future,
          "GPDM variants' future content: mean (dynamics mean prediction), dynamics (optimised under the dynamics), "
          "joint (optimised under dynamics and mapping)")
-      ->check(CLI::IsMember({"mean", "dynamics", "joint"}))
+      ->check(CLI::IsMember({"mean", "dynamics", "joint", "sample"}))
       ->capture_default_str();
   cmd->add_option("--likelihood", c->likelihood,
                   "inference's likelihood of the given frames: joint (their joint conditional given the training set), "
@@ -175,6 +201,10 @@ void AddInference(CLI::App* cmd, Common* c) {
                   "family, joint for the CDM)")
       ->check(CLI::IsMember({"auto", "joint", "frames"}))
       ->capture_default_str();
+  cmd->add_option("--samples", c->samples, "GPDM variants, --gpdm-future sample: content trajectories per prediction")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--sample-seed", c->sample_seed, "seed of the content trajectories")->capture_default_str();
   cmd->add_option("--starts", c->starts, "inference starts (0: one per training clip)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
@@ -218,6 +248,12 @@ int main(int argc, char** argv) {
   table->add_option("--predict", topt.predict, "frames predicted (0: the protocol's)")->check(CLI::Range(0, 100000));
   bool no_baselines = false, calibration = false;
   table->add_flag("--no-baselines", no_baselines, "leave out the mean-pose, given-mean and nearest-neighbour columns");
+  std::string unit;
+  table
+      ->add_option("--unit", unit,
+                   "the normalisation every column is computed in: N (the N-th of --models) or a model file; "
+                   "default the first model's")
+      ->check(CLI::ExistingFile | CLI::PositiveNumber);
   table->add_flag("--calibration", calibration,
                   "print the calibration table too (within 2 sd, NLPD; always in table.json/csv)");
   AddInference(table, &tc);
@@ -247,7 +283,7 @@ int main(int argc, char** argv) {
     if (table->parsed()) {
       topt.baselines = !no_baselines;
       eval::ParseProtocol(protocol, &topt.protocol);  // values checked by CLI11
-      return Table(models, clips, topt, tc, out_dir, calibration);
+      return Table(models, clips, topt, tc, out_dir, calibration, unit);
     }
     return Clip(model, asf, amc, start, given, predict, downsample, cc, output);
   });

@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   apps::CommonOptions common;
   apps::AddCommonOptions(&app, &common);
   std::string config_path, clips_path, output, data;
-  int seed = -1, restarts = 0, max_iterations = 0, threads = 1, progress_every = 0;
+  int seed = -1, restarts = 0, ensemble = 0, jobs = 1, max_iterations = 0, threads = 1, progress_every = 0;
   app.add_option("--config", config_path, "model configuration (JSON, e.g. configs/cdm-style.json)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -45,6 +46,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 2147483647));
   app.add_option("--restarts", restarts, "starts from seeds seed, seed+1, ...; the best is kept")
       ->check(CLI::Range(1, 1000));
+  app.add_option("--ensemble", ensemble,
+                 "keep the K lowest objectives of the restarts as an ensemble of K members (K <= restarts; default: "
+                 "the config's train.ensemble)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--jobs", jobs, "restarts run at once, one thread each (jobs x threads <= cores)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   app.add_option("--max-iterations", max_iterations, "L-BFGS iteration cap per start")->check(CLI::Range(1, 100000000));
   app.add_option("--threads", threads, "threads for dense linear algebra (Eigen/OpenMP)")
       ->check(CLI::Range(1, 256))
@@ -70,6 +78,8 @@ int main(int argc, char** argv) {
     io::ConfigFile config = io::LoadConfig(config_path);
     if (seed >= 0) config.train.seed = static_cast<unsigned>(seed);
     if (restarts > 0) config.train.restarts = restarts;
+    if (ensemble > 0) config.train.ensemble = ensemble;
+    config.train.jobs = jobs;
     if (max_iterations > 0) config.train.max_iterations = max_iterations;
     if (progress_every > 0) config.train.progress_every = progress_every;
     config.train.threads = threads;
@@ -95,9 +105,12 @@ int main(int argc, char** argv) {
         io::LoadTrainingSet(io::LoadClipList(clips_path), apps::DataRootFrom(data), config.model.std_floor);
     const model::TrainingData& training = loaded.data;
     model::CheckFactorLabels(config.model, training, config_path);
-    spdlog::info("model '{}': {} clips, N = {} frames, D = {}; {} restart(s), at most {} iterations each",
-                 config.model.name, training.clips.size(), training.num_points(), training.num_dims(),
-                 config.train.restarts, config.train.max_iterations);
+    spdlog::info(
+        "model '{}': {} clips, N = {} frames, D = {}; {} restart(s) ({} at once), at most {} iterations each{}",
+        config.model.name, training.clips.size(), training.num_points(), training.num_dims(), config.train.restarts,
+        std::min(config.train.jobs, config.train.restarts), config.train.max_iterations,
+        config.train.ensemble > 1 ? "; the " + std::to_string(config.train.ensemble) + " best kept as an ensemble"
+                                  : "");
     if (config.model.approximation.sparse()) {
       spdlog::info("approximation {}: M = {} inducing points ({}{})",
                    model::ApproximationName(config.model.approximation.type), config.model.approximation.inducing,
@@ -111,21 +124,30 @@ int main(int argc, char** argv) {
     };
     callbacks.should_stop = [] { return g_interrupted.load(); };
     model::TrainResult result = model::Train(config.model, training, mocap::FeatureNames(), config.train, callbacks);
+    for (model::Model& m : result.members) m.provenance = loaded.set.provenance;
     result.model.provenance = loaded.set.provenance;
+    auto kept = [&](std::size_t r) {  // "(best)", "(member 2)" or ""
+      for (std::size_t k = 0; k < result.members.size(); ++k) {
+        if (result.members[k].summary.best_restart == static_cast<int>(r)) {
+          return k == 0 ? std::string(" (best)") : " (member " + std::to_string(k + 1) + ")";
+        }
+      }
+      return std::string();
+    };
 
     std::cout
         << "| start | seed | iterations | evaluations | initial objective | final objective | seconds | termination |\n"
         << "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n";
     for (std::size_t r = 0; r < result.restarts.size(); ++r) {
       const model::TrainSummary& s = result.restarts[r];
-      std::cout << StringPrintf("| %zu%s | %u | %d | %d | %.6e | %.6e | %.2f | %s |\n", r + 1,
-                                static_cast<int>(r) == result.model.summary.best_restart ? " (best)" : "", s.seed,
+      std::cout << StringPrintf("| %zu%s | %u | %d | %d | %.6e | %.6e | %.2f | %s |\n", r + 1, kept(r).c_str(), s.seed,
                                 s.iterations, s.evaluations, s.initial_objective, s.final_objective, s.seconds,
                                 s.termination.c_str());
     }
-    io::SaveModel(output, result.model);
-    spdlog::info("wrote {} ({} training frames, objective {:.6e}, {:.2f} s in all{})", output, training.num_points(),
-                 result.model.summary.final_objective, result.model.summary.seconds,
+    io::SaveEnsemble(output, model::MakeEnsemble(result.members));
+    spdlog::info("wrote {} ({}{} training frames, objective {:.6e}, {:.2f} s in all{})", output,
+                 result.members.size() > 1 ? "an ensemble of " + std::to_string(result.members.size()) + " fits, " : "",
+                 training.num_points(), result.model.summary.final_objective, result.model.summary.seconds,
                  result.model.summary.jitter_events > 0 ? ", jitter used" : "");
     if (result.model.summary.interrupted) {
       spdlog::warn("interrupted: the model holds the iterate at the interruption and is marked so");

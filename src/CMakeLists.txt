@@ -71,9 +71,12 @@ add_library(mfgp_core
   model/dynamics.cc
   model/objective.cc
   model/train.cc
+  model/ensemble.cc
   model/posterior.cc
   eval/inference.cc
   eval/extrapolate.cc
+  eval/content_samples.cc
+  eval/mixture.cc
   eval/protocol.cc
   eval/table.cc
   eval/experiment.cc

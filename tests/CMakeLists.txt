@@ -47,7 +47,8 @@ mfgp_unit_test(test_model model
   model/test_sparse.cc)
 mfgp_unit_test(test_eval eval
   eval/test_inference.cc
-  eval/test_protocol.cc)
+  eval/test_protocol.cc
+  eval/test_content_samples.cc)
 mfgp_unit_test(test_synth synth
   synth/test_synthesis.cc)
 mfgp_unit_test(test_analysis analysis

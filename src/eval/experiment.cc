@@ -22,6 +22,7 @@ nlohmann::ordered_json CaseDetails(const CaseSpec& c, const CaseResult& r) {
   j["given"] = c.given;
   j["predict"] = c.predict;
   j["rms"] = r.rms;
+  j["members"] = r.members;  // the inference and extrapolation below are the first member's
   j["inference"] = {
       {"starts", i.starts},           {"best_start", i.best_start},       {"iterations", i.iterations},
       {"evaluations", i.evaluations}, {"objective", i.objective},         {"termination", i.termination},
@@ -39,13 +40,16 @@ nlohmann::ordered_json CaseDetails(const CaseSpec& c, const CaseResult& r) {
 
 }  // namespace
 
-std::vector<std::string> ColumnNames(const std::vector<model::Model>& models) {
+std::vector<std::string> ColumnNames(const std::vector<model::Ensemble>& models) {
   std::vector<std::string> names;
-  for (const model::Model& m : models) {
+  for (const model::Ensemble& e : models) {
+    const model::Model& m = e.best();
     std::string name = m.config.name;
     const model::ApproximationConfig& a = m.config.approximation;
-    if (a.sparse())
-      name += " [" + std::string(model::ApproximationName(a.type)) + " M=" + std::to_string(a.inducing) + "]";
+    std::vector<std::string> marks;
+    if (a.sparse()) marks.push_back(std::string(model::ApproximationName(a.type)) + " M=" + std::to_string(a.inducing));
+    if (e.size() > 1) marks.push_back(std::to_string(e.size()) + " fits");
+    if (!marks.empty()) name += " [" + marks[0] + (marks.size() > 1 ? ", " + marks[1] : "") + "]";
     std::string unique = name;
     for (int k = 2; std::find(names.begin(), names.end(), unique) != names.end(); ++k)
       unique = name + " #" + std::to_string(k);
@@ -54,17 +58,23 @@ std::vector<std::string> ColumnNames(const std::vector<model::Model>& models) {
   return names;
 }
 
-Table RunTable(const std::vector<model::Model>& models, const std::vector<TestClip>& clips, const TableOptions& o,
+Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<TestClip>& clips, const TableOptions& o,
                const std::function<void(const std::string&)>& progress) {
   if (models.empty()) throw Error(ErrorKind::kUsage, "", "no models to evaluate");
   o.prediction.Validate();
-  for (const model::Model& m : models) {
-    if (m.feature_names != models[0].feature_names) {
-      throw Error(ErrorKind::kModel, m.config.name, "uses another feature layout than " + models[0].config.name);
+  for (const model::Ensemble& e : models) {
+    if (e.best().feature_names != models[0].best().feature_names) {
+      throw Error(ErrorKind::kModel, e.best().config.name,
+                  "uses another feature layout than " + models[0].best().config.name);
     }
+  }
+  const model::Normalisation& unit = o.unit ? *o.unit : models[0].best().data.normalisation;
+  if (unit.mean.size() != models[0].best().data.num_dims() || unit.std.size() != unit.mean.size()) {
+    throw Error(ErrorKind::kModel, o.unit_name, "the table's normalisation has another number of dimensions");
   }
   Table table;
   table.protocol = o.protocol;
+  table.unit = "the normalisation of " + (o.unit ? o.unit_name : models[0].best().config.name);
   table.models = ColumnNames(models);
   const std::vector<Method> baselines = {Method::kTrainingMean, Method::kGivenMean, Method::kNearestNeighbour};
   if (o.baselines) {
@@ -90,13 +100,12 @@ Table RunTable(const std::vector<model::Model>& models, const std::vector<TestCl
     } catch (const Error& e) {
       throw Error(e.kind(), clip.name, e.message());
     }
-    auto run_column = [&](const model::Model& m, Method method, const std::string& column) {
-      const MatrixXd y = m.data.normalisation.Apply(clip.features);
+    auto run_column = [&](const model::Ensemble& m, Method method, const std::string& column) {
       std::vector<double> rms;
       Cell cell;
       double s = 0, sd = 0, cov = 0, nlpd = 0;
       for (const CaseSpec& c : cases) {
-        const CaseResult r = RunCase(m, y, c, method, o.prediction);
+        const CaseResult r = RunCase(m, clip.features, c, method, o.prediction, unit);
         rms.push_back(r.rms);
         s += r.rms;
         sd += r.rms_deg;

@@ -2,11 +2,13 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "eval/protocol.h"
 #include "eval/table.h"
+#include "model/ensemble.h"
 #include "model/model.h"
 
 namespace mfgp::eval {
@@ -27,16 +29,22 @@ struct TableOptions {
   int given = 0, predict = 0;  // 0: the protocol's own lengths
   bool baselines = true;
   PredictionOptions prediction;
+  // The normalisation every column's figures are computed in, and its name for the table's
+  // header; unset: the first model's.
+  std::optional<model::Normalisation> unit;
+  std::string unit_name;
 };
 
-// Runs every model (and the baselines, on the first model's normalisation and training set) on
-// every present clip. Error(kModel) when the models' feature layouts differ from each other.
+// Runs every model (an ensemble predicts the mixture of its members) and the baselines (on the
+// first model's training set) on every present clip, every column in one normalisation
+// (TableOptions::unit). Error(kModel) when the models' feature layouts differ from each other.
 // `progress` receives one line per finished (clip, column).
-// Table columns: each model's config name, with " [vfe M=200]" for a sparse model and " #2", " #3"
-// for a name already taken (two models of one configuration stay two columns).
-std::vector<std::string> ColumnNames(const std::vector<model::Model>& models);
+// Table columns: each model's config name, with " [vfe M=200]" for a sparse model, " [4 fits]" for
+// an ensemble of 4 (" [vfe M=200, 4 fits]" for both) and " #2", " #3" for a name already taken
+// (two models of one configuration stay two columns).
+std::vector<std::string> ColumnNames(const std::vector<model::Ensemble>& models);
 
-Table RunTable(const std::vector<model::Model>& models, const std::vector<TestClip>& clips, const TableOptions& options,
-               const std::function<void(const std::string&)>& progress);
+Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<TestClip>& clips,
+               const TableOptions& options, const std::function<void(const std::string&)>& progress);
 
 }  // namespace mfgp::eval

@@ -8,6 +8,8 @@
 
 #include "core/error.h"
 #include "eval/borrowed_function.h"
+#include "eval/content_samples.h"
+#include "eval/mixture.h"
 
 namespace mfgp::eval {
 
@@ -34,12 +36,15 @@ const char* FutureContentName(FutureContent f) {
       return "dynamics";
     case FutureContent::kJoint:
       return "joint";
+    case FutureContent::kSample:
+      return "sample";
   }
   return "mean";
 }
 
 bool ParseFutureContent(const std::string& text, FutureContent* f) {
-  for (FutureContent v : {FutureContent::kMean, FutureContent::kDynamics, FutureContent::kJoint}) {
+  for (FutureContent v :
+       {FutureContent::kMean, FutureContent::kDynamics, FutureContent::kJoint, FutureContent::kSample}) {
     if (text == FutureContentName(v)) {
       *f = v;
       return true;
@@ -52,6 +57,9 @@ void ExtrapolationOptions::Validate() const {
   if (max_iterations < 1) {
     throw Error(ErrorKind::kUsage, "ExtrapolationOptions.max_iterations",
                 "must be >= 1, got " + std::to_string(max_iterations));
+  }
+  if (samples < 1) {
+    throw Error(ErrorKind::kUsage, "ExtrapolationOptions.samples", "must be >= 1, got " + std::to_string(samples));
   }
 }
 
@@ -156,6 +164,28 @@ Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, c
       out.content.row(t) = current;
     }
     summary.content = FutureContentName(options.future);
+    if (options.future == FutureContent::kSample) {
+      out.samples = SampleTrajectories(dynamics, clip.content.row(frames - 1), predict, options.samples, options.seed,
+                                       model.DynamicsWeight());
+      // Every sample through the mapping at once, then the equal mixture of their Gaussians.
+      const int s_count = options.samples;
+      MatrixXd stacked(static_cast<Eigen::Index>(s_count) * predict, clip.content.cols());
+      out.content.setZero();
+      for (int s = 0; s < s_count; ++s) {
+        stacked.middleRows(static_cast<Eigen::Index>(s) * predict, predict) = out.samples[static_cast<std::size_t>(s)];
+        out.content += out.samples[static_cast<std::size_t>(s)] / s_count;
+      }
+      const model::Posterior all = mapping.At(model::FrameInputs(model, clip.factor_vectors, stacked));
+      GaussianMixture mixture;
+      for (int s = 0; s < s_count; ++s) {
+        const Eigen::Index r = static_cast<Eigen::Index>(s) * predict;
+        mixture.Add(all.mean.middleRows(r, predict), all.variance.middleRows(r, predict));
+      }
+      out.poses.mean = mixture.Mean();
+      out.poses.variance = mixture.Variance();  // of the latent function; the noise is the same in every sample
+      out.poses.noise = all.noise;
+      return out;
+    }
     if (options.future != FutureContent::kMean) {
       const FutureContentObjective objective(dynamics, model.DynamicsWeight(),
                                              options.future == FutureContent::kJoint ? &mapping : nullptr, model,

@@ -21,13 +21,19 @@
 //              covariance of all future frames instead, log|S_Y| rewards frames that coincide and
 //              the trajectory collapses to a point: measured on gpdm-style 07_02, steps of 0.005
 //              against 0.2 in the training clips.) From the mean prediction.
+//   kSample:   `samples` trajectories drawn from the dynamics GP's predictive (content_samples.h),
+//              each mapped through the mapping posterior; the poses are the equal mixture of the
+//              samples' Gaussians (mixture.h): mean = the average of their means, variance by the
+//              law of total variance, so the content's own uncertainty reaches the poses.
 // CDM: linear steps in phase, theta_t = theta0 + t dtheta [WFH07 sec. 3]; no dynamics: the last
 // content held.
 #pragma once
 
 #include <ceres/first_order_function.h>
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "eval/inference.h"
 #include "model/posterior.h"
@@ -38,8 +44,8 @@ enum class Conditioning { kGiven, kTraining };
 const char* ConditioningName(Conditioning c);  // "given", "training"
 bool ParseConditioning(const std::string& text, Conditioning* c);
 
-enum class FutureContent { kMean, kDynamics, kJoint };
-const char* FutureContentName(FutureContent f);  // "mean", "dynamics", "joint"
+enum class FutureContent { kMean, kDynamics, kJoint, kSample };
+const char* FutureContentName(FutureContent f);  // "mean", "dynamics", "joint", "sample"
 bool ParseFutureContent(const std::string& text, FutureContent* f);
 
 struct ExtrapolationOptions {
@@ -47,6 +53,8 @@ struct ExtrapolationOptions {
   FutureContent future =
       FutureContent::kJoint;  // GPDM variants (docs/results.md: measured against kDynamics, the paper's)
   int max_iterations = 300;   // kDynamics / kJoint: L-BFGS iterations, >= 1
+  int samples = 100;          // kSample: trajectories, >= 1
+  std::uint64_t seed = 1;     // kSample: seed of the trajectories
   // Error(kUsage) naming the field.
   void Validate() const;
 };
@@ -61,8 +69,9 @@ struct ExtrapolationSummary {
 };
 
 struct Extrapolation {
-  MatrixXd content;        // predict x dim: content of the predicted frames
-  model::Posterior poses;  // mean, variance (of the latent function) and noise, normalised units
+  MatrixXd content;               // predict x dim: content of the predicted frames (kSample: the samples' average)
+  std::vector<MatrixXd> samples;  // kSample: every sampled trajectory (predict x dim)
+  model::Posterior poses;         // mean, variance (of the latent function) and noise, normalised units
   ExtrapolationSummary summary;
 };
 

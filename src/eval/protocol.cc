@@ -8,6 +8,7 @@
 #include "core/constants.h"
 #include "core/error.h"
 #include "eval/extrapolate.h"
+#include "eval/mixture.h"
 #include "mocap/features.h"
 
 namespace mfgp::eval {
@@ -72,10 +73,13 @@ double RmsNormalised(const MatrixXd& predicted, const MatrixXd& truth) {
 }
 
 double RmsDegrees(const model::Model& model, const MatrixXd& predicted, const MatrixXd& truth) {
-  const MatrixXd p = model.data.normalisation.Undo(predicted);
-  const MatrixXd t = model.data.normalisation.Undo(truth);
-  const Eigen::Index cols =
-      model.data.num_dims() == mocap::kNumFeatures ? mocap::kNumAngleFeatures : model.data.num_dims();
+  return RmsDegrees(model.data.normalisation, predicted, truth);
+}
+
+double RmsDegrees(const model::Normalisation& unit, const MatrixXd& predicted, const MatrixXd& truth) {
+  const MatrixXd p = unit.Undo(predicted);
+  const MatrixXd t = unit.Undo(truth);
+  const Eigen::Index cols = t.cols() == mocap::kNumFeatures ? mocap::kNumAngleFeatures : t.cols();
   const double rad =
       std::sqrt((p.leftCols(cols) - t.leftCols(cols)).squaredNorm() / static_cast<double>(t.rows() * cols));
   return rad * 180.0 / kPi;
@@ -119,57 +123,122 @@ MatrixXd NearestNeighbour(const model::Model& model, const MatrixXd& given, int 
 
 }  // namespace
 
-CaseResult RunCase(const model::Model& model, const MatrixXd& clip, const CaseSpec& c, Method method,
-                   const PredictionOptions& options) {
-  if (c.start < 0 || c.start + c.given + c.predict > clip.rows()) {
-    throw Error(ErrorKind::kConfig, "", "prediction case out of the clip's range");
-  }
+MatrixXd ConvertValues(const MatrixXd& y, const model::Normalisation& from, const model::Normalisation& to) {
+  const Eigen::ArrayXd scale = from.std.array() / to.std.array();
+  const Eigen::ArrayXd shift = (from.mean - to.mean).array() / to.std.array();
+  return ((y.array().rowwise() * scale.transpose()).rowwise() + shift.transpose()).matrix();
+}
+
+MatrixXd ConvertVariances(const MatrixXd& v, const model::Normalisation& from, const model::Normalisation& to) {
+  const Eigen::ArrayXd scale = (from.std.array() / to.std.array()).square();
+  return (v.array().rowwise() * scale.transpose()).matrix();
+}
+
+namespace {
+
+// One model's prediction of a case, in the model's own normalised units.
+struct OwnPrediction {
+  MatrixXd mean, variance;  // variance empty for the nearest neighbour
+};
+
+OwnPrediction PredictOwn(const model::Model& model, const MatrixXd& clip, const CaseSpec& c, Method method,
+                         const PredictionOptions& options, CaseResult* r) {
   const MatrixXd given = clip.middleRows(c.start, c.given);
-  CaseResult r;
-  r.truth = clip.middleRows(c.start + c.given, c.predict);
+  OwnPrediction out;
   switch (method) {
     case Method::kModel: {
-      r.inferred = InferClip(model, given, options.inference);
-      Extrapolation e = Extrapolate(model, r.inferred, given, c.predict, options.extrapolation);
-      r.predicted = e.poses.mean;
-      r.variance = e.poses.PredictiveVariance();
-      r.extrapolation = e.summary;
-      // Distance of each predicted content point to the nearest training content point.
-      const int cf = model.config.ContentFactor();
-      if (cf >= 0) {
-        const MatrixXd train = model.Points(cf);
-        r.latent_distance.resize(c.predict);
-        for (int t = 0; t < c.predict; ++t) {
-          r.latent_distance[t] = std::sqrt((train.rowwise() - e.content.row(t)).rowwise().squaredNorm().minCoeff());
+      InferredClip inferred = InferClip(model, given, options.inference);
+      Extrapolation e = Extrapolate(model, inferred, given, c.predict, options.extrapolation);
+      out.mean = e.poses.mean;
+      out.variance = e.poses.PredictiveVariance();
+      if (r != nullptr) {
+        r->inferred = std::move(inferred);
+        r->extrapolation = e.summary;
+        // Distance of each predicted content point to the nearest training content point.
+        const int cf = model.config.ContentFactor();
+        if (cf >= 0) {
+          const MatrixXd train = model.Points(cf);
+          r->latent_distance.resize(c.predict);
+          for (int t = 0; t < c.predict; ++t) {
+            r->latent_distance[t] = std::sqrt((train.rowwise() - e.content.row(t)).rowwise().squaredNorm().minCoeff());
+          }
         }
       }
       break;
     }
     case Method::kTrainingMean: {
-      r.predicted = MatrixXd::Zero(c.predict, clip.cols());  // the mean pose in normalised units
+      out.mean = MatrixXd::Zero(c.predict, clip.cols());  // the mean pose in normalised units
       const MatrixXd centred = model.data.y.rowwise() - model.data.y.colwise().mean();
       const VectorXd var = centred.colwise().squaredNorm().transpose() /
                            std::max<double>(1.0, static_cast<double>(model.data.y.rows() - 1));
-      r.variance = var.transpose().replicate(c.predict, 1);
+      out.variance = var.transpose().replicate(c.predict, 1);
       break;
     }
     case Method::kGivenMean: {
-      r.predicted = given.colwise().mean().replicate(c.predict, 1);
+      out.mean = given.colwise().mean().replicate(c.predict, 1);
       const MatrixXd centred = given.rowwise() - given.colwise().mean();
       const VectorXd var =
           (centred.colwise().squaredNorm().transpose() / std::max<double>(1.0, static_cast<double>(c.given - 1)))
               .cwiseMax(1e-4);
-      r.variance = var.transpose().replicate(c.predict, 1);
+      out.variance = var.transpose().replicate(c.predict, 1);
       break;
     }
     case Method::kNearestNeighbour:
-      r.predicted = NearestNeighbour(model, given, c.predict);
+      out.mean = NearestNeighbour(model, given, c.predict);
       break;
   }
-  r.rms = RmsNormalised(r.predicted, r.truth);
-  r.rms_deg = RmsDegrees(model, r.predicted, r.truth);
-  r.calibration = Calibrate(r.predicted, r.variance, r.truth);
-  r.frame_rms = ((r.predicted - r.truth).rowwise().squaredNorm() / static_cast<double>(clip.cols())).cwiseSqrt();
+  return out;
+}
+
+void Score(const MatrixXd& truth, const model::Normalisation& unit, CaseResult* r) {
+  r->truth = truth;
+  r->rms = RmsNormalised(r->predicted, r->truth);
+  r->rms_deg = RmsDegrees(unit, r->predicted, r->truth);
+  r->calibration = Calibrate(r->predicted, r->variance, r->truth);
+  r->frame_rms = ((r->predicted - r->truth).rowwise().squaredNorm() / static_cast<double>(truth.cols())).cwiseSqrt();
+}
+
+}  // namespace
+
+CaseResult RunCase(const model::Ensemble& ensemble, const MatrixXd& raw_clip, const CaseSpec& c, Method method,
+                   const PredictionOptions& options, const model::Normalisation& unit) {
+  if (c.start < 0 || c.start + c.given + c.predict > raw_clip.rows()) {
+    throw Error(ErrorKind::kConfig, "", "prediction case out of the clip's range");
+  }
+  CaseResult r;
+  const bool model_column = method == Method::kModel;
+  const int members = model_column ? ensemble.size() : 1;
+  GaussianMixture mixture;
+  for (int k = 0; k < members; ++k) {
+    const model::Model& m = ensemble.members[static_cast<std::size_t>(k)];
+    const model::Normalisation& own = m.data.normalisation;
+    const OwnPrediction p = PredictOwn(m, own.Apply(raw_clip), c, method, options, k == 0 ? &r : nullptr);
+    const MatrixXd mean = ConvertValues(p.mean, own, unit);
+    if (p.variance.size() == 0) {
+      r.predicted = mean;  // the nearest neighbour: a point prediction, no variance
+      break;
+    }
+    mixture.Add(mean, ConvertVariances(p.variance, own, unit));
+  }
+  if (!mixture.empty()) {
+    r.predicted = mixture.Mean();
+    r.variance = mixture.Variance();
+  }
+  r.members = members;
+  Score(unit.Apply(raw_clip.middleRows(c.start + c.given, c.predict)), unit, &r);
+  return r;
+}
+
+CaseResult RunCase(const model::Model& model, const MatrixXd& clip, const CaseSpec& c, Method method,
+                   const PredictionOptions& options) {
+  if (c.start < 0 || c.start + c.given + c.predict > clip.rows()) {
+    throw Error(ErrorKind::kConfig, "", "prediction case out of the clip's range");
+  }
+  CaseResult r;
+  const OwnPrediction p = PredictOwn(model, clip, c, method, options, &r);
+  r.predicted = p.mean;
+  r.variance = p.variance;
+  Score(clip.middleRows(c.start + c.given, c.predict), model.data.normalisation, &r);
   return r;
 }
 

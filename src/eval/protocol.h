@@ -4,9 +4,13 @@
 // Long: from the clip's start frame, walking clips 25 frames given / 40 predicted, running clips
 // (gait label "run") 13 / 20 [WFH07 footnote 4]. Short: 10 given / 20 predicted from 24 random
 // start frames drawn with a fixed seed [WFH07 footnote 5]; mean and standard error.
-// Errors: RMS over all predicted frames and all D feature dimensions in the model's normalised
-// units (predicting the training mean pose scores about 1), and the RMS of the 43 joint angles in
-// degrees (raw feature units).
+// Errors: RMS over all predicted frames and all D feature dimensions in one normalisation, the
+// case's `unit` (a table's: its first model's, or one the user names; predicting that model's
+// training mean pose scores about 1), and the RMS of the 43 joint angles in degrees (raw feature
+// units). A model predicts in its own normalisation; its mean and variance are carried to the unit
+// exactly (the normalisations are affine per dimension).
+// An ensemble (model/ensemble.h) predicts the equal mixture of its members' predictive Gaussians
+// (mixture.h); the baselines use its first member's training set.
 // Calibration of a predictive N(m, v) per value (normalised units): the fraction of predicted
 // values within m +- 2 sqrt(v) (ideal 0.954 for a calibrated Gaussian), and the mean negative log
 // predictive density 1/2 log(2 pi v) + (y - m)^2 / (2 v). The model's v is the posterior predictive
@@ -21,6 +25,7 @@
 
 #include "eval/extrapolate.h"
 #include "eval/inference.h"
+#include "model/ensemble.h"
 #include "model/model.h"
 
 namespace mfgp::eval {
@@ -62,8 +67,9 @@ struct CaseResult {
   // (a prediction that leaves the training latents shows it growing), and what inference and
   // extrapolation did.
   VectorXd latent_distance;
-  InferredClip inferred;
+  InferredClip inferred;  // of the first member
   ExtrapolationSummary extrapolation;
+  int members = 1;  // ensemble members that predicted
 };
 
 // The long-protocol case for a clip of `frames` feature rows (given / predict > 0 override the
@@ -72,13 +78,22 @@ CaseSpec LongCase(const std::string& gait, int frames, int start, int given = 0,
 // `count` short-protocol cases (start frames uniform over those that leave room), seeded.
 std::vector<CaseSpec> ShortCases(int frames, int count, unsigned seed, int given = 10, int predict = 20);
 
-// clip: all feature rows of the clip in the model's normalised units.
+// raw_clip: all feature rows of the clip, raw feature units; errors, means and variances in `unit`.
+CaseResult RunCase(const model::Ensemble& ensemble, const MatrixXd& raw_clip, const CaseSpec& c, Method method,
+                   const PredictionOptions& options, const model::Normalisation& unit);
+// One model, the clip in its normalised units, errors in them too.
 CaseResult RunCase(const model::Model& model, const MatrixXd& clip, const CaseSpec& c, Method method,
                    const PredictionOptions& options);
+
+// Normalised values and variances of `from` expressed in `to`: y_to = (y_from std_from + mean_from -
+// mean_to) / std_to, v_to = v_from (std_from / std_to)^2, per dimension.
+MatrixXd ConvertValues(const MatrixXd& y, const model::Normalisation& from, const model::Normalisation& to);
+MatrixXd ConvertVariances(const MatrixXd& v, const model::Normalisation& from, const model::Normalisation& to);
 
 double RmsNormalised(const MatrixXd& predicted, const MatrixXd& truth);
 // RMS in degrees over the 43 angle features (columns 0..42 of the 89-D layout; all columns for
 // another layout), after undoing the normalisation.
 double RmsDegrees(const model::Model& model, const MatrixXd& predicted, const MatrixXd& truth);
+double RmsDegrees(const model::Normalisation& unit, const MatrixXd& predicted, const MatrixXd& truth);
 
 }  // namespace mfgp::eval

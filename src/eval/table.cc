@@ -121,7 +121,8 @@ void Table::ComputeAverage() {
 std::string FormatMarkdown(const Table& t, bool calibration) {
   std::vector<std::string> columns = t.models;
   columns.insert(columns.end(), t.baselines.begin(), t.baselines.end());
-  std::string out = "RMS, normalised feature units (" + std::string(ProtocolName(t.protocol)) +
+  const std::string unit = t.unit.empty() ? std::string("normalised feature units") : t.unit;
+  std::string out = "RMS in " + unit + " (" + std::string(ProtocolName(t.protocol)) +
                     " prediction); the paper's value in parentheses\n\n| clip |";
   std::string sep = "| --- |";
   for (const std::string& c : columns) {
@@ -178,7 +179,8 @@ std::string FormatMarkdown(const Table& t, bool calibration) {
   if (!calibration) return out;
   out +=
       "\nCalibration: fraction of predicted values within +-2 predictive sd (ideal 0.95) / mean negative log "
-      "predictive density (normalised units; lower is better)\n\n| clip |";
+      "predictive density (" +
+      unit + "; lower is better)\n\n| clip |";
   for (const std::string& c : columns) out += " " + c + " |";
   out += "\n" + sep + "\n";
   auto calib = [](const Cell& cell) {
@@ -223,6 +225,7 @@ ordered_json TableToJson(const Table& t) {
   auto num = [](double v) { return v == v ? ordered_json(v) : ordered_json(); };
   ordered_json j;
   j["protocol"] = ProtocolName(t.protocol);
+  j["unit"] = t.unit;
   j["models"] = t.models;
   j["baselines"] = t.baselines;
   std::vector<std::string> columns = t.models;

@@ -38,6 +38,9 @@ struct TableRow {
 
 struct Table {
   Protocol protocol = Protocol::kLong;
+  // What the normalised figures of every column are in: "the normalisation of <model>" (the
+  // first model's, or the one the user named; experiment.h).
+  std::string unit;
   std::vector<std::string> models;     // model columns (experiment.h, ColumnNames)
   std::vector<std::string> baselines;  // baseline columns
   std::vector<TableRow> rows;

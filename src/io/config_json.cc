@@ -34,8 +34,8 @@ model::FactorConfig FactorFromJson(const JsonReader& r, const json& j, const std
 model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
   const JsonReader r(file, ErrorKind::kConfig);
   r.Keys(j, "",
-         {"name", "description", "factors", "dynamics", "noise", "std_floor", "init", "approximation", "inference",
-          "train"},
+         {"name", "description", "factors", "dynamics", "noise", "std_floor", "priors", "init", "approximation",
+          "inference", "train"},
          {"name", "factors"});
   model::ModelConfig c;
   c.name = r.String(j, "", "name");
@@ -96,6 +96,12 @@ model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
     if (n.contains("learn")) c.learn_beta = r.Bool(n, "noise", "learn");
   }
   if (j.contains("std_floor")) c.std_floor = r.Number(j, "", "std_floor");
+  if (j.contains("priors")) {
+    const json& pr = j.at("priors");
+    r.Keys(pr, "priors", {"w_log_sd", "gamma_log_sd"}, {});
+    if (pr.contains("w_log_sd")) c.priors.w_log_sd = r.Number(pr, "priors", "w_log_sd");
+    if (pr.contains("gamma_log_sd")) c.priors.gamma_log_sd = r.Number(pr, "priors", "gamma_log_sd");
+  }
   if (j.contains("init")) {
     const json& in = j.at("init");
     r.Keys(in, "init", {"content", "style", "noise"}, {});
@@ -146,8 +152,8 @@ ConfigFile ParseConfig(const std::string& text, const std::string& file) {
     const JsonReader r(file, ErrorKind::kConfig);
     const json& t = j.at("train");
     r.Keys(t, "train",
-           {"max_iterations", "restarts", "seed", "function_tolerance", "gradient_tolerance", "parameter_tolerance",
-            "progress_every"},
+           {"max_iterations", "restarts", "ensemble", "seed", "function_tolerance", "gradient_tolerance",
+            "parameter_tolerance", "progress_every"},
            {});
     auto positive_int = [&](const char* key, int* out_value) {
       if (!t.contains(key)) return;
@@ -157,6 +163,7 @@ ConfigFile ParseConfig(const std::string& text, const std::string& file) {
     };
     positive_int("max_iterations", &out.train.max_iterations);
     positive_int("restarts", &out.train.restarts);
+    positive_int("ensemble", &out.train.ensemble);
     positive_int("progress_every", &out.train.progress_every);
     if (t.contains("seed")) {
       const long long s = r.Int(t, "train", "seed");
@@ -209,6 +216,8 @@ ordered_json ModelConfigToJson(const model::ModelConfig& c) {
   j["dynamics"] = d;
   j["noise"] = {{"beta", c.beta}, {"learn", c.learn_beta}};
   j["std_floor"] = c.std_floor;
+  // Absent means the paper's priors, so models written before the key existed stay byte-identical.
+  if (c.priors.any()) j["priors"] = {{"w_log_sd", c.priors.w_log_sd}, {"gamma_log_sd", c.priors.gamma_log_sd}};
   j["init"] = {{"content", c.init.content}, {"style", c.init.style}, {"noise", c.init.noise}};
   if (c.approximation.sparse()) {  // absent means exact (schema v1 models have no such block)
     j["approximation"] = {{"type", model::ApproximationName(c.approximation.type)},
@@ -225,6 +234,7 @@ ordered_json TrainOptionsToJson(const model::TrainOptions& t) {
   ordered_json j;
   j["max_iterations"] = t.max_iterations;
   j["restarts"] = t.restarts;
+  j["ensemble"] = t.ensemble;
   j["seed"] = t.seed;
   j["function_tolerance"] = t.function_tolerance;
   j["gradient_tolerance"] = t.gradient_tolerance;

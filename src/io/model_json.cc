@@ -356,9 +356,56 @@ std::string FormatModel(const Model& model) { return ModelToJson(model).dump(1) 
 void SaveModel(const std::string& path, const Model& model) { WriteFileAtomically(path, FormatModel(model)); }
 
 Model ParseModel(const std::string& text, const std::string& file_name) {
-  return ModelFromJson(ParseJson<ordered_json>(text, file_name, ErrorKind::kModel), file_name);
+  const ordered_json j = ParseJson<ordered_json>(text, file_name, ErrorKind::kModel);
+  if (j.is_object() && j.contains("members")) return std::move(EnsembleFromJson(j, file_name).members.front());
+  return ModelFromJson(j, file_name);
 }
 
 Model LoadModel(const std::string& path) { return ParseModel(ReadFile(path), path); }
+
+ordered_json EnsembleToJson(const model::Ensemble& e) {
+  if (e.size() == 1) return ModelToJson(e.best());
+  ordered_json j;
+  j["schema_version"] = kModelSchemaVersion;
+  j["ensemble"] = {{"weighting", "equal"}};
+  j["members"] = ordered_json::array();
+  for (const Model& m : e.members) j["members"].push_back(ModelToJson(m));
+  return j;
+}
+
+model::Ensemble EnsembleFromJson(const ordered_json& j, const std::string& file) {
+  const JsonReader r(file, ErrorKind::kModel);
+  if (!j.is_object()) r.Fail("", "expected an object");
+  if (!j.contains("members")) return model::MakeEnsemble({ModelFromJson(j, file)});
+  r.Keys(j, "", {"schema_version", "ensemble", "members"}, {"schema_version", "ensemble", "members"});
+  if (r.Int(j, "", "schema_version") != kModelSchemaVersion) {
+    r.Fail("schema_version", "expected " + std::to_string(kModelSchemaVersion));
+  }
+  const ordered_json& e = j.at("ensemble");
+  r.Keys(e, "ensemble", {"weighting"}, {"weighting"});
+  if (r.String(e, "ensemble", "weighting") != "equal") r.Fail("ensemble.weighting", "expected \"equal\"");
+  const ordered_json& members = r.Array(j, "", "members");
+  if (members.size() < 2) r.Fail("members", "an ensemble file holds at least 2 members");
+  std::vector<Model> models;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    models.push_back(ModelFromJson(members[k], file + ": " + JsonReader::Index("members", k)));
+  }
+  try {
+    model::Ensemble out = model::MakeEnsemble(std::move(models));
+    return out;
+  } catch (const Error& err) {
+    throw Error(err.kind(), file + ": " + err.context(), err.message());
+  }
+}
+
+std::string FormatEnsemble(const model::Ensemble& e) { return EnsembleToJson(e).dump(1) + "\n"; }
+
+void SaveEnsemble(const std::string& path, const model::Ensemble& e) { WriteFileAtomically(path, FormatEnsemble(e)); }
+
+model::Ensemble ParseEnsemble(const std::string& text, const std::string& file_name) {
+  return EnsembleFromJson(ParseJson<ordered_json>(text, file_name, ErrorKind::kModel), file_name);
+}
+
+model::Ensemble LoadEnsemble(const std::string& path) { return ParseEnsemble(ReadFile(path), path); }
 
 }  // namespace mfgp::io

@@ -81,6 +81,8 @@ void ValidateConfig(const ModelConfig& c) {
   for (int k = 0; k < 4; ++k) Range("dynamics.alpha[" + std::to_string(k) + "]", c.dynamics.alpha[k], 1e-8, 1e8);
   Range("noise.beta", c.beta, 1e-8, 1e12);
   if (!(c.std_floor >= 0 && c.std_floor < 1)) Fail("std_floor", "must be in [0, 1), got " + Num(c.std_floor));
+  Range("priors.w_log_sd", c.priors.w_log_sd, 0.0, 1e6);
+  Range("priors.gamma_log_sd", c.priors.gamma_log_sd, 0.0, 1e6);
   if (c.init.content != "pca" && c.init.content != "pca_clip_centred" && c.init.content != "phase") {
     Fail("init.content", "expected \"pca\", \"pca_clip_centred\" or \"phase\", got \"" + c.init.content + "\"");
   }
@@ -100,7 +102,12 @@ void ValidateConfig(const ModelConfig& c) {
 void ValidateTrainOptions(const TrainOptions& o) {
   if (o.max_iterations < 1) Fail("train.max_iterations", "must be >= 1, got " + std::to_string(o.max_iterations));
   if (o.restarts < 1) Fail("train.restarts", "must be >= 1, got " + std::to_string(o.restarts));
+  if (o.ensemble < 1 || o.ensemble > o.restarts) {
+    Fail("train.ensemble",
+         "must be 1..train.restarts (" + std::to_string(o.restarts) + "), got " + std::to_string(o.ensemble));
+  }
   if (o.threads < 1) Fail("train.threads", "must be >= 1, got " + std::to_string(o.threads));
+  if (o.jobs < 1) Fail("train.jobs", "must be >= 1, got " + std::to_string(o.jobs));
   if (o.progress_every < 1) Fail("train.progress_every", "must be >= 1, got " + std::to_string(o.progress_every));
   Range("train.function_tolerance", o.function_tolerance, 0.0, 1.0);
   Range("train.gradient_tolerance", o.gradient_tolerance, 0.0, 1e6);

@@ -76,6 +76,18 @@ struct ApproximationConfig {
   bool sparse() const { return type != Approximation::kExact; }
 };
 
+// Priors the paper does not have, to fix scales the likelihood leaves free (docs/model.md, "Scale
+// priors"). 0 means the paper's choice.
+//   w_log_sd:     log w_d ~ N(0, w_log_sd^2): the signal variance w_d^-2 of eq. 15 near the
+//                 normalised data's variance 1 (the paper: uniform).
+//   gamma_log_sd: a learned RBF gamma gets log gamma ~ N(log gamma_init, gamma_log_sd^2) on top of
+//                 the paper's 1/gamma, i.e. a log-normal prior on gamma.
+struct PriorConfig {
+  double w_log_sd = 0.0;
+  double gamma_log_sd = 0.0;
+  bool any() const { return w_log_sd > 0 || gamma_log_sd > 0; }
+};
+
 struct ModelConfig {
   std::string name;
   std::string description;
@@ -86,6 +98,7 @@ struct ModelConfig {
   // Feature standard deviations below std_floor * (median standard deviation) are raised to it
   // before normalising, so nearly constant dimensions do not blow up.
   double std_floor = 0.05;
+  PriorConfig priors;
   InitConfig init;
   ApproximationConfig approximation;
   // How mfgp-predict's inference weighs a new clip's given frames when asked for "auto":
@@ -100,8 +113,12 @@ struct ModelConfig {
 struct TrainOptions {
   int max_iterations = 5000;
   int restarts = 1;  // runs from perturbed starts (seeds seed, seed + 1, ...); the best is kept
+  // Members of the trained model (1..restarts): the `ensemble` lowest final objectives of the
+  // restarts, kept as one ensemble whose prediction is the equal mixture of theirs (ensemble.h).
+  int ensemble = 1;
   unsigned seed = 1;
-  int threads = 1;
+  int threads = 1;  // Eigen threads per restart
+  int jobs = 1;     // restarts run at once (one thread each); jobs x threads <= cores
   double function_tolerance = 1e-9;
   double gradient_tolerance = 1e-6;
   double parameter_tolerance = 1e-10;

@@ -64,11 +64,25 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
   }
   // Priors: p(beta, gamma) ~ (beta gamma)^-1 -> + log beta + log gamma  [WFH07 sec. 3]
   if (c.learn_beta) t.prior += std::log(work_.hyper.beta);
+  // Scale priors (config.h PriorConfig; docs/model.md): with u = log gamma - log gamma_0 and
+  // s = gamma_log_sd, + u^2 / (2 s^2), so that with the 1/gamma above gamma ~ LogNormal(log gamma_0, s^2);
+  // with s_w = w_log_sd, + sum_d (log w_d)^2 / (2 s_w^2), log w_d ~ N(0, s_w^2).
+  const double gamma_sd = c.priors.gamma_log_sd;
+  std::vector<double> d_log_gamma_prior(m, 0.0);
   for (std::size_t f = 0; f < m; ++f) {
     if (c.factors[f].kernel == KernelType::kRbf && c.factors[f].learn_gamma) {
-      t.prior += std::log(work_.hyper.gamma[f]);
+      const double log_gamma = std::log(work_.hyper.gamma[f]);
+      t.prior += log_gamma;
+      d_log_gamma_prior[f] = 1.0;
+      if (gamma_sd > 0) {
+        const double u = log_gamma - std::log(c.factors[f].gamma);
+        t.prior += 0.5 * u * u / (gamma_sd * gamma_sd);
+        d_log_gamma_prior[f] += u / (gamma_sd * gamma_sd);
+      }
     }
   }
+  const double w_sd = c.priors.w_log_sd;
+  if (w_sd > 0) t.prior += 0.5 * work_.hyper.w.array().log().square().sum() / (w_sd * w_sd);
   const bool alpha_prior =
       c.dynamics.type == DynamicsType::kGpdm && c.dynamics.learn_alpha && c.dynamics.alpha_inverse_prior;
   if (alpha_prior) {
@@ -117,9 +131,11 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
     } else if (s.kind == SliceKind::kLogBeta) {
       *out = mg.d_log_beta + 1.0;
     } else if (s.kind == SliceKind::kLogGamma) {
-      *out = mg.d_log_gamma[static_cast<std::size_t>(s.factor)] + 1.0;
+      *out = mg.d_log_gamma[static_cast<std::size_t>(s.factor)] + d_log_gamma_prior[static_cast<std::size_t>(s.factor)];
     } else if (s.kind == SliceKind::kLogW) {
-      for (Eigen::Index d = 0; d < mg.d_log_w.size(); ++d) out[d] = mg.d_log_w[d];
+      for (Eigen::Index d = 0; d < mg.d_log_w.size(); ++d) {
+        out[d] = mg.d_log_w[d] + (w_sd > 0 ? std::log(work_.hyper.w[d]) / (w_sd * w_sd) : 0.0);
+      }
     } else if (s.kind == SliceKind::kLogAlpha) {
       for (int k = 0; k < 4; ++k) out[k] = lambda * d_log_alpha[k] + (alpha_prior ? 1.0 : 0.0);
     } else if (s.kind == SliceKind::kInducing) {

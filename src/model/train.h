@@ -20,19 +20,24 @@ struct ProgressReport {
   double seconds = 0.0;  // since the start of training
 };
 
+// With options.jobs > 1 several restarts run at once; the callbacks are then called from their
+// threads, one call at a time (Train serialises them).
 struct TrainCallbacks {
   std::function<void(const ProgressReport&)> progress;  // every options.progress_every iterations
   std::function<bool()> should_stop;                    // polled every iteration (Ctrl-C); stops at the current iterate
 };
 
 struct TrainResult {
-  Model model;  // the best restart
-  std::vector<TrainSummary> restarts;
+  Model model;                         // the best restart (members[0])
+  std::vector<Model> members;          // the options.ensemble best restarts, lowest final objective first
+  std::vector<TrainSummary> restarts;  // every restart run, in seed order
 };
 
 // Validates the configuration and options (model/config.h; Error(kConfig) naming the key) and
-// trains. Error(kNumeric) when the objective is not finite at the start; Error(kConfig) for labels
-// the data lacks.
+// trains: restart r starts from InitialModel(seed + r); restarts are independent, so the result does
+// not depend on options.jobs. A Ctrl-C (should_stop) ends the running restarts at their iterates
+// and starts no more; each kept model's summary says whether it was interrupted. Error(kNumeric) when the objective is
+// not finite at the start; Error(kConfig) for labels the data lacks.
 TrainResult Train(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
                   const TrainOptions& options, const TrainCallbacks& callbacks);
 

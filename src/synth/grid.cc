@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <optional>
 
 #include "core/constants.h"
@@ -19,7 +20,10 @@ GridPlan PlanGrid(const model::Model& model, int frames) {
   plan.subjects = model.factors[static_cast<std::size_t>(sf)].values;
   plan.gaits = model.factors[static_cast<std::size_t>(gf)].values;
   const bool cdm = model.config.dynamics.type == model::DynamicsType::kCdm;
-  const std::optional<BilinearStepModel> step = cdm ? std::optional(FitStepModel(model)) : std::nullopt;
+  // A pointer rather than std::optional: GCC 12 reports a false -Wmaybe-uninitialized for an
+  // optional Eigen member at -march=x86-64-v3.
+  const std::unique_ptr<const BilinearStepModel> step =
+      cdm ? std::make_unique<const BilinearStepModel>(FitStepModel(model)) : nullptr;
   for (const std::string& s : plan.subjects) {
     for (const std::string& g : plan.gaits) {
       GridPair pair;

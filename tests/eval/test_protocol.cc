@@ -150,7 +150,7 @@ TEST_CASE("RunTable: one row per listed clip, missing rows kept, feature layouts
   o.prediction.inference.starts = 1;
   o.given = 10;
   o.predict = 20;
-  const Table t = RunTable({m}, {present, run, absent}, o, nullptr);
+  const Table t = RunTable({model::MakeEnsemble({m})}, {present, run, absent}, o, nullptr);
   REQUIRE(t.rows.size() == 3);
   CHECK(t.rows[2].missing);
   CHECK(t.rows[0].cells.at("cdm-style").present());
@@ -169,12 +169,13 @@ TEST_CASE("RunTable: one row per listed clip, missing rows kept, feature layouts
              Catch::Matchers::Contains("Calibration: fraction of predicted values within +-2"));
   o.protocol = Protocol::kShort;
   o.short_count = 3;
-  const Table s = RunTable({m}, {present}, o, nullptr);
+  const Table s = RunTable({model::MakeEnsemble({m})}, {present}, o, nullptr);
   o.given = 30;  // 30 + 20 > 40 frames: the clip is named
-  CHECK_THROWS_WITH(RunTable({m}, {present}, o, nullptr), Catch::Matchers::Contains("needs 50"));
+  CHECK_THROWS_WITH(RunTable({model::MakeEnsemble({m})}, {present}, o, nullptr), Catch::Matchers::Contains("needs 50"));
   o.given = 10;
   CHECK(s.rows[0].cells.at("cdm-style").stderr_rms >= 0.0);
   Model other = m;
   other.feature_names[0] = "something else";
-  CHECK_THROWS_WITH(RunTable({m, other}, {present}, o, nullptr), Catch::Matchers::Contains("another feature layout"));
+  CHECK_THROWS_WITH(RunTable({model::MakeEnsemble({m}), model::MakeEnsemble({other})}, {present}, o, nullptr),
+                    Catch::Matchers::Contains("another feature layout"));
 }

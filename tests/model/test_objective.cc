@@ -105,3 +105,44 @@ TEST_CASE("B-GPDM weights the dynamics by D/d", "[objective]") {
   CHECK(tb.dynamics == Approx(2.0 * tg.dynamics));
   CHECK(tb.mapping == Approx(tg.mapping));
 }
+
+TEST_CASE("scale priors: log-normal w_d and gamma add their terms, and the gradient matches central differences",
+          "[grad][objective][prior]") {
+  const TrainingData data = SyntheticData(8, 4);
+  const std::vector<std::string> names(4, "f");
+  // Every variant with both priors; the GPDM family with its content gamma learned, so that the
+  // gamma prior is exercised there too.
+  for (const char* variant : kPaperVariants) {
+    ModelConfig config = PaperVariant(variant);
+    config.init.noise = 0.3;
+    config.priors.w_log_sd = 0.7;
+    config.priors.gamma_log_sd = 0.5;
+    config.factors.back().learn_gamma = true;
+    config.factors.back().gamma = 1.5;  // the prior's centre, log 1.5
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      Model model = InitialModel(config, data, names, seed);
+      model.hyper.beta = 5.0 + seed;
+      model.hyper.gamma.back() = 0.4 + 0.7 * seed;
+      model.hyper.w = VectorXd::LinSpaced(4, 0.5 + 0.1 * seed, 2.0);
+      const MfgpObjective objective(model);
+      const Eigen::VectorXd p = objective.layout().Pack(model);
+      const auto r = mfgp::testing::CheckObjectiveGradient(objective, p);
+      INFO(variant << " seed " << seed << "\n" << r.report);
+      CHECK(r.max_relative_error < 1e-5);
+    }
+  }
+  // The prior term itself: log beta + log gamma + (log gamma - log 1.5)^2 / (2 0.5^2) + sum (log w)^2 / (2 0.7^2).
+  ModelConfig config = PaperVariant("cdm-style");
+  config.priors.w_log_sd = 0.7;
+  config.priors.gamma_log_sd = 0.5;
+  config.factors.back().gamma = 1.5;
+  Model model = InitialModel(config, data, names, 1);
+  model.hyper.beta = 7.0;
+  model.hyper.gamma.back() = 2.0;
+  model.hyper.w = VectorXd::LinSpaced(4, 0.5, 2.0);
+  ObjectiveTerms t;
+  MfgpObjective(model).Evaluate(ParameterLayout(model).Pack(model), nullptr, &t);
+  const double u = std::log(2.0) - std::log(1.5);
+  const double w_term = model.hyper.w.array().log().square().sum() / (2 * 0.49);
+  CHECK(t.prior == Approx(std::log(7.0) + std::log(2.0) + u * u / (2 * 0.25) + w_term));
+}
