@@ -77,6 +77,7 @@ add_library(mfgp_core
   eval/extrapolate.cc
   eval/content_samples.cc
   eval/mixture.cc
+  eval/prediction_motion.cc
   eval/protocol.cc
   eval/table.cc
   eval/experiment.cc
@@ -90,6 +91,7 @@ add_library(mfgp_core
   viz/svg.cc
   viz/contact_sheet.cc
   viz/latent_plot.cc
+  viz/prediction_plot.cc
   viz/viewer_page.cc
   mocap/bvh_reader.cc
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cc

@@ -212,7 +212,9 @@ CaseResult RunCase(const model::Ensemble& ensemble, const MatrixXd& raw_clip, co
   for (int k = 0; k < members; ++k) {
     const model::Model& m = ensemble.members[static_cast<std::size_t>(k)];
     const model::Normalisation& own = m.data.normalisation;
-    const OwnPrediction p = PredictOwn(m, own.Apply(raw_clip), c, method, options, k == 0 ? &r : nullptr);
+    PredictionOptions member_options = options;
+    member_options.extrapolation.seed = options.extrapolation.seed + static_cast<std::uint64_t>(k);  // own draws
+    const OwnPrediction p = PredictOwn(m, own.Apply(raw_clip), c, method, member_options, k == 0 ? &r : nullptr);
     const MatrixXd mean = ConvertValues(p.mean, own, unit);
     if (p.variance.size() == 0) {
       r.predicted = mean;  // the nearest neighbour: a point prediction, no variance

@@ -10,7 +10,8 @@
 // units). A model predicts in its own normalisation; its mean and variance are carried to the unit
 // exactly (the normalisations are affine per dimension).
 // An ensemble (model/ensemble.h) predicts the equal mixture of its members' predictive Gaussians
-// (mixture.h); the baselines use its first member's training set.
+// (mixture.h); member k draws its content samples with seed + k. The baselines use its first
+// member's training set.
 // Calibration of a predictive N(m, v) per value (normalised units): the fraction of predicted
 // values within m +- 2 sqrt(v) (ideal 0.954 for a calibrated Gaussian), and the mean negative log
 // predictive density 1/2 log(2 pi v) + (y - m)^2 / (2 v). The model's v is the posterior predictive

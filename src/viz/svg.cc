@@ -31,6 +31,12 @@ void Svg::Polyline(const std::vector<double>& xy, const Style& style) {
   body_ += "<polyline points=\"" + points + "\"" + Attributes(style) + " stroke-linejoin=\"round\"/>\n";
 }
 
+void Svg::Polygon(const std::vector<double>& xy, const Style& style) {
+  std::string points;
+  for (std::size_t i = 0; i + 1 < xy.size(); i += 2) points += (i ? " " : "") + Num(xy[i]) + "," + Num(xy[i + 1]);
+  body_ += "<polygon points=\"" + points + "\"" + Attributes(style) + " stroke-linejoin=\"round\"/>\n";
+}
+
 void Svg::Circle(double cx, double cy, double r, const Style& style) {
   body_ += "<circle cx=\"" + Num(cx) + "\" cy=\"" + Num(cy) + "\" r=\"" + Num(r) + "\"" + Attributes(style) + "/>\n";
 }

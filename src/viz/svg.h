@@ -19,6 +19,7 @@ class Svg {
   Svg(double width, double height);
   void Line(double x1, double y1, double x2, double y2, const Style& style);
   void Polyline(const std::vector<double>& xy, const Style& style);  // x0 y0 x1 y1 ...
+  void Polygon(const std::vector<double>& xy, const Style& style);   // closed, filled with style.fill
   void Circle(double cx, double cy, double r, const Style& style);
   void Rect(double x, double y, double w, double h, const Style& style);
   // anchor: "start", "middle" or "end". Text is escaped.

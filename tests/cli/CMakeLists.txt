@@ -131,11 +131,16 @@ mfgp_cli_test(predict-bad-fix 1 "usage error: --fix: expected FACTOR=VALUE" pred
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --fix subject -o @TMP@/pred.csv)
 mfgp_cli_test(predict-bad-condition 1 "usage error: --condition: both not in {given,training}" pred.csv
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --condition both -o @TMP@/pred.csv)
-mfgp_cli_test(predict-bad-future 1 "usage error: --gpdm-future: sampled not in {mean,dynamics,joint}" pred.csv
+mfgp_cli_test(predict-bad-future 1 "usage error: --gpdm-future: sampled not in {sample,mean,dynamics,joint}" pred.csv
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --gpdm-future sampled -o @TMP@/pred.csv)
 set_tests_properties(cli/train-cdm-style PROPERTIES FIXTURES_SETUP cdm_model)
+mfgp_cli_test(predict-bad-unit 1 "usage error: --unit: expected 1..1 or a model file" table.json
+              ${PREDICT} table --models ${CDM_MODEL} --clips ${CMAKE_CURRENT_SOURCE_DIR}/predict-list.json --unit 3 -o @TMP@)
+mfgp_cli_test(predict-bad-plot-feature 1 "usage error: --plot-features: no feature 'knee'" pred.csv
+              ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --max-iterations 2 --starts 1
+              --plot @TMP@/p.svg --plot-features knee -o @TMP@/pred.csv)
 set_tests_properties(cli/predict-unknown-label cli/predict-bad-fix cli/predict-bad-condition cli/predict-bad-future
-                     PROPERTIES FIXTURES_REQUIRED cdm_model)
+                     cli/predict-bad-unit cli/predict-bad-plot-feature PROPERTIES FIXTURES_REQUIRED cdm_model)
 mfgp_cli_test(predict-bad-model-file 2 "parse error: .*cliplist_bad_json.json: invalid JSON" pred.csv
               ${PREDICT} clip --model ${FIX}/bad/cliplist_bad_json.json --asf 07/07.asf --amc 07/07_02.amc -o @TMP@/pred.csv)
 add_test(NAME cli/train-interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_train.sh ${TRAIN}

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # mfgp-predict end to end on real CMU clips with small iteration counts: trains a small stylistic
-# CDM (15 iterations), runs `table` (long and short) and `clip`, and checks the outputs' shape.
+# CDM (15 iterations) and a 2-member stylistic GPDM ensemble, runs `table` (long and short) and
+# `clip` (CSV, BVH, plot), and checks the outputs' shape.
 #   predict_e2e.sh TRAIN PREDICT SOURCE_DIR OUT_DIR
 set -euo pipefail
 train=$1 predict=$2 src=$3 out=$4
@@ -45,4 +46,25 @@ grep -q '^Calibration: fraction of predicted values within' "$out/calib.md" || f
 grep -q '^| 07_02 | [0-9.]* / [0-9.-]* |' "$out/calib.md" || fail "calibration row of 07_02"
 grep -q '"calibration": {' "$out/calib/table.json" || fail "table.json lacks calibration"
 grep -q '"conditioned": "training + given"' "$out/calib/table.json" || fail "table.json lacks the extrapolation details"
-echo "6 passed, 0 failed"
+# An ensemble of two stylistic GPDM fits (two jobs), sampled future content: the column names the
+# fits, the clip's BVH files play the given frames then the prediction (65 frames), the plot has
+# one band per feature.
+"$train" --config "$src/configs/gpdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/e.json" \
+  --max-iterations 15 --restarts 2 --ensemble 2 --jobs 2 --log-level warn >"$out/e.md"
+grep -q '"members": \[' "$out/e.json" || fail "the ensemble file holds no members"
+grep -q '(member 2)' "$out/e.md" || fail "the training table does not mark the second member"
+"$predict" clip --model "$out/e.json" --asf 07/07.asf --amc 07/07_02.amc --given 25 --predict 40 \
+  --max-iterations 10 --starts 1 --gpdm-future sample --samples 20 -o "$out/e.csv" --bvh "$out/e-pred.bvh" \
+  --truth-bvh "$out/e-true.bvh" --plot "$out/e.svg" >"$out/e-clip.md" 2>/dev/null
+cat "$out/e-clip.md"
+grep -q '| gpdm-style \[2 fits\] | 07_02 |' "$out/e-clip.md" || fail "the clip summary does not name the ensemble"
+for f in e-pred.bvh e-true.bvh; do
+  grep -q '^Frames: 65$' "$out/$f" || fail "$f should hold 25 given + 40 predicted frames"
+done
+[ "$(grep -c '<polygon ' "$out/e.svg")" = 6 ] || fail "the plot should draw six bands"
+"$predict" table --models "$out/e.json,$out/m.json" --clips "$src/tests/cli/predict-list.json" --protocol long \
+  --max-iterations 5 --starts 1 --gpdm-future sample --samples 10 --unit 2 --no-baselines -o "$out/unit" \
+  >"$out/unit.md" 2>/dev/null
+grep -q '^RMS in the normalisation of cdm-style' "$out/unit.md" || fail "the table does not say its unit"
+grep -q '"unit": "the normalisation of cdm-style' "$out/unit/table.json" || fail "table.json does not say its unit"
+echo "8 passed, 0 failed"

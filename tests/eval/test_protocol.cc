@@ -5,10 +5,15 @@
 #include "core/constants.h"
 #include "core/error.h"
 #include "eval/experiment.h"
+#include "eval/prediction_motion.h"
 #include "eval/protocol.h"
 #include "eval/table.h"
+#include "mocap/amc.h"
+#include "mocap/asf.h"
+#include "mocap/kinematics.h"
 #include "model/train.h"
 #include "support/synthetic.h"
+#include "support/test_paths.h"
 
 using mfgp::kPi;
 using namespace mfgp;
@@ -178,4 +183,116 @@ TEST_CASE("RunTable: one row per listed clip, missing rows kept, feature layouts
   other.feature_names[0] = "something else";
   CHECK_THROWS_WITH(RunTable({model::MakeEnsemble({m}), model::MakeEnsemble({other})}, {present}, o, nullptr),
                     Catch::Matchers::Contains("another feature layout"));
+}
+
+TEST_CASE("tables: every column in one normalisation; swapping the unit scales each column by its known factor",
+          "[table][unit]") {
+  // Model b is model a with its normalisation's standard deviations doubled (the same mean): it
+  // predicts other raw values, and its own normalised units are half a's. In a table in a's unit
+  // and one in b's, every column (b's included, and the baselines) must differ by exactly 2; a
+  // table that scored each model in its own normalisation would leave b's column unchanged.
+  TrainOptions options;
+  options.max_iterations = 20;
+  const TrainingData data = SyntheticData(30, 6);
+  const Model a = Train(PaperVariant("gpdm-style"), data, std::vector<std::string>(6, "f"), options, {}).model;
+  Model b = a;
+  b.config.name = "gpdm-style-b";
+  b.data.normalisation.std *= 2.0;
+  TestClip clip{"c0", "c0", "walk", false, a.data.normalisation.Undo(data.y.topRows(30))};
+  TableOptions o;
+  o.prediction.inference.max_iterations = 10;
+  o.prediction.inference.starts = 1;
+  o.prediction.extrapolation.future = FutureContent::kSample;
+  o.prediction.extrapolation.samples = 5;
+  o.given = 10;
+  o.predict = 8;
+  const std::vector<Ensemble> models = {MakeEnsemble({a}), MakeEnsemble({b})};
+  const Table in_a = RunTable(models, {clip}, o, nullptr);
+  o.unit = b.data.normalisation;
+  o.unit_name = "b";
+  const Table in_b = RunTable(models, {clip}, o, nullptr);
+  CHECK(in_a.unit == "the normalisation of gpdm-style");
+  CHECK(in_b.unit == "the normalisation of b");
+  CHECK_THAT(FormatMarkdown(in_b), Catch::Matchers::Contains("RMS in the normalisation of b"));
+  for (const char* column : {"gpdm-style", "gpdm-style-b", "training-mean", "given-mean", "nearest-neighbour"}) {
+    INFO(column);
+    const Cell& ca = in_a.rows[0].cells.at(column);
+    const Cell& cb = in_b.rows[0].cells.at(column);
+    CHECK(ca.rms == Approx(2.0 * cb.rms).epsilon(1e-9));
+    CHECK(ca.rms_deg == Approx(cb.rms_deg).epsilon(1e-9));  // degrees are raw units
+    if (ca.coverage2 == ca.coverage2) CHECK(ca.coverage2 == cb.coverage2);
+  }
+  // And the two models' columns do differ (b predicts other raw values).
+  CHECK(in_a.rows[0].cells.at("gpdm-style").rms != in_a.rows[0].cells.at("gpdm-style-b").rms);
+}
+
+TEST_CASE("ensembles predict the equal mixture of their members", "[table][ensemble]") {
+  TrainOptions options;
+  options.max_iterations = 25;
+  options.restarts = 2;
+  options.ensemble = 2;
+  const TrainingData data = SyntheticData(30, 4);
+  const TrainResult r = Train(PaperVariant("bgpdm-style"), data, std::vector<std::string>(4, "f"), options, {});
+  const Ensemble both = MakeEnsemble(r.members);
+  const MatrixXd raw = r.model.data.normalisation.Undo(data.y.topRows(30));
+  PredictionOptions p;
+  p.inference.max_iterations = 10;
+  p.inference.starts = 1;
+  const CaseSpec c{0, 10, 6};
+  const Normalisation& unit = both.best().data.normalisation;
+  const CaseResult r0 = RunCase(MakeEnsemble({both.members[0]}), raw, c, Method::kModel, p, unit);
+  const CaseResult r1 = RunCase(MakeEnsemble({both.members[1]}), raw, c, Method::kModel, p, unit);
+  const CaseResult mix = RunCase(both, raw, c, Method::kModel, p, unit);
+  CHECK(mix.members == 2);
+  const MatrixXd mean = 0.5 * (r0.predicted + r1.predicted);
+  const MatrixXd var = 0.5 * (r0.variance + r1.variance) +
+                       0.25 * (r0.predicted - r1.predicted).array().square().matrix();  // law of total variance
+  CHECK((mix.predicted - mean).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((mix.variance - var).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(ColumnNames({both})[0] == "bgpdm-style [2 fits]");
+}
+
+TEST_CASE("prediction motions: the given frames, then the prediction continuing from the last given frame",
+          "[cmu][protocol][bvh]") {
+  const std::string root = mfgp::testing::CmuRoot();
+  const mocap::Skeleton skeleton = mocap::LoadSkeleton(root + "/07/07.asf");
+  const mocap::Motion motion = mocap::Downsample(mocap::LoadMotion(root + "/07/07_02.amc", skeleton), 4);
+  const mocap::EncodedClip clip = mocap::EncodeFeatures(skeleton, motion);
+  const CaseSpec c{3, 25, 40};
+  // A prediction: the true rows with every angle off by 0.05 rad and the root 10% faster.
+  MatrixXd predicted = clip.features.middleRows(c.start + c.given, c.predict);
+  predicted.leftCols(mocap::kNumAngleFeatures).array() += 0.05;
+  predicted.rightCols(3) *= 1.1;
+  const PredictionMotions m = MakePredictionMotions(skeleton, clip, c, predicted, motion.frame_time);
+  REQUIRE(m.predicted.num_frames() == c.given + c.predict);
+  REQUIRE(m.truth.num_frames() == c.given + c.predict);
+  // The given frames are the clip's own, in both (the kept bones' positions; decoding gives back
+  // the poses, not necessarily the same Euler triplets).
+  const mocap::Motion own = mocap::FrameRange(motion, c.start + 1, c.start + c.given + c.predict);
+  const mocap::JointTrajectories jo = mocap::ComputeJointTrajectories(skeleton, own);
+  const mocap::JointTrajectories jt = mocap::ComputeJointTrajectories(skeleton, m.truth);
+  const mocap::JointTrajectories jp = mocap::ComputeJointTrajectories(skeleton, m.predicted);
+  double truth_error = 0, given_error = 0, future_difference = 0;
+  for (const std::string& name : mocap::FeatureKeptBones(skeleton)) {
+    const Eigen::Index col = 3 * skeleton.BoneIndex(name);
+    truth_error = std::max(truth_error, (jt.end.middleCols(col, 3) - jo.end.middleCols(col, 3)).cwiseAbs().maxCoeff());
+    given_error = std::max(
+        given_error, (jp.end.middleCols(col, 3) - jo.end.middleCols(col, 3)).topRows(c.given).cwiseAbs().maxCoeff());
+    future_difference =
+        std::max(future_difference,
+                 (jp.end.middleCols(col, 3) - jo.end.middleCols(col, 3)).bottomRows(c.predict).cwiseAbs().maxCoeff());
+  }
+  CHECK(truth_error < 1e-6);
+  CHECK(given_error < 1e-6);
+  CHECK(future_difference > 0.01);
+  // At the seam the root moves by one (predicted, 10% longer) frame's step: the prediction
+  // continues from the last given frame.
+  const auto root_at = [&](const mocap::JointTrajectories& j, int row) {
+    return Eigen::Vector3d(j.start.block<1, 3>(row, 0).transpose());
+  };
+  const double true_step = (root_at(jt, c.given) - root_at(jt, c.given - 1)).norm();
+  const double seam_step = (root_at(jp, c.given) - root_at(jp, c.given - 1)).norm();
+  CHECK(seam_step == Approx(1.1 * true_step).epsilon(0.05));
+  CHECK_THROWS_AS(MakePredictionMotions(skeleton, clip, {3, 25, 400}, predicted, motion.frame_time), Error);
+  CHECK_THROWS_AS(MakePredictionMotions(skeleton, clip, c, predicted.topRows(3), motion.frame_time), Error);
 }

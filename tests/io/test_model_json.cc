@@ -183,3 +183,49 @@ TEST_CASE("dynamics.phase and inference.likelihood: parsed, written back, absent
   CHECK(back.dynamics.phase == model::PhaseMethod::kPeriod);
   CHECK(back.inference_likelihood == "frames");
 }
+
+TEST_CASE("ensemble files: members round-trip in objective order, one member is a plain model file", "[io][ensemble]") {
+  const TrainingData data = SyntheticData(8, 4);
+  TrainOptions options;
+  options.max_iterations = 15;
+  options.restarts = 3;
+  options.ensemble = 3;
+  TrainResult r = Train(PaperVariant("gpdm-style"), data, {"f0", "f1", "f2", "f3"}, options, {});
+  for (Model& m : r.members) m.provenance.mfgp_version = "test";
+  const Ensemble e = MakeEnsemble(r.members);
+  const std::string dir = mfgp::testing::TempDir("ensemble_json");
+  io::SaveEnsemble(dir + "/e.json", e);
+  const std::string text = ReadFile(dir + "/e.json");
+  const Ensemble back = io::LoadEnsemble(dir + "/e.json");
+  REQUIRE(back.size() == 3);
+  CHECK(io::FormatEnsemble(back) == text);
+  for (int k = 0; k < 3; ++k) {
+    CHECK(back.members[static_cast<std::size_t>(k)].summary.final_objective ==
+          e.members[static_cast<std::size_t>(k)].summary.final_objective);
+  }
+  CHECK(back.members[0].summary.final_objective <= back.members[1].summary.final_objective);
+  CHECK(back.members[1].summary.final_objective <= back.members[2].summary.final_objective);
+  // LoadModel of an ensemble file gives its lowest objective; a plain model file loads as an ensemble of one.
+  CHECK(io::FormatModel(io::LoadModel(dir + "/e.json")) == io::FormatModel(e.best()));
+  io::SaveEnsemble(dir + "/one.json", MakeEnsemble({e.best()}));
+  CHECK(ReadFile(dir + "/one.json") == io::FormatModel(e.best()));
+  CHECK(io::LoadEnsemble(dir + "/one.json").size() == 1);
+  // Bad ensembles are named by path.
+  json j = json::parse(text);
+  j["ensemble"]["weighting"] = "objective";
+  auto expect = [&](const std::string& context, const std::string& message) {
+    mfgp::testing::ExpectError([&] { io::EnsembleFromJson(j, "e.json"); }, ErrorKind::kModel, context, message,
+                               context);
+  };
+  expect("e.json: ensemble.weighting", "equal");
+  j = json::parse(text);
+  j["members"][1]["config"]["name"] = "other";
+  expect("e.json: members[1]", "is a fit of 'other'");
+  j = json::parse(text);
+  j["members"][2]["hyperparameters"]["w"].erase(0);
+  expect("e.json: members[2]: hyperparameters.w", "expected 4 numbers");
+  j = json::parse(text);
+  j["members"].erase(1);
+  j["members"].erase(1);
+  expect("e.json: members", "at least 2");
+}

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <atomic>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -290,4 +292,55 @@ TEST_CASE("CDM \"phase\": \"period\" learns gait rates when a fourth subject joi
     CHECK(rate > 0.15);
     CHECK(rate < 0.35);
   }
+}
+
+TEST_CASE("ensembles: the K lowest objectives of R restarts, the same whatever the number of jobs",
+          "[train][ensemble]") {
+  const TrainingData data = SyntheticData(10, 4);
+  TrainOptions options;
+  options.max_iterations = 60;
+  options.restarts = 4;
+  options.ensemble = 3;
+  options.seed = 5;
+  const std::vector<std::string> names(4, "f");
+  const TrainResult one = Train(PaperVariant("gpdm-style"), data, names, options, {});
+  options.jobs = 2;
+  const TrainResult two = Train(PaperVariant("gpdm-style"), data, names, options, {});
+  REQUIRE(one.restarts.size() == 4);
+  REQUIRE(one.members.size() == 3);
+  REQUIRE(two.members.size() == 3);
+  // Lowest first, and none of the left-out restart's objective is lower than a kept one's.
+  std::vector<double> objectives;
+  for (const TrainSummary& s : one.restarts) objectives.push_back(s.final_objective);
+  std::sort(objectives.begin(), objectives.end());
+  for (std::size_t k = 0; k < 3; ++k) {
+    CHECK(one.members[k].summary.final_objective == objectives[k]);
+    // Restarts are independent: two jobs give bit-identical members.
+    CHECK(two.members[k].summary.final_objective == one.members[k].summary.final_objective);
+    CHECK(two.members[k].summary.seed == one.members[k].summary.seed);
+    CHECK((two.members[k].hyper.w.array() == one.members[k].hyper.w.array()).all());
+    // Each member's summary names the restart it came from.
+    const int r = one.members[k].summary.best_restart;
+    CHECK(one.restarts[static_cast<std::size_t>(r)].final_objective == one.members[k].summary.final_objective);
+  }
+  CHECK(one.model.summary.final_objective == one.members[0].summary.final_objective);
+  options.ensemble = 5;
+  CHECK_THROWS_WITH(Train(PaperVariant("gpdm-style"), data, names, options, {}),
+                    Catch::Matchers::Contains("train.ensemble"));
+}
+
+TEST_CASE("ensembles: a Ctrl-C with two jobs stops every running restart and starts no more", "[train][ensemble]") {
+  const TrainingData data = SyntheticData(10, 4);
+  TrainOptions options;
+  options.max_iterations = 1000;
+  options.restarts = 6;
+  options.ensemble = 2;
+  options.jobs = 2;
+  std::atomic<int> calls{0};
+  TrainCallbacks callbacks;
+  callbacks.should_stop = [&] { return ++calls > 8; };
+  const TrainResult r = Train(PaperVariant("gpdm-style"), data, std::vector<std::string>(4, "f"), options, callbacks);
+  CHECK(r.restarts.size() <= 2);
+  CHECK(r.model.summary.interrupted);
+  for (const Model& m : r.members) CHECK(m.summary.interrupted);
 }

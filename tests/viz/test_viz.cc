@@ -8,6 +8,7 @@
 #include "support/test_paths.h"
 #include "viz/contact_sheet.h"
 #include "viz/latent_plot.h"
+#include "viz/prediction_plot.h"
 #include "viz/svg.h"
 #include "viz/viewer_page.h"
 #include "viz/viewer_script.h"
@@ -149,4 +150,76 @@ TEST_CASE("Viewer page: a bad BVH or a report of another motion is refused", "[v
     CHECK_THAT(e.message(), Catch::Contains("240 frames, a.bvh has 3"));
   }
   CHECK_THROWS_WITH(viz::ViewerPage({}, {}), Catch::Contains("no motions"));
+}
+
+namespace {
+
+// The points="x,y x,y ..." of the first element of `tag` after position `from` whose attributes
+// contain `marker`, as (x, y) pairs.
+std::vector<std::pair<double, double>> Points(const std::string& svg, const std::string& tag, const std::string& marker,
+                                              std::size_t* from) {
+  for (std::size_t at = svg.find("<" + tag + " ", *from); at != std::string::npos;
+       at = svg.find("<" + tag + " ", at + 1)) {
+    const std::size_t end = svg.find("/>", at);
+    const std::string element = svg.substr(at, end - at);
+    if (element.find(marker) == std::string::npos) continue;
+    *from = end;
+    const std::size_t q = element.find("points=\"") + 8;
+    std::string list = element.substr(q, element.find('"', q) - q);
+    std::vector<std::pair<double, double>> out;
+    std::size_t pos = 0;
+    while (pos < list.size()) {
+      std::size_t next = list.find(' ', pos);
+      if (next == std::string::npos) next = list.size();
+      const std::string pair = list.substr(pos, next - pos);
+      const std::size_t comma = pair.find(',');
+      out.emplace_back(std::stod(pair.substr(0, comma)), std::stod(pair.substr(comma + 1)));
+      pos = next + 1;
+    }
+    return out;
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("prediction plot: one panel per feature, the band contains its mean at every frame", "[viz]") {
+  viz::PredictionPlotData d;
+  d.title = "m, c: 5 given, 7 predicted";
+  d.feature_names = {"lfemur.x", "rtibia.rx"};
+  d.given = Eigen::MatrixXd::Random(5, 2);
+  d.truth = Eigen::MatrixXd::Random(7, 2);
+  d.mean = Eigen::MatrixXd::Random(7, 2);
+  d.sd = Eigen::MatrixXd::Random(7, 2).cwiseAbs() * 0.3;
+  d.sd(3, 1) = 0.0;  // a zero-width band still holds the mean
+  const std::string svg = viz::PredictionPlot(d);
+  CHECK(Count(svg, "<polygon ") == 2);
+  CHECK(svg.find("lfemur.x") != std::string::npos);
+  CHECK(svg.find("rtibia.rx") != std::string::npos);
+  std::size_t from = 0;
+  for (int panel = 0; panel < 2; ++panel) {
+    INFO("panel " << panel);
+    const auto band = Points(svg, "polygon", "fill=\"#9ecae1\"", &from);
+    const auto mean = Points(svg, "polyline", "stroke=\"#d62728\"", &from);
+    REQUIRE(band.size() == 14);  // upper edge forward, lower edge back
+    REQUIRE(mean.size() == 7);
+    for (std::size_t t = 0; t < 7; ++t) {
+      const auto& upper = band[t];
+      const auto& lower = band[13 - t];
+      CHECK(upper.first == Approx(mean[t].first));
+      CHECK(lower.first == Approx(mean[t].first));
+      // y grows downwards: upper edge above (smaller y), lower below, to the SVG's 0.01 px.
+      CHECK(upper.second <= mean[t].second + 0.011);
+      CHECK(lower.second >= mean[t].second - 0.011);
+    }
+  }
+  viz::PredictionPlotData bad = d;
+  bad.sd.resize(6, 2);
+  CHECK_THROWS_AS(viz::PredictionPlot(bad), Error);
+  // The default features: the columns of largest variance among the first `among`.
+  Eigen::MatrixXd v = Eigen::MatrixXd::Zero(4, 5);
+  v.col(1) << 0, 1, 0, 1;
+  v.col(3) << 0, 5, 0, 5;
+  v.col(4) << 0, 9, 0, 9;  // not among the first 4
+  CHECK(viz::LargestVarianceColumns(v, 4, 2) == std::vector<int>{3, 1});
 }
