@@ -31,6 +31,8 @@ eval::PredictionOptions PredictionOptionsFrom(const PredictionFlags& c) {
   o.inference.fixed = ParseFixed(c.fix);
   o.inference.max_iterations = c.max_iterations;
   o.inference.starts = c.starts;
+  o.inference.refine = c.refine;
+  o.inference.screen_iterations = c.screen_iterations;
   eval::FramesLikelihood likelihood;
   if (eval::ParseFramesLikelihood(c.likelihood, &likelihood))
     o.inference.likelihood = likelihood;  // "auto": the model's default
@@ -72,6 +74,13 @@ void AddPredictionFlags(CLI::App* cmd, PredictionFlags* c) {
       ->capture_default_str();
   cmd->add_option("--starts", c->starts, "inference starts (0: one per training clip)")
       ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cmd->add_option("--refine", c->refine,
+                  "run every start for --screen-iterations, then only the N lowest on (0: every start to the end)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cmd->add_option("--screen-iterations", c->screen_iterations, "iterations of every start before --refine picks")
+      ->check(CLI::Range(1, 100000))
       ->capture_default_str();
 }
 

@@ -17,6 +17,8 @@ struct PredictionFlags {
   std::string data;
   std::vector<std::string> fix;
   int max_iterations = 300, starts = 0;
+  int refine = eval::InferenceOptions{}.refine;
+  int screen_iterations = eval::InferenceOptions{}.screen_iterations;
   std::string condition = "given";
   std::string future = eval::FutureContentName(eval::ExtrapolationOptions{}.future);
   std::string likelihood = "auto";

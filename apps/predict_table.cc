@@ -115,6 +115,9 @@ Subcommand AddTable(CLI::App* app) {
                    "the normalisation every column is computed in: N (the N-th of --models) or a model file; "
                    "default the first model's")
       ->check(CLI::ExistingFile | CLI::PositiveNumber);
+  table->add_option("--jobs", f->options.jobs, "cases predicted at once, one thread each (jobs x threads <= cores)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   table->add_flag("--no-baselines", f->no_baselines,
                   "leave out the mean-pose, given-mean and nearest-neighbour columns");
   table->add_flag("--calibration", f->calibration,

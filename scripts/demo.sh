@@ -2,7 +2,9 @@
 # The main job: installs what is missing, builds mfgp, and runs the paper's pipeline as far as this
 # release goes: converts the training and test clips of [WFH07] to the 89-D features (CSV) and to
 # BVH (directly and through the features), trains the paper's five models on the training clips,
-# prints the paper's Tables 1 and 2 (long and short prediction) with its values beside ours,
+# prints the paper's Tables 1 and 2 (long and short prediction) with its values beside ours, and
+# Table 1's protocol on the validation clips (configs/unseen-validation.json), draws one prediction
+# per model family (given frames, truth, predicted mean and +-2 sd) and writes it as BVH,
 # synthesises new motions [WFH07 sec. 4.2] (the three subject/gait combinations missing from
 # training, two sampled styles, walk -> run and run -> stride transitions for subject 02, a GPDM
 # run) as BVH with contact sheets and checks, draws the latent spaces, writes a page that plays the
@@ -14,6 +16,7 @@ mfgp_options "scripts/demo.sh [--data DIR] [--out DIR]" out/demo "$@"
 start=$(date +%s)
 scripts/setup.sh --with-node build
 mfgp_build mfgp-train mfgp-synth mfgp-predict
+jobs=$(nproc 2>/dev/null || echo 2)  # restarts trained and prediction cases run at once
 mkdir -p "$out/bvh" "$out/models"
 
 echo "## 89-D features"
@@ -41,19 +44,36 @@ for v in gpdm gpdm-style bgpdm bgpdm-style cdm-style; do
   echo
   echo "### $v"
   "$bin/mfgp-train" --config "configs/$v.json" --clips configs/paper-train.json -o "$out/models/$v.json" \
-    --progress-every 2000 "${data_args[@]}"
+    --progress-every 2000 --jobs "$jobs" "${data_args[@]}"
 done
 m=$out/models
 echo
 echo "## Table 1: long prediction ([WFH07] sec. 4.1; walk 25 given / 40 predicted, run 13 / 20)"
 echo
-"$bin/mfgp-predict" table --models "$m/gpdm.json,$m/gpdm-style.json,$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json" \
-  --clips configs/paper-test.json --protocol long --calibration -o "$out/table1" --log-level warn "${data_args[@]}"
+all="$m/gpdm.json,$m/gpdm-style.json,$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json"
+"$bin/mfgp-predict" table --models "$all" --clips configs/paper-test.json --protocol long --calibration --jobs "$jobs" \
+  -o "$out/table1" --log-level warn "${data_args[@]}"
+echo
+echo "## Table 1's protocol on the validation clips (configs/unseen-validation.json: subjects 07 and 09, no Table 1 clip)"
+echo
+"$bin/mfgp-predict" table --models "$all" --clips configs/unseen-validation.json --protocol long --calibration \
+  --jobs "$jobs" -o "$out/validation" --log-level warn "${data_args[@]}"
 echo
 echo "## Table 2: short prediction (10 given / 20 predicted, 24 random starts, seed 1; mean ± standard error)"
 echo
 "$bin/mfgp-predict" table --models "$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json" \
-  --clips configs/paper-test-short.json --protocol short --calibration -o "$out/table2" --log-level warn "${data_args[@]}"
+  --clips configs/paper-test-short.json --protocol short --calibration --jobs "$jobs" -o "$out/table2" --log-level warn \
+  "${data_args[@]}"
+echo
+echo "## One prediction per model family (07_02, 25 frames given, 40 predicted): plots and BVH"
+echo
+pred=$out/predict
+mkdir -p "$pred"
+for v in bgpdm-style cdm-style; do
+  "$bin/mfgp-predict" clip --model "$m/$v.json" --asf 07/07.asf --amc 07/07_02.amc -o "$pred/$v-07_02.csv" \
+    --bvh "$pred/$v-07_02.bvh" --truth-bvh "$pred/07_02-truth.bvh" --plot "$pred/$v-07_02.svg" --log-level warn \
+    "${data_args[@]}"
+done
 echo
 echo "## Synthesis ([WFH07] sec. 4.2): mfgp-synth generate on the stylistic CDM"
 syn=$out/synth
@@ -110,7 +130,8 @@ b=$out/bvh
   "$b/02_02.bvh" "$syn/02-stride.bvh" "$syn/sampled-2.bvh" "$syn/02-walk-to-run.bvh" \
   "$b/02_03.bvh" "$syn/08-run.bvh" \
   "$b/08_07.bvh" "$syn/sampled-1.bvh" "$syn/35-stride.bvh" "$syn/02-run-to-stride.bvh" \
-  --labels "real 02_02 (02 walk),02 stride (new),sampled 2 (nearest 02 walk),02 walk to run,real 02_03 (02 run),08 run (new),real 08_07 (08 stride),sampled 1 (nearest 08 stride),35 stride (new),02 run to stride" \
+  "$pred/07_02-truth.bvh" "$pred/bgpdm-style-07_02.bvh" "$pred/cdm-style-07_02.bvh" \
+  --labels "real 02_02 (02 walk),02 stride (new),sampled 2 (nearest 02 walk),02 walk to run,real 02_03 (02 run),08 run (new),real 08_07 (08 stride),sampled 1 (nearest 08 stride),35 stride (new),02 run to stride,07_02 (real),07_02 predicted by B-GPDM+style (frames 26-65),07_02 predicted by CDM+style (frames 26-65)" \
   --report "$syn/02-stride.json" "$syn/sampled-2.json" "$syn/02-walk-to-run.json" "$syn/08-run.json" \
            "$syn/sampled-1.json" "$syn/35-stride.json" "$syn/02-run-to-stride.json" \
   -o "$out/viewer.html" --log-level warn

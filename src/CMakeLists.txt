@@ -45,6 +45,7 @@ add_library(mfgp_core
   core/error.cc
   core/atomic_file.cc
   core/text.cc
+  core/parallel.cc
   mocap/rotation.cc
   mocap/asf.cc
   mocap/skeleton.cc

@@ -63,3 +63,13 @@ mfgp_unit_test(test_io io
 add_subdirectory(cli)
 add_subdirectory(readers)
 add_subdirectory(viewer)
+
+# Every relative link of README.md, CHANGELOG.md and docs/ resolves (file and heading).
+find_program(MFGP_NODE node)
+if(MFGP_NODE)
+  add_test(NAME docs/links COMMAND ${MFGP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.mjs ${CMAKE_SOURCE_DIR})
+else()  # reported as skipped, not passed
+  add_test(NAME docs/links COMMAND ${CMAKE_COMMAND} -E echo "node not found: the link check is skipped")
+  set_tests_properties(docs/links PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
+endif()
+set_tests_properties(docs/links PROPERTIES LABELS "docs")

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "core/error.h"
+#include "core/parallel.h"
 
 namespace mfgp::eval {
 
@@ -80,38 +82,75 @@ Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<Tes
   if (o.baselines) {
     for (Method b : baselines) table.baselines.push_back(MethodName(b));
   }
-  for (const TestClip& clip : clips) {
-    TableRow row;
-    row.clip = clip.name;
-    row.paper_key = clip.paper_key;
-    row.missing = clip.missing;
-    if (clip.missing) {
-      table.rows.push_back(row);
-      continue;
-    }
+  // The columns (each model, then the baselines on the first model) and every clip's cases.
+  struct Column {
+    const model::Ensemble* model;
+    Method method;
+    std::string name;
+  };
+  std::vector<Column> columns;
+  for (std::size_t k = 0; k < models.size(); ++k) columns.push_back({&models[k], Method::kModel, table.models[k]});
+  if (o.baselines) {
+    for (Method b : baselines) columns.push_back({&models[0], b, MethodName(b)});
+  }
+  std::vector<std::vector<CaseSpec>> cases(clips.size());
+  for (std::size_t i = 0; i < clips.size(); ++i) {
+    const TestClip& clip = clips[i];
+    if (clip.missing) continue;
     const int frames = static_cast<int>(clip.features.rows());
-    std::vector<CaseSpec> cases;
     try {
       if (o.protocol == Protocol::kLong) {
-        cases.push_back(LongCase(clip.gait, frames, o.start, o.given, o.predict));
+        cases[i].push_back(LongCase(clip.gait, frames, o.start, o.given, o.predict));
       } else {
-        cases = ShortCases(frames, o.short_count, o.seed, o.given > 0 ? o.given : 10, o.predict > 0 ? o.predict : 20);
+        cases[i] = ShortCases(frames, o.short_count, o.seed, o.given > 0 ? o.given : 10, o.predict > 0 ? o.predict : 20);
       }
     } catch (const Error& e) {
       throw Error(e.kind(), clip.name, e.message());
     }
-    auto run_column = [&](const model::Ensemble& m, Method method, const std::string& column) {
-      std::vector<double> rms;
+  }
+  // One work item per (clip, column, case), run on o.jobs threads; results kept by index, so the
+  // table does not depend on the number of jobs.
+  struct Item {
+    std::size_t clip, column, c;
+  };
+  std::vector<Item> items;
+  for (std::size_t i = 0; i < clips.size(); ++i) {
+    for (std::size_t j = 0; j < columns.size(); ++j) {
+      for (std::size_t c = 0; c < cases[i].size(); ++c) items.push_back({i, j, c});
+    }
+  }
+  std::vector<CaseResult> results(items.size());
+  std::vector<std::vector<int>> left(clips.size(), std::vector<int>(columns.size(), 0));
+  for (const Item& it : items) ++left[it.clip][it.column];
+  std::mutex progress_mutex;
+  ParallelFor(static_cast<int>(items.size()), o.jobs, [&](int k) {
+    const Item& it = items[static_cast<std::size_t>(k)];
+    const Column& col = columns[it.column];
+    results[static_cast<std::size_t>(k)] =
+        RunCase(*col.model, clips[it.clip].features, cases[it.clip][it.c], col.method, o.prediction, unit);
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    if (--left[it.clip][it.column] == 0 && progress) {
+      progress(clips[it.clip].name + " / " + col.name + ": done");
+    }
+  });
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < clips.size(); ++i) {
+    TableRow row;
+    row.clip = clips[i].name;
+    row.paper_key = clips[i].paper_key;
+    row.missing = clips[i].missing;
+    for (std::size_t j = 0; j < columns.size() && !row.missing; ++j) {
       Cell cell;
+      std::vector<double> rms;
       double s = 0, sd = 0, cov = 0, nlpd = 0;
-      for (const CaseSpec& c : cases) {
-        const CaseResult r = RunCase(m, clip.features, c, method, o.prediction, unit);
+      for (std::size_t c = 0; c < cases[i].size(); ++c, ++k) {
+        const CaseResult& r = results[k];
         rms.push_back(r.rms);
         s += r.rms;
         sd += r.rms_deg;
         cov += r.calibration.coverage2;
         nlpd += r.calibration.nlpd;
-        if (method == Method::kModel) cell.details.push_back(CaseDetails(c, r));
+        if (columns[j].method == Method::kModel) cell.details.push_back(CaseDetails(cases[i][c], r));
       }
       const double n = static_cast<double>(rms.size());
       cell.rms = s / n;
@@ -123,12 +162,7 @@ Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<Tes
         for (double x : rms) v += (x - cell.rms) * (x - cell.rms);
         cell.stderr_rms = std::sqrt(v / (n - 1)) / std::sqrt(n);  // standard error of the mean
       }
-      row.cells[column] = cell;
-      if (progress) progress(clip.name + " / " + column + ": RMS " + std::to_string(cell.rms));
-    };
-    for (std::size_t k = 0; k < models.size(); ++k) run_column(models[k], Method::kModel, table.models[k]);
-    if (o.baselines) {
-      for (Method b : baselines) run_column(models[0], b, MethodName(b));
+      row.cells[columns[j].name] = cell;
     }
     table.rows.push_back(row);
   }

@@ -28,6 +28,7 @@ struct TableOptions {
   unsigned seed = 1;           // short protocol: seed of the start frames
   int given = 0, predict = 0;  // 0: the protocol's own lengths
   bool baselines = true;
+  int jobs = 1;  // cases predicted at once, one thread each (the table does not depend on it)
   PredictionOptions prediction;
   // The normalisation every column's figures are computed in, and its name for the table's
   // header; unset: the first model's.
@@ -38,7 +39,8 @@ struct TableOptions {
 // Runs every model (an ensemble predicts the mixture of its members) and the baselines (on the
 // first model's training set) on every present clip, every column in one normalisation
 // (TableOptions::unit). Error(kModel) when the models' feature layouts differ from each other.
-// `progress` receives one line per finished (clip, column).
+// `progress` receives one line per finished (clip, column), from the thread that finished it, one
+// call at a time.
 // Table columns: each model's config name, with " [vfe M=200]" for a sparse model, " [4 fits]" for
 // an ensemble of 4 (" [vfe M=200, 4 fits]" for both) and " #2", " #3" for a name already taken
 // (two models of one configuration stay two columns).

@@ -3,6 +3,7 @@
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -41,6 +42,11 @@ void InferenceOptions::Validate() const {
   if (starts < 0)
     throw Error(ErrorKind::kUsage, "InferenceOptions.starts", "must be >= 0, got " + std::to_string(starts));
   if (!(function_tolerance >= 0)) throw Error(ErrorKind::kUsage, "InferenceOptions.function_tolerance", "must be >= 0");
+  if (refine < 0) throw Error(ErrorKind::kUsage, "InferenceOptions.refine", "must be >= 0, got " + std::to_string(refine));
+  if (screen_iterations < 1) {
+    throw Error(ErrorKind::kUsage, "InferenceOptions.screen_iterations",
+                "must be >= 1, got " + std::to_string(screen_iterations));
+  }
 }
 
 namespace {
@@ -227,35 +233,67 @@ std::vector<InferredClip> InferenceObjective::Starts() const {
 
 InferredClip InferClip(const model::Model& model, const MatrixXd& y_new, const InferenceOptions& options) {
   const InferenceObjective objective(model, y_new, options);
-  InferredClip best;
-  double best_cost = std::numeric_limits<double>::infinity();
   const std::vector<InferredClip> starts = objective.Starts();
   InferenceSummary summary;
   summary.starts = static_cast<int>(starts.size());
   std::string last_failure;
-  for (std::size_t k = 0; k < starts.size(); ++k) {
-    VectorXd p = objective.Pack(starts[k]);
+  struct Run {
+    VectorXd p;
+    double cost = std::numeric_limits<double>::infinity();
+    int iterations = 0;
+    double initial = 0.0;
+    std::string termination;
+  };
+  // L-BFGS from p for at most `iterations`; a failed solve is counted and leaves an infinite cost.
+  auto solve = [&](Run* run, int iterations) {
     ceres::GradientProblem problem(new BorrowedFunction(objective));
     ceres::GradientProblemSolver::Options solver;
-    solver.max_num_iterations = options.max_iterations;
+    solver.max_num_iterations = iterations;
     solver.function_tolerance = options.function_tolerance;
     solver.logging_type = ceres::SILENT;
     ceres::GradientProblemSolver::Summary s;
-    ceres::Solve(solver, problem, p.data(), &s);
+    ceres::Solve(solver, problem, run->p.data(), &s);
+    if (run->iterations == 0) run->initial = s.initial_cost;
+    run->iterations += static_cast<int>(s.iterations.size()) - 1;
+    run->termination = ceres::TerminationTypeToString(s.termination_type) + std::string(": ") + s.message;
+    run->cost = s.final_cost;
     if (!std::isfinite(s.final_cost) || s.termination_type == ceres::FAILURE) {
       ++summary.failed_starts;
       last_failure = s.message + (objective.last_error().empty() ? "" : " (" + objective.last_error() + ")");
-      if (!std::isfinite(s.final_cost)) continue;
+      if (!std::isfinite(s.final_cost)) run->cost = std::numeric_limits<double>::infinity();
     }
-    if (s.final_cost < best_cost) {
-      best_cost = s.final_cost;
-      best = objective.Unpack(p);
-      summary.best_start = static_cast<int>(k);
-      summary.iterations = static_cast<int>(s.iterations.size()) - 1;
-      summary.initial_objective = s.initial_cost;
-      summary.objective = s.final_cost;
-      summary.termination = ceres::TerminationTypeToString(s.termination_type) + std::string(": ") + s.message;
+  };
+  std::vector<Run> runs(starts.size());
+  for (std::size_t k = 0; k < starts.size(); ++k) runs[k].p = objective.Pack(starts[k]);
+  // Screening: every start for screen_iterations, then only the `refine` best carry on.
+  const bool screen = options.refine > 0 && options.refine < static_cast<int>(starts.size());
+  std::vector<std::size_t> carried;
+  for (std::size_t k = 0; k < runs.size(); ++k) carried.push_back(k);
+  if (screen) {
+    for (Run& r : runs) solve(&r, std::min(options.screen_iterations, options.max_iterations));
+    std::stable_sort(carried.begin(), carried.end(),
+                     [&](std::size_t a, std::size_t b) { return runs[a].cost < runs[b].cost; });
+    carried.resize(static_cast<std::size_t>(options.refine));
+  }
+  for (std::size_t k : carried) {
+    Run& r = runs[k];
+    const int left = options.max_iterations - r.iterations;
+    if (std::isfinite(r.cost) || !screen) {
+      if (left > 0 && (!screen || r.termination.rfind("NO_CONVERGENCE", 0) == 0)) solve(&r, left);
     }
+  }
+  double best_cost = std::numeric_limits<double>::infinity();
+  InferredClip best;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Run& r = runs[k];
+    if (!(r.cost < best_cost)) continue;
+    best_cost = r.cost;
+    best = objective.Unpack(r.p);
+    summary.best_start = static_cast<int>(k);
+    summary.iterations = r.iterations;
+    summary.initial_objective = r.initial;
+    summary.objective = r.cost;
+    summary.termination = r.termination;
   }
   if (!std::isfinite(best_cost))
     throw Error(ErrorKind::kNumeric, "", "inference failed from every start: " + last_failure);

@@ -53,6 +53,11 @@ struct InferenceOptions {
   int max_iterations = 300;  // L-BFGS iterations per start, >= 1
   int starts = 0;            // 0: one start per training clip (its style, its nearest content); else at most this many
   double function_tolerance = 1e-9;  // >= 0
+  // Screening: with refine > 0 (and fewer than the starts), every start runs screen_iterations,
+  // and only the `refine` lowest objectives carry on to max_iterations in all; 0: every start
+  // runs to max_iterations.
+  int refine = 0;
+  int screen_iterations = 30;
   // Error(kUsage) naming the field ("InferenceOptions.max_iterations: must be >= 1").
   void Validate() const;
 };

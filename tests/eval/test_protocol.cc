@@ -222,6 +222,10 @@ TEST_CASE("tables: every column in one normalisation; swapping the unit scales e
     CHECK(ca.rms_deg == Approx(cb.rms_deg).epsilon(1e-9));  // degrees are raw units
     if (ca.coverage2 == ca.coverage2) CHECK(ca.coverage2 == cb.coverage2);
   }
+  // Two jobs give the same table, bit for bit.
+  o.jobs = 2;
+  const Table two = RunTable(models, {clip}, o, nullptr);
+  CHECK(TableToJson(two).dump() == TableToJson(in_b).dump());
   // And the two models' columns do differ (b predicts other raw values).
   CHECK(in_a.rows[0].cells.at("gpdm-style").rms != in_a.rows[0].cells.at("gpdm-style-b").rms);
 }
