@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "io/data_root.h"
+#include "io/model_json.h"
 
 namespace mfgp::apps {
 
@@ -111,6 +112,15 @@ int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options, 
     std::cerr << program << ": internal error: " << e.what() << "\n";
     return kExitBadInput;
   }
+}
+
+model::Model LoadOneModel(const std::string& path) {
+  model::Ensemble e = io::LoadEnsemble(path);
+  if (e.size() > 1) {
+    spdlog::info("{} holds an ensemble of {} fits: using the first, the lowest objective ({:.6g})", path, e.size(),
+                 e.best().summary.final_objective);
+  }
+  return std::move(e.members.front());
 }
 
 }  // namespace mfgp::apps

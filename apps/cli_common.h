@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "model/model.h"
+
 namespace mfgp::apps {
 
 inline constexpr int kExitOk = 0;
@@ -48,5 +50,9 @@ std::string DataRootFrom(const std::string& data_option);
 // and --data was not given (the data folder is then not needed), else DataRootFrom. Resolve each
 // path with io::ResolveInputPath.
 std::string DataRootFor(const std::vector<std::string>& paths, const std::string& data_option);
+
+// The one model a command that uses one model works with (synthesis, pictures): the file's model,
+// or an ensemble's first member (its lowest objective, the MAP fit), said at info level.
+model::Model LoadOneModel(const std::string& path);
 
 }  // namespace mfgp::apps

@@ -147,7 +147,7 @@ int Generate(const GenerateOptions& o) {
 }
 
 int GenerateUnmapped(const GenerateOptions& o) {
-  const model::Model model = io::LoadModel(o.model);
+  const model::Model model = apps::LoadOneModel(o.model);
   const synth::SynthesisRequest request = MakeRequest(o);
   std::optional<std::string> root;  // the data folder, only when something needs it
   auto data_root = [&] {

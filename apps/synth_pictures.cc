@@ -32,7 +32,7 @@ struct GridOptions {
 
 // Every learned subject x gait pair of a model (the paper's Figure 2), one cycle each.
 int Grid(const GridOptions& o) {
-  const model::Model model = io::LoadModel(o.model);
+  const model::Model model = apps::LoadOneModel(o.model);
   const synth::GridPlan plan = synth::PlanGrid(model, o.frames);
   const std::string root = DataRootFrom(o.data);
   std::map<std::string, mocap::Skeleton> skeletons;
@@ -87,7 +87,7 @@ int Sheet(const SheetOptions& o) {
 }
 
 int Latent(const std::string& model_path, const std::string& output, const std::vector<std::string>& reports) {
-  const model::Model model = io::LoadModel(model_path);
+  const model::Model model = apps::LoadOneModel(model_path);
   viz::LatentPlotOptions options;
   options.title =
       "latent space of " + model.config.name + " (" + std::filesystem::path(model_path).filename().string() + ")";

@@ -6,10 +6,11 @@
 # After mfgp_options: the working directory is the repository's root, `out` holds --out (or the
 # default), `data_args` holds (--data DIR) or nothing, and `bin` is build/apps. A script with more
 # options defines mfgp_option NAME VALUE before calling it: it returns 0 when it took NAME (which
-# takes one value), 1 otherwise.
+# takes one value), 1 otherwise. With MFGP_BIN set, the programs come from that folder and nothing
+# is built (a long benchmark keeps its binaries while the checkout is rebuilt).
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 data_args=()
-bin=build/apps
+bin=${MFGP_BIN:-build/apps}
 
 mfgp_options() {
   local usage=$1
@@ -36,6 +37,7 @@ mfgp_options() {
 
 # The Release build of the given targets, quietly.
 mfgp_build() {
+  [ -z "${MFGP_BIN:-}" ] || return 0
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target "$@" >/dev/null
 }

@@ -50,11 +50,12 @@ bool ParseFutureContent(const std::string& text, FutureContent* f);
 
 struct ExtrapolationOptions {
   Conditioning condition = Conditioning::kGiven;
-  FutureContent future =
-      FutureContent::kJoint;  // GPDM variants (docs/results.md: measured against kDynamics, the paper's)
-  int max_iterations = 300;   // kDynamics / kJoint: L-BFGS iterations, >= 1
-  int samples = 100;          // kSample: trajectories, >= 1
-  std::uint64_t seed = 1;     // kSample: seed of the trajectories
+  // GPDM variants: the content's uncertainty reaches the poses (docs/results.md: chosen on the
+  // validation clips against kJoint, the point prediction that was the default before).
+  FutureContent future = FutureContent::kSample;
+  int max_iterations = 300;  // kDynamics / kJoint: L-BFGS iterations, >= 1
+  int samples = 100;         // kSample: trajectories, >= 1
+  std::uint64_t seed = 1;    // kSample: seed of the trajectories
   // Error(kUsage) naming the field.
   void Validate() const;
 };

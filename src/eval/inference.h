@@ -55,8 +55,10 @@ struct InferenceOptions {
   double function_tolerance = 1e-9;  // >= 0
   // Screening: with refine > 0 (and fewer than the starts), every start runs screen_iterations,
   // and only the `refine` lowest objectives carry on to max_iterations in all; 0: every start
-  // runs to max_iterations.
-  int refine = 0;
+  // runs to max_iterations. Chosen on the validation clips (docs/model.md, "Inference"): 2 halves
+  // the time of the six starts and predicts as well (B-GPDM+style, 4 fits: 1.012 / 1.003 against
+  // 1.024 / 0.999; CDM 0.652 both).
+  int refine = 2;
   int screen_iterations = 30;
   // Error(kUsage) naming the field ("InferenceOptions.max_iterations: must be >= 1").
   void Validate() const;

@@ -37,7 +37,7 @@ Model LinearGpdm(const MatrixXd& trajectory, double a3, double a4) {
 
 }  // namespace
 
-TEST_CASE("sampled content: calibrated on a GPDM whose true future is known; one trajectory's variance is not",
+TEST_CASE("sampled content: calibrated on a GPDM whose true future is known, one trajectory's variance is not",
           "[samples]") {
   // Truth: a ~ N(0, a3), x_0 = 1, x_{t+1} = a x_t + e. The GPDM (its prior is that process) sees
   // 4 transitions and predicts the next 8; over many draws the sampled mixture's +-2 sd must
@@ -110,7 +110,7 @@ TEST_CASE("sampled content: the first step is the GP's one-step predictive, vari
   }
 }
 
-TEST_CASE("sampled content: same seed, same samples (bit for bit); another seed, others", "[samples]") {
+TEST_CASE("sampled content: same seed, same samples (bit for bit), another seed, others", "[samples]") {
   const Model m = mfgp::testing::TrainedVariant("gpdm-style", 10, 4, 30);
   JitterLog jitter;
   const DynamicsPosterior dynamics(m, &jitter);

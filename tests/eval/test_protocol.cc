@@ -185,7 +185,7 @@ TEST_CASE("RunTable: one row per listed clip, missing rows kept, feature layouts
                     Catch::Matchers::Contains("another feature layout"));
 }
 
-TEST_CASE("tables: every column in one normalisation; swapping the unit scales each column by its known factor",
+TEST_CASE("tables: every column in one normalisation, swapping the unit scales each column by its known factor",
           "[table][unit]") {
   // Model b is model a with its normalisation's standard deviations doubled (the same mean): it
   // predicts other raw values, and its own normalised units are half a's. In a table in a's unit
@@ -244,8 +244,11 @@ TEST_CASE("ensembles predict the equal mixture of their members", "[table][ensem
   p.inference.starts = 1;
   const CaseSpec c{0, 10, 6};
   const Normalisation& unit = both.best().data.normalisation;
+  p.extrapolation.samples = 7;
   const CaseResult r0 = RunCase(MakeEnsemble({both.members[0]}), raw, c, Method::kModel, p, unit);
-  const CaseResult r1 = RunCase(MakeEnsemble({both.members[1]}), raw, c, Method::kModel, p, unit);
+  PredictionOptions p1 = p;
+  p1.extrapolation.seed = p.extrapolation.seed + 1;  // member k samples with seed + k
+  const CaseResult r1 = RunCase(MakeEnsemble({both.members[1]}), raw, c, Method::kModel, p1, unit);
   const CaseResult mix = RunCase(both, raw, c, Method::kModel, p, unit);
   CHECK(mix.members == 2);
   const MatrixXd mean = 0.5 * (r0.predicted + r1.predicted);
