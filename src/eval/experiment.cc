@@ -102,7 +102,8 @@ Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<Tes
       if (o.protocol == Protocol::kLong) {
         cases[i].push_back(LongCase(clip.gait, frames, o.start, o.given, o.predict));
       } else {
-        cases[i] = ShortCases(frames, o.short_count, o.seed, o.given > 0 ? o.given : 10, o.predict > 0 ? o.predict : 20);
+        cases[i] =
+            ShortCases(frames, o.short_count, o.seed, o.given > 0 ? o.given : 10, o.predict > 0 ? o.predict : 20);
       }
     } catch (const Error& e) {
       throw Error(e.kind(), clip.name, e.message());

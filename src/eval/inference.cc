@@ -42,7 +42,8 @@ void InferenceOptions::Validate() const {
   if (starts < 0)
     throw Error(ErrorKind::kUsage, "InferenceOptions.starts", "must be >= 0, got " + std::to_string(starts));
   if (!(function_tolerance >= 0)) throw Error(ErrorKind::kUsage, "InferenceOptions.function_tolerance", "must be >= 0");
-  if (refine < 0) throw Error(ErrorKind::kUsage, "InferenceOptions.refine", "must be >= 0, got " + std::to_string(refine));
+  if (refine < 0)
+    throw Error(ErrorKind::kUsage, "InferenceOptions.refine", "must be >= 0, got " + std::to_string(refine));
   if (screen_iterations < 1) {
     throw Error(ErrorKind::kUsage, "InferenceOptions.screen_iterations",
                 "must be >= 1, got " + std::to_string(screen_iterations));
