@@ -130,6 +130,13 @@ std::string FormatMarkdown(const Table& t, bool calibration) {
     sep += " ---: |";
   }
   out += "\n" + sep + "\n";
+  // The paper's average is shown only beside the paper's own clips: a table of other clips (the
+  // validation clips) has no paper value on any row, and none on its average either.
+  bool paper_rows = false;
+  for (const TableRow& r : t.rows) {
+    double p, ps;
+    for (const std::string& c : columns) paper_rows = paper_rows || PaperValue(t.protocol, r.paper_key, c, &p, &ps);
+  }
   auto cell_text = [&](const TableRow* row, const std::string& col, const Cell* cell) {
     std::string s;
     if (cell != nullptr && cell->present()) {
@@ -138,7 +145,7 @@ std::string FormatMarkdown(const Table& t, bool calibration) {
     }
     double paper, paper_se;
     const std::string key = row ? row->paper_key : "avg";
-    if (PaperValue(t.protocol, key, col, &paper, &paper_se) && paper == paper) {
+    if ((row != nullptr || paper_rows) && PaperValue(t.protocol, key, col, &paper, &paper_se) && paper == paper) {
       s += (s.empty() ? "— (" : " (") + Num(paper) + (paper_se == paper_se ? " ± " + Num(paper_se, 3) : "") + ")";
     }
     return s;
