@@ -11,7 +11,7 @@ set(MFGP_ARCH "x86-64-v3" CACHE STRING "-march= of the default (portable) build"
 option(MFGP_NATIVE "Compile for this machine's CPU (-march=native) instead of MFGP_ARCH" OFF)
 option(MFGP_BUILD_BENCH "Build the benchmark program (bench/)" ON)
 option(MFGP_UNITY "Unity build (sources compiled in batches): about a third less compile time on 2 cores" ON)
-option(MFGP_PCH "Precompile the heavy third-party headers (Eigen, nlohmann-json) once, in mfgp_core, for every project target" ON)
+option(MFGP_PCH "Precompile the heavy third-party headers (Eigen, nlohmann-json) once, for every project target" ON)
 option(MFGP_FUZZ "Build the libFuzzer targets fuzz/fuzz_* (clang only; scripts/fuzz.sh)" OFF)
 set(MFGP_SANITIZE "" CACHE STRING "Sanitizers for the project's targets, e.g. address;undefined")
 

@@ -1,5 +1,5 @@
 add_library(mfgp_cli STATIC cli_common.cc)
-target_link_libraries(mfgp_cli PUBLIC mfgp::core CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(mfgp_cli PUBLIC mfgp::mfgp CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(mfgp_cli PRIVATE MFGP_VERSION="${PROJECT_VERSION}")
 mfgp_target_settings(mfgp_cli)
 

@@ -1,5 +1,5 @@
 add_executable(mfgp-bench mfgp_bench.cc)
-target_link_libraries(mfgp-bench PRIVATE mfgp::core mfgp_cli CLI11::CLI11)
+target_link_libraries(mfgp-bench PRIVATE mfgp::mfgp mfgp_cli CLI11::CLI11)
 target_include_directories(mfgp-bench PRIVATE ${CMAKE_SOURCE_DIR}/apps)
 target_compile_definitions(mfgp-bench PRIVATE MFGP_VERSION="${PROJECT_VERSION}" MFGP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 mfgp_target_settings(mfgp-bench)

@@ -24,7 +24,7 @@ add_custom_command(
 add_custom_target(mfgp_fuzz_seeds ALL DEPENDS "${MFGP_FUZZ_SEEDS}/.stamp")
 
 add_library(mfgp_fuzz_common STATIC fuzz_common.cc)
-target_link_libraries(mfgp_fuzz_common PUBLIC mfgp::core)
+target_link_libraries(mfgp_fuzz_common PUBLIC mfgp::mfgp)
 target_compile_definitions(mfgp_fuzz_common PRIVATE MFGP_FIXTURE_DIR="${CMAKE_SOURCE_DIR}/data-fixtures")
 mfgp_target_settings(mfgp_fuzz_common)
 

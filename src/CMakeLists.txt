@@ -41,67 +41,53 @@ if(MFGP_PCH AND NOT MFGP_FUZZ)
   mfgp_target_settings(mfgp_pch)
 endif()
 
-add_library(mfgp_core
-  core/error.cc
-  core/atomic_file.cc
-  core/text.cc
-  core/parallel.cc
-  mocap/rotation.cc
-  mocap/asf.cc
-  mocap/skeleton.cc
-  mocap/amc.cc
-  mocap/motion.cc
-  mocap/kinematics.cc
-  mocap/features.cc
-  mocap/bvh.cc
-  io/data_root.cc
-  io/clip_list.cc
-  io/csv.cc
-  io/config_json.cc
-  io/model_json.cc
-  io/training_set.cc
-  core/sha256.cc
-  model/kernels.cc
-  model/config.cc
-  model/data.cc
-  model/model.cc
-  model/params.cc
-  model/linalg.cc
-  model/sparse.cc
-  model/gplvm.cc
-  model/dynamics.cc
-  model/objective.cc
-  model/train.cc
-  model/ensemble.cc
-  model/posterior.cc
-  eval/inference.cc
-  eval/extrapolate.cc
-  eval/content_samples.cc
-  eval/mixture.cc
-  eval/prediction_motion.cc
-  eval/protocol.cc
-  eval/table.cc
-  eval/experiment.cc
-  analysis/motion_checks.cc
-  synth/synthesis.cc
-  synth/generate.cc
-  synth/report.cc
-  synth/grid.cc
-  synth/contacts.cc
-  synth/foot_lock.cc
-  viz/svg.cc
-  viz/contact_sheet.cc
-  viz/latent_plot.cc
-  viz/prediction_plot.cc
-  viz/viewer_page.cc
-  mocap/bvh_reader.cc
-  ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cc
-)
-add_library(mfgp::core ALIAS mfgp_core)
-target_include_directories(mfgp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mfgp_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Ceres::ceres OpenSSL::Crypto)
-target_compile_definitions(mfgp_core PUBLIC JSON_DIAGNOSTICS=1
-  PRIVATE MFGP_DEFAULT_DATA_ROOT="${MFGP_DEFAULT_DATA_ROOT}" MFGP_VERSION="${PROJECT_VERSION}")
+# One static library per module, each linking only the modules it uses, so that the layering
+# core <- mocap <- model <- {io, eval}; mocap <- analysis; {analysis, io, model} <- synth;
+# {analysis, model} <- viz is a link-time fact: an include of a module a library does not link
+# fails to build (its headers are not on the include path of that target's dependencies... and
+# its symbols are not linked). mfgp::mfgp is all of them, for the apps and the CLI-level tests.
+function(mfgp_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PUBLIC_LIBS" ${ARGN})
+  add_library(mfgp_${name} STATIC ${M_SOURCES})
+  add_library(mfgp::${name} ALIAS mfgp_${name})
+  target_include_directories(mfgp_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(mfgp_${name} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${M_PUBLIC_LIBS})
+  foreach(dep IN LISTS M_DEPS)
+    target_link_libraries(mfgp_${name} PUBLIC mfgp_${dep})
+  endforeach()
+  target_compile_definitions(mfgp_${name} PUBLIC JSON_DIAGNOSTICS=1)
+  mfgp_target_settings(mfgp_${name})
+endfunction()
 
-target_link_libraries(mfgp_core PUBLIC OpenMP::OpenMP_CXX)
-mfgp_target_settings(mfgp_core)
+mfgp_module(core SOURCES core/error.cc core/atomic_file.cc core/text.cc core/parallel.cc core/sha256.cc
+            PUBLIC_LIBS OpenSSL::Crypto)
+mfgp_module(mocap DEPS core
+            SOURCES mocap/rotation.cc mocap/asf.cc mocap/skeleton.cc mocap/amc.cc mocap/motion.cc
+                    mocap/kinematics.cc mocap/features.cc mocap/bvh.cc mocap/bvh_reader.cc)
+mfgp_module(model DEPS mocap
+            SOURCES model/kernels.cc model/config.cc model/data.cc model/model.cc model/params.cc
+                    model/linalg.cc model/sparse.cc model/gplvm.cc model/dynamics.cc model/objective.cc
+                    model/train.cc model/ensemble.cc model/posterior.cc
+            PUBLIC_LIBS Ceres::ceres)
+mfgp_module(io DEPS model
+            SOURCES io/data_root.cc io/clip_list.cc io/csv.cc io/config_json.cc io/model_json.cc
+                    io/training_set.cc
+            PUBLIC_LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(mfgp_io PRIVATE MFGP_DEFAULT_DATA_ROOT="${MFGP_DEFAULT_DATA_ROOT}"
+                                           MFGP_VERSION="${PROJECT_VERSION}")
+mfgp_module(eval DEPS model
+            SOURCES eval/inference.cc eval/extrapolate.cc eval/content_samples.cc eval/mixture.cc
+                    eval/prediction_motion.cc eval/protocol.cc eval/table.cc eval/experiment.cc
+            PUBLIC_LIBS nlohmann_json::nlohmann_json)
+mfgp_module(analysis DEPS mocap SOURCES analysis/motion_checks.cc)
+mfgp_module(synth DEPS analysis io model
+            SOURCES synth/synthesis.cc synth/generate.cc synth/report.cc synth/grid.cc synth/contacts.cc
+                    synth/foot_lock.cc)
+mfgp_module(viz DEPS analysis model
+            SOURCES viz/svg.cc viz/contact_sheet.cc viz/latent_plot.cc viz/prediction_plot.cc viz/viewer_page.cc
+                    ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cc)
+
+add_library(mfgp INTERFACE)
+add_library(mfgp::mfgp ALIAS mfgp)
+target_link_libraries(mfgp INTERFACE mfgp_core mfgp_mocap mfgp_model mfgp_io mfgp_eval mfgp_analysis mfgp_synth
+                                     mfgp_viz)

@@ -9,7 +9,8 @@ target_link_libraries(mfgp_catch_main PUBLIC Catch2::Catch2 Eigen3::Eigen OpenMP
 
 function(mfgp_unit_test name module)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE mfgp::core mfgp_catch_main)
+  # Its own module, and io (the test support reads clip lists and configurations).
+  target_link_libraries(${name} PRIVATE mfgp::${module} mfgp::io mfgp_catch_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     MFGP_FIXTURES_DIR="${CMAKE_SOURCE_DIR}/data-fixtures"

@@ -1,7 +1,7 @@
 # Independent BVH readers (three.js under node, assimp). scripts/test.sh installs
 # three.js into <build>/node with npm.
 add_executable(mfgp-test-fk fk_dump.cc)
-target_link_libraries(mfgp-test-fk PRIVATE mfgp::core)
+target_link_libraries(mfgp-test-fk PRIVATE mfgp::mfgp)
 mfgp_target_settings(mfgp-test-fk)
 
 add_test(NAME reader/threejs-bvh
@@ -11,7 +11,7 @@ add_test(NAME reader/threejs-bvh
 set_tests_properties(reader/threejs-bvh PROPERTIES LABELS "reader;cmu" TIMEOUT 600)
 
 add_executable(mfgp-test-model model_check.cc)
-target_link_libraries(mfgp-test-model PRIVATE mfgp::core)
+target_link_libraries(mfgp-test-model PRIVATE mfgp::mfgp)
 mfgp_target_settings(mfgp-test-model)
 
 add_test(NAME reader/threejs-generated
