@@ -44,6 +44,6 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_REL
 cmake --build build-asan -j"$jobs"
 stage "Tests under the sanitizers"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --output-on-failure -j"$jobs" -LE viewer)
+  ctest --output-on-failure -j"$jobs" -LE "viewer|build")
 stage ""
 echo "== Done in $SECONDS s: $(IFS=';'; echo "${times[*]}" | sed 's/;/, /g')"

@@ -74,3 +74,4 @@ else()  # reported as skipped, not passed
   set_tests_properties(docs/links PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
 endif()
 set_tests_properties(docs/links PROPERTIES LABELS "docs")
+add_subdirectory(headers)

@@ -4,6 +4,7 @@
 // (analysis/motion_checks.h).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
