@@ -23,10 +23,12 @@ function(mfgp_unit_test name module)
   # sets the second label on the tests it lists.)
   # `--warn NoTests`: a registered test whose name matches no test case fails instead of passing
   # having run nothing (CTest splits a name at ';', so such a test case would never run).
+  # A test case that checks nothing fails (support/catch_main.cc: Catch2 2.13 takes one --warn).
+  # One that cannot run in this build says "SKIPPED: why" (a WARN) and is reported as skipped.
   catch_discover_tests(${name} TEST_SPEC "~[cmu]~[.]" TEST_PREFIX "${module}/" EXTRA_ARGS --warn NoTests
-                       PROPERTIES LABELS "${module}")
+                       PROPERTIES LABELS "${module}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
   catch_discover_tests(${name} TEST_SPEC "[cmu]~[.]" TEST_PREFIX "${module}/" EXTRA_ARGS --warn NoTests
-                       PROPERTIES LABELS "${module}" TEST_LIST ${name}_cmu_tests)
+                       PROPERTIES LABELS "${module}" SKIP_REGULAR_EXPRESSION "SKIPPED: " TEST_LIST ${name}_cmu_tests)
   set(labels_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_cmu_labels.cmake")
   file(WRITE "${labels_script}"
        "foreach(t IN LISTS ${name}_cmu_tests)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${module};cmu\")\nendforeach()\n")
@@ -75,3 +77,8 @@ else()  # reported as skipped, not passed
 endif()
 set_tests_properties(docs/links PROPERTIES LABELS "docs")
 add_subdirectory(headers)
+
+# The guard of support/catch_main.cc: a test case that checks nothing makes the run fail.
+add_test(NAME unit/empty-test-fails COMMAND test_io "[.empty]")
+set_tests_properties(unit/empty-test-fails PROPERTIES LABELS "io"
+                     PASS_REGULAR_EXPRESSION "FAILED: test case checked nothing: a test case that checks nothing")

@@ -120,3 +120,7 @@ TEST_CASE("data root: --data, then $MFGP_DATA, then the default, else one clear 
                       Catch::Matchers::Contains("SS/SS_TT.amc"));
   }
 }
+
+// Checks nothing, on purpose: hidden ([.]), run only by the ctest test unit/empty-test-fails, which
+// expects the run to fail (support/catch_main.cc fails a test case that makes no assertion).
+TEST_CASE("a test case that checks nothing", "[.empty]") {}

@@ -130,7 +130,10 @@ TEST_CASE("Viewer page: motions as script-safe JSON, one script, no way out to t
 
 TEST_CASE("Viewer page: a bad BVH or a report of another motion is refused", "[viz][viewer]") {
   const std::string bvh = ReadFile(testing::FixturePath("golden/tiny.bvh"));
-  if (viz::ViewerScript().empty()) return;  // the test above checks the refusal of such a build
+  if (viz::ViewerScript().empty()) {
+    WARN("SKIPPED: this build has no viewer (the test above checks that it refuses to write a page)");
+    return;
+  }
   std::vector<viz::ViewerMotion> motions(1);
   motions[0] = {"a", "a.bvh", bvh.substr(0, bvh.size() - 20), nullptr, ""};
   try {
