@@ -68,6 +68,8 @@ int ExitCodeFor(ErrorKind kind) {
       return kExitNumeric;
     case ErrorKind::kIo:
       return kExitIo;
+    case ErrorKind::kInternal:
+      return kExitInternal;
   }
   return kExitBadInput;
 }

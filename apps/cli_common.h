@@ -3,6 +3,7 @@
 // Exit codes (README and docs/cli.md, "Exit codes"):
 //   0 success; 1 usage error (bad or missing command-line arguments); 2 bad input (malformed or
 //   inconsistent file, missing data); 3 numerical failure; 4 i/o failure (cannot write output);
+//   5 internal error (a bug in mfgp: please report it with the command);
 //   130 interrupted by Ctrl-C (the output written holds the state at the interruption).
 #pragma once
 
@@ -20,6 +21,7 @@ inline constexpr int kExitUsage = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitNumeric = 3;
 inline constexpr int kExitIo = 4;
+inline constexpr int kExitInternal = 5;
 inline constexpr int kExitInterrupted = 130;  // Ctrl-C: best-so-far output written, marked interrupted
 
 struct CommonOptions {

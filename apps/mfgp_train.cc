@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     if (config.model.approximation.sparse()) {
       spdlog::info("approximation {}: M = {} inducing points ({}{})",
                    model::ApproximationName(config.model.approximation.type), config.model.approximation.inducing,
-                   config.model.approximation.init,
+                   model::InducingInitName(config.model.approximation.init),
                    config.model.approximation.learn_inducing ? ", learned" : ", fixed");
     }
     model::TrainCallbacks callbacks;

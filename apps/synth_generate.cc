@@ -126,7 +126,7 @@ std::vector<synth::ReferenceFigures> References(const model::Model& model, const
                                                             {"SynthesisRequest.styles.gait", "--transition"},
                                                             {"provenance.clips", "--asf"}};
   const std::string prefix = "SynthesisRequest.styles.";
-  if (e.message().rfind("choose a value for the model's style factor", 0) == 0 && e.context().rfind(prefix, 0) == 0) {
+  if (e.problem() == ErrorProblem::kMissing && e.context().rfind(prefix, 0) == 0) {
     const std::string factor = e.context().substr(prefix.size());
     if (factor == "subject" || factor == "gait")
       throw Error(e.kind(), "", e.message() + " (--" + factor + " or --sample-" + factor + ")");

@@ -152,11 +152,11 @@ model::ModelConfig BenchModel(const std::string& name) {
   c.name = name;
   const bool style = name != "gplvm-rbf" && name != "gpdm";
   if (style) {
-    c.factors.push_back({"subject", "subject", model::KernelType::kLinear, 3, 1.0, true});
-    c.factors.push_back({"gait", "gait", model::KernelType::kLinear, 3, 1.0, true});
+    c.factors.push_back({"subject", model::Tie::Label("subject"), model::KernelType::kLinear, 3, 1.0, true});
+    c.factors.push_back({"gait", model::Tie::Label("gait"), model::KernelType::kLinear, 3, 1.0, true});
   }
   const bool cdm = name == "cdm-style";
-  c.factors.push_back({"content", model::kTieFrame, model::KernelType::kRbf, cdm ? 2 : 3, 1.0, true});
+  c.factors.push_back({"content", model::Tie::Frame(), model::KernelType::kRbf, cdm ? 2 : 3, 1.0, true});
   if (name == "gpdm" || name == "gpdm-style") {
     c.dynamics.type = model::DynamicsType::kGpdm;
     c.dynamics.learn_alpha = true;
@@ -274,7 +274,7 @@ ordered_json RunSparseEval(int n, int inducing, const std::string& name, const R
   model::ModelConfig config = BenchModel(name);
   config.approximation.type = model::Approximation::kVfe;
   config.approximation.inducing = inducing;
-  config.approximation.init = "subset";
+  config.approximation.init = model::InducingInit::kSubset;
   const auto t_init = Clock::now();
   const model::Model m = model::InitialModel(config, data, std::vector<std::string>(mocap::kNumFeatures, "f"), 1);
   const double init_s = Seconds(t_init, Clock::now());

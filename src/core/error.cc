@@ -18,6 +18,8 @@ const char* ErrorKindName(ErrorKind kind) {
       return "numerical error";
     case ErrorKind::kIo:
       return "i/o error";
+    case ErrorKind::kInternal:
+      return "internal error";
   }
   return "error";
 }
@@ -28,9 +30,10 @@ std::string Compose(const std::string& context, const std::string& message) {
 }
 }  // namespace
 
-Error::Error(ErrorKind kind, std::string context, std::string message)
+Error::Error(ErrorKind kind, std::string context, std::string message, ErrorProblem problem)
     : std::runtime_error(Compose(context, message)),
       kind_(kind),
+      problem_(problem),
       context_(std::move(context)),
       message_(std::move(message)) {}
 

@@ -28,12 +28,12 @@ std::vector<MatrixXd> SampleTrajectories(const model::DynamicsPosterior& dynamic
                                          int steps, int samples, std::uint64_t seed, double lambda) {
   const model::GpPosterior& gp = dynamics.gp();
   const Eigen::Index q = gp.inputs()[0].cols();
-  if (steps < 1 || samples < 1) throw Error(ErrorKind::kUsage, "", "SampleTrajectories needs steps, samples >= 1");
-  if (!(lambda > 0) || !std::isfinite(lambda)) throw Error(ErrorKind::kUsage, "", "the dynamics weight must be > 0");
+  if (steps < 1 || samples < 1) throw Error(ErrorKind::kInternal, "", "SampleTrajectories needs steps, samples >= 1");
+  if (!(lambda > 0) || !std::isfinite(lambda)) throw Error(ErrorKind::kInternal, "", "the dynamics weight must be > 0");
   const double temper = 1.0 / std::sqrt(lambda);
   if (start.size() != q) {
     throw Error(
-        ErrorKind::kUsage, "",
+        ErrorKind::kInternal, "",
         "the trajectory start has " + std::to_string(start.size()) + " columns, the dynamics " + std::to_string(q));
   }
   const model::Covariance& k = gp.covariance();

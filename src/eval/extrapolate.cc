@@ -132,9 +132,9 @@ model::Inputs GivenInputs(const model::Model& model, const InferredClip& clip) {
 Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, const MatrixXd& y_given, int predict,
                           const ExtrapolationOptions& options) {
   options.Validate();
-  if (predict < 1) throw Error(ErrorKind::kUsage, "", "nothing to predict");
+  if (predict < 1) throw Error(ErrorKind::kInternal, "", "nothing to predict");
   if (y_given.rows() != clip.content.rows() || y_given.cols() != model.data.num_dims()) {
-    throw Error(ErrorKind::kUsage, "", "the given frames do not match the inferred clip");
+    throw Error(ErrorKind::kInternal, "", "the given frames do not match the inferred clip");
   }
   Extrapolation out;
   ExtrapolationSummary& summary = out.summary;

@@ -30,8 +30,14 @@ bool ParseFramesLikelihood(const std::string& text, FramesLikelihood* l) {
 }
 
 FramesLikelihood DefaultFramesLikelihood(const model::Model& model) {
-  FramesLikelihood chosen;
-  if (ParseFramesLikelihood(model.config.inference_likelihood, &chosen)) return chosen;  // the config's choice
+  switch (model.config.inference_likelihood) {  // the config's choice
+    case model::LikelihoodChoice::kJoint:
+      return FramesLikelihood::kJoint;
+    case model::LikelihoodChoice::kFrames:
+      return FramesLikelihood::kFrames;
+    case model::LikelihoodChoice::kAuto:
+      break;
+  }
   return model.config.dynamics.type == DynamicsType::kGpdm ? FramesLikelihood::kFrames : FramesLikelihood::kJoint;
 }
 
@@ -63,8 +69,7 @@ const model::Model& Checked(const model::Model& model, const MatrixXd& y_new, co
   if (y_new.rows() < 2) throw Error(ErrorKind::kUsage, "", "inference needs at least 2 given frames");
   for (const auto& [name, value] : options.fixed) {
     bool found = false;
-    for (const model::FactorConfig& f : model.config.factors)
-      found = found || (f.name == name && f.tie != model::kTieFrame);
+    for (const model::FactorConfig& f : model.config.factors) found = found || (f.name == name && !f.tie.is_content());
     if (!found) throw Error(ErrorKind::kModel, "", "no style factor named '" + name + "' to fix");
   }
   return model;

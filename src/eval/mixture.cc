@@ -9,11 +9,11 @@ namespace mfgp::eval {
 
 void GaussianMixture::Add(const Eigen::MatrixXd& mean, const Eigen::MatrixXd& variance, double weight) {
   if (!(weight >= 0) || !std::isfinite(weight)) {
-    throw Error(ErrorKind::kUsage, "", "a mixture weight must be finite and >= 0");
+    throw Error(ErrorKind::kInternal, "", "a mixture weight must be finite and >= 0");
   }
   if (mean.rows() != variance.rows() || mean.cols() != variance.cols() ||
       (!means_.empty() && (mean.rows() != means_[0].rows() || mean.cols() != means_[0].cols()))) {
-    throw Error(ErrorKind::kUsage, "",
+    throw Error(ErrorKind::kInternal, "",
                 "a mixture component of " + std::to_string(mean.rows()) + " x " + std::to_string(mean.cols()) +
                     " does not match the mixture's shape");
   }
@@ -33,7 +33,7 @@ void GaussianMixture::AddMixture(const GaussianMixture& other, double weight) {
 double GaussianMixture::TotalWeight() const {
   double total = 0.0;
   for (double w : weights_) total += w;
-  if (means_.empty() || !(total > 0)) throw Error(ErrorKind::kUsage, "", "the mixture has no weighted component");
+  if (means_.empty() || !(total > 0)) throw Error(ErrorKind::kInternal, "", "the mixture has no weighted component");
   return total;
 }
 

@@ -10,10 +10,10 @@ PredictionMotions MakePredictionMotions(const mocap::Skeleton& skeleton, const m
                                         const CaseSpec& c, const Eigen::MatrixXd& predicted_raw, double frame_time) {
   const Eigen::Index end = c.start + c.given + c.predict;  // rows used
   if (c.start < 0 || c.given < 1 || c.predict < 1 || end > clip.features.rows()) {
-    throw Error(ErrorKind::kUsage, "", "the prediction case leaves the clip");
+    throw Error(ErrorKind::kInternal, "", "the prediction case leaves the clip");
   }
   if (predicted_raw.rows() != c.predict || predicted_raw.cols() != clip.features.cols()) {
-    throw Error(ErrorKind::kUsage, "",
+    throw Error(ErrorKind::kInternal, "",
                 "the prediction has " + std::to_string(predicted_raw.rows()) + " x " +
                     std::to_string(predicted_raw.cols()) + " values, the case needs " + std::to_string(c.predict) +
                     " x " + std::to_string(clip.features.cols()));

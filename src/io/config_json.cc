@@ -14,7 +14,7 @@ model::FactorConfig FactorFromJson(const JsonReader& r, const json& j, const std
   r.Keys(j, path, {"name", "tie", "kernel", "dim", "gamma", "learn_gamma"}, {"name", "tie", "kernel", "dim"});
   model::FactorConfig f;
   f.name = r.String(j, path, "name");
-  f.tie = r.String(j, path, "tie");
+  f.tie = model::Tie::Parse(r.String(j, path, "tie"));
   const std::string kernel = r.String(j, path, "kernel");
   if (!model::ParseKernel(kernel, &f.kernel))
     r.Fail(JsonReader::Join(path, "kernel"), "expected \"linear\" or \"rbf\"");
@@ -105,8 +105,18 @@ model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
   if (j.contains("init")) {
     const json& in = j.at("init");
     r.Keys(in, "init", {"content", "style", "noise"}, {});
-    if (in.contains("content")) c.init.content = r.String(in, "init", "content");
-    if (in.contains("style")) c.init.style = r.String(in, "init", "style");
+    if (in.contains("content")) {
+      const std::string v = r.String(in, "init", "content");
+      if (!model::ParseContentInit(v, &c.init.content)) {
+        r.Fail("init.content", "expected \"pca\", \"pca_clip_centred\" or \"phase\", got \"" + v + "\"");
+      }
+    }
+    if (in.contains("style")) {
+      const std::string v = r.String(in, "init", "style");
+      if (!model::ParseStyleInit(v, &c.init.style)) {
+        r.Fail("init.style", "expected \"orthogonal\" or \"svd\", got \"" + v + "\"");
+      }
+    }
     if (in.contains("noise")) c.init.noise = r.Number(in, "init", "noise");
   }
   if (j.contains("approximation")) {
@@ -125,12 +135,22 @@ model::ModelConfig ModelConfigFromJson(const json& j, const std::string& file) {
     count("inducing", &c.approximation.inducing);
     count("dynamics_inducing", &c.approximation.dynamics_inducing);
     if (a.contains("learn_inducing")) c.approximation.learn_inducing = r.Bool(a, "approximation", "learn_inducing");
-    if (a.contains("init")) c.approximation.init = r.String(a, "approximation", "init");
+    if (a.contains("init")) {
+      const std::string v = r.String(a, "approximation", "init");
+      if (!model::ParseInducingInit(v, &c.approximation.init)) {
+        r.Fail("approximation.init", "expected \"kmeans\" or \"subset\", got \"" + v + "\"");
+      }
+    }
   }
   if (j.contains("inference")) {
     const json& in = j.at("inference");
     r.Keys(in, "inference", {"likelihood"}, {});
-    if (in.contains("likelihood")) c.inference_likelihood = r.String(in, "inference", "likelihood");
+    if (in.contains("likelihood")) {
+      const std::string v = r.String(in, "inference", "likelihood");
+      if (!model::ParseLikelihoodChoice(v, &c.inference_likelihood)) {
+        r.Fail("inference.likelihood", "expected \"auto\", \"joint\" or \"frames\", got \"" + v + "\"");
+      }
+    }
   }
   ValidateConfig(c, file);
   return c;
@@ -192,7 +212,7 @@ ordered_json ModelConfigToJson(const model::ModelConfig& c) {
   for (const model::FactorConfig& f : c.factors) {
     ordered_json fj;
     fj["name"] = f.name;
-    fj["tie"] = f.tie;
+    fj["tie"] = f.tie.Name();
     fj["kernel"] = model::KernelName(f.kernel);
     fj["dim"] = f.dim;
     if (f.kernel == model::KernelType::kRbf) {
@@ -218,15 +238,19 @@ ordered_json ModelConfigToJson(const model::ModelConfig& c) {
   j["std_floor"] = c.std_floor;
   // Absent means the paper's priors, so models written before the key existed stay byte-identical.
   if (c.priors.any()) j["priors"] = {{"w_log_sd", c.priors.w_log_sd}, {"gamma_log_sd", c.priors.gamma_log_sd}};
-  j["init"] = {{"content", c.init.content}, {"style", c.init.style}, {"noise", c.init.noise}};
+  j["init"] = {{"content", model::ContentInitName(c.init.content)},
+               {"style", model::StyleInitName(c.init.style)},
+               {"noise", c.init.noise}};
   if (c.approximation.sparse()) {  // absent means exact (schema v1 models have no such block)
     j["approximation"] = {{"type", model::ApproximationName(c.approximation.type)},
                           {"inducing", c.approximation.inducing},
                           {"dynamics_inducing", c.approximation.dynamics_inducing},
                           {"learn_inducing", c.approximation.learn_inducing},
-                          {"init", c.approximation.init}};
+                          {"init", model::InducingInitName(c.approximation.init)}};
   }
-  if (c.inference_likelihood != "auto") j["inference"] = {{"likelihood", c.inference_likelihood}};
+  if (c.inference_likelihood != model::LikelihoodChoice::kAuto) {
+    j["inference"] = {{"likelihood", model::LikelihoodChoiceName(c.inference_likelihood)}};
+  }
   return j;
 }
 

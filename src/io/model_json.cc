@@ -238,12 +238,12 @@ Model ModelFromJson(const ordered_json& j, const std::string& file) {
     }
     for (const model::ClipRows& rows : m.data.clips) {
       const std::string* label = model::TieValue(rows, fc.tie);
-      if (label == nullptr) r.Fail("clips", "clip " + rows.name + " lacks label '" + fc.tie + "'");
+      if (label == nullptr) r.Fail("clips", "clip " + rows.name + " lacks label '" + fc.tie.Name() + "'");
       int v = -1;
       for (std::size_t k = 0; k < s.values.size(); ++k) {
         if (s.values[k] == *label) v = static_cast<int>(k);
       }
-      if (v < 0) r.Fail(path, "no vector for " + fc.tie + " '" + *label + "' of clip " + rows.name);
+      if (v < 0) r.Fail(path, "no vector for " + fc.tie.Name() + " '" + *label + "' of clip " + rows.name);
       for (int t = 0; t < rows.length; ++t) s.index.push_back(v);
     }
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "core/error.h"
 
@@ -22,9 +23,69 @@ const char* DynamicsName(DynamicsType type) {
   return "none";
 }
 
+Tie Tie::Parse(const std::string& text) {
+  if (text == "frame") return Frame();
+  if (text == "clip") return Clip();
+  return Label(text);
+}
+
+std::string Tie::Name() const {
+  switch (kind) {
+    case Kind::kFrame:
+      return "frame";
+    case Kind::kClip:
+      return "clip";
+    case Kind::kLabel:
+      break;
+  }
+  return label;
+}
+
+namespace {
+
+// One name table per enum: the only place its strings are written.
+template <typename E, std::size_t N>
+const char* NameOf(const std::pair<E, const char*> (&table)[N], E v) {
+  for (const auto& [value, name] : table) {
+    if (value == v) return name;
+  }
+  return table[0].second;
+}
+
+template <typename E, std::size_t N>
+bool ParseName(const std::pair<E, const char*> (&table)[N], const std::string& text, E* v) {
+  for (const auto& [value, name] : table) {
+    if (text == name) {
+      *v = value;
+      return true;
+    }
+  }
+  return false;
+}
+
+const std::pair<ContentInit, const char*> kContentInit[] = {
+    {ContentInit::kPca, "pca"}, {ContentInit::kPcaClipCentred, "pca_clip_centred"}, {ContentInit::kPhase, "phase"}};
+const std::pair<StyleInit, const char*> kStyleInit[] = {{StyleInit::kOrthogonal, "orthogonal"},
+                                                        {StyleInit::kSvd, "svd"}};
+const std::pair<InducingInit, const char*> kInducingInit[] = {{InducingInit::kKmeans, "kmeans"},
+                                                              {InducingInit::kSubset, "subset"}};
+const std::pair<LikelihoodChoice, const char*> kLikelihood[] = {
+    {LikelihoodChoice::kAuto, "auto"}, {LikelihoodChoice::kJoint, "joint"}, {LikelihoodChoice::kFrames, "frames"}};
+
+}  // namespace
+
+const char* ContentInitName(ContentInit v) { return NameOf(kContentInit, v); }
+bool ParseContentInit(const std::string& text, ContentInit* v) { return ParseName(kContentInit, text, v); }
+const char* StyleInitName(StyleInit v) { return NameOf(kStyleInit, v); }
+bool ParseStyleInit(const std::string& text, StyleInit* v) { return ParseName(kStyleInit, text, v); }
+const char* InducingInitName(InducingInit v) { return NameOf(kInducingInit, v); }
+bool ParseInducingInit(const std::string& text, InducingInit* v) { return ParseName(kInducingInit, text, v); }
+const char* LikelihoodChoiceName(LikelihoodChoice v) { return NameOf(kLikelihood, v); }
+bool ParseLikelihoodChoice(const std::string& text, LikelihoodChoice* v) { return ParseName(kLikelihood, text, v); }
+
 int ModelConfig::ContentFactor() const {
   for (std::size_t f = 0; f < factors.size(); ++f) {
-    if (factors[f].tie == kTieFrame) return static_cast<int>(f);
+    if (factors[f].tie.is_content()) return static_cast<int>(f);
   }
   return -1;
 }
@@ -62,7 +123,8 @@ void ValidateConfig(const ModelConfig& c) {
     if (!(f.gamma > 0) || !std::isfinite(f.gamma))
       Fail(Factor(i, "gamma"), "must be positive and finite, got " + Num(f.gamma));
     Range(Factor(i, "gamma"), f.gamma, 1e-8, 1e8);
-    if (f.tie == kTieFrame) {
+    if (f.tie.kind == Tie::Kind::kLabel && f.tie.label.empty()) Fail(Factor(i, "tie"), "must not be empty");
+    if (f.tie.is_content()) {
       if (content >= 0) Fail(Factor(i, "tie"), "only one factor may be tied to \"frame\" (the content)");
       content = static_cast<int>(i);
     }
@@ -83,19 +145,9 @@ void ValidateConfig(const ModelConfig& c) {
   if (!(c.std_floor >= 0 && c.std_floor < 1)) Fail("std_floor", "must be in [0, 1), got " + Num(c.std_floor));
   Range("priors.w_log_sd", c.priors.w_log_sd, 0.0, 1e6);
   Range("priors.gamma_log_sd", c.priors.gamma_log_sd, 0.0, 1e6);
-  if (c.init.content != "pca" && c.init.content != "pca_clip_centred" && c.init.content != "phase") {
-    Fail("init.content", "expected \"pca\", \"pca_clip_centred\" or \"phase\", got \"" + c.init.content + "\"");
-  }
-  if (c.init.style != "orthogonal" && c.init.style != "svd")
-    Fail("init.style", "expected \"orthogonal\" or \"svd\", got \"" + c.init.style + "\"");
   Range("init.noise", c.init.noise, 0.0, 10.0);
-  const std::string& l = c.inference_likelihood;
-  if (l != "auto" && l != "joint" && l != "frames")
-    Fail("inference.likelihood", "expected \"auto\", \"joint\" or \"frames\", got \"" + l + "\"");
-  if (c.approximation.sparse()) {
-    if (c.approximation.inducing < 1) Fail("approximation.inducing", "a sparse model needs at least 1 inducing point");
-    if (c.approximation.init != "kmeans" && c.approximation.init != "subset")
-      Fail("approximation.init", "expected \"kmeans\" or \"subset\", got \"" + c.approximation.init + "\"");
+  if (c.approximation.sparse() && c.approximation.inducing < 1) {
+    Fail("approximation.inducing", "a sparse model needs at least 1 inducing point");
   }
 }
 

@@ -12,12 +12,28 @@
 
 namespace mfgp::model {
 
-inline const char* const kTieFrame = "frame";
+// What a factor's vectors are tied to (config key "tie"): "frame", one vector per frame (the
+// content); "clip", one per training clip (a per-trial factor; a clip label named "clip" takes
+// precedence, so a clip list can still group clips); or any other name, a clip label, one vector per
+// value of that label (e.g. "subject").
+struct Tie {
+  enum class Kind { kFrame, kClip, kLabel };
+  Kind kind = Kind::kFrame;
+  std::string label;  // kLabel only
+
+  static Tie Frame() { return {Kind::kFrame, ""}; }
+  static Tie Clip() { return {Kind::kClip, ""}; }
+  static Tie Label(std::string name) { return {Kind::kLabel, std::move(name)}; }
+  static Tie Parse(const std::string& text);  // "frame", "clip" or a label
+  std::string Name() const;                   // as written in a configuration
+  bool is_content() const { return kind == Kind::kFrame; }
+  bool operator==(const Tie& o) const { return kind == o.kind && label == o.label; }
+  bool operator!=(const Tie& o) const { return !(*this == o); }
+};
 
 struct FactorConfig {
-  std::string name;             // e.g. "subject", "gait", "content"
-  std::string tie = kTieFrame;  // a clip label (one vector per value), "clip" (one per clip, data.h)
-                                // or "frame" (one per frame)
+  std::string name;  // e.g. "subject", "gait", "content"
+  Tie tie = Tie::Frame();
   KernelType kernel = KernelType::kRbf;
   int dim = 3;
   double gamma = 1.0;       // RBF inverse width, initial (or fixed) value
@@ -52,13 +68,31 @@ struct DynamicsConfig {
   bool alpha_inverse_prior = true;  // p(alpha) ~ prod 1/alpha_i when learned [Wang et al. 2006]
 };
 
+// Content of GPDM variants and plain GPLVMs ("init.content"): PCA of the normalised features
+// ("pca") or of the features with each clip's mean removed ("pca_clip_centred"), scaled to unit
+// variance; or "phase" (the first two principal components' angle, as the CDM's phases).
+enum class ContentInit { kPca, kPcaClipCentred, kPhase };
+const char* ContentInitName(ContentInit v);
+bool ParseContentInit(const std::string& text, ContentInit* v);
+// Style vectors ("init.style"): "orthogonal" (value v starts at the unit vector e_v, needs values
+// <= dim) or "svd" (principal directions of the per-value mean features); then the gauge.
+enum class StyleInit { kOrthogonal, kSvd };
+const char* StyleInitName(StyleInit v);
+bool ParseStyleInit(const std::string& text, StyleInit* v);
+// Where inducing inputs start ("approximation.init"): k-means centres or an evenly spaced subset.
+enum class InducingInit { kKmeans, kSubset };
+const char* InducingInitName(InducingInit v);
+bool ParseInducingInit(const std::string& text, InducingInit* v);
+// How mfgp-predict's inference weighs a new clip's given frames when asked for "auto"
+// ("inference.likelihood"): kAuto (the joint conditional for the CDM, each frame's own density for
+// the GPDM family; eval/inference.h), kJoint or kFrames.
+enum class LikelihoodChoice { kAuto, kJoint, kFrames };
+const char* LikelihoodChoiceName(LikelihoodChoice v);
+bool ParseLikelihoodChoice(const std::string& text, LikelihoodChoice* v);
+
 struct InitConfig {
-  // Content of GPDM variants and plain GPLVMs: PCA of the normalised features ("pca") or of the
-  // features with each clip's mean removed ("pca_clip_centred"); scaled to unit variance.
-  std::string content = "pca";
-  // Style vectors: "orthogonal" (value v starts at the unit vector e_v, needs values <= dim) or
-  // "svd" (principal directions of the per-value mean features); then the gauge normalisation.
-  std::string style = "orthogonal";
+  ContentInit content = ContentInit::kPca;
+  StyleInit style = StyleInit::kOrthogonal;
   double noise = 0.01;  // std of the seeded random perturbation added to every latent at start
 };
 
@@ -72,7 +106,7 @@ struct ApproximationConfig {
   int inducing = 100;         // M of the mapping
   int dynamics_inducing = 0;  // M of the GPDM dynamics; 0: the same as `inducing`
   bool learn_inducing = true;
-  std::string init = "kmeans";  // or "subset"
+  InducingInit init = InducingInit::kKmeans;
   bool sparse() const { return type != Approximation::kExact; }
 };
 
@@ -101,10 +135,7 @@ struct ModelConfig {
   PriorConfig priors;
   InitConfig init;
   ApproximationConfig approximation;
-  // How mfgp-predict's inference weighs a new clip's given frames when asked for "auto":
-  // "auto" (the joint conditional for the CDM, each frame's own density for the GPDM family;
-  // eval/inference.h), "joint" or "frames". Config key "inference": {"likelihood": ...}.
-  std::string inference_likelihood = "auto";
+  LikelihoodChoice inference_likelihood = LikelihoodChoice::kAuto;  // "inference": {"likelihood"}
 
   // Index of the factor tied to "frame" (the content); -1 if none.
   int ContentFactor() const;

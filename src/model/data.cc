@@ -7,10 +7,11 @@
 
 namespace mfgp::model {
 
-const std::string* TieValue(const ClipRows& c, const std::string& tie) {
-  const auto it = c.labels.find(tie);
+const std::string* TieValue(const ClipRows& c, const Tie& tie) {
+  if (tie.is_content()) return nullptr;
+  const auto it = c.labels.find(tie.Name());
   if (it != c.labels.end()) return &it->second;
-  return tie == kTieClip ? &c.name : nullptr;
+  return tie.kind == Tie::Kind::kClip ? &c.name : nullptr;
 }
 
 MatrixXd Normalisation::Apply(const MatrixXd& y) const {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "model/config.h"
+
 namespace mfgp::model {
 
 using Eigen::MatrixXd;
@@ -41,13 +43,10 @@ struct ClipRows {
   int length = 0;  // rows
 };
 
-// The tie "clip": one vector per clip, named by the clip (a per-trial factor). A clip label called
-// "clip" takes precedence, so a clip list can still group clips under one value.
-inline const char* const kTieClip = "clip";
-
-// The value of the label `tie` for clip c (its name for "clip", see above); nullptr when the clip
-// has no such label.
-const std::string* TieValue(const ClipRows& c, const std::string& tie);
+// The value of a factor tied to `tie` for clip c (config.h Tie): its label's value, or for "clip" a
+// label named "clip" if the clip has one, else the clip's name; nullptr when the clip lacks the
+// label (and for "frame", which has no value per clip).
+const std::string* TieValue(const ClipRows& c, const Tie& tie);
 
 struct TrainingData {
   MatrixXd y;  // N x D, normalised

@@ -165,14 +165,14 @@ double Model::DynamicsWeight() const {
 void CheckFactorLabels(const ModelConfig& config, const TrainingData& data, const std::string& file) {
   for (std::size_t f = 0; f < config.factors.size(); ++f) {
     const FactorConfig& fc = config.factors[f];
-    if (fc.tie == kTieFrame) continue;
+    if (fc.tie.is_content()) continue;
     for (const ClipRows& c : data.clips) {
       if (TieValue(c, fc.tie) != nullptr) continue;
       std::string have;
       for (const auto& [key, value] : c.labels) have += (have.empty() ? "" : ", ") + key;
       const std::string path = "factors[" + std::to_string(f) + "].tie";
       throw Error(ErrorKind::kConfig, file.empty() ? path : file + ": " + path,
-                  "clip " + c.name + " has no label '" + fc.tie + "' (factor '" + fc.name +
+                  "clip " + c.name + " has no label '" + fc.tie.Name() + "' (factor '" + fc.name +
                       "'; the clip has: " + (have.empty() ? "no labels" : have) + ")");
     }
   }
@@ -197,14 +197,14 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data, const st
       if (config.dynamics.type == DynamicsType::kCdm) {
         m.phases = EstimatePhases(data, config.dynamics.phase);
         s.latent = CircleContent(m.phases, data.clips);
-      } else if (config.init.content == "phase") {
+      } else if (config.init.content == ContentInit::kPhase) {
         // Every clip on one shared unit circle at its estimated phase (the CDM's estimate), the
         // other dimensions 0: corresponding poses of different clips start at the same content.
         const MatrixXd circle = CircleContent(EstimatePhases(data, PhaseMethod::kAngle), data.clips);
         s.latent = MatrixXd::Zero(n, fc.dim);
         s.latent.leftCols(std::min(2, fc.dim)) = circle.leftCols(std::min(2, fc.dim));
       } else {
-        const MatrixXd source = config.init.content == "pca_clip_centred" ? ClipCentred(data) : data.y;
+        const MatrixXd source = config.init.content == ContentInit::kPcaClipCentred ? ClipCentred(data) : data.y;
         s.latent = PrincipalProjections(source, fc.dim);
         const double sd = std::sqrt(s.latent.col(0).squaredNorm() / std::max(1, n - 1));
         if (sd > 0) s.latent /= sd;
@@ -224,7 +224,7 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data, const st
         for (int t = 0; t < c.length; ++t) s.index.push_back(v);
       }
       const int num_values = static_cast<int>(s.values.size());
-      if (config.init.style == "orthogonal" && num_values <= fc.dim) {
+      if (config.init.style == StyleInit::kOrthogonal && num_values <= fc.dim) {
         s.latent = MatrixXd::Zero(num_values, fc.dim);
         for (int v = 0; v < num_values; ++v) s.latent(v, v) = 1.0;
       } else {
@@ -289,7 +289,7 @@ void InitialiseInducing(Model* model, unsigned /*seed*/) {
     joint.middleCols(c, points[f].cols()) = points[f];
     c += points[f].cols();
   }
-  const MatrixXd u = a.init == "subset" ? EvenSubset(joint, a.inducing) : KMeansCentres(joint, a.inducing);
+  const MatrixXd u = a.init == InducingInit::kSubset ? EvenSubset(joint, a.inducing) : KMeansCentres(joint, a.inducing);
   c = 0;
   for (std::size_t f = 0; f < nf; ++f) {
     model->inducing.push_back(u.middleCols(c, points[f].cols()));
@@ -305,7 +305,7 @@ void InitialiseInducing(Model* model, unsigned /*seed*/) {
                 a.dynamics_inducing > 0 ? "approximation.dynamics_inducing" : "approximation.inducing",
                 std::to_string(md) + " dynamics inducing points for " + std::to_string(x_in.rows()) + " transitions");
   }
-  model->dynamics_inducing = a.init == "subset" ? EvenSubset(x_in, md) : KMeansCentres(x_in, md);
+  model->dynamics_inducing = a.init == InducingInit::kSubset ? EvenSubset(x_in, md) : KMeansCentres(x_in, md);
 }
 
 int FindFactor(const ModelConfig& config, const std::string& name) {

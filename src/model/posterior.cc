@@ -132,7 +132,7 @@ void GpPosterior::Condition(const Inputs& inputs, const MatrixXd& targets, Jitte
   const Eigen::Index n = factor_.rows();
   const Eigen::Index k = targets.rows();
   if (inputs.size() != inputs_.size() || targets.cols() != targets_.cols()) {
-    throw Error(ErrorKind::kUsage, "", "conditioning points do not match the GP's inputs and outputs");
+    throw Error(ErrorKind::kInternal, "", "conditioning points do not match the GP's inputs and outputs");
   }
   if (k == 0) return;
   if (sparse_) {
@@ -304,10 +304,10 @@ MappingPosterior::MappingPosterior(const Model& model, JitterLog* jitter)
 }
 
 void MappingPosterior::CheckShape(const Inputs& inputs) const {
-  if (inputs.size() != dims_.size()) throw Error(ErrorKind::kUsage, "", "one input matrix per factor is needed");
+  if (inputs.size() != dims_.size()) throw Error(ErrorKind::kInternal, "", "one input matrix per factor is needed");
   for (std::size_t f = 0; f < inputs.size(); ++f) {
     if (inputs[f].cols() != dims_[f] || inputs[f].rows() != inputs[0].rows()) {
-      throw Error(ErrorKind::kUsage, "", "inputs of factor '" + factor_names_[f] + "' have the wrong shape");
+      throw Error(ErrorKind::kInternal, "", "inputs of factor '" + factor_names_[f] + "' have the wrong shape");
     }
   }
 }
@@ -315,14 +315,14 @@ void MappingPosterior::CheckShape(const Inputs& inputs) const {
 void MappingPosterior::Condition(const Inputs& inputs, const MatrixXd& y_normalised, JitterLog* jitter) {
   CheckShape(inputs);
   if (y_normalised.cols() != w_.size() || y_normalised.rows() != inputs[0].rows()) {
-    throw Error(ErrorKind::kUsage, "", "conditioning frames have the wrong shape");
+    throw Error(ErrorKind::kInternal, "", "conditioning frames have the wrong shape");
   }
   gp_.Condition(inputs, y_normalised, jitter);
 }
 
 Posterior MappingPosterior::At(const Inputs& queries, bool with_variance, int column) const {
   CheckShape(queries);
-  if (column >= w_.size()) throw Error(ErrorKind::kUsage, "", "no output column " + std::to_string(column));
+  if (column >= w_.size()) throw Error(ErrorKind::kInternal, "", "no output column " + std::to_string(column));
   Posterior out;
   // var_d = w_d^-2 (k** - k*^T K^-1 k*), noise w_d^-2 beta^-1  [WFH07 eq. 7, 15]
   const VectorXd scale = w_.array().square().inverse();

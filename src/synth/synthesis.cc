@@ -25,7 +25,7 @@ namespace {
 std::vector<int> TiedFactors(const model::ModelConfig& c) {
   std::vector<int> tied;
   for (std::size_t f = 0; f < c.factors.size(); ++f) {
-    if (c.factors[f].tie != model::kTieFrame) tied.push_back(static_cast<int>(f));
+    if (!c.factors[f].tie.is_content()) tied.push_back(static_cast<int>(f));
   }
   return tied;
 }
@@ -36,7 +36,7 @@ std::vector<int> TiedFactors(const model::ModelConfig& c) {
 std::vector<int> StepFactors(const model::ModelConfig& c) {
   std::vector<int> step;
   for (int f : TiedFactors(c)) {
-    if (c.factors[static_cast<std::size_t>(f)].tie != model::kTieClip) step.push_back(f);
+    if (c.factors[static_cast<std::size_t>(f)].tie.kind != model::Tie::Kind::kClip) step.push_back(f);
   }
   return step;
 }
@@ -335,7 +335,7 @@ void SynthesisRequest::Validate(const model::Model& model) const {
     throw Error(ErrorKind::kUsage, "SynthesisRequest.frame_time", "must be positive and finite");
   for (const auto& [name, choice] : styles) {
     const int f = model::FindFactor(c, name);
-    if (f < 0 || c.factors[static_cast<std::size_t>(f)].tie == model::kTieFrame) {
+    if (f < 0 || c.factors[static_cast<std::size_t>(f)].tie.is_content()) {
       throw Error(ErrorKind::kUsage, "",
                   "the model has no style factor '" + name + "' (style factors: " + FactorNames(c) + ")");
     }
@@ -352,9 +352,9 @@ void SynthesisRequest::Validate(const model::Model& model) const {
   }
   for (int f : TiedFactors(c)) {
     const std::string& name = c.factors[static_cast<std::size_t>(f)].name;
-    if (!styles.count(name) && c.factors[static_cast<std::size_t>(f)].tie != model::kTieClip)
+    if (!styles.count(name) && c.factors[static_cast<std::size_t>(f)].tie.kind != model::Tie::Kind::kClip)
       throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name,
-                  "choose a value for the model's style factor '" + name + "'");
+                  "choose a value for the model's style factor '" + name + "'", ErrorProblem::kMissing);
   }
   if (c.dynamics.type == DynamicsType::kNone) {
     throw Error(ErrorKind::kModel, "", "the model has no dynamics (dynamics.type none): nothing to run forward");

@@ -29,7 +29,7 @@ std::string PredictionPlot(const PredictionPlotData& d) {
   const Eigen::Index g = d.given.rows(), p = d.mean.rows();
   if (g == 0 || f == 0 || static_cast<Eigen::Index>(d.feature_names.size()) != f || d.mean.cols() != f ||
       d.sd.rows() != p || d.sd.cols() != f || (d.truth.size() > 0 && (d.truth.rows() != p || d.truth.cols() != f))) {
-    throw Error(ErrorKind::kUsage, "", "the prediction plot's matrices do not agree in shape");
+    throw Error(ErrorKind::kInternal, "", "the prediction plot's matrices do not agree in shape");
   }
   const double panel_w = 520, panel_h = 120, left = 70, top = 40, gap = 28;
   const double width = left + panel_w + 150;

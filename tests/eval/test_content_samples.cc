@@ -24,7 +24,7 @@ Model LinearGpdm(const MatrixXd& trajectory, double a3, double a4) {
   clip.features = MatrixXd::Random(trajectory.rows(), 2);
   ModelConfig config;
   config.name = "linear-gpdm";
-  config.factors.push_back({"content", kTieFrame, KernelType::kRbf, 1, 1.0, false});
+  config.factors.push_back({"content", Tie::Frame(), KernelType::kRbf, 1, 1.0, false});
   config.dynamics.type = DynamicsType::kGpdm;
   Model m = InitialModel(config, BuildTrainingData({clip}, 0.05), {"a", "b"}, 1);
   m.factors[0].latent = trajectory;

@@ -261,8 +261,8 @@ TEST_CASE(
   Model gpdm = Trained("gpdm-style", 10, 5);
   CHECK(DefaultFramesLikelihood(cdm) == FramesLikelihood::kJoint);
   CHECK(DefaultFramesLikelihood(gpdm) == FramesLikelihood::kFrames);
-  cdm.config.inference_likelihood = "frames";
-  gpdm.config.inference_likelihood = "joint";
+  cdm.config.inference_likelihood = LikelihoodChoice::kFrames;
+  gpdm.config.inference_likelihood = LikelihoodChoice::kJoint;
   CHECK(DefaultFramesLikelihood(cdm) == FramesLikelihood::kFrames);
   CHECK(DefaultFramesLikelihood(gpdm) == FramesLikelihood::kJoint);
   // InferClip uses it when the options leave the likelihood unset.

@@ -168,20 +168,20 @@ TEST_CASE("dynamics.phase and inference.likelihood: parsed, written back, absent
       {"name": "content", "tie": "frame", "kernel": "rbf", "dim": 2}], "dynamics": {"type": "cdm"}})";
   const model::ModelConfig plain = io::ParseConfig(base, "c.json").model;
   CHECK(plain.dynamics.phase == model::PhaseMethod::kAngle);
-  CHECK(plain.inference_likelihood == "auto");
+  CHECK(plain.inference_likelihood == LikelihoodChoice::kAuto);
   CHECK_FALSE(io::ModelConfigToJson(plain).contains("inference"));  // older model files stay byte-identical
   std::string text = base;
   text.replace(text.find("{\"type\": \"cdm\"}"), 15, "{\"type\": \"cdm\", \"phase\": \"period\"}");
   text.replace(text.find("\"name\": \"x\","), 12, "\"name\": \"x\", \"inference\": {\"likelihood\": \"frames\"},");
   const model::ModelConfig c = io::ParseConfig(text, "c.json").model;
   CHECK(c.dynamics.phase == model::PhaseMethod::kPeriod);
-  CHECK(c.inference_likelihood == "frames");
+  CHECK(c.inference_likelihood == LikelihoodChoice::kFrames);
   const nlohmann::ordered_json j = io::ModelConfigToJson(c);
   CHECK(j["dynamics"]["phase"] == "period");
   CHECK(j["inference"]["likelihood"] == "frames");
   const model::ModelConfig back = io::ModelConfigFromJson(nlohmann::json::parse(j.dump()), "m.json");
   CHECK(back.dynamics.phase == model::PhaseMethod::kPeriod);
-  CHECK(back.inference_likelihood == "frames");
+  CHECK(back.inference_likelihood == LikelihoodChoice::kFrames);
 }
 
 TEST_CASE("ensemble files: members round-trip in objective order, one member is a plain model file", "[io][ensemble]") {

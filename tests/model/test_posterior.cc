@@ -254,3 +254,19 @@ TEST_CASE("a covariance that is not positive definite even with jitter is a nume
   JitterLog jitter;
   CHECK_THROWS_WITH(MappingPosterior(broken, &jitter), Catch::Matchers::Contains("Cholesky factorisation failed"));
 }
+
+TEST_CASE("a query of the wrong shape is an internal error (a bug of the caller inside mfgp), not a usage error",
+          "[posterior]") {
+  const Model m = mfgp::testing::TrainedVariant("gpdm-style", 8, 4, 10);
+  JitterLog jitter;
+  const MappingPosterior mapping(m, &jitter);
+  Inputs bad = TrainingInputs(m);
+  bad[2] = MatrixXd::Zero(bad[2].rows(), 2);  // content of 2 columns for a 3-D content
+  try {
+    mapping.At(bad);
+    FAIL("accepted");
+  } catch (const mfgp::Error& e) {
+    CHECK(e.kind() == mfgp::ErrorKind::kInternal);
+    CHECK_THAT(e.message(), Catch::Contains("inputs of factor 'content' have the wrong shape"));
+  }
+}

@@ -31,7 +31,8 @@ namespace {
 
 constexpr Approximation kSparse[] = {Approximation::kVfe, Approximation::kFitc, Approximation::kDtc};
 
-ModelConfig SparseVariant(const std::string& variant, Approximation type, int m, const std::string& init = "kmeans") {
+ModelConfig SparseVariant(const std::string& variant, Approximation type, int m,
+                          InducingInit init = InducingInit::kKmeans) {
   ModelConfig c = PaperVariant(variant);
   c.approximation.type = type;
   c.approximation.inducing = m;
@@ -278,7 +279,7 @@ TEST_CASE("approximation keys: parsed, written back, bad values named", "[sparse
   const io::ConfigFile c = io::ParseConfig(base, "c.json");
   CHECK(c.model.approximation.type == Approximation::kVfe);
   CHECK(c.model.approximation.inducing == 50);
-  CHECK(c.model.approximation.init == "subset");
+  CHECK(c.model.approximation.init == InducingInit::kSubset);
   CHECK(c.model.approximation.learn_inducing);
   const auto dumped = io::ModelConfigToJson(c.model);
   CHECK(dumped.at("approximation").at("type") == "vfe");

@@ -212,7 +212,7 @@ TEST_CASE("Train validates the configuration and options first, naming the key",
 TEST_CASE("a factor tied to a label the clips lack is refused, naming the key", "[train][config]") {
   const TrainingData data = SyntheticData(8, 4);
   ModelConfig config = PaperVariant("cdm-style");
-  config.factors[1].tie = "speed";
+  config.factors[1].tie = Tie::Label("speed");
   try {
     InitialModel(config, data, std::vector<std::string>(4, "f"), 1);
     FAIL("no error");

@@ -47,10 +47,10 @@ inline model::ModelConfig PaperVariant(const std::string& name) {
   const bool style = name.find("style") != std::string::npos;
   const bool cdm = name.rfind("cdm", 0) == 0;
   if (style) {
-    c.factors.push_back({"subject", "subject", model::KernelType::kLinear, 3, 1.0, true});
-    c.factors.push_back({"gait", "gait", model::KernelType::kLinear, 3, 1.0, true});
+    c.factors.push_back({"subject", model::Tie::Label("subject"), model::KernelType::kLinear, 3, 1.0, true});
+    c.factors.push_back({"gait", model::Tie::Label("gait"), model::KernelType::kLinear, 3, 1.0, true});
   }
-  c.factors.push_back({"content", model::kTieFrame, model::KernelType::kRbf, cdm ? 2 : 3, 1.0, !cdm ? false : true});
+  c.factors.push_back({"content", model::Tie::Frame(), model::KernelType::kRbf, cdm ? 2 : 3, 1.0, !cdm ? false : true});
   if (cdm) {
     c.dynamics.type = model::DynamicsType::kCdm;
   } else {
@@ -65,7 +65,7 @@ inline model::ModelConfig PaperVariant(const std::string& name) {
 // configs/cdm-style-sparse.json.
 inline model::ModelConfig WithTrialFactor(model::ModelConfig c) {
   const auto content = c.factors.begin() + c.ContentFactor();
-  c.factors.insert(content, {"trial", model::kTieClip, model::KernelType::kRbf, 2, 1.0, true});
+  c.factors.insert(content, {"trial", model::Tie::Clip(), model::KernelType::kRbf, 2, 1.0, true});
   return c;
 }
 

@@ -613,7 +613,8 @@ TEST_CASE("foot lock at given contacts pins both feet in double support", "[synt
 
 TEST_CASE("a per-clip factor (tie \"clip\") defaults to its mean, the step model uses the other two", "[synthesis]") {
   model::ModelConfig config = PaperVariant("cdm-style");
-  config.factors.insert(config.factors.begin() + 2, {"trial", model::kTieClip, model::KernelType::kRbf, 2, 1.0, true});
+  config.factors.insert(config.factors.begin() + 2,
+                        {"trial", model::Tie::Clip(), model::KernelType::kRbf, 2, 1.0, true});
   model::TrainOptions options;
   options.max_iterations = 30;
   const model::Model m = model::Train(config, SyntheticData(12, mocap::kNumFeatures),
