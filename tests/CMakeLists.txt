@@ -15,7 +15,10 @@ function(mfgp_unit_test name module)
   target_compile_definitions(${name} PRIVATE
     MFGP_FIXTURES_DIR="${CMAKE_SOURCE_DIR}/data-fixtures"
     MFGP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    MFGP_TEST_TMP_DIR="${MFGP_TEST_TMP_DIR}")
+    MFGP_TEST_TMP_DIR="${MFGP_TEST_TMP_DIR}"
+    # The default build (the portable -march, Release, no sanitizer): the one whose numbers the
+    # reproducibility test stores.
+    MFGP_PORTABLE_RELEASE=$<AND:$<NOT:$<BOOL:${MFGP_NATIVE}>>,$<NOT:$<BOOL:${MFGP_SANITIZE}>>,$<CONFIG:Release>>)
   mfgp_target_settings(${name})
   # Hidden test cases ([.], e.g. the fixture writer) are never registered. Test cases tagged [cmu] read the CMU clips (../shared/cmu or $MFGP_DATA): they get the labels
   # "<module>" and "cmu", so `ctest -LE cmu` runs everything that needs no data folder.
@@ -69,13 +72,16 @@ add_subdirectory(viewer)
 
 # Every relative link of README.md, CHANGELOG.md and docs/ resolves (file and heading).
 find_program(MFGP_NODE node)
-if(MFGP_NODE)
-  add_test(NAME docs/links COMMAND ${MFGP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.mjs ${CMAKE_SOURCE_DIR})
-else()  # reported as skipped, not passed
-  add_test(NAME docs/links COMMAND ${CMAKE_COMMAND} -E echo "node not found: the link check is skipped")
-  set_tests_properties(docs/links PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
-endif()
-set_tests_properties(docs/links PROPERTIES LABELS "docs")
+# README.md and docs/ hold no history phrases ("this release", "since stop 20"): CHANGELOG.md does.
+foreach(check links prose)
+  if(MFGP_NODE)
+    add_test(NAME docs/${check} COMMAND ${MFGP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_${check}.mjs ${CMAKE_SOURCE_DIR})
+  else()  # reported as skipped, not passed
+    add_test(NAME docs/${check} COMMAND ${CMAKE_COMMAND} -E echo "node not found: the ${check} check is skipped")
+    set_tests_properties(docs/${check} PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
+  endif()
+  set_tests_properties(docs/${check} PROPERTIES LABELS "docs")
+endforeach()
 add_subdirectory(headers)
 
 # The guard of support/catch_main.cc: a test case that checks nothing makes the run fail.

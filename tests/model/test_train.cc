@@ -344,3 +344,23 @@ TEST_CASE("ensembles: a Ctrl-C with two jobs stops every running restart and sta
   CHECK(r.model.summary.interrupted);
   for (const Model& m : r.members) CHECK(m.summary.interrupted);
 }
+
+TEST_CASE("reproducible: a short training gives a stored objective to the last bit", "[train][reproducible]") {
+  // The default build targets x86-64-v3 (CMakeLists.txt MFGP_ARCH), not the build machine, so any
+  // machine of that level must reproduce these numbers exactly (a native build, MFGP_NATIVE=ON,
+  // may not). If this fails after a deliberate change of the numerics, update the values and say
+  // so in CHANGELOG.md.
+#if !MFGP_PORTABLE_RELEASE
+  WARN("SKIPPED: the stored values are those of the default Release build (x86-64-v3, -O2), not of this one");
+  return;
+#endif
+  TrainOptions options;
+  options.max_iterations = 60;
+  options.restarts = 2;
+  options.ensemble = 2;
+  const TrainResult r =
+      Train(PaperVariant("bgpdm-style"), SyntheticData(10, 4), std::vector<std::string>(4, "f"), options, {});
+  INFO(std::hexfloat << r.members[0].summary.final_objective << " " << r.members[1].summary.final_objective);
+  CHECK(r.members[0].summary.final_objective == -0x1.762cb4dfbd6e5p+8);  // -374.17463...
+  CHECK(r.members[1].summary.final_objective == -0x1.53989bcbb72f3p+8);
+}
