@@ -59,7 +59,7 @@ function(mfgp_module name)
   mfgp_target_settings(mfgp_${name})
 endfunction()
 
-mfgp_module(core SOURCES core/error.cc core/atomic_file.cc core/text.cc core/parallel.cc core/sha256.cc
+mfgp_module(core SOURCES core/error.cc core/atomic_file.cc core/text.cc core/parallel.cc core/cycle.cc core/sha256.cc
             PUBLIC_LIBS OpenSSL::Crypto)
 mfgp_module(mocap DEPS core
             SOURCES mocap/rotation.cc mocap/asf.cc mocap/skeleton.cc mocap/amc.cc mocap/motion.cc
@@ -81,7 +81,7 @@ mfgp_module(eval DEPS model
             PUBLIC_LIBS nlohmann_json::nlohmann_json)
 mfgp_module(analysis DEPS mocap SOURCES analysis/motion_checks.cc)
 mfgp_module(synth DEPS analysis io model
-            SOURCES synth/synthesis.cc synth/generate.cc synth/report.cc synth/grid.cc synth/contacts.cc
+            SOURCES synth/synthesis.cc synth/step_model.cc synth/hull.cc synth/generate.cc synth/report.cc synth/grid.cc synth/contacts.cc
                     synth/foot_lock.cc)
 mfgp_module(viz DEPS analysis model
             SOURCES viz/svg.cc viz/contact_sheet.cc viz/latent_plot.cc viz/prediction_plot.cc viz/viewer_page.cc

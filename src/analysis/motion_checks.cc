@@ -5,6 +5,7 @@
 #include <limits>
 #include <utility>
 
+#include "core/cycle.h"
 #include "core/error.h"
 #include "mocap/features.h"
 #include "mocap/kinematics.h"
@@ -174,35 +175,7 @@ SkateReport PoolSkate(const std::vector<SkateReport>& reports) {
   return pooled;
 }
 
-double CyclePeriod(const Eigen::MatrixXd& signal) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const Eigen::Index n = signal.rows();
-  if (n < 8) return nan;
-  const Eigen::MatrixXd x = signal.rowwise() - signal.colwise().mean();
-  const double energy = x.squaredNorm();
-  if (!(energy > 0)) return nan;
-  const Eigen::Index max_lag = 2 * n / 3;
-  std::vector<double> r(static_cast<std::size_t>(max_lag + 2));
-  for (Eigen::Index l = 0; l < max_lag + 2 && l < n; ++l) {
-    r[static_cast<std::size_t>(l)] = (x.topRows(n - l).array() * x.bottomRows(n - l).array()).sum() / energy;
-  }
-  Eigen::Index l = 1;
-  while (l < max_lag && r[static_cast<std::size_t>(l)] > 0) ++l;
-  Eigen::Index best = -1;
-  for (; l <= max_lag; ++l) {
-    const double v = r[static_cast<std::size_t>(l)];
-    if (v > r[static_cast<std::size_t>(l - 1)] && v >= r[static_cast<std::size_t>(l + 1)] &&
-        (best < 0 || v > r[static_cast<std::size_t>(best)])) {
-      best = l;
-    }
-  }
-  if (best < 0 || r[static_cast<std::size_t>(best)] < 0.2) return nan;
-  // Vertex of the parabola through (best-1, best, best+1).
-  const double a = r[static_cast<std::size_t>(best - 1)], b = r[static_cast<std::size_t>(best)],
-               c = r[static_cast<std::size_t>(best + 1)];
-  const double denom = a - 2 * b + c;
-  return static_cast<double>(best) + (denom < 0 ? 0.5 * (a - c) / denom : 0.0);
-}
+double CyclePeriod(const Eigen::MatrixXd& signal) { return mfgp::CyclePeriod(signal, CyclePeriodOptions{}); }
 
 MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const SkateOptions& options) {
   MotionReport report;

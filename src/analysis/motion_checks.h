@@ -57,10 +57,8 @@ void SummariseSkate(SkateReport* report);
 // Pools several clips' contact frames (mean and median over all of them).
 SkateReport PoolSkate(const std::vector<SkateReport>& reports);
 
-// Period (frames, fractional) of the dominant cycle of a multichannel signal (rows = frames): the
-// lag of the highest autocorrelation peak after its first zero crossing, refined by a parabola
-// through the peak and its neighbours; NaN when no peak above 0.2 exists within 2/3 of the length.
-//   r(l) = sum_t sum_c x_c(t) x_c(t + l) / sum_t sum_c x_c(t)^2   (channels centred; biased)
+// Period (frames, fractional) of the dominant cycle of a multichannel signal (rows = frames):
+// core/cycle.h with its default rule (the highest autocorrelation peak above 0.2); NaN when none.
 double CyclePeriod(const Eigen::MatrixXd& signal);
 
 // Local ground per frame: the lowest foot height within a window of `ground_window` seconds

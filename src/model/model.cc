@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/constants.h"
+#include "core/cycle.h"
 #include "core/error.h"
 #include "mocap/motion.h"
 #include "model/dynamics.h"
@@ -33,36 +34,6 @@ MatrixXd ClipCentred(const TrainingData& data) {
   return y;
 }
 
-// Cycle period of one clip in frames, from the normalised autocorrelation r(lag) of its
-// clip-centred features. Lags up to the first r < 0 are skipped (the trivial peak at lag 0; the
-// half-cycle peak is low because left and right limbs are separate features). The period is the
-// first local maximum of r within 90% of the largest one (multiples of the period peak as high on
-// a clean cycle, the usual rule of pitch detectors), refined by a parabola through its neighbours.
-// 0 when no lag qualifies (a clip shorter than about 1.5 cycles).
-double CyclePeriod(const MatrixXd& centred) {
-  const Eigen::Index n = centred.rows();
-  const double energy = centred.squaredNorm() / static_cast<double>(n);
-  if (!(energy > 0)) return 0.0;
-  const Eigen::Index max_lag = (2 * n) / 3;  // at least a third of the clip overlaps
-  if (max_lag < 3) return 0.0;
-  VectorXd r(max_lag + 1);
-  for (Eigen::Index lag = 0; lag <= max_lag; ++lag) {
-    const Eigen::Index m = n - lag;
-    r[lag] = (centred.topRows(m).cwiseProduct(centred.bottomRows(m))).sum() / (static_cast<double>(m) * energy);
-  }
-  Eigen::Index first = 1;
-  while (first < max_lag && r[first] > 0) ++first;
-  double best = 0.0;
-  for (Eigen::Index lag = first; lag < max_lag; ++lag) best = std::max(best, r[lag]);
-  if (!(best > 0)) return 0.0;
-  for (Eigen::Index lag = first; lag < max_lag; ++lag) {  // first >= 1, so r[lag - 1] exists
-    if (r[lag] < 0.9 * best || r[lag] < r[lag - 1] || r[lag] < r[lag + 1]) continue;
-    const double den = r[lag - 1] - 2 * r[lag] + r[lag + 1];
-    return den < 0 ? static_cast<double>(lag) + 0.5 * (r[lag - 1] - r[lag + 1]) / den : static_cast<double>(lag);
-  }
-  return 0.0;
-}
-
 // Phase per clip, the CDM's start [WFH07 sec. 3 leaves it open; config.h PhaseMethod]. Both
 // methods read the angle a_t of the first two principal components of the clip-centred features,
 // shared by all clips so that phase 0 means the same pose everywhere.
@@ -81,7 +52,12 @@ std::vector<ClipPhase> EstimatePhases(const TrainingData& data, PhaseMethod meth
       if (t > 0) a += 2 * kPi * std::round((angle[t - 1] - a) / (2 * kPi));
       angle[static_cast<std::size_t>(t)] = a;
     }
-    const double period = method == PhaseMethod::kPeriod ? CyclePeriod(centred.middleRows(c.start, c.length)) : 0.0;
+    // The clip's cycle (core/cycle.h, kFirstNearHighest); 0 when it has none.
+    CyclePeriodOptions cycle;
+    cycle.rule = CyclePeriodOptions::Rule::kFirstNearHighest;
+    const double found =
+        method == PhaseMethod::kPeriod ? mfgp::CyclePeriod(centred.middleRows(c.start, c.length), cycle) : 0.0;
+    const double period = found == found ? found : 0.0;
     if (period > 0) {
       const double rate = 2 * kPi / period;
       ClipPhase best;
