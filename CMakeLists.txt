@@ -60,6 +60,10 @@ function(mfgp_target_settings target)
   if(NOT MFGP_NATIVE AND MFGP_ARCH)
     target_compile_options(${target} PRIVATE -march=${MFGP_ARCH})
   endif()
+  # No fused multiply-adds the compiler forms on its own: where it would contract a * b + c depends
+  # on inlining, so moving a function to another file changed trained models in the last bit
+  # (tests/model/test_train.cc, "reproducible"). Eigen's own kernels still use FMA explicitly.
+  target_compile_options(${target} PRIVATE -ffp-contract=off)
   if(MFGP_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -16,6 +16,7 @@
 #include "io/model_json.h"
 #include "io/training_set.h"
 #include "mocap/features.h"
+#include "model/init.h"
 #include "model/train.h"
 
 namespace {

@@ -32,6 +32,7 @@
 #include "io/training_set.h"
 #include "mocap/amc.h"
 #include "mocap/features.h"
+#include "model/init.h"
 #include "model/objective.h"
 #include "model/train.h"
 #include "synth/generate.h"

@@ -65,7 +65,7 @@ mfgp_module(mocap DEPS core
             SOURCES mocap/rotation.cc mocap/asf.cc mocap/skeleton.cc mocap/amc.cc mocap/motion.cc
                     mocap/kinematics.cc mocap/features.cc mocap/bvh.cc mocap/bvh_reader.cc)
 mfgp_module(model DEPS mocap
-            SOURCES model/kernels.cc model/config.cc model/data.cc model/model.cc model/params.cc
+            SOURCES model/kernels.cc model/config.cc model/data.cc model/model.cc model/init.cc model/params.cc
                     model/linalg.cc model/sparse.cc model/gplvm.cc model/dynamics.cc model/objective.cc
                     model/train.cc model/ensemble.cc model/posterior.cc
             PUBLIC_LIBS Ceres::ceres)

@@ -74,7 +74,7 @@ double Highest(const Eigen::MatrixXd& signal, double min_peak) {
 
 double CyclePeriod(const Eigen::MatrixXd& signal, const CyclePeriodOptions& options) {
   return options.rule == CyclePeriodOptions::Rule::kFirstNearHighest ? FirstNearHighest(signal, options.near)
-                                                                    : Highest(signal, options.min_peak);
+                                                                     : Highest(signal, options.min_peak);
 }
 
 }  // namespace mfgp

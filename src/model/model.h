@@ -89,21 +89,6 @@ struct Model {
   double DynamicsWeight() const;
 };
 
-// Builds the model structure for `data`: factor values from the clips' labels (Error(kConfig)
-// naming factors[i].tie when a clip lacks the label), and the initial state (content by PCA or
-// CDM phase estimate, style vectors, hyperparameters), with a seeded perturbation.
-Model InitialModel(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
-                   unsigned seed);
-
-// Sets the inducing inputs of a sparse model from its current latent state (config.approximation.init:
-// k-means centres of the joint training inputs, or an evenly spaced subset of them), and clears them
-// for an exact model. Error(kConfig) "approximation.inducing" when M exceeds the training points (or
-// the GPDM's transitions).
-void InitialiseInducing(Model* model, unsigned seed);
-
-// Error(kConfig) with context "<file>: factors[i].tie" when a clip lacks a factor's label.
-void CheckFactorLabels(const ModelConfig& config, const TrainingData& data, const std::string& file);
-
 // CDM content on the unit circle: x_t = [cos theta_t, sin theta_t], theta_t = theta0 + t dtheta,
 // t = 0 .. length-1 for each clip [WFH07 sec. 3].
 MatrixXd CircleContent(const std::vector<ClipPhase>& phases, const std::vector<ClipRows>& clips);

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "model/init.h"
 #include "model/objective.h"
 
 namespace mfgp::model {

@@ -15,5 +15,4 @@ double HullDistance(const Eigen::MatrixXd& points, const Eigen::VectorXd& v);
 // Euclidean projection of u onto the probability simplex {w >= 0, sum w = 1} [Duchi et al. 2008].
 Eigen::VectorXd ProjectToSimplex(const Eigen::VectorXd& u);
 
-
 }  // namespace mfgp::synth

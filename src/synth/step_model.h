@@ -47,7 +47,6 @@ BilinearStepModel FitFullBilinear(const MatrixXd& s, const MatrixXd& g, const Ve
 // Error(kModel) when the targets do not all have one sign.
 BilinearStepModel FitSeparable(const MatrixXd& s, const MatrixXd& g, const VectorXd& target);
 
-
 // The factors tied to a clip label or to "clip" (every factor but the content), in configuration
 // order.
 std::vector<int> TiedFactors(const model::ModelConfig& c);

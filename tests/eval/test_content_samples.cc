@@ -7,6 +7,7 @@
 #include "eval/content_samples.h"
 #include "eval/extrapolate.h"
 #include "eval/mixture.h"
+#include "model/init.h"
 #include "support/synthetic.h"
 
 using namespace mfgp;

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "model/init.h"
 #include "model/objective.h"
 #include "support/fd_check.h"
 #include "support/objective_fd.h"

@@ -11,6 +11,7 @@
 #include "io/config_json.h"
 #include "io/model_json.h"
 #include "model/dynamics.h"
+#include "model/init.h"
 #include "model/objective.h"
 #include "model/posterior.h"
 #include "model/train.h"

@@ -11,6 +11,7 @@
 #include "io/config_json.h"
 #include "io/training_set.h"
 #include "mocap/features.h"
+#include "model/init.h"
 #include "model/objective.h"
 #include "model/posterior.h"
 #include "model/train.h"
@@ -361,6 +362,6 @@ TEST_CASE("reproducible: a short training gives a stored objective to the last b
   const TrainResult r =
       Train(PaperVariant("bgpdm-style"), SyntheticData(10, 4), std::vector<std::string>(4, "f"), options, {});
   INFO(std::hexfloat << r.members[0].summary.final_objective << " " << r.members[1].summary.final_objective);
-  CHECK(r.members[0].summary.final_objective == -0x1.762cb4dfbd6e5p+8);  // -374.17463...
-  CHECK(r.members[1].summary.final_objective == -0x1.53989bcbb72f3p+8);
+  CHECK(r.members[0].summary.final_objective == -0x1.66d37b239bdf9p+8);
+  CHECK(r.members[1].summary.final_objective == -0x1.644c8e83f54f6p+8);
 }
