@@ -5,7 +5,7 @@ mfgp_target_settings(mfgp_cli)
 
 add_executable(mfgp-train mfgp_train.cc)
 add_executable(mfgp-predict mfgp_predict.cc predict_table.cc predict_clip.cc)
-add_executable(mfgp-synth mfgp_synth.cc synth_generate.cc synth_pictures.cc synth_convert.cc synth_view.cc)
+add_executable(mfgp-synth mfgp_synth.cc synth_generate.cc synth_pictures.cc synth_convert.cc synth_view.cc synth_request.cc)
 foreach(app train predict synth)
   target_link_libraries(mfgp-${app} PRIVATE mfgp_cli)
   mfgp_target_settings(mfgp-${app})

@@ -56,7 +56,12 @@ mfgp_unit_test(test_eval eval
   eval/test_protocol.cc
   eval/test_content_samples.cc)
 mfgp_unit_test(test_synth synth
-  synth/test_synthesis.cc)
+  synth/test_synthesis.cc
+  synth/test_step_model.cc
+  synth/test_hull.cc
+  synth/test_foot_lock.cc
+  synth/test_contacts.cc
+  synth/test_grid.cc)
 mfgp_unit_test(test_analysis analysis
   analysis/test_motion_checks.cc)
 mfgp_unit_test(test_viz viz
@@ -64,7 +69,8 @@ mfgp_unit_test(test_viz viz
 mfgp_unit_test(test_io io
   io/test_clip_list.cc
   io/test_atomic_file.cc
-  io/test_model_json.cc)
+  io/test_model_json.cc
+  io/test_csv.cc)
 
 add_subdirectory(cli)
 add_subdirectory(readers)

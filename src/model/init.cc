@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+
 #include "core/constants.h"
 #include "core/cycle.h"
 #include "core/error.h"

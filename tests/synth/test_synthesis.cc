@@ -1,3 +1,4 @@
+// Synthesis of new motions (synth/synthesis.h): styles, content, drift, transitions, requests.
 #include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include "mocap/features.h"
 #include "model/posterior.h"
 #include "model/train.h"
+#include "support/synth_fixtures.h"
 #include "support/synthetic.h"
 #include "support/test_paths.h"
 #include "synth/contacts.h"
@@ -25,120 +27,11 @@ using namespace mfgp::analysis;
 using mfgp::testing::PaperVariant;
 using mfgp::testing::SyntheticData;
 
-namespace {
-
-// Synthetic clips with 89 outputs (so the velocity columns exist) and a short fit.
-model::Model SynthesisModel(const std::string& variant, int dims = mocap::kNumFeatures) {
-  return mfgp::testing::TrainedVariant(variant, 12, dims, 30);
-}
-
-SynthesisRequest Learned(const std::string& subject, const std::string& gait, int frames) {
-  SynthesisRequest r;
-  r.styles["subject"] = {StyleChoice::Kind::kLearned, subject, "", 0, 0};
-  r.styles["gait"] = {StyleChoice::Kind::kLearned, gait, "", 0, 0};
-  r.frames = frames;
-  return r;
-}
-
-double Angle(const MatrixXd& content, int row) { return std::atan2(content(row, 1), content(row, 0)); }
-
-double AngleDifference(double a, double b) { return std::remainder(a - b, 2 * kPi); }
-
-}  // namespace
-
-TEST_CASE("bilinear fit recovers a known W, and the full fit is minimum-norm when underdetermined", "[synthesis]") {
-  std::mt19937 rng(5);
-  std::normal_distribution<double> n(0.0, 1.0);
-  auto random = [&](int r, int c) {
-    MatrixXd m(r, c);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-    return m;
-  };
-  const MatrixXd w = random(3, 2);
-  const MatrixXd s = random(20, 3), g = random(20, 2);
-  VectorXd target(20);
-  for (int k = 0; k < 20; ++k) target(k) = s.row(k) * w * g.row(k).transpose();
-  const BilinearStepModel fit = FitBilinear(s, g, target);
-  CHECK(fit.fit == StepFit::kFull);
-  CHECK((fit.w - w).norm() < 1e-10);
-  CHECK(fit.rank == 6);
-  CHECK(fit.rms_residual < 1e-12);
-  CHECK(std::abs(fit.Predict(s.row(3).transpose(), g.row(3).transpose()) - target(3)) < 1e-12);
-
-  // 4 pairs, 6 unknowns: exact at the pairs, and vec(W) lies in the row space of the design.
-  const BilinearStepModel few = FitFullBilinear(s.topRows(4), g.topRows(4), target.head(4));
-  CHECK(few.rms_residual < 1e-12);
-  MatrixXd design(4, 6);
-  for (int k = 0; k < 4; ++k) {
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 2; ++j) design(k, i * 2 + j) = s(k, i) * g(k, j);
-    }
-  }
-  const MatrixXd wt = few.w.transpose();  // column-major storage of W^T = row-major vec(W)
-  const VectorXd v = Eigen::Map<const VectorXd>(wt.data(), 6);
-  const Eigen::HouseholderQR<MatrixXd> qr(design.transpose());
-  const MatrixXd q = MatrixXd(qr.householderQ()).leftCols(4);
-  CHECK((v - q * (q.transpose() * v)).norm() < 1e-10);
-}
-
-TEST_CASE("separable step fit: the paper's 6 of 9 subject-gait pairs fix a tempo x rate W and its missing pairs",
-          "[synthesis]") {
-  std::mt19937 rng(11);
-  std::normal_distribution<double> n(0.0, 1.0);
-  std::uniform_real_distribution<double> positive(0.5, 2.0);
-  for (int trial = 0; trial < 3; ++trial) {
-    MatrixXd subjects(3, 3), gaits(3, 3);  // rows: learned vectors, not orthogonal
-    for (Eigen::Index i = 0; i < 9; ++i) subjects.data()[i] = n(rng), gaits.data()[i] = n(rng);
-    VectorXd tempo(3), rate(3);
-    for (int i = 0; i < 3; ++i) tempo(i) = positive(rng), rate(i) = -0.2 * positive(rng);  // rates < 0, as learned
-    const auto truth = [&](int si, int gi) { return tempo(si) * rate(gi); };
-    // Observed as in configs/paper-train.json: subjects 0, 1 walk (0) and run (1); subject 2 walks
-    // and strides (2). Missing: (0, 2), (1, 2), (2, 1).
-    const int observed[6][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 0}, {2, 2}};
-    MatrixXd s(6, 3), g(6, 3);
-    VectorXd target(6);
-    for (int k = 0; k < 6; ++k) {
-      s.row(k) = subjects.row(observed[k][0]);
-      g.row(k) = gaits.row(observed[k][1]);
-      target(k) = truth(observed[k][0], observed[k][1]);
-    }
-    const BilinearStepModel fit = FitBilinear(s, g, target);
-    const BilinearStepModel full = FitFullBilinear(s, g, target);
-    INFO("trial " << trial);
-    CHECK(fit.fit == StepFit::kSeparable);
-    CHECK(fit.rank == 6);
-    CHECK(fit.rms_residual < 1e-12);
-    CHECK(full.rms_residual < 1e-12);  // the full fit is exact at the pairs too...
-    double full_error = 0;
-    for (const auto& [si, gi] : {std::pair{0, 2}, std::pair{1, 2}, std::pair{2, 1}}) {
-      const VectorXd sv = subjects.row(si).transpose(), gv = gaits.row(gi).transpose();
-      CHECK(std::abs(fit.Predict(sv, gv) - truth(si, gi)) < 1e-12);
-      full_error = std::max(full_error, std::abs(full.Predict(sv, gv) - truth(si, gi)));
-    }
-    CHECK(full_error > 1e-3);  // ...but not at the missing ones
-    // With noise: least squares on log |dtheta| = log tempo + log rate, so the log residuals sum
-    // to zero over each subject's clips and over each gait's (the normal equations).
-    VectorXd noisy = target;
-    for (int k = 0; k < 6; ++k) noisy(k) *= std::exp(0.05 * n(rng));
-    const BilinearStepModel rough = FitSeparable(s, g, noisy);
-    CHECK(rough.rms_residual > 1e-6);  // 6 clips, 5 free effects: one residual degree of freedom
-    VectorXd by_subject = VectorXd::Zero(3), by_gait = VectorXd::Zero(3);
-    for (int k = 0; k < 6; ++k) {
-      const double r = std::log(rough.Predict(s.row(k).transpose(), g.row(k).transpose()) / noisy(k));
-      by_subject(observed[k][0]) += r;
-      by_gait(observed[k][1]) += r;
-    }
-    CHECK(by_subject.cwiseAbs().maxCoeff() < 1e-12);
-    CHECK(by_gait.cwiseAbs().maxCoeff() < 1e-12);
-    // Rates of both signs: no log, the minimum-norm full W.
-    VectorXd mixed = target;
-    mixed(5) = -mixed(5);
-    CHECK(FitBilinear(s, g, mixed).fit == StepFit::kFull);
-    CHECK_THROWS_WITH(FitSeparable(s, g, mixed), Catch::Contains("one sign"));
-    for (const auto& fitter : {FitBilinear, FitFullBilinear, FitSeparable})
-      CHECK_THROWS_WITH(fitter(s.topRows(5), g, target), Catch::Contains("mismatched or empty inputs"));
-  }
-}
+using mfgp::testing::Angle;
+using mfgp::testing::AngleDifference;
+using mfgp::testing::Learned;
+using mfgp::testing::RealWalkModel;
+using mfgp::testing::SynthesisModel;
 
 TEST_CASE("style Gaussian: moments of seeded samples, samples stay in the span of the values", "[synthesis]") {
   MatrixXd values(3, 3);
@@ -372,50 +265,6 @@ TEST_CASE("synthesis requests are checked", "[synthesis]") {
   }
 }
 
-TEST_CASE("simplex projection and distance to a convex hull", "[synthesis][hull]") {
-  const VectorXd p = ProjectToSimplex((VectorXd(3) << 0.5, 0.5, 0.5).finished());
-  CHECK((p - VectorXd::Constant(3, 1.0 / 3)).norm() < 1e-15);
-  CHECK((ProjectToSimplex((VectorXd(2) << 2, 0).finished()) - (VectorXd(2) << 1, 0).finished()).norm() < 1e-15);
-  const VectorXd inside = (VectorXd(3) << 0.2, 0.5, 0.3).finished();
-  CHECK((ProjectToSimplex(inside) - inside).norm() < 1e-15);
-  // The triangle (0,0), (1,0), (0,1).
-  const MatrixXd tri = (MatrixXd(3, 2) << 0, 0, 1, 0, 0, 1).finished();
-  CHECK(HullDistance(tri, (VectorXd(2) << 0.2, 0.3).finished()) < 1e-9);
-  CHECK(std::abs(HullDistance(tri, (VectorXd(2) << 1, 1).finished()) - std::sqrt(0.5)) < 1e-9);
-  CHECK(std::abs(HullDistance(tri, (VectorXd(2) << 2, -1).finished()) - std::sqrt(2.0)) <
-        1e-9);                                                                           // to the vertex (1, 0)
-  CHECK(std::abs(HullDistance(tri, (VectorXd(2) << -1, 0.5).finished()) - 1.0) < 1e-9);  // to the edge x = 0
-  // In 3-D: three points in the plane z = 0; a point above the triangle is at its height.
-  const MatrixXd flat = (MatrixXd(3, 3) << 0, 0, 0, 1, 0, 0, 0, 1, 0).finished();
-  CHECK(std::abs(HullDistance(flat, (VectorXd(3) << 0.25, 0.25, 0.7).finished()) - 0.7) < 1e-9);
-  // More than 12 points (the iterative path): a regular 14-gon of radius 1.
-  MatrixXd gon(14, 2);
-  for (int i = 0; i < 14; ++i) gon.row(i) << std::cos(2 * kPi * i / 14), std::sin(2 * kPi * i / 14);
-  CHECK(std::abs(HullDistance(gon, (VectorXd(2) << 3, 0).finished()) - 2.0) < 1e-6);
-  CHECK(HullDistance(gon, (VectorXd(2) << 0.3, -0.2).finished()) < 1e-6);
-  // Against brute force: no convex combination is closer than the reported distance, and a fine
-  // grid of them comes within 1e-3 of it.
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> normal;
-  for (int trial = 0; trial < 5; ++trial) {
-    MatrixXd pts(4, 3);
-    for (Eigen::Index i = 0; i < pts.size(); ++i) pts.data()[i] = normal(rng);
-    VectorXd v(3);
-    for (int i = 0; i < 3; ++i) v(i) = 2 * normal(rng);
-    const double d = HullDistance(pts, v);
-    double best = 1e300;
-    const int n = 40;
-    for (int a = 0; a <= n; ++a)
-      for (int b = 0; a + b <= n; ++b)
-        for (int c = 0; a + b + c <= n; ++c) {
-          const VectorXd w = (VectorXd(4) << a, b, c, n - a - b - c).finished() / n;
-          best = std::min(best, (pts.transpose() * w - v).norm());
-        }
-    CHECK(best >= d - 1e-12);
-    CHECK(best - d < 0.05);
-  }
-}
-
 TEST_CASE("sampled styles: within the hull, the paper's Gaussian, or redrawn into the learned dtheta range",
           "[synthesis][hull]") {
   const model::Model m = SynthesisModel("cdm-style");
@@ -453,162 +302,6 @@ TEST_CASE("sampled styles: within the hull, the paper's Gaussian, or redrawn int
   std::mt19937_64 rng(3);
   const VectorXd s0 = FitStyleGaussian(m.factors[0].latent).Sample(&rng);
   CHECK((g3.style[0].row(0).transpose() - s0).norm() < 1e-15);
-}
-
-TEST_CASE("foot lock: two-bone IK reaches its targets, changes only the legs, plants a real walk's feet",
-          "[synthesis][footlock][cmu]") {
-  const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
-  const mocap::Motion walk = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
-  const MotionReport real = CheckMotion(s, walk);
-  // Without the ASF's limits the IK is exact: every solved ankle is on its target.
-  FootLockOptions bare;
-  bare.limits = false;
-  mocap::Motion unlimited = walk;
-  const FootLockReport exact = FootLock(s, &unlimited, bare);
-  CHECK(exact.contacts >= 4);
-  CHECK(exact.frames_changed > 0);
-  CHECK(exact.max_target_miss < 1e-9);
-  // With them (the default), what the limits hold back is reported.
-  mocap::Motion m = walk;
-  const FootLockReport r = FootLock(s, &m);
-  const MotionReport after = CheckMotion(s, m);
-  INFO("real walk: skate " << real.skate.mean_speed << ", every foot " << real.every_foot.mean_speed
-                           << "; locked: " << after.skate.mean_speed << ", " << after.every_foot.mean_speed
-                           << "; contacts " << r.contacts << ", hip " << r.max_hip_change_deg << ", knee "
-                           << r.max_knee_change_deg << ", ankle " << r.max_ankle_change_deg << " deg, p95 "
-                           << r.p95_hip_knee_change_deg << ", drop " << r.max_root_drop << " m, unreachable "
-                           << r.unreachable << ", miss " << r.max_target_miss << " m");
-  CHECK(after.every_foot.mean_speed < 0.8 * real.every_foot.mean_speed);
-  CHECK(r.max_target_miss < 0.05);
-  CHECK(r.p95_hip_knee_change_deg < 15);
-  CHECK(after.bone_length_error < 1e-9);
-  // Only the femur, tibia and foot DOFs and the root's TY change.
-  std::vector<bool> may(static_cast<std::size_t>(s.num_channels()), false);
-  for (const char* bone : {"lfemur", "ltibia", "lfoot", "rfemur", "rtibia", "rfoot"}) {
-    const mocap::Bone& b = s.bone(s.BoneIndex(bone));
-    for (std::size_t k = 0; k < b.dofs.size(); ++k) may[static_cast<std::size_t>(b.first_channel) + k] = true;
-  }
-  may[1] = true;  // root TY (channels TX TY TZ RX RY RZ)
-  for (int c = 0; c < s.num_channels(); ++c) {
-    if (!may[static_cast<std::size_t>(c)]) CHECK((m.values.col(c) - walk.values.col(c)).cwiseAbs().maxCoeff() == 0.0);
-  }
-}
-
-namespace {
-
-// A GPDM briefly trained on the features of CMU 02_01 (walk), at 30 Hz.
-model::Model RealWalkModel(const mocap::Skeleton& s, const mocap::Motion& walk) {
-  model::ClipFeatures clip;
-  clip.name = "02_01";
-  clip.labels = {{"subject", "02"}, {"gait", "walk"}};
-  clip.features = mocap::EncodeFeatures(s, walk).features;
-  model::TrainOptions options;
-  options.max_iterations = 40;
-  model::Model m =
-      model::Train(PaperVariant("gpdm"), model::BuildTrainingData({clip}, 0.05), mocap::FeatureNames(), options, {})
-          .model;
-  m.provenance.downsample = 4;
-  return m;
-}
-
-}  // namespace
-
-TEST_CASE("learned contacts: a real walk's labels come back at its own inputs, skate measured at them",
-          "[synthesis][contacts][cmu]") {
-  const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
-  const mocap::Motion walk = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
-  const model::Model m = RealWalkModel(s, walk);
-  // A "synthesis" at the training points themselves: the regression must give the labels back.
-  Synthesis at_training;
-  at_training.content = m.Points(m.config.ContentFactor());
-  at_training.style.resize(m.config.factors.size());
-  const LearnedContacts c = LearnContacts(m, s, at_training);
-  const int rows = m.data.num_points();
-  REQUIRE(c.labels.rows() == rows);
-  REQUIRE(c.probability.rows() == rows + 1);
-  int agree = 0;
-  for (int r = 0; r < rows; ++r)
-    for (int leg = 0; leg < 2; ++leg) agree += (c.probability(r + 1, leg) > 0.5) == (c.labels(r, leg) > 0.5) ? 1 : 0;
-  INFO("label fractions " << c.label_fraction[0] << ", " << c.label_fraction[1] << "; agreement " << agree << " of "
-                          << 2 * rows);
-  // Each leg of a walk is down for a good part of the clip (low and slow), and not all of it.
-  for (int leg = 0; leg < 2; ++leg) {
-    CHECK(c.label_fraction[leg] > 0.15);
-    CHECK(c.label_fraction[leg] < 0.8);
-  }
-  CHECK(agree >= 0.9 * 2 * rows);
-  // The labels are DetectContacts of the decoded clip: the clip itself but for its toes, which the
-  // feature drops (they decode to their rest pose), so a few frames differ.
-  const LegContactMask own = DetectContacts(s, walk);
-  int same = 0;
-  for (int r = 0; r < rows; ++r)
-    for (int leg = 0; leg < 2; ++leg)
-      same += (c.labels(r, leg) > 0.5) == own[static_cast<std::size_t>(leg)][static_cast<std::size_t>(r + 1)] ? 1 : 0;
-  CHECK(same >= 0.9 * 2 * rows);
-  // Skate at contacts: a captured planted foot barely moves; the same legs on a treadmill slide at
-  // about the walking speed, and RootFromFeet at those contacts brings them back to rest.
-  const SkateReport planted = SkateAtContacts(s, walk, own);
-  CHECK(planted.contact_frames > rows / 4);
-  CHECK(planted.mean_speed < 0.3);
-  mocap::Motion treadmill = walk;
-  for (int ch : {0, 2}) treadmill.values.col(ch).setConstant(walk.values(0, ch));  // root TX, TZ
-  const MotionReport real = CheckMotion(s, walk);
-  const SkateReport sliding = SkateAtContacts(s, treadmill, own);
-  CHECK(sliding.mean_speed > 0.7 * real.speed);
-  mocap::Motion fixed = treadmill;
-  const RootFromFeetReport back = RootFromFeet(s, &fixed, {}, &own);
-  const SkateReport after = SkateAtContacts(s, fixed, own);
-  INFO("planted " << planted.mean_speed << ", treadmill " << sliding.mean_speed << ", root from the contacts "
-                  << after.mean_speed << " m/s; speed " << back.speed_after << " against " << real.speed);
-  CHECK(after.mean_speed < 0.5 * planted.mean_speed);
-  CHECK(std::abs(back.speed_after - real.speed) < 0.15 * real.speed);
-  // Step 4: a leg said to be down at every frame keeps only the frames where its foot is low (3 cm
-  // here; a walk's swinging foot is mostly under the default 10 cm); the clip's own contacts
-  // (within 5 cm) lose none to the default.
-  LearnedContacts all_down;
-  all_down.down = {std::vector<bool>(walk.num_frames(), true), std::vector<bool>(walk.num_frames(), true)};
-  DropRaisedContacts(s, walk, 0.03, &all_down);
-  LearnedContacts own_down;
-  own_down.down = own;
-  DropRaisedContacts(s, walk, 0.1, &own_down);
-  INFO("raised: " << all_down.raised << " of " << 2 * walk.num_frames() << "; down " << all_down.down_fraction[0]
-                  << ", " << all_down.down_fraction[1]);
-  CHECK(all_down.raised > walk.num_frames() / 4);
-  for (double f : all_down.down_fraction) {
-    CHECK(f > 0.1);
-    CHECK(f < 0.9);
-  }
-  CHECK(SkateAtContacts(s, walk, all_down.down).height_p95 <= 0.03);
-  CHECK(own_down.raised == 0);
-  // Flags of the wrong length are refused.
-  LegContactMask short_mask = own;
-  short_mask[1].pop_back();
-  CHECK_THROWS_AS(SkateAtContacts(s, walk, short_mask), Error);
-  CHECK_THROWS_AS(RootFromFeet(s, &fixed, {}, &short_mask), Error);
-  mocap::Motion locked = walk;
-  CHECK_THROWS_AS(FootLock(s, &locked, {}, &short_mask), Error);
-  LearnedContacts short_contacts;
-  short_contacts.down = short_mask;
-  CHECK_THROWS_AS(DropRaisedContacts(s, walk, 0.1, &short_contacts), Error);
-}
-
-TEST_CASE("foot lock at given contacts pins both feet in double support", "[synthesis][footlock][contacts][cmu]") {
-  const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
-  const mocap::Motion walk = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
-  // The walk's own contacts, with its root moved 4 cm/s off course: every planted foot slides.
-  const LegContactMask own = DetectContacts(s, walk);
-  mocap::Motion drift = walk;
-  for (int t = 0; t < drift.num_frames(); ++t) drift.values(t, 0) += 0.04 * t * drift.frame_time / s.metres_per_unit();
-  const SkateReport before = SkateAtContacts(s, drift, own);
-  FootLockOptions bare;
-  bare.limits = false;
-  mocap::Motion m = drift;
-  const FootLockReport r = FootLock(s, &m, bare, &own);
-  const SkateReport after = SkateAtContacts(s, m, own);
-  INFO("skate at the contacts " << before.mean_speed << " -> " << after.mean_speed << " m/s; p95 change "
-                                << r.p95_hip_knee_change_deg << " deg");
-  CHECK(after.mean_speed < 0.2 * before.mean_speed);
-  CHECK(r.p95_hip_knee_change_deg < 15);
 }
 
 TEST_CASE("a per-clip factor (tie \"clip\") defaults to its mean, the step model uses the other two", "[synthesis]") {
