@@ -63,7 +63,7 @@ mfgp_module(core SOURCES core/error.cc core/atomic_file.cc core/text.cc core/par
             PUBLIC_LIBS OpenSSL::Crypto)
 mfgp_module(mocap DEPS core
             SOURCES mocap/rotation.cc mocap/asf.cc mocap/skeleton.cc mocap/amc.cc mocap/motion.cc
-                    mocap/kinematics.cc mocap/features.cc mocap/bvh.cc mocap/bvh_reader.cc)
+                    mocap/kinematics.cc mocap/two_bone_ik.cc mocap/features.cc mocap/bvh.cc mocap/bvh_reader.cc)
 mfgp_module(model DEPS mocap
             SOURCES model/kernels.cc model/config.cc model/data.cc model/model.cc model/init.cc model/params.cc
                     model/linalg.cc model/sparse.cc model/gplvm.cc model/dynamics.cc model/objective.cc
@@ -82,7 +82,7 @@ mfgp_module(eval DEPS model
 mfgp_module(analysis DEPS mocap SOURCES analysis/motion_checks.cc)
 mfgp_module(synth DEPS analysis io model
             SOURCES synth/synthesis.cc synth/step_model.cc synth/hull.cc synth/generate.cc synth/report.cc synth/grid.cc synth/contacts.cc
-                    synth/foot_lock.cc)
+                    synth/foot_lock.cc synth/motion_edit.cc)
 mfgp_module(viz DEPS analysis model
             SOURCES viz/svg.cc viz/contact_sheet.cc viz/latent_plot.cc viz/prediction_plot.cc viz/viewer_page.cc
                     ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cc)

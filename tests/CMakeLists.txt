@@ -43,7 +43,8 @@ mfgp_unit_test(test_mocap mocap
   mocap/test_asf_amc.cc
   mocap/test_kinematics.cc
   mocap/test_features.cc
-  mocap/test_bvh.cc)
+  mocap/test_bvh.cc
+  mocap/test_two_bone_ik.cc)
 mfgp_unit_test(test_model model
   model/test_kernels.cc
   model/test_terms.cc
@@ -61,7 +62,8 @@ mfgp_unit_test(test_synth synth
   synth/test_hull.cc
   synth/test_foot_lock.cc
   synth/test_contacts.cc
-  synth/test_grid.cc)
+  synth/test_grid.cc
+  synth/test_motion_edit.cc)
 mfgp_unit_test(test_analysis analysis
   analysis/test_motion_checks.cc)
 mfgp_unit_test(test_viz viz

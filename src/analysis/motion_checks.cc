@@ -14,20 +14,6 @@ namespace mfgp::analysis {
 
 namespace {
 
-std::vector<int> FootBones(const mocap::Skeleton& skeleton, const SkateOptions& options) {
-  std::vector<int> feet;
-  for (const std::string& name : options.feet) {
-    const int b = skeleton.BoneIndex(name);
-    if (b >= 0) feet.push_back(b);
-  }
-  if (feet.empty()) {
-    std::string names;
-    for (const std::string& name : options.feet) names += (names.empty() ? "" : ", ") + name;
-    throw Error(ErrorKind::kModel, skeleton.source(), "the skeleton has none of the foot bones (" + names + ")");
-  }
-  return feet;
-}
-
 double Median(std::vector<double> v) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
@@ -131,15 +117,29 @@ SkateReport SkateOf(const mocap::JointTrajectories& j, const std::vector<int>& f
   return r;
 }
 
-double HorizontalSpeed(const mocap::JointTrajectories& j, double frame_time) {
+}  // namespace
+
+std::vector<int> FootBones(const mocap::Skeleton& skeleton, const SkateOptions& options) {
+  std::vector<int> feet;
+  for (const std::string& name : options.feet) {
+    const int b = skeleton.BoneIndex(name);
+    if (b >= 0) feet.push_back(b);
+  }
+  if (feet.empty()) {
+    std::string names;
+    for (const std::string& name : options.feet) names += (names.empty() ? "" : ", ") + name;
+    throw Error(ErrorKind::kModel, skeleton.source(), "the skeleton has none of the foot bones (" + names + ")");
+  }
+  return feet;
+}
+
+double RootSpeed(const mocap::JointTrajectories& j, double frame_time) {
   double distance = 0;
   const Eigen::Index n = j.start.rows();
   for (Eigen::Index t = 1; t < n; ++t)
     distance += std::hypot(j.start(t, 0) - j.start(t - 1, 0), j.start(t, 2) - j.start(t - 1, 2));
   return n > 1 ? distance / (static_cast<double>(n - 1) * frame_time) : std::numeric_limits<double>::quiet_NaN();
 }
-
-}  // namespace
 
 std::array<std::vector<int>, 2> LegFootBones(const mocap::Skeleton& skeleton, const SkateOptions& options) {
   SkateOptions left = options, right = options;
@@ -222,80 +222,6 @@ MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& m
   const double seconds = (motion.num_frames() - 1) * motion.frame_time;
   report.speed = seconds > 0 ? report.distance / seconds : std::numeric_limits<double>::quiet_NaN();
   return report;
-}
-
-void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion* motion, const SkateOptions& options) {
-  const mocap::Bone& root = skeleton.bone(0);
-  const int ty = root.Channel(mocap::Dof::kTy);
-  if (ty < 0)
-    throw Error(ErrorKind::kModel, skeleton.source(), "the root has no TY channel to place the motion on the ground");
-  const Eigen::VectorXd local = LocalGround(skeleton, *motion, options);
-  motion->values.col(ty).array() += (ground - local.array()) / skeleton.metres_per_unit();
-}
-
-}  // namespace mfgp::analysis
-
-namespace mfgp::analysis {
-
-RootFromFeetReport RootFromFeet(const mocap::Skeleton& skeleton, mocap::Motion* motion, const SkateOptions& options,
-                                const LegContactMask* contacts) {
-  const mocap::Bone& root = skeleton.bone(0);
-  const int tx = root.Channel(mocap::Dof::kTx), tz = root.Channel(mocap::Dof::kTz);
-  if (tx < 0 || tz < 0)
-    throw Error(ErrorKind::kModel, skeleton.source(), "the root has no TX and TZ channels to move it with the feet");
-  const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, *motion);
-  const Lowest low = LowestFoot(j, FootBones(skeleton, options));
-  const Eigen::VectorXd ground = LocalGroundOf(low.height, Frames(options.ground_window, motion->frame_time));
-  RootFromFeetReport r;
-  r.speed_before = HorizontalSpeed(j, motion->frame_time);
-  // shift(t + 1) = shift(t) - (p_b(t + 1) - p_b(t)) while b, the lowest point at t, is in contact:
-  // the moved motion's p_b then does not move from t to t + 1 (the whole body moves with the root).
-  double sx = 0, sz = 0;
-  const double unit = skeleton.metres_per_unit();
-  std::array<std::vector<int>, 2> legs;
-  if (contacts != nullptr) {
-    legs = LegFootBones(skeleton, options);
-    for (const std::vector<bool>& d : *contacts) {
-      if (d.size() != static_cast<std::size_t>(motion->num_frames()))
-        throw Error(ErrorKind::kUsage, "",
-                    "RootFromFeet: " + std::to_string(d.size()) + " contact flags for a motion of " +
-                        std::to_string(motion->num_frames()) + " frames");
-    }
-  }
-  for (int t = 0; t + 1 < motion->num_frames(); ++t) {
-    // The displacement of point b from t to t + 1, and how many legs' points are averaged.
-    double dx = 0, dz = 0;
-    int down = 0;
-    auto add = [&](int b) {
-      dx += j.end(t + 1, 3 * b) - j.end(t, 3 * b);
-      dz += j.end(t + 1, 3 * b + 2) - j.end(t, 3 * b + 2);
-      ++down;
-    };
-    if (contacts == nullptr) {
-      const int b = low.bone[static_cast<std::size_t>(t)];
-      if (j.end(t, 3 * b + 1) - ground(t) < options.contact_height &&
-          j.end(t + 1, 3 * b + 1) - ground(t + 1) < options.contact_height)
-        add(b);
-    } else {
-      for (std::size_t leg = 0; leg < 2; ++leg) {
-        if (!(*contacts)[leg][static_cast<std::size_t>(t)] || !(*contacts)[leg][static_cast<std::size_t>(t + 1)])
-          continue;
-        int b = legs[leg][0];
-        for (int q : legs[leg]) b = j.end(t, 3 * q + 1) < j.end(t, 3 * b + 1) ? q : b;
-        add(b);
-      }
-    }
-    if (down > 0) {
-      sx -= dx / down;
-      sz -= dz / down;
-      ++r.pinned_pairs;
-    }
-    motion->values(t + 1, tx) += sx / unit;
-    motion->values(t + 1, tz) += sz / unit;
-    r.max_offset = std::max(r.max_offset, std::hypot(sx, sz));
-  }
-  r.speed_after = HorizontalSpeed(mocap::ComputeJointTrajectories(skeleton, *motion), motion->frame_time);
-  return r;
 }
 
 }  // namespace mfgp::analysis

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mocap/kinematics.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
 
@@ -23,7 +24,7 @@ struct SkateOptions {
   double interval = 1.0 / 30.0;  // seconds between the two positions of a speed
   double ground_window = 1.2;    // seconds (longer than a gait cycle)
   std::vector<std::string> feet = {"lfoot", "ltoes", "rfoot", "rtoes"};
-  // The same points by leg, for the checks that ask which leg is down (RootFromFeet with contacts).
+  // The same points by leg, for the checks that ask which leg is down (synth::RootFromFeet with contacts).
   std::vector<std::string> left_feet = {"lfoot", "ltoes"}, right_feet = {"rfoot", "rtoes"};
 };
 
@@ -92,26 +93,10 @@ struct MotionReport {
 MotionReport CheckMotion(const mocap::Skeleton& skeleton, const mocap::Motion& motion,
                          const SkateOptions& options = {});
 
-// Shifts the root translation vertically, frame by frame, so that the local ground is at `ground`
-// metres (for a periodic motion: one shift, the lowest foot point of the motion on the floor).
-void PlaceOnGround(const mocap::Skeleton& skeleton, double ground, mocap::Motion* motion,
-                   const SkateOptions& options = {});
+// The bones of `feet` the skeleton has (their ends are the foot points). Error(kModel) when none.
+std::vector<int> FootBones(const mocap::Skeleton& skeleton, const SkateOptions& options = {});
 
-// The root's horizontal travel made to follow the feet: from frame t to t + 1, while the lowest foot
-// point (FootSkate's contact rule, with k = 1 frame) is in contact, the root's horizontal translation
-// from t + 1 on is moved back by that point's horizontal displacement, so the point stays where it
-// is; in flight the root keeps its own velocity. The travel speed is then stride length x cadence
-// of the motion's own legs. Heights, rotations and every joint angle are unchanged.
-struct RootFromFeetReport {
-  int pinned_pairs = 0;     // frame pairs whose displacement was taken from the feet
-  double speed_before = 0;  // m/s, the root's horizontal path over time, as given
-  double speed_after = 0;   // m/s, after
-  double max_offset = 0;    // metres: the largest horizontal move of a frame's root
-};
-// With `contacts` (one flag per frame and leg, e.g. synth/contacts.h's learned ones) those decide
-// instead: from t to t + 1 the root follows the lowest foot point of the leg that is down at both,
-// the mean of the two legs' displacements when both are.
-RootFromFeetReport RootFromFeet(const mocap::Skeleton& skeleton, mocap::Motion* motion,
-                                const SkateOptions& options = {}, const LegContactMask* contacts = nullptr);
+// The root's mean horizontal speed along its path, m/s (NaN with fewer than two frames).
+double RootSpeed(const mocap::JointTrajectories& joints, double frame_time);
 
 }  // namespace mfgp::analysis

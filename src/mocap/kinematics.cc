@@ -1,5 +1,11 @@
 #include "mocap/kinematics.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "core/constants.h"
 #include "core/error.h"
 #include "mocap/rotation.h"
 
@@ -14,6 +20,59 @@ Eigen::Matrix3d DofRotation(const Bone& bone, const double* frame) {
     m = AxisRotation(DofAxis(d), frame[bone.first_channel + static_cast<int>(k)]) * m;
   }
   return m;
+}
+
+RotationDofs BoneRotationDofs(const Bone& b) {
+  RotationDofs r;
+  for (std::size_t k = 0; k < b.dofs.size(); ++k) {
+    if (!IsRotation(b.dofs[k])) continue;
+    r.channel.push_back(b.first_channel + static_cast<int>(k));
+    r.axis.push_back(DofAxis(b.dofs[k]));
+    if (k < b.limits.size()) r.limits.push_back(b.limits[k]);
+  }
+  if (r.limits.size() != r.channel.size()) r.limits.clear();
+  return r;
+}
+
+void SetDofRotation(const RotationDofs& d, const Eigen::Matrix3d& m, bool limits, double* frame) {
+  const int n = static_cast<int>(d.axis.size());
+  auto at = [](int i) { return static_cast<std::size_t>(i); };
+  // Euler axes in matrix order (the last-listed DOF's axis first).
+  std::array<int, 3> axes{};
+  for (int i = 0; i < n; ++i) axes[at(i)] = d.axis[at(n - 1 - i)];
+  if (n == 2) {
+    axes = {axes[0], 3 - axes[0] - axes[1], axes[1]};  // the missing axis in the middle: it is dropped
+  } else if (n == 1) {
+    const int a = axes[0];
+    axes = {(a + 1) % 3, (a + 2) % 3, a};
+  }
+  const Eigen::Vector3d e1 = EulerFromMatrix(m, axes);  // e[i] is the angle of axes[i]
+  const Eigen::Vector3d e2(e1[0] + kPi, kPi - e1[1], e1[2] + kPi);
+  std::vector<double> best;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& e : {e1, e2}) {
+    std::vector<double> values(at(n));
+    double distance = 0;
+    for (int i = 0; i < n; ++i) {
+      double value = 0;
+      for (int j = 0; j < 3; ++j)
+        if (axes[at(j)] == d.axis[at(i)]) value = e[j];
+      const double current = frame[d.channel[at(i)]];
+      value = current + std::remainder(value - current, kTwoPi);
+      distance += std::abs(value - current);
+      values[at(i)] = value;
+    }
+    if (n < 3)
+      distance += std::abs(std::remainder(e[1], kTwoPi));  // prefer the branch where the dropped angle is small
+    if (distance < best_distance) best_distance = distance, best = values;
+  }
+  for (int i = 0; i < n; ++i) {
+    double value = best[at(i)];
+    const double current = frame[d.channel[at(i)]];
+    if (limits && !d.limits.empty())
+      value = std::clamp(value, std::min(d.limits[at(i)].first, current), std::max(d.limits[at(i)].second, current));
+    frame[d.channel[at(i)]] = value;
+  }
 }
 
 Eigen::Vector3d RootTranslation(const Bone& root, const double* frame) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 #include "mocap/motion.h"
@@ -20,6 +21,23 @@ struct Pose {
 
 // M of a bone from one frame's channel values (rotation DOFs only; translations ignored).
 Eigen::Matrix3d DofRotation(const Bone& bone, const double* frame);
+
+// The rotation DOFs of a bone, in listed order: channel index, axis (0 X, 1 Y, 2 Z) and the ASF's
+// limits in radians (empty when the ASF gives none for some rotation DOF).
+struct RotationDofs {
+  std::vector<int> channel, axis;
+  std::vector<std::pair<double, double>> limits;
+};
+RotationDofs BoneRotationDofs(const Bone& bone);
+
+// The inverse of DofRotation: writes M into the bone's rotation channels of `frame`. The DOFs act
+// first-listed first, M = R(axis_n) ... R(axis_1); with fewer than three DOFs the missing axis is
+// decomposed and dropped. Of the two Euler branches, (a, b, c) and (a + pi, pi - b, c + pi), each
+// angle taken nearest (mod 2 pi) to the channel's current value, the one nearer the current pose
+// wins (the principal branch alone would flip a hip flexed past 90 degrees). With `limits`, each
+// value is clamped to the ASF's limits widened to the current value where it already exceeds them.
+void SetDofRotation(const RotationDofs& dofs, const Eigen::Matrix3d& m, bool limits, double* frame);
+
 // Root translation (TX, TY, TZ) of a frame, in file units (zero for channels the root lacks).
 Eigen::Vector3d RootTranslation(const Bone& root, const double* frame);
 

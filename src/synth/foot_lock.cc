@@ -1,6 +1,5 @@
 #include "synth/foot_lock.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,15 +9,13 @@
 #include <vector>
 
 #include "analysis/motion_checks.h"
-#include "core/constants.h"
 #include "core/error.h"
 #include "mocap/kinematics.h"
-#include "mocap/rotation.h"
+#include "mocap/two_bone_ik.h"
 
 namespace mfgp::synth {
 namespace {
 
-using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 struct Leg {
@@ -29,80 +26,6 @@ int Bone(const mocap::Skeleton& s, const std::string& name) {
   const int b = s.BoneIndex(name);
   if (b < 0) throw Error(ErrorKind::kModel, s.source(), "foot lock needs the bone " + name);
   return b;
-}
-
-// The rotation DOFs of a bone: channel index and axis, in listed order.
-struct RotationDofs {
-  std::vector<int> channel, axis;
-  std::vector<std::pair<double, double>> limits;  // radians; empty when the ASF gives none
-};
-RotationDofs Rotations(const mocap::Bone& b) {
-  RotationDofs r;
-  for (std::size_t k = 0; k < b.dofs.size(); ++k) {
-    if (!mocap::IsRotation(b.dofs[k])) continue;
-    r.channel.push_back(b.first_channel + static_cast<int>(k));
-    r.axis.push_back(mocap::DofAxis(b.dofs[k]));
-    if (k < b.limits.size()) r.limits.push_back(b.limits[k]);
-  }
-  if (r.limits.size() != r.channel.size()) r.limits.clear();
-  return r;
-}
-
-// The equivalent of `angle` (mod 2 pi) nearest to `reference`.
-double Nearest(double angle, double reference) { return reference + std::remainder(angle - reference, kTwoPi); }
-
-// Writes M (the bone's DOF rotation) into its channels: the DOFs act first-listed first, so
-// M = R(axis_n) ... R(axis_1); with fewer than three DOFs the missing axis is decomposed and dropped.
-void SetDofRotation(const RotationDofs& d, const Matrix3d& m, bool limits, double* frame) {
-  const int n = static_cast<int>(d.axis.size());
-  std::array<int, 3> axes{};
-  for (int i = 0; i < n; ++i) axes[static_cast<std::size_t>(i)] = d.axis[static_cast<std::size_t>(n - 1 - i)];
-  if (n == 2) {
-    // Put the missing axis in the middle (it is the one dropped).
-    axes = {axes[0], 3 - axes[0] - axes[1], axes[1]};
-  } else if (n == 1) {
-    const int a = axes[0];
-    axes = {(a + 1) % 3, (a + 2) % 3, a};
-  }
-  // Both Euler branches, (a, b, c) and (a + pi, pi - b, c + pi), each angle taken nearest to the
-  // channel's current value; the branch nearer the current pose wins (the principal branch alone
-  // would flip a hip flexed past 90 degrees, and its limits would then clamp it wrongly).
-  const Vector3d e1 = mocap::EulerFromMatrix(m, axes);  // e[i] is the angle of axes[i]
-  const Vector3d e2(e1[0] + kPi, kPi - e1[1], e1[2] + kPi);
-  std::vector<double> best;
-  double best_distance = std::numeric_limits<double>::infinity();
-  for (const Vector3d& e : {e1, e2}) {
-    std::vector<double> values(static_cast<std::size_t>(n));
-    double distance = 0;
-    for (int i = 0; i < n; ++i) {
-      const int axis = d.axis[static_cast<std::size_t>(i)];
-      double value = 0;
-      for (int j = 0; j < 3; ++j)
-        if (axes[static_cast<std::size_t>(j)] == axis) value = e[j];
-      const double current = frame[d.channel[static_cast<std::size_t>(i)]];
-      value = Nearest(value, current);
-      distance += std::abs(value - current);
-      values[static_cast<std::size_t>(i)] = value;
-    }
-    if (n < 3)
-      distance += std::abs(std::remainder(e[1], kTwoPi));  // the dropped angle: prefer the branch where it is small
-    if (distance < best_distance) best_distance = distance, best = values;
-  }
-  for (int i = 0; i < n; ++i) {
-    double value = best[static_cast<std::size_t>(i)];
-    if (limits && !d.limits.empty()) {
-      // The ASF's limits, widened to the input's own value where the input already exceeds them
-      // (captured CMU motion does): the IK never takes a DOF further outside than it was.
-      const double current = frame[d.channel[static_cast<std::size_t>(i)]];
-      value = std::clamp(value, std::min(d.limits[static_cast<std::size_t>(i)].first, current),
-                         std::max(d.limits[static_cast<std::size_t>(i)].second, current));
-    }
-    frame[d.channel[static_cast<std::size_t>(i)]] = value;
-  }
-}
-
-double RotationAngleDeg(const Matrix3d& a, const Matrix3d& b) {
-  return mocap::RadToDeg(Eigen::AngleAxisd(a * b.transpose()).angle());
 }
 
 // Per frame, the horizontal correction of one leg's ankle (zero where the leg is free) and
@@ -190,41 +113,6 @@ Pins LegPins(const std::vector<bool>& down, double frame_time, const mocap::Join
   return p;
 }
 
-// Largest |w + R_e(theta) u| over theta: sqrt(|w|^2 + |u|^2 + 2 (A + sqrt(B^2 + C^2))).
-struct Hinge {
-  double a = 0, b = 0, c = 0, base = 0;  // |w + R u|^2 = base + 2 (a + b cos + c sin)
-  double Reach() const { return std::sqrt(std::max(0.0, base + 2 * (a + std::hypot(b, c)))); }
-};
-Hinge HingeOf(const Vector3d& w, const Vector3d& u, const Vector3d& e) {
-  Hinge h;
-  h.a = w.dot(e) * e.dot(u);
-  h.b = w.dot(u) - h.a;
-  h.c = w.dot(e.cross(u));
-  h.base = w.squaredNorm() + u.squaredNorm();
-  return h;
-}
-
-// What the IK needs of one leg, fixed by the skeleton.
-struct Chain {
-  RotationDofs femur, tibia, foot;
-  Vector3d w, u, e;  // femur and tibia vectors (metres) and the knee's hinge axis, rest frame
-  Hinge hinge;
-  double reach = 0;  // 0.999 of the longest hip -> ankle distance the knee allows
-};
-Chain ChainOf(const mocap::Skeleton& s, const Leg& leg) {
-  Chain c;
-  c.femur = Rotations(s.bone(leg.femur));
-  c.tibia = Rotations(s.bone(leg.tibia));
-  c.foot = Rotations(s.bone(leg.foot));
-  const double unit = s.metres_per_unit();
-  c.w = s.bone(leg.femur).Offset() * unit;
-  c.u = s.bone(leg.tibia).Offset() * unit;
-  c.e = s.bone(leg.tibia).axis.col(c.tibia.axis[0]);  // C e_axis: the tibia's DOF axis in the rest frame
-  c.hinge = HingeOf(c.w, c.u, c.e);
-  c.reach = 0.999 * c.hinge.Reach();
-  return c;
-}
-
 std::array<Leg, 2> LegsOf(const mocap::Skeleton& s) {
   std::array<Leg, 2> legs;
   const char* side[2] = {"l", "r"};
@@ -234,10 +122,98 @@ std::array<Leg, 2> LegsOf(const mocap::Skeleton& s) {
     legs[i].tibia = Bone(s, p + "tibia");
     legs[i].foot = Bone(s, p + "foot");
     legs[i].toes = s.BoneIndex(p + "toes");
-    if (Rotations(s.bone(legs[i].tibia)).channel.size() != 1)
-      throw Error(ErrorKind::kModel, s.source(), "foot lock needs a one-DOF (hinge) " + p + "tibia");
   }
   return legs;
+}
+
+// Steps 1 and 2 for both legs: the contacts (given, or detected) and their pins.
+std::array<Pins, 2> PinContacts(const mocap::JointTrajectories& j, const std::array<Leg, 2>& legs,
+                                const Eigen::VectorXd& ground, double frame_time, const FootLockOptions& o,
+                                const LegContactMask* contacts) {
+  const std::size_t n = static_cast<std::size_t>(j.end.rows());
+  std::array<Pins, 2> pins;
+  for (std::size_t leg = 0; leg < 2; ++leg) {
+    if (contacts != nullptr && (*contacts)[leg].size() != n) {
+      throw Error(ErrorKind::kUsage, "",
+                  "foot lock: " + std::to_string((*contacts)[leg].size()) + " contact flags for a motion of " +
+                      std::to_string(n) + " frames");
+    }
+    const std::vector<bool> down =
+        contacts != nullptr ? (*contacts)[leg] : LegContacts(j, legs[leg], ground, frame_time, o);
+    pins[leg] = LegPins(down, frame_time, j, legs[leg], o);
+  }
+  return pins;
+}
+
+// Step 5: per frame, how far the root must come down for every pinned ankle target to be within its
+// leg's reach, |target - (hip - drop y)| = reach, at most `max_root_drop`; then smoothed (a moving
+// maximum, then a moving average, over the blend) so that the root does not pop.
+Eigen::VectorXd RootDrop(const mocap::Skeleton& s, const mocap::Motion& motion, const std::array<Leg, 2>& legs,
+                         const std::array<mocap::TwoBoneChain, 2>& chains, const std::array<Pins, 2>& pins,
+                         const mocap::JointTrajectories& j, const FootLockOptions& o) {
+  const int n = motion.num_frames();
+  Eigen::VectorXd drop = Eigen::VectorXd::Zero(n);
+  mocap::Pose pose;
+  for (int t = 0; t < n; ++t) {
+    const std::size_t ft = static_cast<std::size_t>(t);
+    mocap::ForwardKinematics(s, motion.values.row(t).data(), s.metres_per_unit(), &pose);
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (!pins[i].active[ft]) continue;
+      const double r = chains[i].reach;
+      const Vector3d target = j.end.block<1, 3>(t, 3 * legs[i].tibia).transpose() + pins[i].offset[ft];
+      const Vector3d q = target - pose.start[static_cast<std::size_t>(legs[i].femur)];
+      if (q.norm() <= r) continue;
+      const double disc = q.y() * q.y() - q.squaredNorm() + r * r;
+      const double need = disc >= 0 ? -q.y() - std::sqrt(disc) : o.max_root_drop;
+      drop(t) = std::max(drop(t), std::clamp(need, 0.0, o.max_root_drop));
+    }
+  }
+  const int ramp = std::max(1, static_cast<int>(std::lround(o.blend / motion.frame_time)));
+  Eigen::VectorXd widened = drop;
+  for (int t = 0; t < n; ++t)
+    for (int k = std::max(0, t - ramp); k <= std::min(n - 1, t + ramp); ++k) widened(t) = std::max(widened(t), drop(k));
+  for (int t = 0; t < n; ++t) {
+    const int a = std::max(0, t - ramp), b = std::min(n - 1, t + ramp);
+    drop(t) = widened.segment(a, b - a + 1).mean();
+  }
+  return drop;
+}
+
+// Steps 3 and 4: each pinned (frame, leg) by two-bone IK. The goal follows what the IK achieved on
+// the previous frame (so a limit that holds the foot back lets it slide smoothly instead of jumping
+// back to the plan).
+void SolveLegs(const mocap::Skeleton& s, const std::array<Leg, 2>& legs,
+               const std::array<mocap::TwoBoneChain, 2>& chains, const std::array<Pins, 2>& pins,
+               const mocap::JointTrajectories& j, const FootLockOptions& o, mocap::Motion* motion,
+               FootLockReport* report) {
+  std::vector<double> hip_knee;
+  std::array<Vector3d, 2> achieved = {Vector3d::Zero(), Vector3d::Zero()}, at_end = achieved;
+  for (int t = 0; t < motion->num_frames(); ++t) {
+    const std::size_t ft = static_cast<std::size_t>(t);
+    if (!pins[0].active[ft] && !pins[1].active[ft]) continue;
+    ++report->frames_changed;
+    double* frame = motion->values.row(t).data();
+    for (std::size_t i = 0; i < 2; ++i) {
+      const Pins& pin = pins[i];
+      if (!pin.active[ft]) continue;
+      const Vector3d ankle = j.end.block<1, 3>(t, 3 * legs[i].tibia).transpose();
+      const Vector3d correction = pin.kind[ft] == PinKind::kStart     ? Vector3d::Zero()
+                                  : pin.kind[ft] == PinKind::kContact ? Vector3d(achieved[i] + pin.step[ft])
+                                                                      : Vector3d(at_end[i] * pin.scale[ft]);
+      const Vector3d planned = ankle + correction;
+      const mocap::TwoBoneResult r = mocap::SolveTwoBone(s, chains[i], planned, o.limits, frame);
+      report->unreachable += r.reachable ? 0 : 1;
+      report->max_hip_change_deg = std::max(report->max_hip_change_deg, r.upper_change_deg);
+      report->max_knee_change_deg = std::max(report->max_knee_change_deg, r.lower_change_deg);
+      report->max_ankle_change_deg = std::max(report->max_ankle_change_deg, r.end_change_deg);
+      hip_knee.push_back(std::max(r.upper_change_deg, r.lower_change_deg));
+      report->max_target_miss = std::max(report->max_target_miss, (r.reached - planned).norm());
+      achieved[i] = r.reached - ankle;
+      achieved[i].y() = 0;
+      if (pin.kind[ft] != PinKind::kRelease) at_end[i] = achieved[i];
+    }
+  }
+  if (!hip_knee.empty()) report->p95_hip_knee_change_deg = analysis::Quantile(std::move(hip_knee), 0.95);
 }
 
 }  // namespace
@@ -252,152 +228,21 @@ LegContactMask DetectContacts(const mocap::Skeleton& s, const mocap::Motion& mot
 FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const FootLockOptions& o,
                         const LegContactMask* contacts) {
   const std::array<Leg, 2> legs = LegsOf(s);
-  const std::array<Chain, 2> chains = {ChainOf(s, legs[0]), ChainOf(s, legs[1])};
-  const mocap::Bone& root = s.bone(0);
-  const int ty = root.Channel(mocap::Dof::kTy);
+  const std::array<mocap::TwoBoneChain, 2> chains = {
+      mocap::MakeTwoBoneChain(s, legs[0].femur, legs[0].tibia, legs[0].foot),
+      mocap::MakeTwoBoneChain(s, legs[1].femur, legs[1].tibia, legs[1].foot)};
+  const int ty = s.bone(0).Channel(mocap::Dof::kTy);
   if (ty < 0) throw Error(ErrorKind::kModel, s.source(), "foot lock needs the root's TY channel");
 
-  const double unit = s.metres_per_unit();
-  const int n = motion->num_frames();
   const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(s, *motion);
   const Eigen::VectorXd ground = analysis::LocalGround(s, *motion);
-  std::array<Pins, 2> pins;
+  const std::array<Pins, 2> pins = PinContacts(j, legs, ground, motion->frame_time, o, contacts);
   FootLockReport report;
-  for (int i = 0; i < 2; ++i) {
-    const std::size_t leg = static_cast<std::size_t>(i);
-    if (contacts != nullptr && (*contacts)[leg].size() != static_cast<std::size_t>(n)) {
-      throw Error(ErrorKind::kUsage, "",
-                  "foot lock: " + std::to_string((*contacts)[leg].size()) + " contact flags for a motion of " +
-                      std::to_string(n) + " frames");
-    }
-    const std::vector<bool> down =
-        contacts != nullptr ? (*contacts)[leg] : LegContacts(j, legs[leg], ground, motion->frame_time, o);
-    pins[leg] = LegPins(down, motion->frame_time, j, legs[leg], o);
-    report.contacts += pins[leg].contacts;
-  }
-
-  // The input's ankle, and the planned target: the ankle moved by its leg's correction.
-  auto ankle = [&](int i, int t) {
-    return Vector3d(j.end.block<1, 3>(t, 3 * legs[static_cast<std::size_t>(i)].tibia).transpose());
-  };
-  auto target = [&](int i, int t) {
-    return Vector3d(ankle(i, t) + pins[static_cast<std::size_t>(i)].offset[static_cast<std::size_t>(t)]);
-  };
-
-  // Root drops where a target is out of reach: |target - (hip - drop y)| = 0.999 reach.
-  const double drop_cap = o.max_root_drop;
-  Eigen::VectorXd drop = Eigen::VectorXd::Zero(n);
-  mocap::Pose pose;
-  for (int t = 0; t < n; ++t) {
-    mocap::ForwardKinematics(s, motion->values.row(t).data(), unit, &pose);
-    for (int i = 0; i < 2; ++i) {
-      if (!pins[i].active[static_cast<std::size_t>(t)]) continue;
-      const double r = chains[static_cast<std::size_t>(i)].reach;
-      const Vector3d q = target(i, t) - pose.start[static_cast<std::size_t>(legs[static_cast<std::size_t>(i)].femur)];
-      if (q.norm() <= r) continue;
-      const double disc = q.y() * q.y() - q.squaredNorm() + r * r;
-      const double need = disc >= 0 ? -q.y() - std::sqrt(disc) : drop_cap;
-      drop(t) = std::max(drop(t), std::clamp(need, 0.0, drop_cap));
-    }
-  }
-  // Smoothed: a moving maximum then a moving average over the blend, so the root does not pop.
-  const int ramp = std::max(1, static_cast<int>(std::lround(o.blend / motion->frame_time)));
-  Eigen::VectorXd widened = drop;
-  for (int t = 0; t < n; ++t)
-    for (int k = std::max(0, t - ramp); k <= std::min(n - 1, t + ramp); ++k) widened(t) = std::max(widened(t), drop(k));
-  for (int t = 0; t < n; ++t) {
-    const int a = std::max(0, t - ramp), b = std::min(n - 1, t + ramp);
-    drop(t) = widened.segment(a, b - a + 1).mean();
-  }
+  report.contacts = pins[0].contacts + pins[1].contacts;
+  const Eigen::VectorXd drop = RootDrop(s, *motion, legs, chains, pins, j, o);
   report.max_root_drop = drop.maxCoeff();
-  motion->values.col(ty) -= drop / unit;
-
-  std::vector<double> hip_knee;
-  std::array<Vector3d, 2> achieved = {Vector3d::Zero(), Vector3d::Zero()}, at_end = achieved;
-  for (int t = 0; t < n; ++t) {
-    if (!pins[0].active[static_cast<std::size_t>(t)] && !pins[1].active[static_cast<std::size_t>(t)]) continue;
-    ++report.frames_changed;
-    double* frame = motion->values.row(t).data();
-    for (int i = 0; i < 2; ++i) {
-      if (!pins[i].active[static_cast<std::size_t>(t)]) continue;
-      const Leg& leg = legs[static_cast<std::size_t>(i)];
-      mocap::ForwardKinematics(s, frame, unit, &pose);
-      const Chain& chain = chains[static_cast<std::size_t>(i)];
-      const mocap::Bone& fem = s.bone(leg.femur);
-      const mocap::Bone& foot = s.bone(leg.foot);
-      const RotationDofs &fem_dofs = chain.femur, &tib_dofs = chain.tibia, &foot_dofs = chain.foot;
-      const Matrix3d parent = pose.rotation[static_cast<std::size_t>(fem.parent)];
-      const Matrix3d femur_world = pose.rotation[static_cast<std::size_t>(leg.femur)];
-      const Matrix3d foot_world = pose.rotation[static_cast<std::size_t>(leg.foot)];
-      const Matrix3d old_femur_local = parent.transpose() * femur_world;
-      const Matrix3d old_tibia_local = femur_world.transpose() * pose.rotation[static_cast<std::size_t>(leg.tibia)];
-      const Matrix3d old_foot_local = pose.rotation[static_cast<std::size_t>(leg.tibia)].transpose() * foot_world;
-      const Vector3d hip = pose.start[static_cast<std::size_t>(leg.femur)];
-      // The goal follows what the IK achieved on the previous frame (so a limit that holds the
-      // foot back lets it slide smoothly instead of jumping back to the plan).
-      const Pins& pin = pins[static_cast<std::size_t>(i)];
-      const std::size_t ft = static_cast<std::size_t>(t);
-      const Vector3d correction = pin.kind[ft] == PinKind::kStart     ? Vector3d::Zero()
-                                  : pin.kind[ft] == PinKind::kContact ? Vector3d(achieved[i] + pin.step[ft])
-                                                                      : Vector3d(at_end[i] * pin.scale[ft]);
-      const Vector3d planned = ankle(i, t) + correction;
-      Vector3d goal = planned;
-      const Vector3d &w = chain.w, &u = chain.u, &e = chain.e;
-      // Knee [Rodrigues]: |w + R_e(theta) u|^2 = base + 2 (A + B cos theta + C sin theta) = d^2.
-      const Hinge& h = chain.hinge;
-      const double reach = chain.reach;
-      if ((goal - hip).norm() > reach) {
-        ++report.unreachable;
-        goal = hip + (goal - hip).normalized() * reach;
-      }
-      const double d = (goal - hip).norm();
-      const double k = (d * d - h.base) / 2 - h.a, amplitude = std::hypot(h.b, h.c);
-      const double phi = std::atan2(h.c, h.b);
-      const double spread = std::acos(std::clamp(amplitude > 0 ? k / amplitude : 1.0, -1.0, 1.0));
-      // The tibia's local rotation is C R(theta) C^T about its DOF axis: in world-rest terms, a
-      // rotation by theta about e = C e_axis.
-      double& knee = frame[tib_dofs.channel[0]];
-      // theta = phi is the straight (longest) leg; keep the knee on its side of it, so it bends the
-      // way it bent (the nearer of the two solutions can be the hyperextended one).
-      const double bend = std::remainder(knee - phi, kTwoPi) >= 0 ? 1.0 : -1.0;
-      double theta = Nearest(phi + bend * spread, knee);
-      if (o.limits && !tib_dofs.limits.empty()) {
-        theta = std::clamp(theta, std::min(tib_dofs.limits[0].first, knee), std::max(tib_dofs.limits[0].second, knee));
-      }
-      knee = theta;
-      const Matrix3d tibia_local = Eigen::AngleAxisd(theta, e).toRotationMatrix();
-      // Hip: the smallest rotation taking the new hip->ankle onto hip->goal, applied in the world.
-      const Vector3d reach_now = femur_world * (w + tibia_local * u);
-      const Matrix3d turn = Eigen::Quaterniond::FromTwoVectors(reach_now, goal - hip).toRotationMatrix();
-      const Matrix3d new_femur_world = turn * femur_world;
-      SetDofRotation(fem_dofs, fem.axis.transpose() * (parent.transpose() * new_femur_world) * fem.axis, o.limits,
-                     frame);
-      // Foot: keep its world rotation.
-      mocap::ForwardKinematics(s, frame, unit, &pose);
-      const Matrix3d tibia_world = pose.rotation[static_cast<std::size_t>(leg.tibia)];
-      SetDofRotation(foot_dofs, foot.axis.transpose() * (tibia_world.transpose() * foot_world) * foot.axis, o.limits,
-                     frame);
-      // What changed, and how far the ankle ended from its goal (limits can keep it off).
-      mocap::ForwardKinematics(s, frame, unit, &pose);
-      const Matrix3d fw = pose.rotation[static_cast<std::size_t>(leg.femur)];
-      const double hip_change = RotationAngleDeg(parent.transpose() * fw, old_femur_local);
-      const double knee_change =
-          RotationAngleDeg(fw.transpose() * pose.rotation[static_cast<std::size_t>(leg.tibia)], old_tibia_local);
-      const double ankle_change = RotationAngleDeg(pose.rotation[static_cast<std::size_t>(leg.tibia)].transpose() *
-                                                       pose.rotation[static_cast<std::size_t>(leg.foot)],
-                                                   old_foot_local);
-      report.max_hip_change_deg = std::max(report.max_hip_change_deg, hip_change);
-      report.max_knee_change_deg = std::max(report.max_knee_change_deg, knee_change);
-      report.max_ankle_change_deg = std::max(report.max_ankle_change_deg, ankle_change);
-      hip_knee.push_back(std::max(hip_change, knee_change));
-      report.max_target_miss =
-          std::max(report.max_target_miss, (pose.end[static_cast<std::size_t>(leg.tibia)] - planned).norm());
-      achieved[i] = pose.end[static_cast<std::size_t>(leg.tibia)] - ankle(i, t);
-      achieved[i].y() = 0;
-      if (pin.kind[ft] != PinKind::kRelease) at_end[i] = achieved[i];
-    }
-  }
-  if (!hip_knee.empty()) report.p95_hip_knee_change_deg = analysis::Quantile(std::move(hip_knee), 0.95);
+  motion->values.col(ty) -= drop / s.metres_per_unit();
+  SolveLegs(s, legs, chains, pins, j, o, motion, &report);
   return report;
 }
 

@@ -12,17 +12,9 @@
 //    `blend` seconds while the foot lifts.
 // 3. The ankle target of a frame is its ankle moved by the leg's correction; the foot's world
 //    orientation is kept (as far as its DOFs allow), so the whole foot moves with the ankle.
-// 4. Two-bone IK on the femur / tibia chain, per frame and leg:
-//    - knee: the tibia's hinge angle theta that gives |ankle - hip| = |target - hip|. With
-//      w = dir_femur l_femur, u = dir_tibia l_tibia in the tibia's axis frame and e its hinge axis,
-//      |w + R_e(theta) u|^2 = |w|^2 + |u|^2 + 2 (A + B cos theta + C sin theta),
-//      A = (w.e)(e.u), B = w.u - A, C = w.(e x u)  (Rodrigues), solved in closed form; of the two
-//      solutions the one nearer the current angle;
-//    - hip: the femur's world rotation turned by the smallest rotation that takes the new
-//      hip->ankle vector onto hip->target, decomposed into the femur's DOFs;
-//    - foot: its local rotation re-solved so that its world rotation is the original one (the DOFs
-//      it lacks, e.g. ry of a rx rz foot, are dropped).
-//    Every DOF is clamped to the ASF's limits where the ASF gives them.
+// 4. Two-bone IK on the femur / tibia / foot chain per frame and leg (mocap/two_bone_ik.h): the
+//    knee's hinge angle in closed form, the hip turned onto the target, the foot's world rotation
+//    kept; every DOF clamped to the ASF's limits where the ASF gives them.
 // 5. Where a target is out of the leg's reach, the root is lowered (at most `max_root_drop`),
 //    the drop smoothed over `blend` seconds; what is still out of reach is counted.
 // Only the legs' femur, tibia and foot DOFs and the root's TY change.

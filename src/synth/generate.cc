@@ -27,7 +27,7 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
     throw Error(ErrorKind::kNumeric, "", "the synthesised features have non-finite values");
   g.motion = mocap::DecodeFeatures(skeleton, g.synthesis.features, mocap::StartState{}, g.synthesis.frame_time);
   if (!g.motion.values.allFinite()) throw Error(ErrorKind::kNumeric, "", "the decoded motion has non-finite values");
-  analysis::PlaceOnGround(skeleton, 0.0, &g.motion);
+  PlaceOnGround(skeleton, 0.0, &g.motion);
   g.contacts = LearnContacts(model, skeleton, g.synthesis);
   DropRaisedContacts(skeleton, g.motion, options.max_contact_height, &g.contacts);
   g.model_root = analysis::CheckMotion(skeleton, g.motion);
@@ -35,7 +35,7 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
   g.root_from_feet = options.root_from_feet;
   if (options.root_from_feet) {
     const bool learned = options.contacts == GenerationOptions::Contacts::kLearned;
-    g.footing = analysis::RootFromFeet(skeleton, &g.motion, {}, learned ? &g.contacts.down : nullptr);
+    g.footing = RootFromFeet(skeleton, &g.motion, {}, learned ? &g.contacts.down : nullptr);
     g.report = analysis::CheckMotion(skeleton, g.motion);
   } else {
     g.report = g.model_root;

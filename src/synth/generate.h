@@ -13,12 +13,13 @@
 #include "mocap/skeleton.h"
 #include "synth/contacts.h"
 #include "synth/foot_lock.h"
+#include "synth/motion_edit.h"
 #include "synth/synthesis.h"
 
 namespace mfgp::synth {
 
 struct GenerationOptions {
-  // The root's horizontal travel follows the feet (analysis::RootFromFeet): while a foot is down
+  // The root's horizontal travel follows the feet (synth::RootFromFeet, synth/motion_edit.h): while a foot is down
   // the figure moves by its own stride, not by the separately regressed root velocity. Off: the
   // model's root velocity as decoded.
   bool root_from_feet = true;
@@ -43,7 +44,7 @@ struct GeneratedMotion {
   // `report` when root_from_feet is off), and what RootFromFeet changed.
   analysis::MotionReport model_root;
   bool root_from_feet = false;
-  analysis::RootFromFeetReport footing;
+  RootFromFeetReport footing;
   // With foot_lock: the checks before the cleanup (after the root), and what it changed.
   bool foot_locked = false;
   analysis::MotionReport before_lock;

@@ -18,6 +18,7 @@
 #include "support/test_paths.h"
 #include "synth/contacts.h"
 #include "synth/foot_lock.h"
+#include "synth/motion_edit.h"
 #include "synth/synthesis.h"
 
 using mfgp::kPi;
