@@ -95,6 +95,10 @@ mfgp_cli_test(config-zero-dim 2 "config error: .*bad-config-dim.json: factors\\[
               ${TRAIN} --config ${CMAKE_CURRENT_SOURCE_DIR}/bad-config-dim.json --clips ${CMAKE_SOURCE_DIR}/configs/paper-train.json -o @TMP@/model.json)
 mfgp_cli_test(config-label-missing-in-list 2 "config error: .*cdm-style.json: factors\\[0\\]\\.tie: clip tiny has no label 'subject'" model.json
               ${TRAIN} --config ${CMAKE_SOURCE_DIR}/configs/cdm-style.json --clips ${CMAKE_CURRENT_SOURCE_DIR}/nolabel-list.json -o @TMP@/model.json)
+mfgp_cli_test(train-no-clips 1 "mfgp-train: usage error: --clips: required \\(unless --dump-config\\)" model.json
+              ${TRAIN} --config ${CMAKE_SOURCE_DIR}/configs/cdm-style.json -o @TMP@/model.json)
+mfgp_cli_test(train-no-output 1 "mfgp-train: usage error: --output: required \\(unless --dump-config\\)" model.json
+              ${TRAIN} --config ${CMAKE_SOURCE_DIR}/configs/cdm-style.json --clips ${CMAKE_CURRENT_SOURCE_DIR}/tiny-list.json)
 mfgp_cli_test(train-keeps-good-model 2 "factors\\[0\\]\\.dim" keep:model.json
               ${TRAIN} --config ${CMAKE_CURRENT_SOURCE_DIR}/bad-config-dim.json --clips ${CMAKE_SOURCE_DIR}/configs/paper-train.json -o @TMP@/model.json)
 
@@ -167,6 +171,8 @@ mfgp_cli_test(synth-style-syntax 1 "usage error: --style: expected NAME=VALUE \\
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --gait walk --style trial --frames 10 -o @TMP@/out.bvh)
 mfgp_cli_test(synth-style-twice 1 "usage error: --gait: factor 'gait' is also given by --style" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --gait walk --style gait=run --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-style-repeated 1 "usage error: --style: factor 'trial' given twice" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --gait walk --style trial=mean --style trial=mean --frames 10 -o @TMP@/out.bvh)
 mfgp_cli_test(synth-style-unknown 1 "usage error: the model has no style factor 'trial' \\(style factors: subject, gait\\)" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --gait walk --style trial=mean --frames 10 -o @TMP@/out.bvh)
 mfgp_cli_test(synth-style-value 2 "model error: factor 'gait' has no learned value 'jog'" out.bvh

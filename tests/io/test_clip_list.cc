@@ -61,6 +61,9 @@ TEST_CASE("clip list errors name the JSON path", "[cliplist][bad]") {
                     "list.json: clips[0].last", "before `first`");
   ExpectConfigError(R"({"downsample": 4, "clips": [{"amc": "a", "asf": "b", "labels": {"x": 3}}]})",
                     "list.json: clips[0].labels.x", "expected a string");
+  ExpectConfigError(
+      R"({"downsample": 4, "clips": [{"amc": "a", "asf": "b", "subject": "02", "labels": {"subject": "03"}}]})",
+      "list.json: clips[0].labels.subject", "label given twice");
   // A list longer than kMaxClips is refused before any clip is read.
   std::string many = R"({"downsample": 1, "clips": [)";
   for (std::size_t i = 0; i <= kMaxClips; ++i) many += std::string(i ? "," : "") + R"({"amc": "a", "asf": "b"})";

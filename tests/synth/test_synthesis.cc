@@ -293,6 +293,18 @@ TEST_CASE("sampled styles: within the hull, the paper's Gaussian, or redrawn int
     CHECK(d >= std::abs(range.learned_dtheta_lo) * 0.9 - 1e-12);
     CHECK(d <= std::abs(range.learned_dtheta_hi) * 1.1 + 1e-12);
   }
+  // A range no draw can meet (narrowed to nothing): a numerical error naming the option, not a hang.
+  r.sample_within = SampleWithin::kRange;
+  r.dtheta_margin = -0.999;
+  try {
+    Synthesise(m, r);
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::kNumeric);
+    CHECK_THAT(e.what(), Catch::Contains("SynthesisRequest.sample_within"));
+    CHECK_THAT(e.what(), Catch::Contains("no Gaussian sample in"));
+  }
+  r.dtheta_margin = 0.1;
   INFO("largest Gaussian distance to the gait hull " << gaussian_outside << ", draws refused " << redrawn);
   CHECK(gaussian_outside > 1e-3);  // the Gaussian does leave the hull
   // The Gaussian mode is the paper's sampler, unchanged: seed 3 gives StyleGaussian's first draws.
