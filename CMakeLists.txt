@@ -12,6 +12,7 @@ option(MFGP_NATIVE "Compile for this machine's CPU (-march=native) instead of MF
 option(MFGP_BUILD_BENCH "Build the benchmark program (bench/)" ON)
 option(MFGP_UNITY "Unity build (sources compiled in batches): about a third less compile time on 2 cores" ON)
 option(MFGP_PCH "Precompile the heavy third-party headers (Eigen, nlohmann-json) once, for every project target" ON)
+option(MFGP_MPI "Build mfgp-train's MPI path (Open MPI: libopenmpi-dev; mpirun -np P mfgp-train ...)" OFF)
 option(MFGP_FUZZ "Build the libFuzzer targets fuzz/fuzz_* (clang only; scripts/fuzz.sh)" OFF)
 set(MFGP_SANITIZE "" CACHE STRING "Sanitizers for the project's targets, e.g. address;undefined")
 
@@ -39,6 +40,9 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(OpenMP REQUIRED)
+if(MFGP_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 # Where the CMU clips live when neither --data nor $MFGP_DATA is given: ../shared/cmu beside the
 # checkout (the layout of the development and CI machines).

@@ -17,7 +17,9 @@
 #include "io/training_set.h"
 #include "mocap/features.h"
 #include "model/init.h"
+#include "model/shared_training.h"
 #include "model/train.h"
+#include "train_ranks.h"
 
 namespace {
 std::atomic<bool> g_interrupted{false};
@@ -26,7 +28,12 @@ extern "C" void OnSigint(int) { g_interrupted = true; }
 
 int main(int argc, char** argv) {
   using namespace mfgp;
-  CLI::App app{"mfgp-train: learn a multifactor GP model of motion from a clip list", "mfgp-train"};
+  const apps::Ranks ranks(&argc, &argv);  // under mpirun: this process's rank (apps/train_ranks.h)
+  CLI::App app{
+      "mfgp-train: learn a multifactor GP model of motion from a clip list. Under mpirun -np P (a build "
+      "with MFGP_MPI=ON), P processes share every evaluation of a sparse model (vfe, fitc, dtc), each "
+      "owning a contiguous share of the clips; an exact model trains in one process",
+      "mfgp-train" + ranks.Tag()};
   apps::CommonOptions common;
   apps::AddCommonOptions(&app, &common);
   std::string config_path, clips_path, output, data;
@@ -71,10 +78,11 @@ int main(int argc, char** argv) {
   app.add_option("--inducing", inducing, "override approximation.inducing (and dynamics_inducing): M")
       ->check(CLI::Range(1, 100000));
 
-  return apps::RunMain(&app, argc, argv, common, [&] {
+  return ranks.Fail(apps::RunMain(&app, argc, argv, common, [&] {
     // Installed before anything is loaded: a Ctrl-C at any point stops at the current iterate (or
     // at the start, if training has not begun) and writes the model marked interrupted.
     std::signal(SIGINT, OnSigint);
+    if (!ranks.root()) spdlog::set_level(spdlog::level::warn);  // the root reports
     Eigen::setNbThreads(threads);
     io::ConfigFile config = io::LoadConfig(config_path);
     if (seed >= 0) config.train.seed = static_cast<unsigned>(seed);
@@ -106,10 +114,15 @@ int main(int argc, char** argv) {
         io::LoadTrainingSet(io::LoadClipList(clips_path), apps::DataRootFrom(data), config.model.std_floor);
     const model::TrainingData& training = loaded.data;
     model::CheckFactorLabels(config.model, training, config_path);
+    if (!ranks.root()) {
+      model::ServeTraining(config.model, training, mocap::FeatureNames(), config.train, ranks.collective());
+      return g_interrupted.load() ? apps::kExitInterrupted : apps::kExitOk;
+    }
     spdlog::info(
         "model '{}': {} clips, N = {} frames, D = {}; {} restart(s) ({} at once), at most {} iterations each{}",
         config.model.name, training.clips.size(), training.num_points(), training.num_dims(), config.train.restarts,
-        std::min(config.train.jobs, config.train.restarts), config.train.max_iterations,
+        ranks.collective() != nullptr ? 1 : std::min(config.train.jobs, config.train.restarts),
+        config.train.max_iterations,
         config.train.ensemble > 1 ? "; the " + std::to_string(config.train.ensemble) + " best kept as an ensemble"
                                   : "");
     if (config.model.approximation.sparse()) {
@@ -124,7 +137,11 @@ int main(int argc, char** argv) {
                    r.restarts, r.iteration, r.objective, r.gradient_norm, r.seconds);
     };
     callbacks.should_stop = [] { return g_interrupted.load(); };
-    model::TrainResult result = model::Train(config.model, training, mocap::FeatureNames(), config.train, callbacks);
+    if (ranks.collective() != nullptr) {
+      spdlog::info("{} ranks share every evaluation, {} thread(s) each", ranks.collective()->ranks(), threads);
+    }
+    model::TrainResult result =
+        model::Train(config.model, training, mocap::FeatureNames(), config.train, callbacks, ranks.collective());
     for (model::Model& m : result.members) m.provenance = loaded.set.provenance;
     result.model.provenance = loaded.set.provenance;
     auto kept = [&](std::size_t r) {  // "(best)", "(member 2)" or ""
@@ -155,5 +172,5 @@ int main(int argc, char** argv) {
       return apps::kExitInterrupted;
     }
     return apps::kExitOk;
-  });
+  }));
 }

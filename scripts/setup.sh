@@ -2,19 +2,21 @@
 # Installs what mfgp needs to build, test and run, from Debian packages (and three.js from npm: the
 # viewer of `mfgp-synth view` bundles it with esbuild at build time, and the BVH reader test reads
 # with it). Idempotent: installs only what is missing. Needs root (or sudo).
-#   scripts/setup.sh [--with-node BUILD_DIR] [--with-browser] [--with-fuzz]
+#   scripts/setup.sh [--with-node BUILD_DIR] [--with-browser] [--with-fuzz] [--with-mpi]
 # --with-node installs three@0.187.0 into BUILD_DIR/node (configure BUILD_DIR afterwards).
 # --with-browser adds Debian's chromium and, with --with-node, puppeteer-core (the viewer's browser
 #   tests only).
+# --with-mpi adds Open MPI (openmpi-bin, libopenmpi-dev): the MFGP_MPI=ON build, mpirun -np P mfgp-train.
 # --with-fuzz adds clang-15, libFuzzer and clang's OpenMP (scripts/fuzz.sh only; the test command does not need them).
 set -euo pipefail
 packages=(build-essential cmake git libeigen3-dev libceres-dev libcli11-dev nlohmann-json3-dev
           libspdlog-dev catch2 libssl-dev clang-format assimp-utils nodejs npm esbuild)
-with_fuzz=0 with_browser=0 node_dir=""
+with_fuzz=0 with_browser=0 with_mpi=0 node_dir=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --with-fuzz) with_fuzz=1 ;;
     --with-browser) with_browser=1 ;;
+    --with-mpi) with_mpi=1 ;;
     --with-node) node_dir="$2/node"; shift ;;
     *) echo "setup: unknown option $1" >&2; exit 1 ;;
   esac
@@ -22,6 +24,7 @@ while [ $# -gt 0 ]; do
 done
 [ $with_fuzz = 1 ] && packages+=(clang-15 libfuzzer-15-dev libomp-15-dev)
 [ $with_browser = 1 ] && packages+=(chromium)
+[ $with_mpi = 1 ] && packages+=(openmpi-bin libopenmpi-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -67,7 +67,7 @@ mfgp_module(mocap DEPS core
 mfgp_module(model DEPS mocap
             SOURCES model/kernels.cc model/config.cc model/data.cc model/model.cc model/init.cc model/params.cc
                     model/linalg.cc model/sparse.cc model/gplvm.cc model/dynamics.cc model/objective.cc
-                    model/train.cc model/ensemble.cc model/posterior.cc
+                    model/train.cc model/shared_training.cc model/ensemble.cc model/posterior.cc
             PUBLIC_LIBS Ceres::ceres)
 mfgp_module(io DEPS model
             SOURCES io/data_root.cc io/clip_list.cc io/csv.cc io/config_json.cc io/model_json.cc
@@ -91,3 +91,8 @@ add_library(mfgp INTERFACE)
 add_library(mfgp::mfgp ALIAS mfgp)
 target_link_libraries(mfgp INTERFACE mfgp_core mfgp_mocap mfgp_model mfgp_io mfgp_eval mfgp_analysis mfgp_synth
                                      mfgp_viz)
+
+# The MPI module (MFGP_MPI=ON): core/collective.h over MPI_COMM_WORLD, for mfgp-train under mpirun.
+if(MFGP_MPI)
+  mfgp_module(mpi DEPS core SOURCES mpi/mpi_collective.cc PUBLIC_LIBS MPI::MPI_CXX)
+endif()

@@ -96,3 +96,20 @@ add_subdirectory(headers)
 add_test(NAME unit/empty-test-fails COMMAND test_io "[.empty]")
 set_tests_properties(unit/empty-test-fails PROPERTIES LABELS "io"
                      PASS_REGULAR_EXPRESSION "FAILED: test case checked nothing: a test case that checks nothing")
+
+# The MPI path (MFGP_MPI=ON): the shared objective against the one-process one under 1, 2 and 3
+# ranks (3 oversubscribed on 2 cores), and mfgp-train under mpirun (tests/mpi/train_mpi.sh).
+if(MFGP_MPI)
+  add_executable(mfgp-mpi-objective-check mpi/objective_check.cc)
+  target_link_libraries(mfgp-mpi-objective-check PRIVATE mfgp::model mfgp::mpi)
+  target_include_directories(mfgp-mpi-objective-check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  mfgp_target_settings(mfgp-mpi-objective-check)
+  foreach(np 1 2 3)
+    add_test(NAME mpi/objective-np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe --bind-to none
+                     $<TARGET_FILE:mfgp-mpi-objective-check>)
+    set_tests_properties(mpi/objective-np${np} PROPERTIES LABELS "mpi" PASS_REGULAR_EXPRESSION "objective-check passed"
+                         FAIL_REGULAR_EXPRESSION "FAILED" TIMEOUT 120
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+  endforeach()
+endif()

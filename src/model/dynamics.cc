@@ -67,7 +67,7 @@ double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips,
 
 double SparseGpdmTerm::Evaluate(Approximation type, const MatrixXd& x, const std::vector<ClipRows>& clips,
                                 const MatrixXd& z, const double alpha[4], MatrixXd* dx, MatrixXd* dz,
-                                double d_log_alpha[4], JitterLog* jitter) {
+                                double d_log_alpha[4], JitterLog* jitter, Collective* collective) {
   const Eigen::Index q = x.cols();
   const double first_prior = SplitTransitions(x, clips, &x_in_, &x_out_);
   // [Wang et al. 2006, eq. 11] on the inducing inputs, the cross block and the diagonal
@@ -80,8 +80,9 @@ double SparseGpdmTerm::Evaluate(Approximation type, const MatrixXd& x, const std
   const VectorXd sq = x_in_.rowwise().squaredNorm();
   const VectorXd kdiag = (alpha[0] + alpha[2] * sq.array()).matrix();
   const bool want = dx != nullptr;
-  const double value = core_.Evaluate(type, kuu, kuf, kdiag, x_out_, alpha[3], want ? &g_ : nullptr, jitter) +
-                       first_prior + 0.5 * static_cast<double>(static_cast<Eigen::Index>(clips.size()) * q) * kLog2Pi;
+  const double value =
+      core_.Evaluate(type, kuu, kuf, kdiag, x_out_, alpha[3], want ? &g_ : nullptr, jitter, collective) + first_prior +
+      0.5 * static_cast<double>(static_cast<Eigen::Index>(clips.size()) * q) * kLog2Pi;
   if (!want) return value;
   const MatrixXd& h_uf = g_.d_kuf;
   const MatrixXd& h_uu = g_.d_kuu;

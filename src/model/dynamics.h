@@ -40,10 +40,13 @@ class GpdmTerm {
 //   L_X = SparseGaussian(K_uu, K_uf, diag, X_out, beta = a4) + 1/2 sum_clips |x_1|^2
 //         + clips q/2 log 2 pi                                           [Wang et al. 2006, eq. 8]
 // Gradients reach X_in (through K_uf and the diagonal), X_out (dL/dY), Z and log a_k.
+// With a collective, `clips` are this rank's (x holds every row): the value, dz and d_log_alpha are
+// this rank's share (sparse.h), dx is non-zero on its clips' rows only.
 class SparseGpdmTerm {
  public:
   double Evaluate(Approximation type, const MatrixXd& x, const std::vector<ClipRows>& clips, const MatrixXd& z,
-                  const double alpha[4], MatrixXd* dx, MatrixXd* dz, double d_log_alpha[4], JitterLog* jitter);
+                  const double alpha[4], MatrixXd* dx, MatrixXd* dz, double d_log_alpha[4], JitterLog* jitter,
+                  Collective* collective = nullptr);
 
  private:
   SparseGaussian core_;

@@ -74,7 +74,7 @@ double MappingTerm::Evaluate(const MatrixXd& y, const std::vector<MatrixXd>& poi
 double SparseMappingTerm::Evaluate(Approximation type, const MatrixXd& y, const std::vector<MatrixXd>& points,
                                    const std::vector<MatrixXd>& inducing, const std::vector<KernelType>& kernels,
                                    const std::vector<double>& gamma, double beta, const VectorXd& w,
-                                   MappingGradient* grad, JitterLog* jitter) {
+                                   MappingGradient* grad, JitterLog* jitter, Collective* collective) {
   const Eigen::Index n = y.rows();
   const std::size_t m = points.size();
   cross_.resize(m);
@@ -102,8 +102,9 @@ double SparseMappingTerm::Evaluate(Approximation type, const MatrixXd& y, const 
     kdiag.array() *= diag_[f].array();
   }
   const MatrixXd ys = y * w.asDiagonal();
-  const double value = core_.Evaluate(type, kuu, kuf, kdiag, ys, beta, grad != nullptr ? &g_ : nullptr, jitter) -
-                       static_cast<double>(n) * w.array().log().sum();
+  const double value =
+      core_.Evaluate(type, kuu, kuf, kdiag, ys, beta, grad != nullptr ? &g_ : nullptr, jitter, collective) -
+      static_cast<double>(n) * w.array().log().sum();
   if (grad == nullptr) return value;
   grad->d_log_w = (ys.cwiseProduct(g_.d_y).colwise().sum().transpose().array() - static_cast<double>(n)).matrix();
   grad->d_log_beta = g_.d_log_beta;

@@ -48,10 +48,12 @@ class MappingTerm {
 // y~_d^T alpha_d - N.
 class SparseMappingTerm {
  public:
+  // With a collective, y and points are this rank's frames: the value and the gradients of the
+  // shared parameters are this rank's share (sparse.h), d_points its frames'.
   double Evaluate(Approximation type, const MatrixXd& y, const std::vector<MatrixXd>& points,
                   const std::vector<MatrixXd>& inducing, const std::vector<KernelType>& kernels,
                   const std::vector<double>& gamma, double beta, const VectorXd& w, MappingGradient* grad,
-                  JitterLog* jitter);
+                  JitterLog* jitter, Collective* collective = nullptr);
 
  private:
   SparseGaussian core_;

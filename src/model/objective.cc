@@ -1,12 +1,34 @@
 #include "model/objective.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
+#include "model/shared_training.h"
 
 namespace mfgp::model {
 
-MfgpObjective::MfgpObjective(const Model& model) : layout_(model), work_(model) {}
+MfgpObjective::MfgpObjective(const Model& model, const ObjectiveShare* share) : layout_(model), work_(model) {
+  if (share == nullptr || share->collective == nullptr) {
+    first_row_ = 0;
+    rows_ = work_.data.y.rows();
+    return;
+  }
+  if (!work_.config.approximation.sparse())
+    throw Error(ErrorKind::kConfig, "approximation.type",
+                "an exact model trains in one process only (several ranks need a sparse approximation)");
+  const int clips = static_cast<int>(work_.data.clips.size());
+  if (share->first_clip < 0 || share->end_clip > clips || share->first_clip >= share->end_clip)
+    throw Error(ErrorKind::kInternal, "ObjectiveShare",
+                "clips [" + std::to_string(share->first_clip) + ", " + std::to_string(share->end_clip) + ") of " +
+                    std::to_string(clips));
+  share_ = *share;
+  shared_ = true;
+  own_clips_.assign(work_.data.clips.begin() + share->first_clip, work_.data.clips.begin() + share->end_clip);
+  first_row_ = own_clips_.front().start;
+  rows_ = own_clips_.back().start + own_clips_.back().length - first_row_;
+  own_y_ = work_.data.y.middleRows(first_row_, rows_);
+}
 
 bool MfgpObjective::Evaluate(const double* parameters, double* cost, double* gradient) const {
   try {
@@ -25,6 +47,11 @@ bool MfgpObjective::Evaluate(const double* parameters, double* cost, double* gra
 }
 
 double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradient, ObjectiveTerms* terms) const {
+  if (shared_ && share_.collective->root()) AnnounceEvaluation(share_.collective, p, gradient != nullptr);
+  return EvaluateShare(p, gradient, terms);
+}
+
+double MfgpObjective::EvaluateShare(const Eigen::VectorXd& p, Eigen::VectorXd* gradient, ObjectiveTerms* terms) const {
   ++evaluations_;
   if (!p.allFinite()) throw Error(ErrorKind::kNumeric, "", "non-finite parameters");
   layout_.Unpack(p, &work_);
@@ -41,7 +68,22 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
   MappingGradient mg;
   ObjectiveTerms t;
   const bool sparse = c.approximation.sparse();
-  if (sparse) {
+  Collective* collective = shared_ ? share_.collective : nullptr;
+  const bool root = collective == nullptr || collective->root();  // the priors are the root's share
+  if (sparse && shared_) {
+    std::vector<MatrixXd> own_points(m);
+    for (std::size_t f = 0; f < m; ++f) own_points[f] = points[f].middleRows(first_row_, rows_);
+    t.mapping = sparse_mapping_.Evaluate(c.approximation.type, own_y_, own_points, work_.inducing, kernels,
+                                         work_.hyper.gamma, work_.hyper.beta, work_.hyper.w,
+                                         gradient != nullptr ? &mg : nullptr, &jitter_, collective);
+    if (gradient != nullptr) {
+      for (std::size_t f = 0; f < m; ++f) {
+        MatrixXd full = MatrixXd::Zero(points[f].rows(), points[f].cols());
+        full.middleRows(first_row_, rows_) = mg.d_points[f];
+        mg.d_points[f] = std::move(full);
+      }
+    }
+  } else if (sparse) {
     t.mapping =
         sparse_mapping_.Evaluate(c.approximation.type, work_.data.y, points, work_.inducing, kernels, work_.hyper.gamma,
                                  work_.hyper.beta, work_.hyper.w, gradient != nullptr ? &mg : nullptr, &jitter_);
@@ -56,8 +98,9 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
     const MatrixXd& x = points[static_cast<std::size_t>(content)];
     MatrixXd* dx = gradient != nullptr ? &d_content : nullptr;
     if (sparse) {
-      t.dynamics = lambda * sparse_gpdm_.Evaluate(c.approximation.type, x, work_.data.clips, work_.dynamics_inducing,
-                                                  work_.hyper.alpha, dx, &d_dyn_inducing, d_log_alpha, &jitter_);
+      t.dynamics = lambda * sparse_gpdm_.Evaluate(c.approximation.type, x, shared_ ? own_clips_ : work_.data.clips,
+                                                  work_.dynamics_inducing, work_.hyper.alpha, dx, &d_dyn_inducing,
+                                                  d_log_alpha, &jitter_, collective);
     } else {
       t.dynamics = lambda * gpdm_.Evaluate(x, work_.data.clips, work_.hyper.alpha, dx, d_log_alpha, &jitter_);
     }
@@ -88,11 +131,40 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
   if (alpha_prior) {
     for (int k = 0; k < 4; ++k) t.prior += std::log(work_.hyper.alpha[k]);
   }
+  // The priors are the root's share of a shared evaluation.
+  const double own = root ? 1.0 : 0.0;
+  t.prior *= own;
+  if (gradient != nullptr) Assemble(mg, d_content, d_dyn_inducing, d_log_alpha, d_log_gamma_prior, own, p, gradient);
+  if (shared_) {
+    // One sum over the ranks: the three terms, then the gradient.
+    const std::size_t size = 3 + static_cast<std::size_t>(gradient != nullptr ? gradient->size() : 0);
+    sum_.resize(size);
+    sum_[0] = t.mapping;
+    sum_[1] = t.dynamics;
+    sum_[2] = t.prior;
+    if (gradient != nullptr) std::copy(gradient->data(), gradient->data() + gradient->size(), sum_.begin() + 3);
+    collective->SumAll(sum_.data(), size);
+    t.mapping = sum_[0];
+    t.dynamics = sum_[1];
+    t.prior = sum_[2];
+    if (gradient != nullptr) std::copy(sum_.begin() + 3, sum_.end(), gradient->data());
+  }
   const double value = t.total();
   if (!std::isfinite(value)) throw Error(ErrorKind::kNumeric, "", "objective is not finite");
   if (terms != nullptr) *terms = t;
-  if (gradient == nullptr) return value;
+  if (gradient != nullptr && !gradient->allFinite()) throw Error(ErrorKind::kNumeric, "", "gradient is not finite");
+  return value;
+}
 
+void MfgpObjective::Assemble(const MappingGradient& mg, const MatrixXd& d_content, const MatrixXd& d_dyn_inducing,
+                             const double d_log_alpha[4], const std::vector<double>& d_log_gamma_prior, double own,
+                             const Eigen::VectorXd& p, Eigen::VectorXd* gradient) const {
+  const ModelConfig& c = work_.config;
+  const int content = c.ContentFactor();
+  const double lambda = work_.DynamicsWeight();
+  const double w_sd = c.priors.w_log_sd;
+  const bool alpha_prior =
+      c.dynamics.type == DynamicsType::kGpdm && c.dynamics.learn_alpha && c.dynamics.alpha_inverse_prior;
   Eigen::VectorXd& g = *gradient;
   g.setZero(layout_.size());
   for (const Slice& s : layout_.slices()) {
@@ -129,15 +201,16 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
         for (Eigen::Index k = 0; k < d_latent.cols(); ++k) *out++ = d_latent(r, k);
       }
     } else if (s.kind == SliceKind::kLogBeta) {
-      *out = mg.d_log_beta + 1.0;
+      *out = mg.d_log_beta + own;
     } else if (s.kind == SliceKind::kLogGamma) {
-      *out = mg.d_log_gamma[static_cast<std::size_t>(s.factor)] + d_log_gamma_prior[static_cast<std::size_t>(s.factor)];
+      *out = mg.d_log_gamma[static_cast<std::size_t>(s.factor)] +
+             own * d_log_gamma_prior[static_cast<std::size_t>(s.factor)];
     } else if (s.kind == SliceKind::kLogW) {
       for (Eigen::Index d = 0; d < mg.d_log_w.size(); ++d) {
-        out[d] = mg.d_log_w[d] + (w_sd > 0 ? std::log(work_.hyper.w[d]) / (w_sd * w_sd) : 0.0);
+        out[d] = mg.d_log_w[d] + own * (w_sd > 0 ? std::log(work_.hyper.w[d]) / (w_sd * w_sd) : 0.0);
       }
     } else if (s.kind == SliceKind::kLogAlpha) {
-      for (int k = 0; k < 4; ++k) out[k] = lambda * d_log_alpha[k] + (alpha_prior ? 1.0 : 0.0);
+      for (int k = 0; k < 4; ++k) out[k] = lambda * d_log_alpha[k] + (alpha_prior ? own : 0.0);
     } else if (s.kind == SliceKind::kInducing) {
       for (const MatrixXd& du : mg.d_inducing) {
         for (Eigen::Index r = 0; r < du.rows(); ++r) {
@@ -150,8 +223,6 @@ double MfgpObjective::Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradie
       }
     }
   }
-  if (!g.allFinite()) throw Error(ErrorKind::kNumeric, "", "gradient is not finite");
-  return value;
 }
 
 }  // namespace mfgp::model

@@ -15,7 +15,9 @@
 #include <ceres/first_order_function.h>
 
 #include <string>
+#include <vector>
 
+#include "core/collective.h"
 #include "model/dynamics.h"
 #include "model/gplvm.h"
 #include "model/model.h"
@@ -30,11 +32,24 @@ struct ObjectiveTerms {
   double total() const { return mapping + dynamics + prior; }
 };
 
+// One rank's share of an evaluation shared by several processes (model/shared_training.h): its
+// clips [first_clip, end_clip) of data.clips, contiguous, so its frames are contiguous rows.
+struct ObjectiveShare {
+  Collective* collective = nullptr;
+  int first_clip = 0;
+  int end_clip = 0;
+};
+
 class MfgpObjective : public ceres::FirstOrderFunction {
  public:
   // `model` fixes the structure (configuration, data, factor indices, fixed hyperparameters);
   // its learnable values are overwritten from the parameter vector at each evaluation.
-  explicit MfgpObjective(const Model& model);
+  // With a share (sparse models only; Error(kConfig) otherwise) each rank evaluates the terms of its
+  // own frames and the sum over the ranks is returned on every rank: the value, the terms and the
+  // whole gradient (summed, so each latent's gradient comes from the rank that owns its frame).
+  // On the root, Evaluate first tells the other ranks to evaluate at the same point
+  // (shared_training.h, AnnounceEvaluation); they call EvaluateShare.
+  explicit MfgpObjective(const Model& model, const ObjectiveShare* share = nullptr);
 
   // Ceres interface: never throws; a failure (non-finite value, failed Cholesky) returns false
   // and is kept in last_error().
@@ -43,6 +58,8 @@ class MfgpObjective : public ceres::FirstOrderFunction {
 
   // Throws Error on failure. gradient may be null.
   double Evaluate(const Eigen::VectorXd& p, Eigen::VectorXd* gradient, ObjectiveTerms* terms) const;
+  // This rank's part of a shared evaluation, without announcing it (the other ranks' side).
+  double EvaluateShare(const Eigen::VectorXd& p, Eigen::VectorXd* gradient, ObjectiveTerms* terms) const;
 
   const ParameterLayout& layout() const { return layout_; }
   const std::string& last_error() const { return last_error_; }
@@ -50,8 +67,19 @@ class MfgpObjective : public ceres::FirstOrderFunction {
   int evaluations() const { return evaluations_; }
 
  private:
+  // The gradient in layout order from the terms' gradients (`own`: the weight of the priors).
+  void Assemble(const MappingGradient& mg, const MatrixXd& d_content, const MatrixXd& d_dyn_inducing,
+                const double d_log_alpha[4], const std::vector<double>& d_log_gamma_prior, double own,
+                const Eigen::VectorXd& p, Eigen::VectorXd* gradient) const;
+
   ParameterLayout layout_;
   mutable Model work_;
+  ObjectiveShare share_;
+  bool shared_ = false;
+  std::vector<ClipRows> own_clips_;  // shared: this rank's clips
+  Eigen::Index first_row_ = 0, rows_ = 0;
+  MatrixXd own_y_;  // shared: this rank's rows of Y
+  mutable std::vector<double> sum_;
   mutable MappingTerm mapping_;
   mutable SparseMappingTerm sparse_mapping_;
   mutable GpdmTerm gpdm_;

@@ -1,6 +1,8 @@
 #include "model/sparse.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/constants.h"
 
@@ -87,13 +89,39 @@ void AddInducingJitter(MatrixXd* kuu) {
   kuu->diagonal().array() += j;
 }
 
+namespace {
+
+// The frames' statistics, summed over the ranks sharing them: the lower triangle of S (M x M,
+// symmetric) and R (M x D), packed into one buffer for one collective.
+void SumStatistics(MatrixXd* s, MatrixXd* r, std::vector<double>* buffer, Collective* collective) {
+  if (collective == nullptr) return;
+  const Eigen::Index m = s->rows();
+  buffer->resize(static_cast<std::size_t>(m * (m + 1) / 2 + r->size()));
+  double* out = buffer->data();
+  for (Eigen::Index j = 0; j < m; ++j)
+    for (Eigen::Index i = j; i < m; ++i) *out++ = (*s)(i, j);
+  std::copy(r->data(), r->data() + r->size(), out);
+  collective->SumAll(buffer->data(), buffer->size());
+  const double* in = buffer->data();
+  for (Eigen::Index j = 0; j < m; ++j)
+    for (Eigen::Index i = j; i < m; ++i) (*s)(i, j) = *in++;
+  std::copy(in, in + r->size(), r->data());
+}
+
+}  // namespace
+
+// Shared over ranks (collective non-null), each rank holds some of the frames (columns of K_uf,
+// rows of Y): the value and the gradients of the M x M quantities returned here are this rank's
+// share, whose sum over the ranks is the whole (terms of the frames are the rank's own; terms of
+// the summed statistics are the root's). dL/dK_uf, dL/dk_ii and dL/dY are those of the rank's
+// own frames.
 double SparseGaussian::EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag, const MatrixXd& y,
-                                    double beta, SparseGradient* grad, JitterLog* jitter) {
-  const Approximation type = Approximation::kFitc;
+                                    double beta, SparseGradient* grad, JitterLog* jitter, Collective* collective) {
   const Eigen::Index m = kuf.rows();
   const Eigen::Index n = kuf.cols();
   const double d = static_cast<double>(y.cols());
   const double s2 = 1.0 / beta;
+  const double own = collective == nullptr || collective->root() ? 1.0 : 0.0;  // terms of the summed statistics
   // K_uu = L_uu L_uu^T (with the fixed inducing jitter). The M x N products below go through the
   // explicit M x M inverses L_uu^-1 and A^-1 (GEMM at the machine's dense rate, where a triangular
   // solve with N right-hand sides runs at a fraction of it); the M x M algebra stays factored.
@@ -105,40 +133,37 @@ double SparseGaussian::EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, co
   luu_.triangularView<Eigen::Lower>().solveInPlace(linv_);        // L_uu^-1
   v_.noalias() = linv_ * kuf;                                     // V = L_uu^-1 K_uf
   const VectorXd qdiag = v_.colwise().squaredNorm().transpose();  // diag Q
-  // Lambda: beta^-1 (dtc, vfe) or diag(K_ff - Q) + beta^-1 (fitc) [QR05 eq. 16, 20]
-  if (type == Approximation::kFitc) {
-    lambda_ = (kdiag - qdiag).cwiseMax(0.0).array() + s2;
-  } else {
-    lambda_ = VectorXd::Constant(n, s2);
-  }
+  // Lambda = diag(K_ff - Q) + beta^-1  [QR05 eq. 20]
+  lambda_ = (kdiag - qdiag).cwiseMax(0.0).array() + s2;
   const VectorXd inv_l = lambda_.cwiseInverse();
-  // B = I + V Lambda^-1 V^T
+  // Statistics over the frames: S = V Lambda^-1 V^T, R = V Lambda^-1 Y; B = I + S.
   vs_.noalias() = v_ * inv_l.cwiseSqrt().asDiagonal();
-  b_ = MatrixXd::Identity(m, m);
-  b_.selfadjointView<Eigen::Lower>().rankUpdate(vs_);
+  s_ = MatrixXd::Zero(m, m);
+  s_.selfadjointView<Eigen::Lower>().rankUpdate(vs_);
+  ly_.noalias() = inv_l.asDiagonal() * y;
+  c_.noalias() = v_ * ly_;
+  SumStatistics(&s_, &c_, &buffer_, collective);
+  b_ = s_;
+  b_.diagonal().array() += 1.0;
   b_.triangularView<Eigen::StrictlyUpper>() = b_.transpose();
   lb_ = b_;
   FactoriseWithJitter(&lb_, jitter);
   lb_.triangularView<Eigen::StrictlyUpper>().setZero();
-  const double log_det = LogDetFromFactor(lb_) + lambda_.array().log().sum();
-  // c = L_B^-1 V Lambda^-1 Y
-  ly_.noalias() = inv_l.asDiagonal() * y;
-  c_.noalias() = v_ * ly_;
-  lb_.triangularView<Eigen::Lower>().solveInPlace(c_);
-  const double quad = y.cwiseProduct(ly_).sum() - c_.squaredNorm();
-  double value = 0.5 * d * log_det + 0.5 * quad + 0.5 * static_cast<double>(n) * d * kLog2Pi;
-  const double trace = kdiag.sum() - qdiag.sum();                    // tr(K_ff - Q)
-  if (type == Approximation::kVfe) value += 0.5 * d * beta * trace;  // [T09 eq. 9]
+  // log|Q + Lambda| = log|B| + sum_i log Lambda_i; y^T (Q + Lambda)^-1 y = y^T Lambda^-1 y - |L_B^-1 R|^2
+  lb_.triangularView<Eigen::Lower>().solveInPlace(c_);  // c = L_B^-1 R
+  double value = own * (0.5 * d * LogDetFromFactor(lb_) - 0.5 * c_.squaredNorm());
+  value += 0.5 * d * lambda_.array().log().sum() + 0.5 * y.cwiseProduct(ly_).sum() +
+           0.5 * static_cast<double>(n) * d * kLog2Pi;
   if (grad == nullptr) return value;
 
-  // alpha = Lambda^-1 (Y - V^T B^-1 V Lambda^-1 Y)
+  // alpha = Lambda^-1 (Y - V^T B^-1 R)
   MatrixXd e = c_;
-  lb_.triangularView<Eigen::Lower>().transpose().solveInPlace(e);  // B^-1 V Lambda^-1 Y (M x D)
+  lb_.triangularView<Eigen::Lower>().transpose().solveInPlace(e);  // B^-1 R (M x D)
   alpha_ = ly_;
   alpha_.noalias() -= inv_l.asDiagonal() * (v_.transpose() * e);
   grad->d_y = alpha_;
-  // K_uu^-1 K_uf alpha = L_uu^-T (V alpha)
-  ba_.noalias() = v_ * alpha_;
+  // K_uu^-1 K_uf alpha = L_uu^-T V alpha, and V alpha (over all frames) = R - S B^-1 R = B^-1 R.
+  ba_ = e;
   luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(ba_);
   // A^-1 = L_uu^-T B^-1 L_uu^-1 and K_uu^-1 - A^-1 = L_uu^-T (I - B^-1) L_uu^-1 (M x M)
   InverseFromFactor(lb_, &binv_);
@@ -152,26 +177,15 @@ double SparseGaussian::EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, co
   const VectorXd g = 0.5 * (d * sinv_diag.array() - alpha_.rowwise().squaredNorm().array());
   grad->d_kuf.noalias() = d * w_;
   grad->d_kuf.noalias() -= ba_ * alpha_.transpose();
-  grad->d_kuu = -0.5 * d * (kinv_ - ainv_);
-  grad->d_kuu.noalias() += 0.5 * ba_ * ba_.transpose();
+  grad->d_kuu = (-0.5 * d * own) * (kinv_ - ainv_);
+  grad->d_kuu.noalias() += (0.5 * own) * ba_ * ba_.transpose();
   grad->d_log_beta = -s2 * g.sum();
-  grad->d_kdiag = VectorXd::Zero(n);
-  if (type == Approximation::kVfe) {
-    // Trace term D beta/2 (sum_i k_ii - tr(K_uu^-1 K_uf K_fu))  [T09 eq. 9]; with Lambda = beta^-1 I,
-    // K_uf K_fu = beta^-1 (A - K_uu), so K_uu^-1 K_uf K_fu K_uu^-1 = beta^-1 (K_uu^-1 A K_uu^-1 - K_uu^-1).
-    grad->d_kuf.noalias() -= (d * beta) * (kinv_ * kuf);
-    const MatrixXd a = luu_ * b_ * luu_.transpose();  // A = L_uu B L_uu^T
-    grad->d_kuu.noalias() += (0.5 * d) * (kinv_ * a * kinv_ - kinv_);
-    grad->d_kdiag.setConstant(0.5 * d * beta);
-    grad->d_log_beta += 0.5 * d * beta * trace;
-  } else if (type == Approximation::kFitc) {
-    // Lambda_ii = k_ii - q_ii + beta^-1: dL/dk_ii = g_i and -g_i through Q
-    u_.noalias() = kinv_ * kuf;  // K_uu^-1 K_uf
-    grad->d_kuf.noalias() -= 2.0 * (u_ * g.asDiagonal());
-    vs_.noalias() = u_ * g.asDiagonal();
-    grad->d_kuu.noalias() += vs_ * u_.transpose();
-    grad->d_kdiag = g;
-  }
+  // Lambda_ii = k_ii - q_ii + beta^-1: dL/dk_ii = g_i and -g_i through Q
+  u_.noalias() = kinv_ * kuf;  // K_uu^-1 K_uf
+  grad->d_kuf.noalias() -= 2.0 * (u_ * g.asDiagonal());
+  vs_.noalias() = u_ * g.asDiagonal();
+  grad->d_kuu.noalias() += vs_ * u_.transpose();
+  grad->d_kdiag = g;
   grad->d_kuu = 0.5 * (grad->d_kuu + grad->d_kuu.transpose());
   // The fixed jitter eps mean(diag K_uu) depends on K_uu's diagonal: d/dK_ii adds eps/M tr(dL/dK_uu).
   grad->d_kuu.diagonal().array() += kInducingJitter / static_cast<double>(m) * grad->d_kuu.trace();
@@ -179,17 +193,21 @@ double SparseGaussian::EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, co
 }
 
 double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag,
-                                const MatrixXd& y, double beta, SparseGradient* grad, JitterLog* jitter) {
-  if (type == Approximation::kFitc) return EvaluateFitc(kuu, kuf, kdiag, y, beta, grad, jitter);
+                                const MatrixXd& y, double beta, SparseGradient* grad, JitterLog* jitter,
+                                Collective* collective) {
+  if (type == Approximation::kFitc) return EvaluateFitc(kuu, kuf, kdiag, y, beta, grad, jitter, collective);
   const Eigen::Index m = kuf.rows();
   const Eigen::Index n = kuf.cols();
   const double d = static_cast<double>(y.cols());
+  const double own = collective == nullptr || collective->root() ? 1.0 : 0.0;  // terms of the summed statistics
   // dtc and vfe, Lambda = beta^-1 I, in the whitened basis V = L_uu^-1 K_uf (an unwhitened
   // A = K_uu + beta K_uf K_fu loses the objective to rounding when K_uu is ill-conditioned:
-  // measured noise of 1e2 on an objective of 3e5 at N = 4254):
-  //   B = I + beta V V^T = L_B L_B^T,  log|Q + Lambda| = log|B| - N log beta,  tr Q = |V|_F^2,
-  //   c = L_B^-1 beta V Y,  y^T (Q + Lambda)^-1 y = beta |Y|^2 - |c|^2,
-  //   alpha = beta Y - beta V^T B^-1 (beta V Y),  tr (Q + Lambda)^-1 = beta (N - M + tr B^-1),
+  // measured noise of 1e2 on an objective of 3e5 at N = 4254), with the statistics S = V V^T and
+  // R = V Y over the frames:
+  //   B = I + beta S = L_B L_B^T,  log|Q + Lambda| = log|B| - N log beta,  tr Q = |V|_F^2,
+  //   c = L_B^-1 beta R,  y^T (Q + Lambda)^-1 y = beta |Y|^2 - |c|^2,
+  //   alpha = beta Y - beta V^T B^-1 (beta R),  tr (Q + Lambda)^-1 = beta (N - M + tr B^-1),
+  //   V alpha = beta R - beta S B^-1 beta R = B^-1 beta R,
   //   P = K_uu^-1 - A^-1 = L_uu^-T (I - B^-1) L_uu^-1,  A^-1 = L_uu^-T B^-1 L_uu^-1,
   //   dL/dK_uf = D beta A^-1 K_uf - K_uu^-1 K_uf alpha alpha^T  [dtc],
   //   and with vfe's -D beta K_uu^-1 K_uf: -D beta P K_uf - ...
@@ -202,27 +220,31 @@ double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const M
   linv_ = MatrixXd::Identity(m, m);
   luu_.triangularView<Eigen::Lower>().solveInPlace(linv_);
   v_.noalias() = linv_ * kuf;
-  b_ = MatrixXd::Identity(m, m);
-  b_.selfadjointView<Eigen::Lower>().rankUpdate(v_, beta);
+  s_ = MatrixXd::Zero(m, m);
+  s_.selfadjointView<Eigen::Lower>().rankUpdate(v_);
+  c_.noalias() = v_ * y;  // R = V Y (M x D)
+  SumStatistics(&s_, &c_, &buffer_, collective);
+  b_ = beta * s_;
+  b_.diagonal().array() += 1.0;
   b_.triangularView<Eigen::StrictlyUpper>() = b_.transpose();
   lb_ = b_;
   FactoriseWithJitter(&lb_, jitter);
   lb_.triangularView<Eigen::StrictlyUpper>().setZero();
-  const double log_det = LogDetFromFactor(lb_) - static_cast<double>(n) * std::log(beta);
-  c_.noalias() = beta * (v_ * y);  // beta V Y (M x D)
+  c_ *= beta;  // beta R
   e_ = c_;
-  lb_.triangularView<Eigen::Lower>().solveInPlace(e_);  // L_B^-1 beta V Y
-  const double quad = beta * y.squaredNorm() - e_.squaredNorm();
-  double value = 0.5 * d * log_det + 0.5 * quad + 0.5 * static_cast<double>(n) * d * kLog2Pi;
-  const double trace = kdiag.sum() - v_.squaredNorm();               // tr(K_ff - Q)
+  lb_.triangularView<Eigen::Lower>().solveInPlace(e_);  // L_B^-1 beta R
+  double value = own * (0.5 * d * LogDetFromFactor(lb_) - 0.5 * e_.squaredNorm());
+  value += -0.5 * d * static_cast<double>(n) * std::log(beta) + 0.5 * beta * y.squaredNorm() +
+           0.5 * static_cast<double>(n) * d * kLog2Pi;
+  const double trace = kdiag.sum() - v_.squaredNorm();               // this rank's share of tr(K_ff - Q)
   if (type == Approximation::kVfe) value += 0.5 * d * beta * trace;  // [T09 eq. 9]
   if (grad == nullptr) return value;
 
-  lb_.triangularView<Eigen::Lower>().transpose().solveInPlace(e_);  // B^-1 beta V Y
+  lb_.triangularView<Eigen::Lower>().transpose().solveInPlace(e_);  // B^-1 beta R
   alpha_ = beta * y;
   alpha_.noalias() -= beta * (v_.transpose() * e_);
   grad->d_y = alpha_;
-  ba_.noalias() = v_ * alpha_;  // V alpha, then K_uu^-1 K_uf alpha = L_uu^-T V alpha
+  ba_ = e_;  // V alpha = B^-1 beta R, then K_uu^-1 K_uf alpha = L_uu^-T V alpha
   luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(ba_);
   InverseFromFactor(lb_, &binv_);
   const MatrixXd p = linv_.transpose() * (MatrixXd::Identity(m, m) - binv_) * linv_;  // K_uu^-1 - A^-1
@@ -230,14 +252,15 @@ double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const M
                                                     : MatrixXd((d * beta) * (linv_.transpose() * binv_ * linv_));
   grad->d_kuf.noalias() = left * kuf;
   grad->d_kuf.noalias() -= ba_ * alpha_.transpose();
-  grad->d_kuu = -0.5 * d * p;
-  grad->d_kuu.noalias() += 0.5 * ba_ * ba_.transpose();
-  const double trace_sinv = beta * (static_cast<double>(n - m) + binv_.trace());
+  grad->d_kuu = (-0.5 * d * own) * p;
+  grad->d_kuu.noalias() += (0.5 * own) * ba_ * ba_.transpose();
+  // tr (Q + Lambda)^-1 = beta (N - M + tr B^-1): the frames' N here, the rest the root's.
+  const double trace_sinv = beta * (static_cast<double>(n) + own * (binv_.trace() - static_cast<double>(m)));
   grad->d_log_beta = -(0.5 * (d * trace_sinv - alpha_.squaredNorm())) / beta;
   grad->d_kdiag = VectorXd::Zero(n);
   if (type == Approximation::kVfe) {
     // D beta/2 K_uu^-1 K_uf K_fu K_uu^-1 = D/2 L_uu^-T (B - I) L_uu^-1
-    grad->d_kuu.noalias() += (0.5 * d) * (linv_.transpose() * (b_ - MatrixXd::Identity(m, m)) * linv_);
+    grad->d_kuu.noalias() += (0.5 * d * own) * (linv_.transpose() * (b_ - MatrixXd::Identity(m, m)) * linv_);
     grad->d_kdiag.setConstant(0.5 * d * beta);
     grad->d_log_beta += 0.5 * d * beta * trace;
   }

@@ -29,7 +29,9 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
+#include "core/collective.h"
 #include "model/linalg.h"
 
 namespace mfgp::model {
@@ -65,14 +67,21 @@ class SparseGaussian {
  public:
   // kuu: M x M without jitter (added here); kuf: M x N; kdiag: k(x_i, x_i) (N); y: N x D, scaled;
   // beta: noise precision. Returns L above plus N D/2 log 2 pi. Error(kNumeric) on a failed factor.
+  // With a collective, the frames (columns of K_uf, rows of Y) are shared among its ranks: the
+  // statistics V Lambda^-1 V^T and V Lambda^-1 Y are summed over them (one collective), and the value,
+  // d_kuu and d_log_beta returned are this rank's share (their sum over the ranks is the whole; the
+  // frames' terms on their own rank, the rest on the root); d_kuf, d_kdiag and d_y are this rank's
+  // frames'. Every rank must call it together.
   double Evaluate(Approximation type, const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag,
-                  const MatrixXd& y, double beta, SparseGradient* grad, JitterLog* jitter);
+                  const MatrixXd& y, double beta, SparseGradient* grad, JitterLog* jitter,
+                  Collective* collective = nullptr);
 
  private:
   // fitc: heteroscedastic Lambda, computed in the whitened basis V = L_uu^-1 K_uf.
   double EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag, const MatrixXd& y, double beta,
-                      SparseGradient* grad, JitterLog* jitter);
-  MatrixXd a_, e_;
+                      SparseGradient* grad, JitterLog* jitter, Collective* collective);
+  MatrixXd e_, s_;
+  std::vector<double> buffer_;
   MatrixXd luu_, linv_, v_, vs_, b_, lb_, ly_, c_, w_, u_, alpha_, ba_, binv_, ainv_, kinv_;
   VectorXd lambda_;
 };

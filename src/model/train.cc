@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "model/init.h"
 #include "model/objective.h"
+#include "model/shared_training.h"
 
 namespace mfgp::model {
 
@@ -65,10 +66,15 @@ struct RestartOutcome {
 // One restart from InitialModel(seed); callbacks go through `serial`.
 void RunRestart(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
                 const TrainOptions& options, const TrainCallbacks& callbacks, int r, Clock::time_point start,
-                RestartOutcome* out) {
+                Collective* collective, RestartOutcome* out) {
   const unsigned seed = options.seed + static_cast<unsigned>(r);
   Model model = InitialModel(config, data, feature_names, seed);
-  auto* objective = new MfgpObjective(model);  // owned by the problem below
+  ObjectiveShare share;
+  if (collective != nullptr) {
+    share = ShareClips(data.clips, collective);
+    AnnounceRestart(collective, r);  // the other ranks build the same initial model
+  }
+  auto* objective = new MfgpObjective(model, collective != nullptr ? &share : nullptr);  // owned by the problem below
   ceres::GradientProblem problem(objective);
   Eigen::VectorXd p = objective->layout().Pack(model);
   double initial = 0.0;
@@ -120,9 +126,21 @@ void RunRestart(const ModelConfig& config, const TrainingData& data, const std::
 }  // namespace
 
 TrainResult Train(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
-                  const TrainOptions& options, const TrainCallbacks& callbacks) {
+                  const TrainOptions& options, const TrainCallbacks& callbacks, Collective* collective) {
   ValidateConfig(config);
   ValidateTrainOptions(options);
+  if (collective != nullptr && collective->ranks() < 2) collective = nullptr;  // one rank: the one-process path
+  if (collective != nullptr && !config.approximation.sparse())
+    throw Error(ErrorKind::kConfig, "approximation.type",
+                "an exact model trains in one process only (several ranks need a sparse approximation)");
+  if (collective != nullptr) ShareClips(data.clips, collective);  // refuses more ranks than clips, as the others do
+  // The other ranks stop when the root does, however it ends.
+  struct Done {
+    Collective* collective;
+    ~Done() {
+      if (collective != nullptr) AnnounceDone(collective);
+    }
+  } done{collective};
   const auto start = Clock::now();
   // The callbacks, one call at a time whatever the number of jobs.
   std::mutex callback_mutex;
@@ -149,7 +167,7 @@ TrainResult Train(const ModelConfig& config, const TrainingData& data, const std
       if (stopped.load()) return;  // Ctrl-C: no further restarts
       RestartOutcome& o = outcomes[static_cast<std::size_t>(r)];
       try {
-        RunRestart(config, data, feature_names, options, serial, r, start, &o);
+        RunRestart(config, data, feature_names, options, serial, r, start, collective, &o);
         if (o.summary.interrupted) stopped = true;
       } catch (...) {
         o.error = std::current_exception();
@@ -158,7 +176,7 @@ TrainResult Train(const ModelConfig& config, const TrainingData& data, const std
       o.ran = true;
     }
   };
-  const int jobs = std::min(options.jobs, options.restarts);
+  const int jobs = collective != nullptr ? 1 : std::min(options.jobs, options.restarts);
   if (jobs <= 1) {
     worker();
   } else {

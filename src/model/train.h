@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/collective.h"
 #include "model/config.h"
 #include "model/model.h"
 
@@ -38,7 +39,11 @@ struct TrainResult {
 // not depend on options.jobs. A Ctrl-C (should_stop) ends the running restarts at their iterates
 // and starts no more; each kept model's summary says whether it was interrupted. Error(kNumeric) when the objective is
 // not finite at the start; Error(kConfig) for labels the data lacks.
+// With a collective of several ranks (shared_training.h; sparse models only) this is the root's
+// side: restarts run one at a time, every evaluation is shared by the ranks, each rank holding the
+// same `data` and evaluating its own clips' frames; the other ranks run ServeTraining meanwhile.
+// The result equals the one-process result up to the order of the sums.
 TrainResult Train(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
-                  const TrainOptions& options, const TrainCallbacks& callbacks);
+                  const TrainOptions& options, const TrainCallbacks& callbacks, Collective* collective = nullptr);
 
 }  // namespace mfgp::model

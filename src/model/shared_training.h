@@ -1,0 +1,39 @@
+// Training shared by several processes (ranks; MPI in src/mpi/), data-parallel over the clips:
+// each rank owns a contiguous run of whole clips (so a GPDM's transitions stay on one rank), and
+// every evaluation of the objective is the sum over the ranks of their frames' terms
+// (objective.h ObjectiveShare; the inducing-point statistics are summed inside, sparse.h).
+//
+// The root runs the optimiser (train.h Train with a collective) and tells the others what to do
+// with one broadcast per step: start restart r (every rank builds the same InitialModel(seed + r)),
+// evaluate at the parameters that follow (with or without the gradient), or stop. The other ranks
+// run ServeTraining until told to stop.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/collective.h"
+#include "model/config.h"
+#include "model/data.h"
+#include "model/objective.h"
+
+namespace mfgp::model {
+
+// Rank r's clips: contiguous, balanced by frames (clip c goes to the rank whose equal share of the
+// frames holds the clip's middle frame), every rank at least one. Error(kConfig) when there are
+// more ranks than clips.
+ObjectiveShare ShareClips(const std::vector<ClipRows>& clips, Collective* collective);
+
+// The root's commands (every other rank must be in ServeTraining).
+void AnnounceRestart(Collective* collective, int restart);
+void AnnounceEvaluation(Collective* collective, const Eigen::VectorXd& parameters, bool gradient);
+void AnnounceDone(Collective* collective);
+
+// A rank other than the root: follows the root's commands, building the same models as the root's
+// Train(config, data, feature_names, options, callbacks, collective) does, until told to stop.
+// Evaluation errors are the root's to report (they happen on every rank alike: the statistics and
+// the parameters are the same everywhere).
+void ServeTraining(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
+                   const TrainOptions& options, Collective* collective);
+
+}  // namespace mfgp::model

@@ -1,0 +1,71 @@
+#include "mpi/mpi_collective.h"
+
+#include <mpi.h>
+
+#include <climits>
+#include <cstdlib>
+#include <string>
+
+#include "core/error.h"
+
+namespace mfgp::mpi {
+namespace {
+
+void Check(int status, const char* call) {
+  if (status == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int length = 0;
+  MPI_Error_string(status, text, &length);
+  throw Error(ErrorKind::kInternal, call, std::string(text, static_cast<std::size_t>(length)));
+}
+
+int Count(std::size_t n) {
+  if (n > static_cast<std::size_t>(INT_MAX))
+    throw Error(ErrorKind::kInternal, "MpiCollective", std::to_string(n) + " values in one collective");
+  return static_cast<int>(n);
+}
+
+}  // namespace
+
+bool LaunchedByMpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+MpiCollective::MpiCollective() {
+  Check(MPI_Comm_rank(MPI_COMM_WORLD, &rank_), "MPI_Comm_rank");
+  Check(MPI_Comm_size(MPI_COMM_WORLD, &ranks_), "MPI_Comm_size");
+}
+
+void MpiCollective::SumAll(double* values, std::size_t n) {
+  const int count = Count(n);
+  if (rank_ == 0) {
+    Check(MPI_Reduce(MPI_IN_PLACE, values, count, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD), "MPI_Reduce");
+  } else {
+    Check(MPI_Reduce(values, nullptr, count, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD), "MPI_Reduce");
+  }
+  Check(MPI_Bcast(values, count, MPI_DOUBLE, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  bytes_ += 2.0 * 8.0 * static_cast<double>(n);  // one message up the reduction, one down the broadcast
+}
+
+void MpiCollective::Broadcast(double* values, std::size_t n) {
+  Check(MPI_Bcast(values, Count(n), MPI_DOUBLE, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  bytes_ += 8.0 * static_cast<double>(n);
+}
+
+MpiSession::MpiSession(int* argc, char*** argv) {
+  int provided = 0;
+  // The ranks call MPI from their main thread only (restarts run one at a time under MPI).
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+}
+
+MpiSession::~MpiSession() { MPI_Finalize(); }
+
+void MpiSession::Abort(int exit_code) {
+  MPI_Abort(MPI_COMM_WORLD, exit_code);
+  std::_Exit(exit_code);
+}
+
+}  // namespace mfgp::mpi
