@@ -82,6 +82,8 @@ int main(int argc, char** argv) {
     // Installed before anything is loaded: a Ctrl-C at any point stops at the current iterate (or
     // at the start, if training has not begun) and writes the model marked interrupted.
     std::signal(SIGINT, OnSigint);
+    // Under mpirun a Ctrl-C reaches the ranks as SIGTERM (mpirun's own SIGINT ends the job): the same stop.
+    if (ranks.collective() != nullptr) std::signal(SIGTERM, OnSigint);
     if (!ranks.root()) spdlog::set_level(spdlog::level::warn);  // the root reports
     Eigen::setNbThreads(threads);
     io::ConfigFile config = io::LoadConfig(config_path);

@@ -113,3 +113,13 @@ if(MFGP_MPI)
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
   endforeach()
 endif()
+if(MFGP_MPI)
+  foreach(case equal np1 exact bad-clip kill interrupt)
+    add_test(NAME mpi/train-${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/train_mpi.sh ${case} ${MPIEXEC_EXECUTABLE}
+                     $<TARGET_FILE:mfgp-train> $<TARGET_FILE:mfgp-test-model> ${CMAKE_SOURCE_DIR}
+                     ${CMAKE_BINARY_DIR}/test-tmp/mpi)
+    set_tests_properties(mpi/train-${case} PROPERTIES LABELS "mpi;cmu" PASS_REGULAR_EXPRESSION "^passed|\npassed"
+                         FAIL_REGULAR_EXPRESSION "FAIL:" TIMEOUT 180 RESOURCE_LOCK mpi)
+  endforeach()
+endif()

@@ -1,0 +1,115 @@
+#!/usr/bin/env bash
+# mfgp-train under mpirun (MFGP_MPI=ON build): one case per call, each printing "passed" or a FAIL line.
+#   train_mpi.sh CASE MPIEXEC TRAIN MODEL_TOOL SOURCE_DIR OUT_DIR
+# Cases:
+#   equal      2 ranks against one process, 10 iterations of bgpdm-style-sparse on the paper's clips:
+#              parameters within 1e-5 relative (rounding differences grow with the iterations:
+#              docs/mpi.md), one model file written (by rank 0), its objective re-evaluated in one
+#              process equal to the recorded one
+#   np1        1 rank under mpirun is the one-process program, to the last bit
+#   exact      an exact model on 2 ranks: exit 2 naming approximation.type, no model written
+#   bad-clip   a clip that does not exist: every rank exits with 2 naming the file, the job ends
+#   kill       rank 1 killed (SIGKILL) mid-training: mpirun ends within 30 s, non-zero, no model written
+#   interrupt  Ctrl-C (SIGINT) to mpirun mid-training (mpirun passes it on to the ranks as SIGTERM):
+#              rank 0 writes the model marked interrupted, once, no temporary file
+set -u
+case_name=$1 mpiexec=$2 train=$3 tool=$4 src=$5 out=$6/$1
+rm -rf "$out" && mkdir -p "$out"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
+run() {  # run NP ARGS...: mpirun with NP ranks
+  local np=$1; shift
+  "$mpiexec" -np "$np" --oversubscribe --bind-to none "$train" "$@"
+}
+fail() { echo "FAIL: $*"; exit 1; }
+paper=(--clips "$src/configs/paper-train.json" --restarts 1 --ensemble 1)
+# The rank-1 process of the job started by mpirun PID (from its environment).
+rank1() {
+  for p in $(pgrep -f "$out/model.json"); do
+    tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1' && echo "$p"
+  done
+}
+wait_for() {  # wait_for PATTERN FILE PID: up to 60 s for PATTERN in FILE
+  for _ in $(seq 600); do
+    grep -q "$1" "$2" 2>/dev/null && return 0
+    kill -0 "$3" 2>/dev/null || return 1
+    sleep 0.1
+  done
+  return 1
+}
+case "$case_name" in
+  equal)
+    "$train" --config "$src/configs/bgpdm-style-sparse.json" "${paper[@]}" --max-iterations 10 -o "$out/one.json" \
+      >"$out/one.log" 2>&1 || fail "one process: $(tail -3 "$out/one.log")"
+    run 2 --config "$src/configs/bgpdm-style-sparse.json" "${paper[@]}" --max-iterations 10 -o "$out/model.json" \
+      >"$out/two.log" 2>&1 || fail "2 ranks: $(tail -5 "$out/two.log")"
+    grep -q '2 ranks share every evaluation' "$out/two.log" || fail "no shared evaluation logged"
+    [ "$(grep -c 'wrote ' "$out/two.log")" = 1 ] || fail "the model was not written exactly once"
+    [ "$(ls "$out" | grep -c json)" = 2 ] || fail "unexpected files: $(ls "$out")"
+    "$tool" --compare "$out/one.json" "$out/model.json" 1e-5 || fail "parameters differ"
+    "$tool" "$out/model.json" || fail "the 2-rank model does not re-evaluate to its recorded objective"
+    ;;
+  np1)
+    "$train" --config "$src/configs/cdm-style-sparse.json" "${paper[@]}" --max-iterations 15 -o "$out/one.json" \
+      >"$out/one.log" 2>&1 || fail "one process"
+    run 1 --config "$src/configs/cdm-style-sparse.json" "${paper[@]}" --max-iterations 15 -o "$out/model.json" \
+      >"$out/np1.log" 2>&1 || fail "1 rank: $(tail -3 "$out/np1.log")"
+    "$tool" --compare "$out/one.json" "$out/model.json" 0 || fail "1 rank differs from one process"
+    ;;
+  exact)
+    run 2 --config "$src/configs/bgpdm-style.json" "${paper[@]}" -o "$out/model.json" >"$out/log" 2>&1
+    rc=$?
+    cat "$out/log"
+    [ "$rc" = 2 ] || fail "exit code $rc, expected 2"
+    grep -q 'config error: approximation.type: an exact model trains in one process only' "$out/log" || fail "message"
+    grep -q 'rank 0/2' "$out/log" || fail "the message does not name the rank"
+    [ ! -e "$out/model.json" ] || fail "a model was written"
+    ;;
+  bad-clip)
+    echo '{"downsample": 4, "clips": [{"amc": "02/02_99.amc", "asf": "02/02.asf", "subject": "02", "gait": "walk"}]}' \
+      >"$out/list.json"
+    run 2 --config "$src/configs/bgpdm-style-sparse.json" --clips "$out/list.json" -o "$out/model.json" >"$out/log" 2>&1
+    rc=$?
+    cat "$out/log"
+    [ "$rc" = 2 ] || fail "exit code $rc, expected 2"
+    grep -q '02_99.amc' "$out/log" || fail "the message does not name the file"
+    grep -q 'rank [01]/2' "$out/log" || fail "the message does not name the rank"
+    [ ! -e "$out/model.json" ] || fail "a model was written"
+    ;;
+  kill)
+    run 2 --config "$src/configs/bgpdm-style-sparse.json" "${paper[@]}" --max-iterations 100000 --progress-every 5 \
+      -o "$out/model.json" >"$out/log" 2>&1 &
+    pid=$!
+    wait_for 'iteration    10' "$out/log" "$pid" || fail "training never reached iteration 10: $(tail -3 "$out/log")"
+    victim=$(rank1)
+    [ -n "$victim" ] || fail "rank 1 not found"
+    kill -9 $victim
+    start=$SECONDS
+    for _ in $(seq 300); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    if kill -0 "$pid" 2>/dev/null; then kill -9 "$pid"; fail "mpirun still running 30 s after rank 1 died"; fi
+    wait "$pid"
+    rc=$?
+    tail -4 "$out/log"
+    echo "mpirun exit $rc, $((SECONDS - start)) s after rank 1 was killed"
+    [ "$rc" != 0 ] || fail "exit code 0 after a rank died"
+    grep -q 'rank 1' "$out/log" || fail "mpirun's message does not name rank 1"
+    [ ! -e "$out/model.json" ] || fail "a model was written"
+    ;;
+  interrupt)
+    # A script's background job (and ctest's children) start with SIGINT ignored: mpirun gets the default back.
+    env --default-signal=INT "$mpiexec" -np 2 --oversubscribe --bind-to none "$train" --config "$src/configs/bgpdm-style-sparse.json" "${paper[@]}" --max-iterations 100000 --progress-every 5 \
+      -o "$out/model.json" >"$out/log" 2>&1 &
+    pid=$!
+    wait_for 'iteration    10' "$out/log" "$pid" || fail "training never reached iteration 10: $(tail -3 "$out/log")"
+    kill -INT "$pid"
+    wait "$pid"
+    rc=$?
+    tail -4 "$out/log"
+    echo "mpirun exit $rc"
+    grep -q '"interrupted": true' "$out/model.json" || fail "no model marked interrupted"
+    [ "$(grep -c 'wrote ' "$out/log")" = 1 ] || fail "the model was not written exactly once"
+    [ -z "$(find "$out" -name '.*.tmp-*')" ] || fail "temporary file left"
+    "$tool" "$out/model.json" || fail "the interrupted model does not re-evaluate"
+    ;;
+  *) fail "unknown case $case_name" ;;
+esac
+echo "passed"
