@@ -7,6 +7,11 @@
 //   sparse: time per evaluation of the inducing-point models (vfe; --inducing M) at N = --sparse-sizes
 //           (synthetic, D = 89), next to the exact model where N <= 5000, the flops of the sparse
 //           evaluation over the measured rates, and the process's peak RSS so far
+//   mpi   : under mpirun -np P (a build with MFGP_MPI=ON): the shared vfe objective + gradient
+//           (model/shared_training.h) on P ranks, one thread each, at N = --sizes (default 20000
+//           and 100000 synthetic frames, D = 89) and M = --inducing (default 200): time per
+//           evaluation, the one-process time of the same objective, the parallel efficiency
+//           t_1 / (P t_P), and the bytes the root moves per evaluation
 // `--json` prints every row as one JSON list.
 #include <sys/resource.h>
 
@@ -19,6 +24,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <vector>
@@ -36,6 +42,10 @@
 #include "model/objective.h"
 #include "model/train.h"
 #include "synth/generate.h"
+#if MFGP_HAVE_MPI
+#include "model/shared_training.h"
+#include "mpi/mpi_collective.h"
+#endif
 
 namespace fs = std::filesystem;
 using namespace mfgp;
@@ -300,6 +310,61 @@ ordered_json RunSparseEval(int n, int inducing, const std::string& name, const R
           {"peak_rss_mb", PeakRssMb()}};
 }
 
+#if MFGP_HAVE_MPI
+// ---- mpi -----------------------------------------------------------------------------------
+// Every rank builds the same model; the ranks evaluate the shared objective in lockstep (as the
+// other ranks of a training do, without the root's broadcast of the parameters: N q + 2 doubles,
+// counted in bytes_per_eval from the layout). Timed on the root: the median of `repeats` after two
+// warm-ups. The one-process time is the root's alone, the other ranks waiting (idle, not computing).
+ordered_json RunMpi(Collective* collective, int n, int inducing, const std::string& name, int repeats) {
+  const model::TrainingData data = SyntheticData(n, mocap::kNumFeatures);
+  model::ModelConfig config = BenchModel(name);
+  config.approximation.type = model::Approximation::kVfe;
+  config.approximation.inducing = inducing;
+  config.approximation.init = model::InducingInit::kSubset;
+  const model::Model m = model::InitialModel(config, data, std::vector<std::string>(mocap::kNumFeatures, "f"), 1);
+  const model::ObjectiveShare share = model::ShareClips(data.clips, collective);
+  const model::MfgpObjective shared(m, &share);
+  const Eigen::VectorXd p = shared.layout().Pack(m);
+  double one_ms = 0;
+  if (collective->root()) {
+    const model::MfgpObjective single(m);
+    one_ms = TimeEvaluations(single, p, repeats).ms;
+  }
+  double sync = 0;
+  collective->Broadcast(&sync, 1);  // the others wait for the root's one-process timing
+  Eigen::VectorXd g;
+  shared.EvaluateShare(p, &g, nullptr);
+  shared.EvaluateShare(p, &g, nullptr);
+  std::vector<double> times;
+  const double bytes0 = collective->bytes();
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = Clock::now();
+    shared.EvaluateShare(p, &g, nullptr);
+    times.push_back(Seconds(t0, Clock::now()) * 1e3);
+  }
+  const double statistics = (collective->bytes() - bytes0) / repeats;
+  const double parameters = 8.0 * (static_cast<double>(p.size()) + 2);  // the root's broadcast in training
+  std::sort(times.begin(), times.end());
+  const double ms = times[times.size() / 2];
+  const int ranks = collective->ranks();
+  const model::ClipRows& first = data.clips[static_cast<std::size_t>(share.first_clip)];
+  const model::ClipRows& last = data.clips[static_cast<std::size_t>(share.end_clip - 1)];
+  return {{"benchmark", "mpi"},
+          {"N", n},
+          {"M", inducing},
+          {"model", name},
+          {"ranks", ranks},
+          {"root_frames", last.start + last.length - first.start},
+          {"ms_per_eval", ms},
+          {"one_process_ms", one_ms},
+          {"efficiency", one_ms / (ranks * ms)},
+          {"bytes_per_eval", statistics + parameters},
+          {"sums_bytes", statistics},
+          {"parameter_bytes", parameters}};
+}
+#endif
+
 // ---- train ---------------------------------------------------------------------------------
 ordered_json RunTrain(const std::string& root, const std::string& variant) {
   const io::ConfigFile config = io::LoadConfig(std::string(MFGP_SOURCE_DIR) + "/configs/" + variant + ".json");
@@ -407,7 +472,15 @@ void PrintTable(const std::vector<ordered_json>& rows, const std::string& kind) 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"mfgp-bench: performance figures (parse, rates, eval, train, synth)", "mfgp-bench"};
+#if MFGP_HAVE_MPI
+  std::unique_ptr<mpi::MpiSession> session;
+  std::unique_ptr<mpi::MpiCollective> collective;
+  if (mpi::LaunchedByMpi()) {
+    session = std::make_unique<mpi::MpiSession>(&argc, &argv);
+    collective = std::make_unique<mpi::MpiCollective>();
+  }
+#endif
+  CLI::App app{"mfgp-bench: performance figures (parse, rates, eval, sparse, train, synth, mpi)", "mfgp-bench"};
   std::string data;
   bool json = false;
   int repeats = 5, threads = 1;
@@ -418,20 +491,53 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", repeats, "runs of each timing (median reported; parse: best)")
       ->check(CLI::Range(1, 1000));
   app.add_option("--threads", threads, "threads for Eigen's dense algebra")->check(CLI::Range(1, 256));
-  app.add_option("--only", only, "benchmarks to run: parse rates eval sparse train synth (default: all)");
-  app.add_option("--sizes", sizes, "N of the eval benchmark");
+  app.add_option("--only", only,
+                 "benchmarks to run: parse rates eval sparse train synth mpi (default: all but mpi; mpi under mpirun)");
+  auto* sizes_opt = app.add_option("--sizes", sizes, "N of the eval benchmark (and of mpi: default 20000 100000)");
   std::vector<int> sparse_sizes = {1000, 2000, 5000, 20000, 100000};
   std::vector<int> inducing = {100, 200, 400};
   std::vector<std::string> sparse_models = {"cdm-style", "gpdm-style"};
   app.add_option("--sparse-sizes", sparse_sizes, "N of the sparse benchmark");
-  app.add_option("--inducing", inducing, "M of the sparse benchmark");
+  auto* inducing_opt = app.add_option("--inducing", inducing, "M of the sparse benchmark (and of mpi: default 200)");
   app.add_option("--sparse-models", sparse_models, "models of the sparse benchmark (cdm-style, gpdm-style, ...)");
   CLI11_PARSE(app, argc, argv);
   apps::KeepFreedMemory();
   Eigen::setNbThreads(threads);
   auto wanted = [&](const std::string& b) {
+    if (b == "mpi") return std::find(only.begin(), only.end(), b) != only.end();
     return only.empty() || std::find(only.begin(), only.end(), b) != only.end();
   };
+  if (wanted("mpi")) {
+#if MFGP_HAVE_MPI
+    if (collective == nullptr) {
+      std::fprintf(stderr, "mfgp-bench: usage error: --only mpi runs under mpirun -np P\n");
+      return 1;
+    }
+    const std::vector<int> mpi_sizes = sizes_opt->count() > 0 ? sizes : std::vector<int>{20000, 100000};
+    const std::vector<int> mpi_inducing = inducing_opt->count() > 0 ? inducing : std::vector<int>{200};
+    std::vector<ordered_json> rows;
+    try {
+      for (int n : mpi_sizes)
+        for (int mm : mpi_inducing)
+          for (const std::string& name : sparse_models)
+            rows.push_back(RunMpi(collective.get(), n, mm, name, n >= 50000 ? std::max(3, repeats / 2) : repeats));
+    } catch (const Error& e) {
+      std::fprintf(stderr, "mfgp-bench [rank %d]: %s: %s\n", collective->rank(), ErrorKindName(e.kind()), e.what());
+      mpi::MpiSession::Abort(2);
+    }
+    if (collective->root()) {
+      if (json) {
+        std::printf("%s\n", ordered_json(rows).dump(1).c_str());
+      } else {
+        PrintTable(rows, "mpi");
+      }
+    }
+    return 0;
+#else
+    std::fprintf(stderr, "mfgp-bench: usage error: --only mpi needs a build with MFGP_MPI=ON\n");
+    return 1;
+#endif
+  }
   try {
     std::vector<ordered_json> rows;
     const std::string root = (wanted("parse") || wanted("train") || wanted("synth"))

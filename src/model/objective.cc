@@ -136,14 +136,16 @@ double MfgpObjective::EvaluateShare(const Eigen::VectorXd& p, Eigen::VectorXd* g
   t.prior *= own;
   if (gradient != nullptr) Assemble(mg, d_content, d_dyn_inducing, d_log_alpha, d_log_gamma_prior, own, p, gradient);
   if (shared_) {
-    // One sum over the ranks: the three terms, then the gradient.
+    // One sum over the ranks: the three terms, then the gradient (the latents' entries are non-zero
+    // on their owner only).
     const std::size_t size = 3 + static_cast<std::size_t>(gradient != nullptr ? gradient->size() : 0);
     sum_.resize(size);
     sum_[0] = t.mapping;
     sum_[1] = t.dynamics;
     sum_[2] = t.prior;
     if (gradient != nullptr) std::copy(gradient->data(), gradient->data() + gradient->size(), sum_.begin() + 3);
-    collective->SumAll(sum_.data(), size);
+    // The root alone needs the sums (the optimiser runs there): a reduction, no broadcast back.
+    collective->SumToRoot(sum_.data(), size);
     t.mapping = sum_[0];
     t.dynamics = sum_[1];
     t.prior = sum_[2];

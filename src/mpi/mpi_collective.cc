@@ -40,14 +40,18 @@ MpiCollective::MpiCollective() {
 }
 
 void MpiCollective::SumAll(double* values, std::size_t n) {
+  SumToRoot(values, n);
+  Broadcast(values, n);
+}
+
+void MpiCollective::SumToRoot(double* values, std::size_t n) {
   const int count = Count(n);
   if (rank_ == 0) {
     Check(MPI_Reduce(MPI_IN_PLACE, values, count, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD), "MPI_Reduce");
   } else {
     Check(MPI_Reduce(values, nullptr, count, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD), "MPI_Reduce");
   }
-  Check(MPI_Bcast(values, count, MPI_DOUBLE, 0, MPI_COMM_WORLD), "MPI_Bcast");
-  bytes_ += 2.0 * 8.0 * static_cast<double>(n);  // one message up the reduction, one down the broadcast
+  bytes_ += 8.0 * static_cast<double>(n);  // this rank's contribution to (or share of) the reduction
 }
 
 void MpiCollective::Broadcast(double* values, std::size_t n) {

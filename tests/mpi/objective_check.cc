@@ -1,7 +1,8 @@
 // Run under mpirun -np P: the objective and gradient of a sparse model shared over P ranks
 // (model/shared_training.h) against the one-process objective, at random parameter points, for
 // every sparse approximation and model type. Prints one line per case; exit 1 when any differs by
-// more than 1e-10 relative (value, and the gradient's largest entry relative to its norm).
+// more than 1e-10 relative (value, and the gradient's largest entry relative to its norm). The
+// sums are the root's (objective.h), so the root compares.
 #include <mpi.h>
 
 #include <algorithm>
@@ -67,7 +68,8 @@ int main(int argc, char** argv) {
         Eigen::VectorXd g1, g2;
         ObjectiveTerms t1, t2;
         const double v1 = single.Evaluate(p, &g1, &t1);
-        const double v2 = shared.EvaluateShare(p, &g2, &t2);
+        const double v2 = shared.EvaluateShare(p, &g2, &t2);  // the sums are the root's
+        if (!collective.root()) continue;
         const double dv = std::abs(v1 - v2) / std::max(1.0, std::abs(v1));
         const double dg = (g1 - g2).lpNorm<Eigen::Infinity>() / std::max(1.0, g1.norm());
         const double dt = std::max({std::abs(t1.mapping - t2.mapping), std::abs(t1.dynamics - t2.dynamics),
@@ -85,6 +87,9 @@ int main(int argc, char** argv) {
       }
     }
   }
+  double counts[2] = {static_cast<double>(failures), static_cast<double>(cases)};
+  collective.Broadcast(counts, 2);  // every rank exits with the root's verdict
+  failures = static_cast<int>(counts[0]);
   if (collective.root()) {
     std::printf("%d ranks, rank 0 owns clips [%d, %d) of %zu: %d cases, largest relative difference %.2e, %d failed\n",
                 collective.ranks(), share.first_clip, share.end_clip, data.clips.size(), cases, worst, failures);
