@@ -43,6 +43,10 @@
 #include "model/train.h"
 #include "synth/generate.h"
 #if MFGP_HAVE_MPI
+#include <mpi.h>
+
+#include <thread>
+
 #include "model/shared_training.h"
 #include "mpi/mpi_collective.h"
 #endif
@@ -326,13 +330,22 @@ ordered_json RunMpi(Collective* collective, int n, int inducing, const std::stri
   const model::ObjectiveShare share = model::ShareClips(data.clips, collective);
   const model::MfgpObjective shared(m, &share);
   const Eigen::VectorXd p = shared.layout().Pack(m);
+  // The one-process time: the root alone, the others asleep in a non-blocking barrier (a rank
+  // waiting in a blocking collective spins on its core and slows the root's memory traffic).
   double one_ms = 0;
+  MPI_Request request;
   if (collective->root()) {
     const model::MfgpObjective single(m);
     one_ms = TimeEvaluations(single, p, repeats).ms;
+    MPI_Ibarrier(MPI_COMM_WORLD, &request);  // a non-blocking barrier matches only its kind
+    MPI_Wait(&request, MPI_STATUS_IGNORE);
+  } else {
+    MPI_Ibarrier(MPI_COMM_WORLD, &request);
+    for (int done = 0; !done;) {
+      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+      if (!done) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
   }
-  double sync = 0;
-  collective->Broadcast(&sync, 1);  // the others wait for the root's one-process timing
   Eigen::VectorXd g;
   shared.EvaluateShare(p, &g, nullptr);
   shared.EvaluateShare(p, &g, nullptr);
@@ -343,7 +356,8 @@ ordered_json RunMpi(Collective* collective, int n, int inducing, const std::stri
     shared.EvaluateShare(p, &g, nullptr);
     times.push_back(Seconds(t0, Clock::now()) * 1e3);
   }
-  const double statistics = (collective->bytes() - bytes0) / repeats;
+  const double sums = (collective->bytes() - bytes0) / repeats;
+  const double gradient = 8.0 * (static_cast<double>(p.size()) + 3);    // the final reduction: terms, gradient
   const double parameters = 8.0 * (static_cast<double>(p.size()) + 2);  // the root's broadcast in training
   std::sort(times.begin(), times.end());
   const double ms = times[times.size() / 2];
@@ -359,8 +373,9 @@ ordered_json RunMpi(Collective* collective, int n, int inducing, const std::stri
           {"ms_per_eval", ms},
           {"one_process_ms", one_ms},
           {"efficiency", one_ms / (ranks * ms)},
-          {"bytes_per_eval", statistics + parameters},
-          {"sums_bytes", statistics},
+          {"bytes_per_eval", sums + parameters},
+          {"statistics_bytes", sums - gradient},
+          {"gradient_bytes", gradient},
           {"parameter_bytes", parameters}};
 }
 #endif

@@ -114,7 +114,7 @@ if(MFGP_MPI)
   endforeach()
 endif()
 if(MFGP_MPI)
-  foreach(case equal np1 exact bad-clip kill interrupt)
+  foreach(case equal np1 exact too-many bad-clip kill interrupt)
     add_test(NAME mpi/train-${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/train_mpi.sh ${case} ${MPIEXEC_EXECUTABLE}
                      $<TARGET_FILE:mfgp-train> $<TARGET_FILE:mfgp-test-model> ${CMAKE_SOURCE_DIR}
@@ -122,4 +122,14 @@ if(MFGP_MPI)
     set_tests_properties(mpi/train-${case} PROPERTIES LABELS "mpi;cmu" PASS_REGULAR_EXPRESSION "^passed|\npassed"
                          FAIL_REGULAR_EXPRESSION "FAIL:" TIMEOUT 180 RESOURCE_LOCK mpi)
   endforeach()
+endif()
+if(MFGP_MPI AND MFGP_BUILD_BENCH)
+  # The benchmark's MPI rows are produced and hold the keys the docs promise (its figures are not checked).
+  add_test(NAME mpi/bench-smoke
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe --bind-to none
+                   $<TARGET_FILE:mfgp-bench> --only mpi --sizes 2000 --inducing 50 --sparse-models cdm-style
+                   --repeats 1 --json)
+  set_tests_properties(mpi/bench-smoke PROPERTIES LABELS "mpi" TIMEOUT 120 RESOURCE_LOCK mpi
+    PASS_REGULAR_EXPRESSION "\"ranks\": 2,.*\"ms_per_eval\": [0-9.e+-]+,.*\"efficiency\": [0-9.e+-]+,.*\"bytes_per_eval\": [0-9.e+-]+"
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
 endif()

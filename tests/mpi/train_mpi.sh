@@ -8,6 +8,7 @@
 #              process equal to the recorded one
 #   np1        1 rank under mpirun is the one-process program, to the last bit
 #   exact      an exact model on 2 ranks: exit 2 naming approximation.type, no model written
+#   too-many   7 ranks for the paper's 6 clips: exit 2 naming the ranks and the clips
 #   bad-clip   a clip that does not exist: every rank exits with 2 naming the file, the job ends
 #   kill       rank 1 killed (SIGKILL) mid-training: mpirun ends within 30 s, non-zero, no model written
 #   interrupt  Ctrl-C (SIGINT) to mpirun mid-training (mpirun passes it on to the ranks as SIGTERM):
@@ -62,6 +63,14 @@ case "$case_name" in
     [ "$rc" = 2 ] || fail "exit code $rc, expected 2"
     grep -q 'config error: approximation.type: an exact model trains in one process only' "$out/log" || fail "message"
     grep -q 'rank 0/2' "$out/log" || fail "the message does not name the rank"
+    [ ! -e "$out/model.json" ] || fail "a model was written"
+    ;;
+  too-many)
+    run 7 --config "$src/configs/bgpdm-style-sparse.json" "${paper[@]}" -o "$out/model.json" >"$out/log" 2>&1
+    rc=$?
+    cat "$out/log"
+    [ "$rc" = 2 ] || fail "exit code $rc, expected 2"
+    grep -q 'config error: ranks: 7 ranks for 6 clips: each rank needs a whole clip' "$out/log" || fail "message"
     [ ! -e "$out/model.json" ] || fail "a model was written"
     ;;
   bad-clip)
