@@ -6,11 +6,14 @@
 # unseen subjects (configs/unseen-test.json) and on their other clips (configs/unseen-validation.json),
 # beside the paper models trained on the paper's 314 frames: first with each model's own inference
 # likelihood, then with every model on `joint` and on `frames` (docs/sparse.md, The large set).
-# Usage: scripts/large.sh [--data DIR] [--out DIR]     (about 17 min on the 2-core machine)
+# The sparse CDM on the 48 clips is trained a second time over MPI, on 2 ranks of one thread each
+# (cdm-style-sparse-2ranks; docs/mpi.md), and sits in the tables beside the one-process model.
+# Usage: scripts/large.sh [--data DIR] [--out DIR]     (about 20 min on the 2-core machine)
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 mfgp_options "scripts/large.sh [--data DIR] [--out DIR]" out/large "$@"
-scripts/setup.sh --with-node build
+scripts/setup.sh --with-node build --with-mpi
+[ -n "${MFGP_BIN:-}" ] || cmake -S . -B build -DMFGP_MPI=ON >/dev/null
 mfgp_build mfgp-train mfgp-predict
 threads=$(nproc 2>/dev/null || echo 2)
 mkdir -p "$out/models"
@@ -25,9 +28,15 @@ echo "## Training on the paper's clips (configs/paper-train.json, 314 frames), o
 train configs/cdm-style.json configs/paper-train.json "$m/cdm-style.json" 5000
 train configs/cdm-style-sparse.json configs/cmu-locomotion.json "$m/cdm-style-sparse.json" 1000
 train configs/cdm-style-sparse.json configs/cmu-locomotion-pairs.json "$m/cdm-style-sparse-pairs.json" 1000
+echo
+echo "### cdm-style-sparse-2ranks (cmu-locomotion.json, mpirun -np 2)"
+OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np 2 --bind-to none \
+  "$bin/mfgp-train" --config configs/cdm-style-sparse.json --clips configs/cmu-locomotion.json \
+  -o "$m/cdm-style-sparse-2ranks.json" --name cdm-style-sparse-2ranks --threads 1 --progress-every 1000 "${data_args[@]}"
 train configs/bgpdm-style.json configs/paper-train.json "$m/bgpdm-style.json" 5000
 train configs/bgpdm-style-sparse.json configs/cmu-locomotion.json "$m/bgpdm-style-sparse.json" 1000
-models="$m/cdm-style.json,$m/cdm-style-sparse.json,$m/cdm-style-sparse-pairs.json,$m/bgpdm-style.json,$m/bgpdm-style-sparse.json"
+models="$m/cdm-style.json,$m/cdm-style-sparse.json,$m/cdm-style-sparse-2ranks.json,$m/cdm-style-sparse-pairs.json"
+models="$models,$m/bgpdm-style.json,$m/bgpdm-style-sparse.json"
 table() {  # clip-list output-name title [--likelihood L]
   local clips=$1 name=$2 title=$3
   shift 3
