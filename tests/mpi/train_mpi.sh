@@ -22,6 +22,16 @@ run() {  # run NP ARGS...: mpirun with NP ranks
   "$mpiexec" -np "$np" --oversubscribe --bind-to none "$train" "$@"
 }
 fail() { echo "FAIL: $*"; exit 1; }
+refused() {  # refused NP PATTERN ARGS...: mpirun exits with 2, its log matches PATTERN, no model is written
+  local np=$1 pattern=$2
+  shift 2
+  run "$np" "$@" -o "$out/model.json" >"$out/log" 2>&1
+  local rc=$?
+  cat "$out/log"
+  [ "$rc" = 2 ] || fail "exit code $rc, expected 2"
+  grep -q "$pattern" "$out/log" || fail "no line matches: $pattern"
+  [ ! -e "$out/model.json" ] || fail "a model was written"
+}
 paper=(--clips "$src/configs/paper-train.json" --restarts 1 --ensemble 1)
 # The rank-1 process of the job started by mpirun PID (from its environment).
 rank1() {
@@ -57,32 +67,17 @@ case "$case_name" in
     "$tool" --compare "$out/one.json" "$out/model.json" 0 || fail "1 rank differs from one process"
     ;;
   exact)
-    run 2 --config "$src/configs/bgpdm-style.json" "${paper[@]}" -o "$out/model.json" >"$out/log" 2>&1
-    rc=$?
-    cat "$out/log"
-    [ "$rc" = 2 ] || fail "exit code $rc, expected 2"
-    grep -q 'config error: approximation.type: an exact model trains in one process only' "$out/log" || fail "message"
-    grep -q 'rank 0/2' "$out/log" || fail "the message does not name the rank"
-    [ ! -e "$out/model.json" ] || fail "a model was written"
+    refused 2 'rank 0/2.*config error: approximation.type: an exact model trains in one process only' \
+      --config "$src/configs/bgpdm-style.json" "${paper[@]}"
     ;;
   too-many)
-    run 7 --config "$src/configs/bgpdm-style-sparse.json" "${paper[@]}" -o "$out/model.json" >"$out/log" 2>&1
-    rc=$?
-    cat "$out/log"
-    [ "$rc" = 2 ] || fail "exit code $rc, expected 2"
-    grep -q 'config error: ranks: 7 ranks for 6 clips: each rank needs a whole clip' "$out/log" || fail "message"
-    [ ! -e "$out/model.json" ] || fail "a model was written"
+    refused 7 'config error: ranks: 7 ranks for 6 clips: each rank needs a whole clip' \
+      --config "$src/configs/bgpdm-style-sparse.json" "${paper[@]}"
     ;;
   bad-clip)
     echo '{"downsample": 4, "clips": [{"amc": "02/02_99.amc", "asf": "02/02.asf", "subject": "02", "gait": "walk"}]}' \
       >"$out/list.json"
-    run 2 --config "$src/configs/bgpdm-style-sparse.json" --clips "$out/list.json" -o "$out/model.json" >"$out/log" 2>&1
-    rc=$?
-    cat "$out/log"
-    [ "$rc" = 2 ] || fail "exit code $rc, expected 2"
-    grep -q '02_99.amc' "$out/log" || fail "the message does not name the file"
-    grep -q 'rank [01]/2' "$out/log" || fail "the message does not name the rank"
-    [ ! -e "$out/model.json" ] || fail "a model was written"
+    refused 2 'rank [01]/2.*02_99.amc' --config "$src/configs/bgpdm-style-sparse.json" --clips "$out/list.json"
     ;;
   kill)
     run 2 --config "$src/configs/bgpdm-style-sparse.json" "${paper[@]}" --max-iterations 100000 --progress-every 5 \
