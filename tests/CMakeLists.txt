@@ -63,7 +63,8 @@ mfgp_unit_test(test_synth synth
   synth/test_foot_lock.cc
   synth/test_contacts.cc
   synth/test_grid.cc
-  synth/test_motion_edit.cc)
+  synth/test_motion_edit.cc
+  synth/test_generate.cc)
 mfgp_unit_test(test_analysis analysis
   analysis/test_motion_checks.cc)
 mfgp_unit_test(test_viz viz
