@@ -115,7 +115,7 @@ if(MFGP_MPI)
   endforeach()
 endif()
 if(MFGP_MPI)
-  foreach(case equal np1 exact too-many bad-clip kill interrupt)
+  foreach(case equal restarts np1 exact too-many bad-clip kill interrupt)
     add_test(NAME mpi/train-${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/train_mpi.sh ${case} ${MPIEXEC_EXECUTABLE}
                      $<TARGET_FILE:mfgp-train> $<TARGET_FILE:mfgp-test-model> ${CMAKE_SOURCE_DIR}

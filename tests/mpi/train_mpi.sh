@@ -6,6 +6,8 @@
 #              parameters within 1e-5 relative (rounding differences grow with the iterations:
 #              docs/mpi.md), one model file written (by rank 0), its objective re-evaluated in one
 #              process equal to the recorded one
+#   restarts   3 restarts kept as an ensemble of 2, 8 iterations each, on 2 ranks: the same members as
+#              one process (the best within 1e-5), seeds and kept starts in the summary
 #   np1        1 rank under mpirun is the one-process program, to the last bit
 #   exact      an exact model on 2 ranks: exit 2 naming approximation.type, no model written
 #   too-many   7 ranks for the paper's 6 clips: exit 2 naming the ranks and the clips
@@ -58,6 +60,17 @@ case "$case_name" in
     [ "$(ls "$out" | grep -c json)" = 2 ] || fail "unexpected files: $(ls "$out")"
     "$tool" --compare "$out/one.json" "$out/model.json" 1e-5 || fail "parameters differ"
     "$tool" "$out/model.json" || fail "the 2-rank model does not re-evaluate to its recorded objective"
+    ;;
+  restarts)
+    several=(--config "$src/configs/bgpdm-style-sparse.json" --clips "$src/configs/paper-train.json" --restarts 3
+             --ensemble 2 --max-iterations 8)
+    "$train" "${several[@]}" -o "$out/one.json" >"$out/one.log" 2>&1 || fail "one process"
+    run 2 "${several[@]}" -o "$out/model.json" >"$out/two.log" 2>&1 || fail "2 ranks: $(tail -3 "$out/two.log")"
+    cat "$out/two.log"
+    grep -q '^| 3 (best) | 3 | 8 |' "$out/two.log" || fail "the summary does not keep start 3 as the best"
+    grep -q '^| 1 (member 2) | 1 | 8 |' "$out/two.log" || fail "the summary does not keep start 1 as member 2"
+    grep -q 'an ensemble of 2 fits' "$out/two.log" || fail "no ensemble written"
+    "$tool" --compare "$out/one.json" "$out/model.json" 1e-5 || fail "the best members differ"
     ;;
   np1)
     "$train" --config "$src/configs/cdm-style-sparse.json" "${paper[@]}" --max-iterations 15 -o "$out/one.json" \
