@@ -21,18 +21,11 @@
 #include "synth/motion_edit.h"
 #include "synth/synthesis.h"
 
-using mfgp::kPi;
 using namespace mfgp;
 using namespace mfgp::synth;
 using namespace mfgp::analysis;
-using mfgp::testing::PaperVariant;
-using mfgp::testing::SyntheticData;
 
-using mfgp::testing::Angle;
-using mfgp::testing::AngleDifference;
-using mfgp::testing::Learned;
 using mfgp::testing::RealWalkModel;
-using mfgp::testing::SynthesisModel;
 
 TEST_CASE("learned contacts: a real walk's labels come back at its own inputs, skate measured at them",
           "[synthesis][contacts][cmu]") {

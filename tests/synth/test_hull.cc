@@ -24,14 +24,6 @@ using mfgp::kPi;
 using namespace mfgp;
 using namespace mfgp::synth;
 using namespace mfgp::analysis;
-using mfgp::testing::PaperVariant;
-using mfgp::testing::SyntheticData;
-
-using mfgp::testing::Angle;
-using mfgp::testing::AngleDifference;
-using mfgp::testing::Learned;
-using mfgp::testing::RealWalkModel;
-using mfgp::testing::SynthesisModel;
 
 TEST_CASE("simplex projection and distance to a convex hull", "[synthesis][hull]") {
   const VectorXd p = ProjectToSimplex((VectorXd(3) << 0.5, 0.5, 0.5).finished());

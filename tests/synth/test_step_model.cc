@@ -20,18 +20,9 @@
 #include "synth/foot_lock.h"
 #include "synth/synthesis.h"
 
-using mfgp::kPi;
 using namespace mfgp;
 using namespace mfgp::synth;
 using namespace mfgp::analysis;
-using mfgp::testing::PaperVariant;
-using mfgp::testing::SyntheticData;
-
-using mfgp::testing::Angle;
-using mfgp::testing::AngleDifference;
-using mfgp::testing::Learned;
-using mfgp::testing::RealWalkModel;
-using mfgp::testing::SynthesisModel;
 
 TEST_CASE("bilinear fit recovers a known W, and the full fit is minimum-norm when underdetermined", "[synthesis]") {
   std::mt19937 rng(5);

@@ -30,7 +30,6 @@ using mfgp::testing::SyntheticData;
 using mfgp::testing::Angle;
 using mfgp::testing::AngleDifference;
 using mfgp::testing::Learned;
-using mfgp::testing::RealWalkModel;
 using mfgp::testing::SynthesisModel;
 
 TEST_CASE("style Gaussian: moments of seeded samples, samples stay in the span of the values", "[synthesis]") {
