@@ -14,9 +14,7 @@ MfgpObjective::MfgpObjective(const Model& model, const ObjectiveShare* share) : 
     rows_ = work_.data.y.rows();
     return;
   }
-  if (!work_.config.approximation.sparse())
-    throw Error(ErrorKind::kConfig, "approximation.type",
-                "an exact model trains in one process only (several ranks need a sparse approximation)");
+  RequireSparse(work_.config);
   const int clips = static_cast<int>(work_.data.clips.size());
   if (share->first_clip < 0 || share->end_clip > clips || share->first_clip >= share->end_clip)
     throw Error(ErrorKind::kInternal, "ObjectiveShare",

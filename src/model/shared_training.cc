@@ -49,6 +49,20 @@ ObjectiveShare ShareClips(const std::vector<ClipRows>& clips, Collective* collec
   return share;
 }
 
+void RequireSparse(const ModelConfig& config) {
+  if (!config.approximation.sparse())
+    throw Error(ErrorKind::kConfig, "approximation.type",
+                "an exact model trains in one process only (several ranks need a sparse approximation)");
+}
+
+ObjectiveShare PlanShare(const ModelConfig& config, const TrainingData& data, const TrainOptions& options,
+                         Collective* collective) {
+  ValidateConfig(config);
+  ValidateTrainOptions(options);
+  RequireSparse(config);
+  return ShareClips(data.clips, collective);
+}
+
 void AnnounceRestart(Collective* collective, int restart) { Announce(collective, kRestart, restart); }
 
 void AnnounceEvaluation(Collective* collective, const Eigen::VectorXd& parameters, bool gradient) {
@@ -61,13 +75,7 @@ void AnnounceDone(Collective* collective) { Announce(collective, kDone, 0); }
 
 void ServeTraining(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
                    const TrainOptions& options, Collective* collective) {
-  // The root's checks, in its order (train.cc Train), so that every rank fails alike before any collective.
-  ValidateConfig(config);
-  ValidateTrainOptions(options);
-  if (!config.approximation.sparse())
-    throw Error(ErrorKind::kConfig, "approximation.type",
-                "an exact model trains in one process only (several ranks need a sparse approximation)");
-  const ObjectiveShare share = ShareClips(data.clips, collective);
+  const ObjectiveShare share = PlanShare(config, data, options, collective);  // as the root's Train does
   std::unique_ptr<MfgpObjective> objective;
   Eigen::VectorXd p, g;
   for (;;) {

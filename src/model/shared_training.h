@@ -24,6 +24,14 @@ namespace mfgp::model {
 // more ranks than clips.
 ObjectiveShare ShareClips(const std::vector<ClipRows>& clips, Collective* collective);
 
+// Error(kConfig) naming approximation.type when the model is exact: several ranks need a sparse one.
+void RequireSparse(const ModelConfig& config);
+
+// Every rank's checks before any collective, in one order so that all ranks fail alike
+// (ValidateConfig, ValidateTrainOptions, RequireSparse), then this rank's ShareClips.
+ObjectiveShare PlanShare(const ModelConfig& config, const TrainingData& data, const TrainOptions& options,
+                         Collective* collective);
+
 // The root's commands (every other rank must be in ServeTraining).
 void AnnounceRestart(Collective* collective, int restart);
 void AnnounceEvaluation(Collective* collective, const Eigen::VectorXd& parameters, bool gradient);

@@ -66,15 +66,11 @@ struct RestartOutcome {
 // One restart from InitialModel(seed); callbacks go through `serial`.
 void RunRestart(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
                 const TrainOptions& options, const TrainCallbacks& callbacks, int r, Clock::time_point start,
-                Collective* collective, RestartOutcome* out) {
+                const ObjectiveShare* share, RestartOutcome* out) {
   const unsigned seed = options.seed + static_cast<unsigned>(r);
   Model model = InitialModel(config, data, feature_names, seed);
-  ObjectiveShare share;
-  if (collective != nullptr) {
-    share = ShareClips(data.clips, collective);
-    AnnounceRestart(collective, r);  // the other ranks build the same initial model
-  }
-  auto* objective = new MfgpObjective(model, collective != nullptr ? &share : nullptr);  // owned by the problem below
+  if (share != nullptr) AnnounceRestart(share->collective, r);  // the other ranks build the same initial model
+  auto* objective = new MfgpObjective(model, share);            // owned by the problem below
   ceres::GradientProblem problem(objective);
   Eigen::VectorXd p = objective->layout().Pack(model);
   double initial = 0.0;
@@ -127,13 +123,11 @@ void RunRestart(const ModelConfig& config, const TrainingData& data, const std::
 
 TrainResult Train(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
                   const TrainOptions& options, const TrainCallbacks& callbacks, Collective* collective) {
+  if (collective != nullptr && collective->ranks() < 2) collective = nullptr;  // one rank: the one-process path
   ValidateConfig(config);
   ValidateTrainOptions(options);
-  if (collective != nullptr && collective->ranks() < 2) collective = nullptr;  // one rank: the one-process path
-  if (collective != nullptr && !config.approximation.sparse())
-    throw Error(ErrorKind::kConfig, "approximation.type",
-                "an exact model trains in one process only (several ranks need a sparse approximation)");
-  if (collective != nullptr) ShareClips(data.clips, collective);  // refuses more ranks than clips, as the others do
+  // This rank's clips, after the checks every rank makes alike (more ranks than clips is refused).
+  const ObjectiveShare share = collective != nullptr ? PlanShare(config, data, options, collective) : ObjectiveShare{};
   // The other ranks stop when the root does, however it ends.
   struct Done {
     Collective* collective;
@@ -167,7 +161,8 @@ TrainResult Train(const ModelConfig& config, const TrainingData& data, const std
       if (stopped.load()) return;  // Ctrl-C: no further restarts
       RestartOutcome& o = outcomes[static_cast<std::size_t>(r)];
       try {
-        RunRestart(config, data, feature_names, options, serial, r, start, collective, &o);
+        RunRestart(config, data, feature_names, options, serial, r, start, collective != nullptr ? &share : nullptr,
+                   &o);
         if (o.summary.interrupted) stopped = true;
       } catch (...) {
         o.error = std::current_exception();

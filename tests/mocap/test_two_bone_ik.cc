@@ -8,14 +8,13 @@
 #include "mocap/amc.h"
 #include "mocap/kinematics.h"
 #include "mocap/two_bone_ik.h"
+#include "support/motion_fixtures.h"
 #include "support/test_paths.h"
 
 using namespace mfgp;
 using namespace mfgp::mocap;
 
 namespace {
-
-Skeleton IkTestSkeleton() { return LoadSkeleton(testing::CmuRoot() + "/02/02.asf"); }
 
 Eigen::Matrix3d IkTestRotation(std::mt19937& rng) {
   std::normal_distribution<double> n(0, 1);
@@ -27,7 +26,7 @@ Eigen::Matrix3d IkTestRotation(std::mt19937& rng) {
 
 TEST_CASE("SetDofRotation inverts DofRotation for a three-DOF bone, on the branch nearer the current values",
           "[mocap][ik]") {
-  const Skeleton s = IkTestSkeleton();
+  const Skeleton s = mfgp::testing::Cmu02();
   const Bone& femur = s.bone(s.BoneIndex("lfemur"));
   const RotationDofs dofs = BoneRotationDofs(femur);
   REQUIRE(dofs.channel.size() == 3);
@@ -52,7 +51,7 @@ TEST_CASE("SetDofRotation inverts DofRotation for a three-DOF bone, on the branc
 
 TEST_CASE("two-bone IK puts the ankle on a reachable goal, keeps the foot's world rotation, changes only the leg",
           "[cmu][mocap][ik]") {
-  const Skeleton s = IkTestSkeleton();
+  const Skeleton s = mfgp::testing::Cmu02();
   const Motion walk = LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s);
   const int femur = s.BoneIndex("rfemur"), tibia = s.BoneIndex("rtibia"), foot = s.BoneIndex("rfoot");
   const TwoBoneChain chain = MakeTwoBoneChain(s, femur, tibia, foot);
