@@ -18,6 +18,7 @@
 #include "mocap/features.h"
 #include "mocap/rotation.h"
 #include "synth/foot_lock.h"
+#include "synth/report.h"
 #include "synth_commands.h"
 
 namespace mfgp::apps {
@@ -25,7 +26,7 @@ namespace mfgp::apps {
 namespace {
 
 struct ConvertOptions {
-  std::string asf, amc, output, data, order = "ZYX", units = "metres";
+  std::string asf, amc, output, report, data, order = "ZYX", units = "metres";
   bool via_features = false, foot_lock = false;
   int downsample = 1;
 };
@@ -59,15 +60,19 @@ int Convert(const ConvertOptions& o) {
         after.every_foot.mean_speed, r.max_hip_change_deg, r.max_knee_change_deg, r.max_ankle_change_deg,
         r.p95_hip_knee_change_deg, r.max_root_drop, r.unreachable, r.max_target_miss);
   }
+  // The motion and its report are staged and renamed together.
+  AtomicOutputs outputs;
   const std::string ext = mfgp::ToLower(std::filesystem::path(o.output).extension().string());
   if (ext == ".amc") {
-    mocap::WriteAmc(o.output, skeleton, motion);
+    outputs.Add(o.output, mocap::FormatAmc(skeleton, motion));
   } else {
     mocap::BvhOptions bvh;
     mocap::ParseAxisOrder(o.order, &bvh.rotation_order);
     bvh.metres = o.units == "metres";
-    mocap::WriteBvh(o.output, skeleton, motion, bvh);
+    outputs.Add(o.output, mocap::FormatBvh(skeleton, motion, bvh));
   }
+  if (!o.report.empty()) outputs.Add(o.report, synth::CapturedReportJson(skeleton, motion).dump(2) + "\n");
+  outputs.Commit();
   spdlog::info("wrote {} ({} frames at {:.4g} Hz, {} bones)", o.output, motion.num_frames(), 1.0 / motion.frame_time,
                skeleton.num_bones());
   return kExitOk;
@@ -105,6 +110,9 @@ std::vector<Subcommand> AddConvert(CLI::App* app) {
   convert->add_option("--asf", conv->asf, "skeleton (.asf); a path, or relative to the data folder")->required();
   convert->add_option("--amc", conv->amc, "motion (.amc); a path, or relative to the data folder")->required();
   convert->add_option("-o,--output", conv->output, "output .bvh or .amc (written atomically)")->required();
+  convert->add_option("--report", conv->report,
+                      "also write the clip's checks as JSON: skate, cycle frequency, speed, stride length and how "
+                      "the feet land at its detected contacts (docs/synthesis.md)");
   convert->add_flag("--via-features", conv->via_features, "encode to the 89-D features and decode back before writing");
   convert->add_flag("--foot-lock", conv->foot_lock,
                     "clean foot contacts (pin each contact's foot, legs by two-bone IK) and log what changed");

@@ -72,6 +72,7 @@ int GenerateUnmapped(const GenerateOptions& o) {
   synth::GenerationOptions generation;
   generation.root_from_feet = o.root_from == "feet";
   generation.foot_lock = o.foot_lock;
+  generation.still_speed = o.still_speed;
   generation.contacts = o.contacts == "learned" ? synth::GenerationOptions::Contacts::kLearned
                                                 : synth::GenerationOptions::Contacts::kDetected;
   const synth::GeneratedMotion g = synth::GenerateMotion(model, skeleton, std::move(synthesis), generation);
@@ -181,6 +182,12 @@ Subcommand AddGenerate(CLI::App* app) {
   generate->add_flag("--foot-lock,!--no-foot-lock", gen->foot_lock,
                      "clean foot contacts (the default): pin each leg while it is down, the leg solved by two-bone "
                      "IK (docs/synthesis.md); --no-foot-lock leaves the legs as the model made them");
+  generate
+      ->add_option("--still-speed", gen->still_speed,
+                   "learned contacts start where the foot has already stopped: they grow onto the adjacent frames "
+                   "where the foot is within 5 cm of the floor and slower than this (m/s; 0: off; docs/synthesis.md)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   generate
       ->add_option("--contacts", gen->contacts,
                    "which contacts --foot-lock pins: learned from the training clips, or detected in the motion "

@@ -16,6 +16,7 @@ struct GenerateOptions {
   std::string sample_within = "hull", root_from = "feet", contacts = "learned";
   std::vector<std::string> styles;  // --style NAME=VALUE
   double dtheta_margin = 0.1;
+  double still_speed = 0.5;  // --still-speed (synth::GenerationOptions)
   bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false, foot_lock = true;
   int frames = 0;
   unsigned seed = 1;

@@ -17,6 +17,11 @@
 // 4. And, once the motion is decoded (DropRaisedContacts), when its lowest foot point is within
 //    `max_height` of the local ground: far from the learned styles the regression can say "down"
 //    for a foot in the air.
+// 5. And where the foot has stopped next to a learned contact (ExtendToStill): the regression's
+//    timing comes from the training clips' phase, so at a new style a foot can land a few frames
+//    before its learned contact starts (or stay down after it ends); those adjacent frames where
+//    the leg's lowest foot point is low and still count as down too, so the lock pins the foot
+//    from when it has stopped.
 #pragma once
 
 #include <Eigen/Core>
@@ -37,6 +42,7 @@ struct LearnedContacts {
   double label_fraction[2] = {0, 0};  // of training rows with the leg down
   double down_fraction[2] = {0, 0};   // of generated frames with the leg down (after step 4)
   int raised = 0;                     // (frame, leg) flags step 4 cleared
+  int extended = 0;                   // (frame, leg) flags step 5 set
 };
 
 // Error(kModel) when the model's outputs are not the 89-D feature or the skeleton lacks the legs.
@@ -48,6 +54,12 @@ LearnedContacts LearnContacts(const model::Model& model, const mocap::Skeleton& 
 // updates down_fraction and raised.
 void DropRaisedContacts(const mocap::Skeleton& skeleton, const mocap::Motion& motion, double max_height,
                         LearnedContacts* contacts);
+
+// Step 5: sets the flags of the frames next to a learned contact (repeatedly, so a run grows frame
+// by frame) where the leg's lowest foot point is within `max_height` of the local ground and moves
+// horizontally slower than `max_speed` m/s (over 1/30 s); updates down_fraction and extended.
+void ExtendToStill(const mocap::Skeleton& skeleton, const mocap::Motion& motion, double max_height, double max_speed,
+                   LearnedContacts* contacts);
 
 // Foot skate at given contacts: for each leg and frame t where the leg is down at t and at t + k
 // (k frames = options.interval seconds), the horizontal speed of the leg's lowest foot point (the

@@ -32,23 +32,36 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
   DropRaisedContacts(skeleton, g.motion, options.max_contact_height, &g.contacts);
   g.model_root = analysis::CheckMotion(skeleton, g.motion);
   g.contact_skate_model_root = SkateAtContacts(skeleton, g.motion, g.contacts.down);
+  g.landing_model_root = analysis::MeasureLanding(skeleton, g.motion, DetectContacts(skeleton, g.motion));
   g.root_from_feet = options.root_from_feet;
   if (options.root_from_feet) {
     const bool learned = options.contacts == GenerationOptions::Contacts::kLearned;
+    const mocap::Motion model_root = g.motion;
     g.footing = RootFromFeet(skeleton, &g.motion, {}, learned ? &g.contacts.down : nullptr);
+    if (learned && options.still_speed > 0) {
+      // Step 5 of the contacts needs the root that follows the feet (with the model's root a
+      // planted foot slides); then the root follows the grown contacts.
+      ExtendToStill(skeleton, g.motion, 0.05, options.still_speed, &g.contacts);
+      g.motion = model_root;
+      g.footing = RootFromFeet(skeleton, &g.motion, {}, &g.contacts.down);
+    }
     g.report = analysis::CheckMotion(skeleton, g.motion);
   } else {
     g.report = g.model_root;
+    if (options.still_speed > 0) ExtendToStill(skeleton, g.motion, 0.05, options.still_speed, &g.contacts);
   }
   g.foot_locked = options.foot_lock;
   if (options.foot_lock) {
     g.before_lock = g.report;
     g.contact_skate_before_lock = SkateAtContacts(skeleton, g.motion, g.contacts.down);
+    g.landing_before_lock = analysis::MeasureLanding(skeleton, g.motion, DetectContacts(skeleton, g.motion));
     const bool learned = options.contacts == GenerationOptions::Contacts::kLearned;
     g.lock = FootLock(skeleton, &g.motion, FootLockOptions{}, learned ? &g.contacts.down : nullptr);
     g.report = analysis::CheckMotion(skeleton, g.motion);
   }
   g.contact_skate = SkateAtContacts(skeleton, g.motion, g.contacts.down);
+  g.landing_contacts = DetectContacts(skeleton, g.motion);
+  g.landing = analysis::MeasureLanding(skeleton, g.motion, g.landing_contacts);
   const VectorXd& d = g.synthesis.dtheta;
   g.expected_frequency_hz = d.size() > 0 && d.maxCoeff() - d.minCoeff() <= 1e-12 * std::abs(d(0))
                                 ? std::abs(d(0)) / (kTwoPi * g.synthesis.model_frame_time)
@@ -73,6 +86,8 @@ ReferenceFigures MeasureReference(const std::string& label, const std::vector<Re
   ReferenceFigures r;
   r.label = label;
   std::vector<analysis::SkateReport> skates, every, planted;
+  std::vector<analysis::LandingReport> landings;
+  r.stride_min = std::numeric_limits<double>::infinity(), r.stride_max = -r.stride_min;
   double sum = 0, distance = 0, seconds = 0;
   int n = 0;
   for (const ReferenceClip& c : clips) {
@@ -80,7 +95,12 @@ ReferenceFigures MeasureReference(const std::string& label, const std::vector<Re
     r.clips.push_back(c.name);
     skates.push_back(m.skate);
     every.push_back(m.every_foot);
-    planted.push_back(SkateAtContacts(*c.skeleton, *c.motion, DetectContacts(*c.skeleton, *c.motion)));
+    const LegContactMask down = DetectContacts(*c.skeleton, *c.motion);
+    planted.push_back(SkateAtContacts(*c.skeleton, *c.motion, down));
+    landings.push_back(analysis::MeasureLanding(*c.skeleton, *c.motion, down));
+    const double stride = analysis::StrideLength(m);
+    if (std::isfinite(stride))
+      r.stride_min = std::min(r.stride_min, stride), r.stride_max = std::max(r.stride_max, stride);
     if (std::isfinite(m.frequency_hz)) sum += m.frequency_hz, ++n;
     for (std::size_t leg = 0; leg < 2; ++leg) r.clearance[leg] += m.clearance[leg] / static_cast<double>(clips.size());
     distance += m.distance;
@@ -90,6 +110,8 @@ ReferenceFigures MeasureReference(const std::string& label, const std::vector<Re
   r.skate = analysis::PoolSkate(skates);
   r.every_foot = analysis::PoolSkate(every);
   r.contact_skate = analysis::PoolSkate(planted);
+  r.landing = analysis::PoolLanding(landings);
+  if (!std::isfinite(r.stride_min)) r.stride_min = r.stride_max = std::numeric_limits<double>::quiet_NaN();
   for (const analysis::SkateReport& p : planted) {
     if (std::isfinite(p.height_p95))
       r.contact_skate.height_p95 =

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/landing.h"
 #include "analysis/motion_checks.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
@@ -34,6 +35,9 @@ struct GenerationOptions {
   // A learned contact whose foot is higher than this above the floor is dropped (metres; twice
   // the 5 cm contact height: the real clips' planted feet are within 0.05 m, 95th percentile).
   double max_contact_height = 0.1;
+  // Learned contacts grow onto the adjacent frames where the foot is low (within 5 cm of the floor)
+  // and still, slower than this (m/s; synth/contacts.h, step 5); 0 turns it off.
+  double still_speed = 0.5;
 };
 
 struct GeneratedMotion {
@@ -54,6 +58,11 @@ struct GeneratedMotion {
   // (SkateAtContacts).
   LearnedContacts contacts;
   analysis::SkateReport contact_skate, contact_skate_model_root, contact_skate_before_lock;
+  // How the feet land (analysis/landing.h): the output, with the model's root and (with foot_lock)
+  // before the lock, each at the contacts DetectContacts finds in that motion (low and slow: the
+  // rule that labels the real clips, so the figures compare like with like); the output's contacts.
+  analysis::LandingReport landing, landing_model_root, landing_before_lock;
+  LegContactMask landing_contacts;
   // Cycle frequency the model asks for, dtheta / (2 pi model frame time), when dtheta is constant
   // over the motion (CDM); NaN otherwise.
   double expected_frequency_hz = 0;
@@ -88,6 +97,10 @@ struct ReferenceFigures {
   std::array<double, 2> clearance = {0, 0};  // m, per leg: mean of the clips' (MotionReport)
   double frequency_hz = 0;                   // mean of the clips' measured frequencies
   double speed = 0;                          // m/s: total horizontal root path over total time
+  // How the feet land at the clips' own contacts (analysis/landing.h), pooled, and the range of the
+  // clips' stride lengths (analysis::StrideLength; NaN when no clip has a cycle).
+  analysis::LandingReport landing;
+  double stride_min = 0, stride_max = 0;
 };
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips);
 

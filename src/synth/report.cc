@@ -40,7 +40,42 @@ double FirstLastDtheta(const GeneratedMotion& g, bool last) {
   return last ? d(d.size() - 1) : d(0);
 }
 
+nlohmann::ordered_json Num(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
+
+nlohmann::ordered_json LandingJson(const analysis::LandingReport& l) {
+  auto list = [](const std::vector<double>& v) {
+    std::vector<double> out(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) out[i] = std::round(v[i] * 1e4) / 1e4;
+    return out;
+  };
+  return nlohmann::ordered_json{{"low_ankle_speed_m_per_s", Num(l.low_ankle_speed)},
+                                {"low_frames", l.low_speeds.size()},
+                                {"approach_speed_m_per_s", Num(l.approach_speed)},
+                                {"onsets", l.onsets},
+                                {"approach_height_m", list(l.approach_height)},
+                                {"approach_speed_profile_m_per_s", list(l.approach_speed_profile)},
+                                {"down_fraction", {l.down_fraction[0], l.down_fraction[1]}},
+                                {"min_down_fraction", l.min_down_fraction}};
+}
+
 }  // namespace
+
+nlohmann::ordered_json CapturedReportJson(const mocap::Skeleton& skeleton, const mocap::Motion& motion) {
+  const analysis::MotionReport m = analysis::CheckMotion(skeleton, motion);
+  const LegContactMask down = DetectContacts(skeleton, motion);
+  nlohmann::ordered_json j;
+  j["frames"] = motion.num_frames();
+  j["frame_time"] = motion.frame_time;
+  j["checks"] = {{"skate_m_per_s", Num(m.skate.mean_speed)},
+                 {"skate_at_contacts_m_per_s", Num(SkateAtContacts(skeleton, motion, down).mean_speed)},
+                 {"frequency_hz", Num(m.frequency_hz)},
+                 {"speed_m_per_s", Num(m.speed)},
+                 {"stride_length_m", Num(analysis::StrideLength(m))},
+                 {"clearance_m", {m.clearance[0], m.clearance[1]}}};
+  j["landing"] = LandingJson(analysis::MeasureLanding(skeleton, motion, down));
+  j["landing"]["down"] = {Flags(down[0]), Flags(down[1])};
+  return j;
+}
 
 std::string FormatGenerationReport(const model::Model& model, const GeneratedMotion& g,
                                    const std::vector<ReferenceFigures>& references) {
@@ -124,6 +159,25 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
       [&](const ReferenceFigures& r) { return legs(r.clearance); });
   row("frames with a foot on the ground", Fixed(100 * m.skate.contact_fraction, 0) + "%",
       [](const ReferenceFigures& r) { return Fixed(100 * r.skate.contact_fraction, 0) + "%"; });
+  // How the feet land (analysis/landing.h): the real clips at their own contacts.
+  const analysis::LandingReport& l = g.landing;
+  row("lower ankle within 5 cm of its lowest height, median horizontal speed (m/s)", Fixed(l.low_ankle_speed, 3),
+      [](const ReferenceFigures& r) { return Fixed(r.landing.low_ankle_speed, 3); });
+  row("ankle speed over the last 3 frames before a contact, mean (m/s)", Fixed(l.approach_speed, 3),
+      [](const ReferenceFigures& r) { return Fixed(r.landing.approach_speed, 3); });
+  auto tau = [](const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : std::nan(""); };
+  row("ankle height 5 / 3 / 1 frames before a contact (m)",
+      Fixed(tau(l.approach_height, 4), 3) + " / " + Fixed(tau(l.approach_height, 2), 3) + " / " +
+          Fixed(tau(l.approach_height, 0), 3),
+      [&](const ReferenceFigures& r) {
+        return Fixed(tau(r.landing.approach_height, 4), 3) + " / " + Fixed(tau(r.landing.approach_height, 2), 3) +
+               " / " + Fixed(tau(r.landing.approach_height, 0), 3);
+      });
+  row("frames with the leg down (detected: low and slow), the less of the two legs",
+      Fixed(100 * l.min_down_fraction, 0) + "%",
+      [](const ReferenceFigures& r) { return Fixed(100 * r.landing.min_down_fraction, 0) + "%"; });
+  row("stride length, speed / cycle frequency (m)", Fixed(analysis::StrideLength(m), 2),
+      [](const ReferenceFigures& r) { return Fixed(r.stride_min, 2) + " .. " + Fixed(r.stride_max, 2); });
   row("cycle frequency, measured (Hz)", Fixed(m.frequency_hz, 3),
       [](const ReferenceFigures& r) { return Fixed(r.frequency_hz, 3); });
   row("cycle frequency from dtheta (Hz)", Fixed(g.expected_frequency_hz, 3), none);
@@ -143,6 +197,7 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
   auto s_dtheta_range = [&](double lo, double hi) {
     return lo == 0 && hi == 0 ? nlohmann::ordered_json() : nlohmann::ordered_json::array({lo, hi});
   };
+  auto landing = [](const analysis::LandingReport& l) { return LandingJson(l); };
   auto skate = [&](const analysis::SkateReport& s) {
     return nlohmann::ordered_json{{"mean_m_per_s", num(s.mean_speed)},
                                   {"median_m_per_s", num(s.median_speed)},
@@ -199,7 +254,9 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
                     {"skate_at_contacts_m_per_s", num(r.contact_skate.mean_speed)},
                     {"clearance_m", {r.clearance[0], r.clearance[1]}},
                     {"frequency_hz", num(r.frequency_hz)},
-                    {"speed_m_per_s", num(r.speed)}});
+                    {"speed_m_per_s", num(r.speed)},
+                    {"landing", landing(r.landing)},
+                    {"stride_length_m", {num(r.stride_min), num(r.stride_max)}}});
   }
   j["references"] = refs;
   // What an animator would check first: skate before and after the root follows the feet, the
@@ -228,6 +285,9 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
       {"speed_m_per_s", num(g.report.speed)},
       {"root_offset_max_m", g.footing.max_offset},
       {"cadence_hz", num(g.report.frequency_hz)},
+      {"stride_length_m", num(analysis::StrideLength(g.report))},
+      {"landing", landing(g.landing)},
+      {"landing_model_root", landing(g.landing_model_root)},
       {"dtheta", num(d0)},
       {"learned_dtheta", s_dtheta_range(lo, hi)},
       {"dtheta_in_learned_range",
@@ -235,12 +295,14 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
       {"hull_distance", hull},
       {"rejected_samples", g.synthesis.rejected_samples},
       {"bone_length_error_m", g.report.bone_length_error}};
+  j["plausibility"]["landing"]["down"] = {Flags(g.landing_contacts[0]), Flags(g.landing_contacts[1])};
   if (g.foot_locked) {
     const FootLockReport& l = g.lock;
     j["plausibility"]["before_foot_lock"] = {
         {"skate_m_per_s", num(g.before_lock.skate.mean_speed)},
         {"skate_every_foot_m_per_s", num(g.before_lock.every_foot.mean_speed)},
-        {"skate_at_learned_contacts_m_per_s", num(g.contact_skate_before_lock.mean_speed)}};
+        {"skate_at_learned_contacts_m_per_s", num(g.contact_skate_before_lock.mean_speed)},
+        {"landing", landing(g.landing_before_lock)}};
     j["plausibility"]["foot_lock_changes"] = {{"contacts", l.contacts},
                                               {"frames_changed", l.frames_changed},
                                               {"max_hip_change_deg", l.max_hip_change_deg},

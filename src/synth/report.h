@@ -22,6 +22,11 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
 nlohmann::ordered_json GenerationReportJson(const model::Model& model, const GeneratedMotion& motion,
                                             const std::vector<ReferenceFigures>& references);
 
+// JSON for a captured (or any) motion on its skeleton: {"frames", "frame_time", "checks": {"skate",
+// "frequency_hz", "speed_m_per_s", "stride_length_m", "clearance_m"}, "landing": {...as in
+// GenerationReportJson, at the contacts DetectContacts finds, with their flags in "down"}}.
+nlohmann::ordered_json CapturedReportJson(const mocap::Skeleton& skeleton, const mocap::Motion& motion);
+
 // The style vectors at the first frame of a report written by GenerationReportJson, by factor
 // name. Error(kParse) when the file is not such a report; Error(kModel) naming "file: styles.<f>"
 // when a factor is not the model's or its vector has the wrong size or non-finite values.

@@ -19,3 +19,9 @@ add_test(NAME reader/threejs-generated
           $<TARGET_FILE:mfgp-test-fk> ${MFGP_THREE_DIR} ${MFGP_DEFAULT_DATA_ROOT}
           ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e/cdm.json ${CMAKE_BINARY_DIR}/test-tmp/readers-generated)
 set_tests_properties(reader/threejs-generated PROPERTIES LABELS "reader;cmu" TIMEOUT 600 FIXTURES_REQUIRED synth_models)
+
+add_test(NAME reader/threejs-landing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_landing.sh $<TARGET_FILE:mfgp-synth> ${MFGP_THREE_DIR}
+          ${MFGP_DEFAULT_DATA_ROOT} ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e/cdm.json
+          ${CMAKE_BINARY_DIR}/test-tmp/readers-landing)
+set_tests_properties(reader/threejs-landing PROPERTIES LABELS "reader;cmu" TIMEOUT 600 FIXTURES_REQUIRED synth_models)

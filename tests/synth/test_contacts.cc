@@ -13,6 +13,7 @@
 #include "mocap/features.h"
 #include "model/posterior.h"
 #include "model/train.h"
+#include "support/motion_fixtures.h"
 #include "support/synth_fixtures.h"
 #include "support/synthetic.h"
 #include "support/test_paths.h"
@@ -104,4 +105,40 @@ TEST_CASE("learned contacts: a real walk's labels come back at its own inputs, s
   LearnedContacts short_contacts;
   short_contacts.down = short_mask;
   CHECK_THROWS_AS(DropRaisedContacts(s, walk, 0.1, &short_contacts), Error);
+}
+
+TEST_CASE("learned contacts grow back onto the frames where the foot has already stopped",
+          "[synthesis][contacts][cmu]") {
+  const mocap::Skeleton s = testing::Cmu02();
+  // The rest pose moving along x at 2 m/s until frame 10, still from there; frame 11 raised 0.1 m.
+  mocap::Motion m;
+  m.frame_time = 1.0 / 30;
+  m.values = mocap::FrameMatrix::Zero(30, s.num_channels());
+  const double unit = s.metres_per_unit();
+  for (int t = 0; t < 30; ++t) {
+    m.values(t, testing::RootChannel(s, mocap::Dof::kTx)) = 2.0 * std::min(t, 10) * m.frame_time / unit;
+    m.values(t, testing::RootChannel(s, mocap::Dof::kTy)) = t == 11 ? 0.1 / unit : 0.0;
+  }
+  LearnedContacts c;
+  c.down = {std::vector<bool>(30), std::vector<bool>(30)};
+  for (int t = 16; t < 30; ++t) c.down[0][static_cast<std::size_t>(t)] = true;   // left: learned from 16
+  for (int t = 20; t <= 22; ++t) c.down[1][static_cast<std::size_t>(t)] = true;  // right: 20..22
+  ExtendToStill(s, m, 0.05, 0.5, &c);
+  // Left grows back over the still, low frames 15..12 and stops at the raised frame 11; right
+  // grows back to 12 too, and not forwards (a lift-off is left to the learned end).
+  for (int t = 0; t < 30; ++t) {
+    INFO("frame " << t);
+    CHECK(c.down[0][static_cast<std::size_t>(t)] == (t >= 12));
+    CHECK(c.down[1][static_cast<std::size_t>(t)] == (t >= 12 && t <= 22));
+  }
+  CHECK(c.extended == 4 + 8);
+  CHECK(c.down_fraction[0] == Approx(18.0 / 30));
+  CHECK(c.down_fraction[1] == Approx(11.0 / 30));
+  // A foot that still moves faster than the threshold is not taken: at 2 m/s nothing grows.
+  LearnedContacts moving;
+  moving.down = {std::vector<bool>(30), std::vector<bool>(30)};
+  moving.down[0][9] = true;
+  ExtendToStill(s, m, 0.05, 0.5, &moving);
+  CHECK(moving.extended == 0);
+  CHECK_THROWS_AS(ExtendToStill(s, m, 0.05, 0.5, &(moving = LearnedContacts{})), Error);
 }
