@@ -94,7 +94,7 @@ TEST_CASE("landing figures of a still, then sliding, motion follow by hand", "[c
   CHECK_THROWS_WITH(MeasureLanding(s, m, Mask(40, {}, {}), no_ankle), Catch::Contains("rhoof"));
 }
 
-TEST_CASE("landing figures pool over clips by frame and by onset; stride length is speed over frequency",
+TEST_CASE("landing figures pool over clips by frame and by onset, and stride length is speed over frequency",
           "[checks][landing]") {
   LandingReport a, b;
   a.low_speeds = {0.1, 0.2, 0.3};
