@@ -8,8 +8,10 @@
 # 0.6..2.0 Hz, the foot skate at the learned contacts with the model's root and of the output (mean,
 # 95th percentile, max) and against the real clips of the nearest gait at their own contacts, the
 # lowest-point and every-foot skate, the foot clearance, the distance to the learned hull and what
-# the lock changed. Variants: +nolock (--no-foot-lock), +detected (--contacts detected: the root
-# follows the lowest foot point, the lock pins what it detects), +model-root (--root-from model).
+# the lock changed; then how the feet land (analysis/landing.h) against the real clips of the
+# nearest gait: the low-ankle speed, the approach speed, the stride length and the time a leg is
+# down, with the targets of issue 27. Variants: +nolock (--no-foot-lock), +detected (--contacts detected: the root
+# follows the lowest foot point, the lock pins what it detects), +model-root (--root-from model), +nostill (--still-speed 0: learned contacts as regressed).
 # Usage: bench/sampled_styles.sh [--model M] [--seeds N] [--data DIR] [--out DIR]   (about 3 min)
 set -euo pipefail
 source "$(dirname "$0")/../scripts/common.sh"
@@ -26,13 +28,14 @@ mfgp_options "bench/sampled_styles.sh [--model M] [--seeds N] [--data DIR] [--ou
 [ -f "$model" ] || { echo "no model at $model: run scripts/demo.sh first (or give --model)" >&2; exit 1; }
 mfgp_build mfgp-synth
 rm -rf "$out" && mkdir -p "$out"
-modes=(hull hull+nolock hull+detected hull+detected+nolock gaussian gaussian+nolock range gaussian+model-root
-       gaussian+model-root+nolock)
+modes=(hull hull+nostill hull+nolock hull+detected hull+detected+nolock gaussian gaussian+nolock range
+       gaussian+model-root gaussian+model-root+nolock)
 for mode in "${modes[@]}"; do
   flags=(--sample-within "${mode%%+*}")
   case $mode in *nolock*) flags+=(--no-foot-lock) ;; esac
   case $mode in *model-root*) flags+=(--root-from model) ;; esac
   case $mode in *detected*) flags+=(--contacts detected) ;; esac
+  case $mode in *nostill*) flags+=(--still-speed 0) ;; esac
   for seed in $(seq 1 "$seeds"); do
     "$bin/mfgp-synth" generate --model "$model" --sample-subject --sample-gait --seed "$seed" --frames 240 \
       "${flags[@]}" -o "$out/$mode-$seed.bvh" --report "$out/$mode-$seed.json" --log-level error \
@@ -66,14 +69,38 @@ for (const mode of process.argv.slice(4)) {
   const dropText = lock.length ? f(Math.max(...lock.map((l) => l.max_root_drop_m))) : '';
   console.log(`| ${mode} | ${f(Math.min(...cad), 2)}..${f(Math.max(...cad), 2)} | ${outside} | ${stats(before)} | ${stats(after)} | ${f(Math.max(...ratio), 2)} | ${ratio.filter((v) => v > 1.5).length} | ${stats(lowest)} | ${stats(every)} | ${f(Math.max(...hs))} / ${f(Math.max(...hg))} | ${redrawn} | ${f(clear.reduce((a, b) => a + b, 0) / clear.length)} / ${f(Math.min(...clear))} | ${lockText} | ${dropText} |`);
 }
+// How the feet land (analysis/landing.h), against the real clips of the nearest gait.
+console.log(`\nHow the feet land against the real clips of each motion's nearest gait (ratios sample / real; targets: every low-ankle ratio within 1.5x and the median within 1.1x, approach within 1.5x, stride inside the real range widened by 15%, no walk or stride with a leg down under 15% of the frames, skate at the learned contacts at most 0.01 m/s).\n`);
+console.log('| sampler | low-ankle speed ratio: median / max | over 1.5x | approach speed ratio: median / max | over 1.5x | stride outside the widened range | walks and strides with a leg down < 15%: detected / learned | skate at the learned contacts, max (m/s) |');
+console.log('| --- | --- | ---: | --- | ---: | ---: | --- | ---: |');
+for (const mode of process.argv.slice(4)) {
+  const low = [], appr = [];
+  let strideOut = 0, downDetected = 0, downLearned = 0, skateMax = 0;
+  for (let s = 1; s <= n; ++s) {
+    const x = JSON.parse(fs.readFileSync(`${dir}/${mode}-${s}.json`, 'utf8'));
+    const p = x.plausibility, ref = x.references[0];
+    low.push(p.landing.low_ankle_speed_m_per_s / ref.landing.low_ankle_speed_m_per_s);
+    appr.push(p.landing.approach_speed_m_per_s / ref.landing.approach_speed_m_per_s);
+    const [lo, hi] = ref.stride_length_m;
+    if (!(p.stride_length_m >= lo / 1.15 && p.stride_length_m <= hi * 1.15)) ++strideOut;
+    if (x.styles.gait.nearest !== 'run') {
+      if (p.landing.min_down_fraction < 0.15) ++downDetected;
+      if (Math.min(...p.learned_contacts.down_fraction) < 0.15) ++downLearned;
+    }
+    skateMax = Math.max(skateMax, p.skate_at_learned_contacts_m_per_s);
+  }
+  const fin = (a) => a.filter((v) => Number.isFinite(v));
+  console.log(`| ${mode} | ${f(q(fin(low), 0.5), 2)} / ${f(Math.max(...fin(low)), 2)} | ${low.filter((v) => !(v <= 1.5)).length} | ${f(q(fin(appr), 0.5), 2)} / ${f(Math.max(...fin(appr)), 2)} | ${appr.filter((v) => !(v <= 1.5)).length} | ${strideOut} | ${downDetected} / ${downLearned} | ${f(skateMax)} |`);
+}
 const refs = new Map();
 for (let s = 1; s <= n; ++s) {
   for (const x of JSON.parse(fs.readFileSync(`${dir}/hull-${s}.json`, 'utf8')).references) refs.set(x.label, x);
 }
-console.log('\nThe real training clips of each gait (the references of the reports): skate at their own contacts / of the lowest point / of every foot point (m/s), clearance left / right (m).\n');
-console.log('| clips | skate at contacts | lowest point | every foot | clearance |');
-console.log('| --- | ---: | ---: | ---: | --- |');
+console.log('\nThe real training clips of each gait (the references of the reports): skate at their own contacts / of the lowest point / of every foot point (m/s), clearance left / right (m); how their feet land at their detected contacts: low-ankle speed, approach speed (m/s), onsets, ankle height 5 / 3 / 1 frames before a contact (m), stride length range (m), the less of the legs\' down fractions.\n');
+console.log('| clips | skate at contacts | lowest point | every foot | clearance | low-ankle speed | approach speed | onsets | approach height 5 / 3 / 1 | stride | leg down |');
+console.log('| --- | ---: | ---: | ---: | --- | ---: | ---: | ---: | --- | --- | ---: |');
 for (const [label, x] of [...refs].sort()) {
-  console.log(`| ${label} (${x.clips.join(', ')}) | ${f(x.skate_at_contacts_m_per_s)} | ${f(x.skate.mean_m_per_s)} | ${f(x.skate_every_foot_m_per_s)} | ${f(x.clearance_m[0])} / ${f(x.clearance_m[1])} |`);
+  const l = x.landing, h = l.approach_height_m;
+  console.log(`| ${label} (${x.clips.join(', ')}) | ${f(x.skate_at_contacts_m_per_s)} | ${f(x.skate.mean_m_per_s)} | ${f(x.skate_every_foot_m_per_s)} | ${f(x.clearance_m[0])} / ${f(x.clearance_m[1])} | ${f(l.low_ankle_speed_m_per_s)} | ${f(l.approach_speed_m_per_s)} | ${l.onsets} | ${f(h[4])} / ${f(h[2])} / ${f(h[0])} | ${f(x.stride_length_m[0], 2)} .. ${f(x.stride_length_m[1], 2)} | ${f(100 * l.min_down_fraction, 0)}% |`);
 }
 JS

@@ -112,6 +112,17 @@ for (const name of process.argv.slice(2)) {
   const hull = `${f(p.hull_distance.subject, 3)} / ${f(p.hull_distance.gait, 3)}`;
   const down = p.learned_contacts.down_fraction.map((v) => `${f(100 * v, 0)}%`).join(" / ");
   console.log(`| ${name} | ${r.frames} | ${f(1 / r.frame_time, 0)} | ${f(c.frequency_hz, 3)} | ${f(c.expected_frequency_hz, 3)} | ${range} | ${f(p.skate_at_learned_contacts_model_root_m_per_s, 3)} | ${f(p.skate_at_learned_contacts_m_per_s, 3)} | ${down} | ${f(p.skate_m_per_s, 3)} | ${f(p.skate_every_foot_m_per_s, 3)} | ${refs} | ${hull} |`);
+}
+console.log("");
+console.log("How the feet land (docs/synthesis.md): the lower ankle\x27s median horizontal speed where it is within 5 cm of its lowest height, the ankle\x27s mean speed over the last 3 frames before a contact, the stride length (speed / cycle frequency) and the less of the legs\x27 down fractions, each at the contacts the motion itself shows (low and slow), beside the real clips of its gait (the first reference).");
+console.log("");
+console.log("| motion | low-ankle speed (m/s) | approach speed (m/s) | stride length (m) | leg down | real: low-ankle / approach / stride / leg down |");
+console.log("| --- | ---: | ---: | ---: | ---: | --- |");
+for (const name of process.argv.slice(2)) {
+  const r = JSON.parse(fs.readFileSync(`${dir}/${name}.json`, "utf8")), l = r.plausibility.landing;
+  const x = r.references[0], rl = x && x.landing;
+  const real = rl ? `${x.label} ${f(rl.low_ankle_speed_m_per_s, 3)} / ${f(rl.approach_speed_m_per_s, 2)} / ${f(x.stride_length_m[0], 2)}..${f(x.stride_length_m[1], 2)} / ${f(100 * rl.min_down_fraction, 0)}%` : "";
+  console.log(`| ${name} | ${f(l.low_ankle_speed_m_per_s, 3)} | ${f(l.approach_speed_m_per_s, 2)} | ${f(r.plausibility.stride_length_m, 2)} | ${f(100 * l.min_down_fraction, 0)}% | ${real} |`);
 }' "$syn" 02-stride 35-stride 08-run sampled-1 sampled-2 02-walk-to-run 02-run-to-stride 02-stride-120hz gpdm-style-35-walk
 echo
 echo "## Pictures of real clips and of the latent spaces"

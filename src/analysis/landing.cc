@@ -65,22 +65,23 @@ LandingReport MeasureLanding(const mocap::Skeleton& skeleton, const mocap::Motio
   }
   r.low_ankle_speed = Quantile(r.low_speeds, 0.5);
   // Approach into each contact onset.
-  const int a = options.approach_frames;
+  auto frames = [&](double seconds) { return std::max(1, static_cast<int>(std::lround(seconds / motion.frame_time))); };
+  const int a = frames(options.approach), last_frames = frames(options.last);
   std::vector<double> h_sum(static_cast<std::size_t>(a), 0.0), v_sum(static_cast<std::size_t>(a), 0.0);
   for (std::size_t leg = 0; leg < 2; ++leg) {
     const std::vector<bool>& d = down[leg];
     int count = 0;
     for (int t = 0; t < n; ++t) count += d[static_cast<std::size_t>(t)] ? 1 : 0;
     r.down_fraction[leg] = static_cast<double>(count) / n;
-    for (int t = std::max(a, options.last_frames); t < n; ++t) {
+    for (int t = std::max(a, last_frames); t < n; ++t) {
       if (!d[static_cast<std::size_t>(t)] || d[static_cast<std::size_t>(t - 1)]) continue;
       for (int tau = 1; tau <= a; ++tau) {
         h_sum[static_cast<std::size_t>(tau - 1)] += height(t - tau, leg) - lowest;
         v_sum[static_cast<std::size_t>(tau - 1)] += speed(t - tau, leg);
       }
       double last = 0;
-      for (int tau = 1; tau <= options.last_frames; ++tau) last += speed(t - tau, leg);
-      r.approach_speeds.push_back(last / options.last_frames);
+      for (int tau = 1; tau <= last_frames; ++tau) last += speed(t - tau, leg);
+      r.approach_speeds.push_back(last / last_frames);
       ++r.onsets;
     }
   }

@@ -25,8 +25,8 @@ struct LandingOptions {
   std::array<std::string, 2> ankles = {"lfoot", "rfoot"};  // bones whose start is the ankle, left and right leg
   double low_band = 0.05;        // metres above the motion's lowest ankle height: "near the floor"
   double interval = 1.0 / 30.0;  // seconds between the two positions of a speed (as SkateOptions)
-  int approach_frames = 10;      // frames before a contact in the approach profile
-  int last_frames = 3;           // frames before a contact in approach_speed
+  double approach = 1.0 / 3;     // seconds before a contact in the approach profile (10 frames at 30 Hz)
+  double last = 0.1;             // seconds before a contact in approach_speed (3 frames at 30 Hz)
 };
 
 struct LandingReport {
@@ -35,12 +35,12 @@ struct LandingReport {
   double low_ankle_speed = 0;
   std::vector<double> low_speeds;  // per low frame
   // Per contact onset (a frame where a leg is down and was not at the frame before, with at least
-  // approach_frames frames before it): the landing ankle's height above the motion's lowest ankle
-  // height and its horizontal speed at tau = 1..approach_frames frames before the onset, averaged
-  // over onsets (index tau - 1). Empty when no onset qualifies.
+  // A = round(approach / frame_time) frames before it): the landing ankle's height above the
+  // motion's lowest ankle height and its horizontal speed at tau = 1..A frames before the onset,
+  // averaged over onsets (index tau - 1). Empty when no onset qualifies.
   std::vector<double> approach_height, approach_speed_profile;
-  // Mean over onsets of the ankle's mean horizontal speed over the last `last_frames` frames before
-  // the onset (m/s); NaN when no onset qualifies. Its per-onset values are in `approach_speeds`.
+  // Mean over onsets of the ankle's mean horizontal speed over the last round(last / frame_time)
+  // frames before the onset (m/s); NaN when no onset qualifies. Its per-onset values are in `approach_speeds`.
   double approach_speed = 0;
   std::vector<double> approach_speeds;
   int onsets = 0;

@@ -163,16 +163,20 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
   const analysis::LandingReport& l = g.landing;
   row("lower ankle within 5 cm of its lowest height, median horizontal speed (m/s)", Fixed(l.low_ankle_speed, 3),
       [](const ReferenceFigures& r) { return Fixed(r.landing.low_ankle_speed, 3); });
-  row("ankle speed over the last 3 frames before a contact, mean (m/s)", Fixed(l.approach_speed, 3),
+  row("ankle speed over the last 0.1 s before a contact, mean (m/s)", Fixed(l.approach_speed, 3),
       [](const ReferenceFigures& r) { return Fixed(r.landing.approach_speed, 3); });
-  auto tau = [](const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : std::nan(""); };
-  row("ankle height 5 / 3 / 1 frames before a contact (m)",
-      Fixed(tau(l.approach_height, 4), 3) + " / " + Fixed(tau(l.approach_height, 2), 3) + " / " +
-          Fixed(tau(l.approach_height, 0), 3),
-      [&](const ReferenceFigures& r) {
-        return Fixed(tau(r.landing.approach_height, 4), 3) + " / " + Fixed(tau(r.landing.approach_height, 2), 3) +
-               " / " + Fixed(tau(r.landing.approach_height, 0), 3);
-      });
+  // The approach heights 1/6, 1/10 and 1/30 s before a contact (5, 3 and 1 frames at 30 Hz).
+  const double ft = s.frame_time;
+  auto before = [ft](const std::vector<double>& v) {
+    std::string text;
+    for (double seconds : {1.0 / 6, 0.1, 1.0 / 30}) {
+      const std::size_t i = static_cast<std::size_t>(std::max(1L, std::lround(seconds / ft)) - 1);
+      text += (text.empty() ? "" : " / ") + Fixed(i < v.size() ? v[i] : std::nan(""), 3);
+    }
+    return text;
+  };
+  row("ankle height 1/6, 1/10 and 1/30 s before a contact (m)", before(l.approach_height),
+      [&](const ReferenceFigures& r) { return before(r.landing.approach_height); });
   row("frames with the leg down (detected: low and slow), the less of the two legs",
       Fixed(100 * l.min_down_fraction, 0) + "%",
       [](const ReferenceFigures& r) { return Fixed(100 * r.landing.min_down_fraction, 0) + "%"; });

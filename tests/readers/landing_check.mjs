@@ -75,14 +75,17 @@ for (let t = 0; t < frames; ++t) {
 }
 const sorted = [...low].sort((a, b) => a - b);
 const median = sorted[Math.min(sorted.length - 1, Math.floor(0.5 * sorted.length))];
-const approach = [], h = Array(10).fill(0);
+const A = Math.max(1, Math.round(1 / 3 / dt)), last = Math.max(1, Math.round(0.1 / dt));
+const approach = [], h = Array(A).fill(0);
 const down = [0, 0];
 for (let leg = 0; leg < 2; ++leg) {
   for (let t = 0; t < frames; ++t) down[leg] += flags[leg][t] === '1' ? 1 / frames : 0;
-  for (let t = 10; t < frames; ++t) {
+  for (let t = Math.max(A, last); t < frames; ++t) {
     if (flags[leg][t] !== '1' || flags[leg][t - 1] === '1') continue;
-    approach.push((speed(t - 1, leg) + speed(t - 2, leg) + speed(t - 3, leg)) / 3);
-    for (let tau = 1; tau <= 10; ++tau) h[tau - 1] += height(t - tau, leg) - lowest;
+    let sum = 0;
+    for (let tau = 1; tau <= last; ++tau) sum += speed(t - tau, leg);
+    approach.push(sum / last);
+    for (let tau = 1; tau <= A; ++tau) h[tau - 1] += height(t - tau, leg) - lowest;
   }
 }
 const mean = approach.reduce((a, b) => a + b, 0) / approach.length;

@@ -240,14 +240,15 @@ function reportRows(report) {
     ['lowest-point contact frames', String(s.contact_frames ?? '–')],
     ['dtheta first → last', fixed(report.dtheta_first, 3) + ' → ' + fixed(report.dtheta_last, 3)],
     ['speed', fixed(c.speed_m_per_s, 2) + ' m/s'],
-    ...plausibilityRows(report.plausibility),
+    ...plausibilityRows(report.plausibility, (report.references || [])[0]),
   ];
 }
 
 // The plausibility block of newer reports: the skate at the contacts learned from the training
 // clips (what the root and the foot lock pin), the skate of every foot point within 5 cm of the
-// floor (it also counts a foot that swings low), with the model's root, and the foot clearance.
-function plausibilityRows(p) {
+// floor (it also counts a foot that swings low), with the model's root, the foot clearance, and
+// how the feet land (analysis/landing.h) beside the real clips of the nearest gait (`ref`).
+function plausibilityRows(p, ref) {
   if (!p) return [];
   const rows = [];
   if (p.skate_at_learned_contacts_m_per_s !== undefined) {
@@ -256,6 +257,15 @@ function plausibilityRows(p) {
   }
   rows.push(['skate, every foot point low', fixed(p.skate_every_foot_m_per_s, 3) + ' m/s']);
   if (Array.isArray(p.clearance_m)) rows.push(['foot clearance L / R', p.clearance_m.map((c) => fixed(c, 3)).join(' / ') + ' m']);
+  const real = (figure, digits, unit) => (ref && ref.landing ? ` (real ${fixed(figure(ref), digits)}${unit})` : '');
+  if (p.landing) {
+    rows.push(['low ankle speed', fixed(p.landing.low_ankle_speed_m_per_s, 3) + ' m/s' +
+               real((r) => r.landing.low_ankle_speed_m_per_s, 3, '')]);
+    rows.push(['approach, last 3 frames', fixed(p.landing.approach_speed_m_per_s, 2) + ' m/s' +
+               real((r) => r.landing.approach_speed_m_per_s, 2, '')]);
+    rows.push(['stride length', fixed(p.stride_length_m, 2) + ' m' +
+               (ref && Array.isArray(ref.stride_length_m) ? ` (real ${ref.stride_length_m.map((v) => fixed(v, 2)).join('–')})` : '')]);
+  }
   const hull = p.hull_distance || {};
   const far = Object.entries(hull).filter(([, d]) => d > 1e-9);
   if (far.length) rows.push(['distance to the learned hull', far.map(([k, d]) => `${k} ${fixed(d, 3)}`).join(', ')]);
