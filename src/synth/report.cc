@@ -284,6 +284,7 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
        {{"label_fraction", {g.contacts.label_fraction[0], g.contacts.label_fraction[1]}},
         {"down_fraction", {g.contacts.down_fraction[0], g.contacts.down_fraction[1]}},
         {"raised_dropped", g.contacts.raised},
+        {"grown_still", g.contacts.extended},
         {"down", {Flags(g.contacts.down[0]), Flags(g.contacts.down[1])}}}},
       {"speed_model_root_m_per_s", num(g.model_root.speed)},
       {"speed_m_per_s", num(g.report.speed)},

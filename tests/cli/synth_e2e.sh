@@ -22,8 +22,11 @@ if [ "$iterations" -gt 0 ]; then
 fi
 "$train" --config "$src/configs/cdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/cdm.json" --log-level warn \
   "${cap[@]}" >/dev/null
+# The GPDM trains to convergence in the Release pass (about 20 s, 2 restarts at once): its walk's
+# root height drift, one of the quality bounds, is 0.03 to 0.11 m when its training is cut at 300
+# to 2000 iterations, and 0.000 when it converges.
 "$train" --config "$src/configs/gpdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/gpdm.json" \
-  --max-iterations "$([ "$quick" = 1 ] && echo "$iterations" || echo 300)" --log-level warn >/dev/null
+  --jobs 2 "${cap[@]}" --log-level warn >/dev/null
 
 gen() {  # name frames check... -- generate args
   local name=$1 frames=$2; shift 2
@@ -85,6 +88,16 @@ within "$(plaus "$out/02-stride-detected.json" skate_m_per_s)" 0 1e-6 || fail "-
 # The foot lock is on by default and pins the contacts; --no-foot-lock leaves the legs alone.
 [ "$(plaus "$out/02-stride.json" 'foot_lock_changes !== undefined')" = true ] || fail "the foot lock is not the default"
 [ "$(plaus "$out/02-stride-detected.json" 'foot_lock_changes === undefined')" = true ] || fail "--no-foot-lock still locks"
+# Learned contacts grow back over the still frames before them by default; --still-speed 0 keeps
+# them as regressed, and the motion changes (the root and the lock follow the contacts).
+[ "$(plaus "$out/02-stride.json" 'learned_contacts.grown_still > 0')" = true ] || fail "no learned contact grew"
+"$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --still-speed 0 \
+  -o "$out/02-stride-nostill.bvh" --report "$out/02-stride-nostill.json" --log-level warn >/dev/null
+[ "$(plaus "$out/02-stride-nostill.json" 'learned_contacts.grown_still')" = 0 ] || fail "--still-speed 0 still grows contacts"
+! cmp -s "$out/02-stride.bvh" "$out/02-stride-nostill.bvh" || fail "--still-speed does not change the motion"
+# How the feet land is in every report, measured at the motion's own contacts.
+[ "$(plaus "$out/02-stride.json" 'landing.onsets > 0 && p.landing.down[0].length === 200')" = true ] \
+  || fail "the report has no landing figures"
 "$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --root-from model --no-foot-lock \
   -o "$out/02-stride-model-root.bvh" --report "$out/02-stride-model-root.json" --log-level warn >/dev/null
 ! cmp -s "$out/02-stride.bvh" "$out/02-stride-model-root.bvh" || fail "--root-from does not change the motion"
