@@ -41,14 +41,15 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
     if (learned && options.still_speed > 0) {
       // Step 5 of the contacts needs the root that follows the feet (with the model's root a
       // planted foot slides); then the root follows the grown contacts.
-      ExtendToStill(skeleton, g.motion, 0.05, options.still_speed, &g.contacts);
+      ExtendToStill(skeleton, g.motion, FootLockOptions{}.contact_height, options.still_speed, &g.contacts);
       g.motion = model_root;
       g.footing = RootFromFeet(skeleton, &g.motion, {}, &g.contacts.down);
     }
     g.report = analysis::CheckMotion(skeleton, g.motion);
   } else {
     g.report = g.model_root;
-    if (options.still_speed > 0) ExtendToStill(skeleton, g.motion, 0.05, options.still_speed, &g.contacts);
+    if (options.contacts == GenerationOptions::Contacts::kLearned && options.still_speed > 0)
+      ExtendToStill(skeleton, g.motion, FootLockOptions{}.contact_height, options.still_speed, &g.contacts);
   }
   g.foot_locked = options.foot_lock;
   if (options.foot_lock) {

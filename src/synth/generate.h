@@ -1,7 +1,9 @@
 // From a synthesis request to a motion on a skeleton: the synthesised 89-D rows decoded into joint
 // rotations and a root trajectory (integrating the heading-frame root velocity from the origin,
-// heading 0), placed so that the lowest foot point is on the floor (y = 0), and checked
-// (analysis/motion_checks.h).
+// heading 0), placed so that the lowest foot point is on the floor (y = 0); the contacts learned
+// (synth/contacts.h), the root following them, the learned contacts grown onto the still frames
+// before them and the root following those, the foot lock; then checked (analysis/motion_checks.h)
+// and how the feet land measured (analysis/landing.h).
 #pragma once
 
 #include <array>
