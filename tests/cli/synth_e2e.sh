@@ -25,8 +25,11 @@ fi
 # The GPDM trains to convergence in the Release pass (about 20 s, 2 restarts at once): its walk's
 # root height drift, one of the quality bounds, is 0.03 to 0.11 m when its training is cut at 300
 # to 2000 iterations, and 0.000 when it converges.
+# (The sanitizer pass cuts it at ITERATIONS, all 4 restarts: its config keeps them as an ensemble.)
+gpdm_cap=()
+[ "$quick" = 0 ] || gpdm_cap=(--max-iterations "$iterations")
 "$train" --config "$src/configs/gpdm-style.json" --clips "$src/configs/paper-train.json" -o "$out/gpdm.json" \
-  --jobs 2 "${cap[@]}" --log-level warn >/dev/null
+  --jobs 2 "${gpdm_cap[@]}" --log-level warn >/dev/null
 
 gen() {  # name frames check... -- generate args
   local name=$1 frames=$2; shift 2
@@ -90,11 +93,13 @@ within "$(plaus "$out/02-stride-detected.json" skate_m_per_s)" 0 1e-6 || fail "-
 [ "$(plaus "$out/02-stride-detected.json" 'foot_lock_changes === undefined')" = true ] || fail "--no-foot-lock still locks"
 # Learned contacts grow back over the still frames before them by default; --still-speed 0 keeps
 # them as regressed, and the motion changes (the root and the lock follow the contacts).
-[ "$(plaus "$out/02-stride.json" 'learned_contacts.grown_still > 0')" = true ] || fail "no learned contact grew"
+# (A model cut short in the sanitizer pass may grow none; the converged one does.)
+grown=$(plaus "$out/02-stride.json" 'learned_contacts.grown_still')
+[ "$quick" = 1 ] || [ "$grown" -gt 0 ] || fail "no learned contact grew"
 "$synth" generate --model "$out/cdm.json" --subject 02 --gait stride --frames 200 --still-speed 0 \
   -o "$out/02-stride-nostill.bvh" --report "$out/02-stride-nostill.json" --log-level warn >/dev/null
 [ "$(plaus "$out/02-stride-nostill.json" 'learned_contacts.grown_still')" = 0 ] || fail "--still-speed 0 still grows contacts"
-! cmp -s "$out/02-stride.bvh" "$out/02-stride-nostill.bvh" || fail "--still-speed does not change the motion"
+[ "$grown" = 0 ] || ! cmp -s "$out/02-stride.bvh" "$out/02-stride-nostill.bvh" || fail "--still-speed does not change the motion"
 # How the feet land is in every report, measured at the motion's own contacts.
 [ "$(plaus "$out/02-stride.json" 'landing.onsets > 0 && p.landing.down[0].length === 200')" = true ] \
   || fail "the report has no landing figures"
