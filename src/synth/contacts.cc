@@ -88,40 +88,25 @@ void DropRaisedContacts(const mocap::Skeleton& skeleton, const mocap::Motion& mo
 
 void ExtendToStill(const mocap::Skeleton& skeleton, const mocap::Motion& motion, double max_height, double max_speed,
                    LearnedContacts* contacts) {
-  const std::array<std::vector<int>, 2> feet = analysis::LegFootBones(skeleton);
-  const mocap::JointTrajectories j = mocap::ComputeJointTrajectories(skeleton, motion);
-  const Eigen::VectorXd ground = analysis::LocalGround(skeleton, motion);
+  // Low and still, per frame and leg: the lock's own detector at this height and speed.
+  FootLockOptions still_options;
+  still_options.contact_height = max_height;
+  still_options.max_contact_speed = max_speed;
+  const LegContactMask still = DetectContacts(skeleton, motion, still_options);
   const int frames = motion.num_frames();
-  const int k = std::max(1, static_cast<int>(std::lround(1.0 / 30 / motion.frame_time)));
   for (std::size_t leg = 0; leg < 2; ++leg) {
     std::vector<bool>& d = contacts->down[leg];
     if (d.size() != static_cast<std::size_t>(frames))
       throw Error(ErrorKind::kUsage, "",
                   std::to_string(d.size()) + " contact flags for a motion of " + std::to_string(frames) + " frames");
-    // Low and still, per frame: the leg's lowest foot point at t, its horizontal speed t -> t + k.
-    std::vector<bool> still(static_cast<std::size_t>(frames));
-    for (int t = 0; t < frames; ++t) {
-      int q = feet[leg][0];
-      for (int b : feet[leg]) q = j.end(t, 3 * b + 1) < j.end(t, 3 * q + 1) ? b : q;
-      const int a = std::max(0, std::min(t, frames - 1 - k)), e = std::min(frames - 1, a + k);
-      const double v = e > a
-                           ? std::hypot(j.end(e, 3 * q) - j.end(a, 3 * q), j.end(e, 3 * q + 2) - j.end(a, 3 * q + 2)) /
-                                 ((e - a) * motion.frame_time)
-                           : 0.0;
-      still[static_cast<std::size_t>(t)] = j.end(t, 3 * q + 1) - ground(t) < max_height && v < max_speed;
-    }
     const std::vector<bool> learned = d;
-    auto grow = [&](int from, int step) {
-      for (int t = from + step;
-           t >= 0 && t < frames && !d[static_cast<std::size_t>(t)] && still[static_cast<std::size_t>(t)]; t += step) {
-        d[static_cast<std::size_t>(t)] = true;
+    // Only backwards: growing the end would pin the roll-off, out of the leg's reach.
+    for (int t = 0; t < frames; ++t) {
+      if (!learned[static_cast<std::size_t>(t)] || (t > 0 && learned[static_cast<std::size_t>(t - 1)])) continue;
+      for (int u = t - 1; u >= 0 && !d[static_cast<std::size_t>(u)] && still[leg][static_cast<std::size_t>(u)]; --u) {
+        d[static_cast<std::size_t>(u)] = true;
         ++contacts->extended;
       }
-    };
-    for (int t = 0; t < frames; ++t) {
-      if (!learned[static_cast<std::size_t>(t)]) continue;
-      if (t == 0 || !learned[static_cast<std::size_t>(t - 1)]) grow(t, -1);
-      // (only backwards: extending the end would pin the roll-off, out of the leg's reach)
     }
     int count = 0;
     for (int t = 0; t < frames; ++t) count += d[static_cast<std::size_t>(t)] ? 1 : 0;

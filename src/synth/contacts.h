@@ -57,7 +57,8 @@ void DropRaisedContacts(const mocap::Skeleton& skeleton, const mocap::Motion& mo
 
 // Step 5: sets the flags of the frames next to a learned contact (repeatedly, so a run grows frame
 // by frame) where the leg's lowest foot point is within `max_height` of the local ground and moves
-// horizontally slower than `max_speed` m/s (over 1/30 s); updates down_fraction and extended.
+// horizontally slower than `max_speed` m/s over 1/30 s (DetectContacts at that height and speed);
+// updates down_fraction and extended.
 void ExtendToStill(const mocap::Skeleton& skeleton, const mocap::Motion& motion, double max_height, double max_speed,
                    LearnedContacts* contacts);
 

@@ -197,14 +197,13 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
 
 nlohmann::ordered_json GenerationReportJson(const model::Model& model, const GeneratedMotion& g,
                                             const std::vector<ReferenceFigures>& references) {
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
   auto s_dtheta_range = [&](double lo, double hi) {
     return lo == 0 && hi == 0 ? nlohmann::ordered_json() : nlohmann::ordered_json::array({lo, hi});
   };
   auto landing = [](const analysis::LandingReport& l) { return LandingJson(l); };
   auto skate = [&](const analysis::SkateReport& s) {
-    return nlohmann::ordered_json{{"mean_m_per_s", num(s.mean_speed)},
-                                  {"median_m_per_s", num(s.median_speed)},
+    return nlohmann::ordered_json{{"mean_m_per_s", Num(s.mean_speed)},
+                                  {"median_m_per_s", Num(s.median_speed)},
                                   {"contact_fraction", s.contact_fraction},
                                   {"contact_frames", s.contact_frames}};
   };
@@ -233,34 +232,34 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
     styles[model.config.factors[f].name]["last"] = last;
   }
   j["styles"] = styles;
-  j["dtheta_first"] = num(FirstLastDtheta(g, false));
-  j["dtheta_last"] = num(FirstLastDtheta(g, true));
+  j["dtheta_first"] = Num(FirstLastDtheta(g, false));
+  j["dtheta_last"] = Num(FirstLastDtheta(g, true));
   j["start_clip"] = g.synthesis.start_clip;
   const analysis::MotionReport& m = g.report;
   j["checks"] = {{"finite", m.finite},
                  {"bone_length_error_m", m.bone_length_error},
                  {"skate", contacts(m.skate)},
-                 {"period_frames", num(m.period_frames)},
-                 {"frequency_hz", num(m.frequency_hz)},
-                 {"expected_frequency_hz", num(g.expected_frequency_hz)},
-                 {"root_height_drift_m", num(m.root_height_drift)},
+                 {"period_frames", Num(m.period_frames)},
+                 {"frequency_hz", Num(m.frequency_hz)},
+                 {"expected_frequency_hz", Num(g.expected_frequency_hz)},
+                 {"root_height_drift_m", Num(m.root_height_drift)},
                  {"vertical_velocity_bias_rise_m", g.synthesis.vertical_drift},
                  {"vertical_drift_removed", g.synthesis.vertical_drift_removed},
                  {"distance_m", m.distance},
-                 {"speed_m_per_s", num(m.speed)}};
+                 {"speed_m_per_s", Num(m.speed)}};
   j["warnings"] = g.synthesis.warnings;
   nlohmann::ordered_json refs = nlohmann::ordered_json::array();
   for (const ReferenceFigures& r : references) {
     refs.push_back({{"label", r.label},
                     {"clips", r.clips},
                     {"skate", skate(r.skate)},
-                    {"skate_every_foot_m_per_s", num(r.every_foot.mean_speed)},
-                    {"skate_at_contacts_m_per_s", num(r.contact_skate.mean_speed)},
+                    {"skate_every_foot_m_per_s", Num(r.every_foot.mean_speed)},
+                    {"skate_at_contacts_m_per_s", Num(r.contact_skate.mean_speed)},
                     {"clearance_m", {r.clearance[0], r.clearance[1]}},
-                    {"frequency_hz", num(r.frequency_hz)},
-                    {"speed_m_per_s", num(r.speed)},
+                    {"frequency_hz", Num(r.frequency_hz)},
+                    {"speed_m_per_s", Num(r.speed)},
                     {"landing", landing(r.landing)},
-                    {"stride_length_m", {num(r.stride_min), num(r.stride_max)}}});
+                    {"stride_length_m", {Num(r.stride_min), Num(r.stride_max)}}});
   }
   j["references"] = refs;
   // What an animator would check first: skate before and after the root follows the feet, the
@@ -271,13 +270,13 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
   const double lo = g.synthesis.learned_dtheta_lo, hi = g.synthesis.learned_dtheta_hi;
   j["plausibility"] = {
       {"root_from_feet", g.root_from_feet},
-      {"skate_model_root_m_per_s", num(g.model_root.skate.mean_speed)},
-      {"skate_m_per_s", num(g.report.skate.mean_speed)},
-      {"skate_every_foot_model_root_m_per_s", num(g.model_root.every_foot.mean_speed)},
-      {"skate_every_foot_m_per_s", num(g.report.every_foot.mean_speed)},
-      {"skate_at_learned_contacts_model_root_m_per_s", num(g.contact_skate_model_root.mean_speed)},
-      {"skate_at_learned_contacts_m_per_s", num(g.contact_skate.mean_speed)},
-      {"learned_contact_height_p95_m", num(g.contact_skate.height_p95)},
+      {"skate_model_root_m_per_s", Num(g.model_root.skate.mean_speed)},
+      {"skate_m_per_s", Num(g.report.skate.mean_speed)},
+      {"skate_every_foot_model_root_m_per_s", Num(g.model_root.every_foot.mean_speed)},
+      {"skate_every_foot_m_per_s", Num(g.report.every_foot.mean_speed)},
+      {"skate_at_learned_contacts_model_root_m_per_s", Num(g.contact_skate_model_root.mean_speed)},
+      {"skate_at_learned_contacts_m_per_s", Num(g.contact_skate.mean_speed)},
+      {"learned_contact_height_p95_m", Num(g.contact_skate.height_p95)},
       {"learned_contact_skate", contacts(g.contact_skate)},
       {"clearance_m", {g.report.clearance[0], g.report.clearance[1]}},
       {"learned_contacts",
@@ -286,14 +285,14 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
         {"raised_dropped", g.contacts.raised},
         {"grown_still", g.contacts.extended},
         {"down", {Flags(g.contacts.down[0]), Flags(g.contacts.down[1])}}}},
-      {"speed_model_root_m_per_s", num(g.model_root.speed)},
-      {"speed_m_per_s", num(g.report.speed)},
+      {"speed_model_root_m_per_s", Num(g.model_root.speed)},
+      {"speed_m_per_s", Num(g.report.speed)},
       {"root_offset_max_m", g.footing.max_offset},
-      {"cadence_hz", num(g.report.frequency_hz)},
-      {"stride_length_m", num(analysis::StrideLength(g.report))},
+      {"cadence_hz", Num(g.report.frequency_hz)},
+      {"stride_length_m", Num(analysis::StrideLength(g.report))},
       {"landing", landing(g.landing)},
       {"landing_model_root", landing(g.landing_model_root)},
-      {"dtheta", num(d0)},
+      {"dtheta", Num(d0)},
       {"learned_dtheta", s_dtheta_range(lo, hi)},
       {"dtheta_in_learned_range",
        std::isfinite(d0) && lo != 0 && std::abs(d0) >= std::abs(lo) - 1e-12 && std::abs(d0) <= std::abs(hi) + 1e-12},
@@ -304,9 +303,9 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
   if (g.foot_locked) {
     const FootLockReport& l = g.lock;
     j["plausibility"]["before_foot_lock"] = {
-        {"skate_m_per_s", num(g.before_lock.skate.mean_speed)},
-        {"skate_every_foot_m_per_s", num(g.before_lock.every_foot.mean_speed)},
-        {"skate_at_learned_contacts_m_per_s", num(g.contact_skate_before_lock.mean_speed)},
+        {"skate_m_per_s", Num(g.before_lock.skate.mean_speed)},
+        {"skate_every_foot_m_per_s", Num(g.before_lock.every_foot.mean_speed)},
+        {"skate_at_learned_contacts_m_per_s", Num(g.contact_skate_before_lock.mean_speed)},
         {"landing", landing(g.landing_before_lock)}};
     j["plausibility"]["foot_lock_changes"] = {{"contacts", l.contacts},
                                               {"frames_changed", l.frames_changed},
