@@ -190,7 +190,8 @@ mfgp_cli_test(synth-negative-dtheta 1 "usage error: --dtheta: the step size must
 set_tests_properties(cli/synth-latent-bad-style cli/synth-negative-dtheta PROPERTIES FIXTURES_REQUIRED synth_models)
 set_tests_properties(cli/synth-unknown-subject cli/synth-bad-transition cli/synth-transition-order cli/synth-no-gait
                      cli/synth-exclusive cli/synth-keeps-good-file cli/synth-style-syntax cli/synth-style-twice
-                     cli/synth-style-unknown cli/synth-style-value PROPERTIES FIXTURES_REQUIRED synth_models)
+                     cli/synth-style-repeated cli/synth-style-unknown cli/synth-style-value
+                     PROPERTIES FIXTURES_REQUIRED synth_models)
 
 # Tests on models trained from the CMU clips need the data folder too.
 foreach(fixture IN ITEMS cdm_model synth_models)
