@@ -72,6 +72,14 @@ double RmsNormalised(const MatrixXd& predicted, const MatrixXd& truth) {
   return std::sqrt((predicted - truth).squaredNorm() / static_cast<double>(truth.size()));
 }
 
+void RmsByGroup(const MatrixXd& predicted, const MatrixXd& truth, double* angles, double* velocities) {
+  *angles = *velocities = std::numeric_limits<double>::quiet_NaN();
+  if (truth.cols() != mocap::kNumFeatures || truth.rows() == 0) return;
+  const Eigen::Index a = mocap::kNumAngleFeatures, v = mocap::kNumFeatures - mocap::kNumAngleFeatures;
+  *angles = RmsNormalised(predicted.leftCols(a), truth.leftCols(a));
+  *velocities = RmsNormalised(predicted.rightCols(v), truth.rightCols(v));
+}
+
 double RmsDegrees(const model::Model& model, const MatrixXd& predicted, const MatrixXd& truth) {
   return RmsDegrees(model.data.normalisation, predicted, truth);
 }
@@ -194,6 +202,7 @@ void Score(const MatrixXd& truth, const model::Normalisation& unit, CaseResult* 
   r->truth = truth;
   r->rms = RmsNormalised(r->predicted, r->truth);
   r->rms_deg = RmsDegrees(unit, r->predicted, r->truth);
+  RmsByGroup(r->predicted, r->truth, &r->rms_angles, &r->rms_velocities);
   r->calibration = Calibrate(r->predicted, r->variance, r->truth);
   r->frame_rms = ((r->predicted - r->truth).rowwise().squaredNorm() / static_cast<double>(truth.cols())).cwiseSqrt();
 }

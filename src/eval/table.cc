@@ -96,13 +96,15 @@ void Table::ComputeAverage() {
   std::vector<std::string> columns = models;
   columns.insert(columns.end(), baselines.begin(), baselines.end());
   for (const std::string& col : columns) {
-    double sum = 0, sum_deg = 0, sum_cov = 0, sum_nlpd = 0;
+    double sum = 0, sum_deg = 0, sum_cov = 0, sum_nlpd = 0, sum_angles = 0, sum_velocities = 0;
     int n = 0;
     for (const TableRow& r : rows) {
       const auto it = r.cells.find(col);
       if (r.missing || it == r.cells.end() || !it->second.present()) continue;
       sum += it->second.rms;
       sum_deg += it->second.rms_deg;
+      sum_angles += it->second.rms_angles;
+      sum_velocities += it->second.rms_velocities;
       sum_cov += it->second.coverage2;
       sum_nlpd += it->second.nlpd;
       ++n;
@@ -111,6 +113,8 @@ void Table::ComputeAverage() {
       Cell c;
       c.rms = sum / n;
       c.rms_deg = sum_deg / n;
+      c.rms_angles = sum_angles / n;
+      c.rms_velocities = sum_velocities / n;
       c.coverage2 = sum_cov / n;
       c.nlpd = sum_nlpd / n;
       average[col] = c;
@@ -183,6 +187,25 @@ std::string FormatMarkdown(const Table& t, bool calibration) {
     out += " " + (it == t.average.end() ? std::string() : Num(it->second.rms_deg, 1)) + " |";
   }
   out += "\n";
+  // The averages split by feature group (89-D layout only), in the table's unit.
+  bool groups = false;
+  for (const auto& [c, cell] : t.average) groups = groups || cell.rms_angles == cell.rms_angles;
+  if (groups) {
+    out += "\nAverage by feature group (" + unit + ")\n\n| features |";
+    for (const std::string& c : columns) out += " " + c + " |";
+    out += "\n" + sep + "\n";
+    for (const bool angles : {true, false}) {
+      out += angles ? "| 43 angles |" : "| 46 velocities and root |";
+      for (const std::string& c : columns) {
+        const auto it = t.average.find(c);
+        const double v = it == t.average.end() ? std::nan("")
+                         : angles              ? it->second.rms_angles
+                                               : it->second.rms_velocities;
+        out += " " + (v == v ? Num(v) : std::string()) + " |";
+      }
+      out += "\n";
+    }
+  }
   if (!calibration) return out;
   out +=
       "\nCalibration: fraction of predicted values within +-2 predictive sd (ideal 0.95) / mean negative log "
@@ -244,7 +267,8 @@ ordered_json TableToJson(const Table& t) {
     row["paper_clip"] = r.paper_key;
     row["missing"] = r.missing;
     ordered_json rms = ordered_json::object(), deg = ordered_json::object(), se = ordered_json::object(),
-                 paper = ordered_json::object(), calibration = ordered_json::object(), details = ordered_json::object();
+                 paper = ordered_json::object(), calibration = ordered_json::object(), details = ordered_json::object(),
+                 groups = ordered_json::object();
     for (const std::string& c : columns) {
       const auto it = r.cells.find(c);
       if (it == r.cells.end()) continue;
@@ -252,6 +276,7 @@ ordered_json TableToJson(const Table& t) {
       deg[c] = num(it->second.rms_deg);
       if (t.protocol == Protocol::kShort) se[c] = num(it->second.stderr_rms);
       calibration[c] = {{"coverage2", num(it->second.coverage2)}, {"nlpd", num(it->second.nlpd)}};
+      groups[c] = {{"angles", num(it->second.rms_angles)}, {"velocities", num(it->second.rms_velocities)}};
       if (!it->second.details.empty()) details[c] = it->second.details;
       double p, ps;
       if (PaperValue(t.protocol, r.paper_key, c, &p, &ps)) paper[c] = num(p);
@@ -261,19 +286,23 @@ ordered_json TableToJson(const Table& t) {
     row["stderr"] = se;
     row["paper_rms"] = paper;
     row["calibration"] = calibration;
+    row["rms_groups"] = groups;
     row["details"] = details;
     rows.push_back(row);
   }
   j["rows"] = rows;
-  ordered_json avg = ordered_json::object(), avg_deg = ordered_json::object(), avg_cal = ordered_json::object();
+  ordered_json avg = ordered_json::object(), avg_deg = ordered_json::object(), avg_cal = ordered_json::object(),
+               avg_groups = ordered_json::object();
   for (const auto& [c, cell] : t.average) {
     avg[c] = num(cell.rms);
     avg_deg[c] = num(cell.rms_deg);
     avg_cal[c] = {{"coverage2", num(cell.coverage2)}, {"nlpd", num(cell.nlpd)}};
+    avg_groups[c] = {{"angles", num(cell.rms_angles)}, {"velocities", num(cell.rms_velocities)}};
   }
   j["average"] = avg;
   j["average_deg"] = avg_deg;
   j["average_calibration"] = avg_cal;
+  j["average_groups"] = avg_groups;
   return j;
 }
 

@@ -62,6 +62,16 @@ TEST_CASE("error measures and baselines", "[protocol]") {
   const MatrixXd raw_p = m.data.normalisation.Undo(mean.predicted), raw_t = m.data.normalisation.Undo(mean.truth);
   CHECK(mean.rms_deg ==
         Approx(std::sqrt((raw_p.leftCols(43) - raw_t.leftCols(43)).squaredNorm() / (15.0 * 43)) * 180 / kPi));
+  // By group: the 43 angle columns and the 46 others, whose squared errors make up the whole.
+  const MatrixXd e = mean.predicted - mean.truth;
+  CHECK(mean.rms_angles == Approx(std::sqrt(e.leftCols(43).squaredNorm() / (15.0 * 43))));
+  CHECK(mean.rms_velocities == Approx(std::sqrt(e.rightCols(46).squaredNorm() / (15.0 * 46))));
+  CHECK(43 * mean.rms_angles * mean.rms_angles + 46 * mean.rms_velocities * mean.rms_velocities ==
+        Approx(89 * mean.rms * mean.rms));
+  double ga = 0, gv = 0;
+  RmsByGroup(e.leftCols(10), MatrixXd::Zero(15, 10), &ga, &gv);  // another layout: no groups
+  CHECK(std::isnan(ga));
+  CHECK(std::isnan(gv));
   const CaseResult given = RunCase(m, clip, c, Method::kGivenMean, {});
   CHECK((given.predicted.row(0) - clip.middleRows(2, 10).colwise().mean()).norm() < 1e-12);
   // Nearest neighbour on a training clip finds the clip itself and continues it exactly.
@@ -112,7 +122,11 @@ TEST_CASE("tables: averages over present rows, paper values, JSON layout", "[tab
   a.cells["cdm-style"].rms_deg = 10;
   a.cells["given-mean"].rms = 1.0;
   a.cells["given-mean"].rms_deg = 20;
+  a.cells["cdm-style"].rms_angles = 0.4;
+  a.cells["cdm-style"].rms_velocities = 0.6;
   TableRow b{"07_04 (07_05)", "07_04", false, {}};
+  b.cells["cdm-style"].rms_angles = 0.8;
+  b.cells["cdm-style"].rms_velocities = 0.5;
   b.cells["cdm-style"].rms = 0.7;
   b.cells["cdm-style"].rms_deg = 12;
   TableRow missing{"07_12", "07_12", true, {}};
@@ -138,6 +152,12 @@ TEST_CASE("tables: averages over present rows, paper values, JSON layout", "[tab
   CHECK(j["rows"][1]["rms"]["cdm-style"] == 0.7);
   CHECK(j["rows"][0]["rms_deg"]["given-mean"] == 20.0);
   CHECK(j["average"]["cdm-style"].get<double>() == Approx(0.6));
+  CHECK(j["rows"][0]["rms_groups"]["cdm-style"]["angles"] == 0.4);
+  CHECK(j["average_groups"]["cdm-style"]["angles"].get<double>() == Approx(0.6));
+  CHECK(j["average_groups"]["cdm-style"]["velocities"].get<double>() == Approx(0.55));
+  CHECK(j["average_groups"]["given-mean"]["angles"].is_null());
+  CHECK_THAT(md, Catch::Matchers::Contains("| 43 angles | 0.60 |  |"));
+  CHECK_THAT(md, Catch::Matchers::Contains("| 46 velocities and root | 0.55 |  |"));
   CHECK_THAT(FormatCsv(t), Catch::Matchers::Contains("long,07_02,0,cdm-style,0.500000,10.000000,,,,0.380,"));
 }
 
