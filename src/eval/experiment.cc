@@ -143,14 +143,14 @@ Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<Tes
     for (std::size_t j = 0; j < columns.size() && !row.missing; ++j) {
       Cell cell;
       std::vector<double> rms;
-      double s = 0, sd = 0, cov = 0, nlpd = 0, angles = 0, velocities = 0;
+      double s = 0, sd = 0, cov = 0, nlpd = 0;
+      FeatureGroups groups = FeatureGroups::Zero();
       for (std::size_t c = 0; c < cases[i].size(); ++c, ++k) {
         const CaseResult& r = results[k];
         rms.push_back(r.rms);
         s += r.rms;
         sd += r.rms_deg;
-        angles += r.rms_angles;
-        velocities += r.rms_velocities;
+        groups.Add(r.groups);
         cov += r.calibration.coverage2;
         nlpd += r.calibration.nlpd;
         if (columns[j].method == Method::kModel) cell.details.push_back(CaseDetails(cases[i][c], r));
@@ -158,8 +158,8 @@ Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<Tes
       const double n = static_cast<double>(rms.size());
       cell.rms = s / n;
       cell.rms_deg = sd / n;
-      cell.rms_angles = angles / n;
-      cell.rms_velocities = velocities / n;
+      groups.Scale(1.0 / n);
+      cell.groups = groups;
       cell.coverage2 = cov / n;
       cell.nlpd = nlpd / n;
       if (o.protocol == Protocol::kShort && rms.size() > 1) {

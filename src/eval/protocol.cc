@@ -72,12 +72,14 @@ double RmsNormalised(const MatrixXd& predicted, const MatrixXd& truth) {
   return std::sqrt((predicted - truth).squaredNorm() / static_cast<double>(truth.size()));
 }
 
-void RmsByGroup(const MatrixXd& predicted, const MatrixXd& truth, double* angles, double* velocities) {
-  *angles = *velocities = std::numeric_limits<double>::quiet_NaN();
-  if (truth.cols() != mocap::kNumFeatures || truth.rows() == 0) return;
-  const Eigen::Index a = mocap::kNumAngleFeatures, v = mocap::kNumFeatures - mocap::kNumAngleFeatures;
-  *angles = RmsNormalised(predicted.leftCols(a), truth.leftCols(a));
-  *velocities = RmsNormalised(predicted.rightCols(v), truth.rightCols(v));
+FeatureGroups RmsByGroup(const MatrixXd& predicted, const MatrixXd& truth) {
+  FeatureGroups g;
+  if (truth.cols() != mocap::kNumFeatures || truth.rows() == 0) return g;
+  const Eigen::Index a = mocap::kNumAngleFeatures, r = mocap::kNumFeatures - 2 * mocap::kNumAngleFeatures;
+  g.angles = RmsNormalised(predicted.leftCols(a), truth.leftCols(a));
+  g.angle_velocities = RmsNormalised(predicted.middleCols(a, a), truth.middleCols(a, a));
+  g.root_velocity = RmsNormalised(predicted.rightCols(r), truth.rightCols(r));
+  return g;
 }
 
 double RmsDegrees(const model::Model& model, const MatrixXd& predicted, const MatrixXd& truth) {
@@ -202,7 +204,7 @@ void Score(const MatrixXd& truth, const model::Normalisation& unit, CaseResult* 
   r->truth = truth;
   r->rms = RmsNormalised(r->predicted, r->truth);
   r->rms_deg = RmsDegrees(unit, r->predicted, r->truth);
-  RmsByGroup(r->predicted, r->truth, &r->rms_angles, &r->rms_velocities);
+  r->groups = RmsByGroup(r->predicted, r->truth);
   r->calibration = Calibrate(r->predicted, r->variance, r->truth);
   r->frame_rms = ((r->predicted - r->truth).rowwise().squaredNorm() / static_cast<double>(truth.cols())).cwiseSqrt();
 }

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "eval/extrapolate.h"
+#include "eval/feature_groups.h"
 #include "eval/inference.h"
 #include "model/ensemble.h"
 #include "model/model.h"
@@ -59,10 +60,7 @@ Calibration Calibrate(const MatrixXd& mean, const MatrixXd& variance, const Matr
 struct CaseResult {
   double rms = 0.0;      // normalised units
   double rms_deg = 0.0;  // joint angles, degrees
-  // Normalised RMS over the 43 angle features and over the other 46 (velocities and root motion);
-  // NaN for another layout (RmsByGroup).
-  double rms_angles = std::numeric_limits<double>::quiet_NaN();
-  double rms_velocities = std::numeric_limits<double>::quiet_NaN();
+  FeatureGroups groups;  // normalised RMS per feature group (RmsByGroup)
   Calibration calibration;
   MatrixXd predicted;  // predict x D, normalised
   MatrixXd truth;      // predict x D, normalised
@@ -96,9 +94,8 @@ MatrixXd ConvertValues(const MatrixXd& y, const model::Normalisation& from, cons
 MatrixXd ConvertVariances(const MatrixXd& v, const model::Normalisation& from, const model::Normalisation& to);
 
 double RmsNormalised(const MatrixXd& predicted, const MatrixXd& truth);
-// Normalised RMS over the angle columns (0..42 of the 89-D layout) and over the rest (43..88: the
-// angles' velocities and the root's motion); both NaN for another layout.
-void RmsByGroup(const MatrixXd& predicted, const MatrixXd& truth, double* angles, double* velocities);
+// FeatureGroups of a prediction (all NaN unless the layout is the 89-D one).
+FeatureGroups RmsByGroup(const MatrixXd& predicted, const MatrixXd& truth);
 // RMS in degrees over the 43 angle features (columns 0..42 of the 89-D layout; all columns for
 // another layout), after undoing the normalisation.
 double RmsDegrees(const model::Model& model, const MatrixXd& predicted, const MatrixXd& truth);

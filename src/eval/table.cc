@@ -96,15 +96,15 @@ void Table::ComputeAverage() {
   std::vector<std::string> columns = models;
   columns.insert(columns.end(), baselines.begin(), baselines.end());
   for (const std::string& col : columns) {
-    double sum = 0, sum_deg = 0, sum_cov = 0, sum_nlpd = 0, sum_angles = 0, sum_velocities = 0;
+    double sum = 0, sum_deg = 0, sum_cov = 0, sum_nlpd = 0;
+    FeatureGroups groups = FeatureGroups::Zero();
     int n = 0;
     for (const TableRow& r : rows) {
       const auto it = r.cells.find(col);
       if (r.missing || it == r.cells.end() || !it->second.present()) continue;
       sum += it->second.rms;
       sum_deg += it->second.rms_deg;
-      sum_angles += it->second.rms_angles;
-      sum_velocities += it->second.rms_velocities;
+      groups.Add(it->second.groups);
       sum_cov += it->second.coverage2;
       sum_nlpd += it->second.nlpd;
       ++n;
@@ -113,8 +113,8 @@ void Table::ComputeAverage() {
       Cell c;
       c.rms = sum / n;
       c.rms_deg = sum_deg / n;
-      c.rms_angles = sum_angles / n;
-      c.rms_velocities = sum_velocities / n;
+      groups.Scale(1.0 / n);
+      c.groups = groups;
       c.coverage2 = sum_cov / n;
       c.nlpd = sum_nlpd / n;
       average[col] = c;
@@ -189,18 +189,20 @@ std::string FormatMarkdown(const Table& t, bool calibration) {
   out += "\n";
   // The averages split by feature group (89-D layout only), in the table's unit.
   bool groups = false;
-  for (const auto& [c, cell] : t.average) groups = groups || cell.rms_angles == cell.rms_angles;
+  for (const auto& [c, cell] : t.average) groups = groups || cell.groups.present();
   if (groups) {
     out += "\nAverage by feature group (" + unit + ")\n\n| features |";
     for (const std::string& c : columns) out += " " + c + " |";
     out += "\n" + sep + "\n";
-    for (const bool angles : {true, false}) {
-      out += angles ? "| 43 angles |" : "| 46 velocities and root |";
+    const std::pair<const char*, double FeatureGroups::*> rows[] = {
+        {"43 angles", &FeatureGroups::angles},
+        {"43 angle velocities", &FeatureGroups::angle_velocities},
+        {"3 root velocities", &FeatureGroups::root_velocity}};
+    for (const auto& [label, member] : rows) {
+      out += std::string("| ") + label + " |";
       for (const std::string& c : columns) {
         const auto it = t.average.find(c);
-        const double v = it == t.average.end() ? std::nan("")
-                         : angles              ? it->second.rms_angles
-                                               : it->second.rms_velocities;
+        const double v = it == t.average.end() ? std::nan("") : it->second.groups.*member;
         out += " " + (v == v ? Num(v) : std::string()) + " |";
       }
       out += "\n";
@@ -251,6 +253,17 @@ std::string FormatCsv(const Table& t) {
   return out;
 }
 
+namespace {
+
+template <typename Num>
+ordered_json GroupsJson(const FeatureGroups& g, Num num) {
+  return {{"angles", num(g.angles)},
+          {"angle_velocities", num(g.angle_velocities)},
+          {"root_velocity", num(g.root_velocity)}};
+}
+
+}  // namespace
+
 ordered_json TableToJson(const Table& t) {
   auto num = [](double v) { return v == v ? ordered_json(v) : ordered_json(); };
   ordered_json j;
@@ -276,7 +289,7 @@ ordered_json TableToJson(const Table& t) {
       deg[c] = num(it->second.rms_deg);
       if (t.protocol == Protocol::kShort) se[c] = num(it->second.stderr_rms);
       calibration[c] = {{"coverage2", num(it->second.coverage2)}, {"nlpd", num(it->second.nlpd)}};
-      groups[c] = {{"angles", num(it->second.rms_angles)}, {"velocities", num(it->second.rms_velocities)}};
+      groups[c] = GroupsJson(it->second.groups, num);
       if (!it->second.details.empty()) details[c] = it->second.details;
       double p, ps;
       if (PaperValue(t.protocol, r.paper_key, c, &p, &ps)) paper[c] = num(p);
@@ -297,7 +310,7 @@ ordered_json TableToJson(const Table& t) {
     avg[c] = num(cell.rms);
     avg_deg[c] = num(cell.rms_deg);
     avg_cal[c] = {{"coverage2", num(cell.coverage2)}, {"nlpd", num(cell.nlpd)}};
-    avg_groups[c] = {{"angles", num(cell.rms_angles)}, {"velocities", num(cell.rms_velocities)}};
+    avg_groups[c] = GroupsJson(cell.groups, num);
   }
   j["average"] = avg;
   j["average_deg"] = avg_deg;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "eval/feature_groups.h"
+
 namespace mfgp::eval {
 
 // The prediction protocols of [WFH07] sec. 4.1 (protocol.h has their lengths).
@@ -20,10 +22,7 @@ struct Cell {
   double rms = std::numeric_limits<double>::quiet_NaN();
   double rms_deg = std::numeric_limits<double>::quiet_NaN();
   double stderr_rms = std::numeric_limits<double>::quiet_NaN();  // short protocol
-  // Normalised RMS over the 43 angles and over the 46 velocity and root features (protocol.h
-  // RmsByGroup); NaN for another layout.
-  double rms_angles = std::numeric_limits<double>::quiet_NaN();
-  double rms_velocities = std::numeric_limits<double>::quiet_NaN();
+  FeatureGroups groups;  // normalised RMS per feature group (protocol.h); NaN for another layout
   // Calibration of the predictive distribution (protocol.h): fraction of predicted values within
   // +- 2 sd, and the mean negative log predictive density; NaN where the column has no variance.
   double coverage2 = std::numeric_limits<double>::quiet_NaN();

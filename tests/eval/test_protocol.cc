@@ -62,16 +62,16 @@ TEST_CASE("error measures and baselines", "[protocol]") {
   const MatrixXd raw_p = m.data.normalisation.Undo(mean.predicted), raw_t = m.data.normalisation.Undo(mean.truth);
   CHECK(mean.rms_deg ==
         Approx(std::sqrt((raw_p.leftCols(43) - raw_t.leftCols(43)).squaredNorm() / (15.0 * 43)) * 180 / kPi));
-  // By group: the 43 angle columns and the 46 others, whose squared errors make up the whole.
+  // By group: the 43 angle columns, their 43 velocities and the root's 3, whose squared errors
+  // make up the whole.
   const MatrixXd e = mean.predicted - mean.truth;
-  CHECK(mean.rms_angles == Approx(std::sqrt(e.leftCols(43).squaredNorm() / (15.0 * 43))));
-  CHECK(mean.rms_velocities == Approx(std::sqrt(e.rightCols(46).squaredNorm() / (15.0 * 46))));
-  CHECK(43 * mean.rms_angles * mean.rms_angles + 46 * mean.rms_velocities * mean.rms_velocities ==
-        Approx(89 * mean.rms * mean.rms));
-  double ga = 0, gv = 0;
-  RmsByGroup(e.leftCols(10), MatrixXd::Zero(15, 10), &ga, &gv);  // another layout: no groups
-  CHECK(std::isnan(ga));
-  CHECK(std::isnan(gv));
+  CHECK(mean.groups.angles == Approx(std::sqrt(e.leftCols(43).squaredNorm() / (15.0 * 43))));
+  CHECK(mean.groups.angle_velocities == Approx(std::sqrt(e.middleCols(43, 43).squaredNorm() / (15.0 * 43))));
+  CHECK(mean.groups.root_velocity == Approx(std::sqrt(e.rightCols(3).squaredNorm() / (15.0 * 3))));
+  auto sq = [](double x) { return x * x; };
+  CHECK(43 * sq(mean.groups.angles) + 43 * sq(mean.groups.angle_velocities) + 3 * sq(mean.groups.root_velocity) ==
+        Approx(89 * sq(mean.rms)));
+  CHECK_FALSE(RmsByGroup(e.leftCols(10), MatrixXd::Zero(15, 10)).present());  // another layout: no groups
   const CaseResult given = RunCase(m, clip, c, Method::kGivenMean, {});
   CHECK((given.predicted.row(0) - clip.middleRows(2, 10).colwise().mean()).norm() < 1e-12);
   // Nearest neighbour on a training clip finds the clip itself and continues it exactly.
@@ -122,11 +122,9 @@ TEST_CASE("tables: averages over present rows, paper values, JSON layout", "[tab
   a.cells["cdm-style"].rms_deg = 10;
   a.cells["given-mean"].rms = 1.0;
   a.cells["given-mean"].rms_deg = 20;
-  a.cells["cdm-style"].rms_angles = 0.4;
-  a.cells["cdm-style"].rms_velocities = 0.6;
+  a.cells["cdm-style"].groups = {0.4, 0.6, 0.2};
   TableRow b{"07_04 (07_05)", "07_04", false, {}};
-  b.cells["cdm-style"].rms_angles = 0.8;
-  b.cells["cdm-style"].rms_velocities = 0.5;
+  b.cells["cdm-style"].groups = {0.8, 0.5, 0.4};
   b.cells["cdm-style"].rms = 0.7;
   b.cells["cdm-style"].rms_deg = 12;
   TableRow missing{"07_12", "07_12", true, {}};
@@ -154,10 +152,12 @@ TEST_CASE("tables: averages over present rows, paper values, JSON layout", "[tab
   CHECK(j["average"]["cdm-style"].get<double>() == Approx(0.6));
   CHECK(j["rows"][0]["rms_groups"]["cdm-style"]["angles"] == 0.4);
   CHECK(j["average_groups"]["cdm-style"]["angles"].get<double>() == Approx(0.6));
-  CHECK(j["average_groups"]["cdm-style"]["velocities"].get<double>() == Approx(0.55));
+  CHECK(j["average_groups"]["cdm-style"]["angle_velocities"].get<double>() == Approx(0.55));
+  CHECK(j["average_groups"]["cdm-style"]["root_velocity"].get<double>() == Approx(0.3));
   CHECK(j["average_groups"]["given-mean"]["angles"].is_null());
   CHECK_THAT(md, Catch::Matchers::Contains("| 43 angles | 0.60 |  |"));
-  CHECK_THAT(md, Catch::Matchers::Contains("| 46 velocities and root | 0.55 |  |"));
+  CHECK_THAT(md, Catch::Matchers::Contains("| 43 angle velocities | 0.55 |  |"));
+  CHECK_THAT(md, Catch::Matchers::Contains("| 3 root velocities | 0.30 |  |"));
   CHECK_THAT(FormatCsv(t), Catch::Matchers::Contains("long,07_02,0,cdm-style,0.500000,10.000000,,,,0.380,"));
 }
 
