@@ -9,8 +9,9 @@
 // end. Prints the counts and the largest error; exits 1 when a count differs or an error exceeds
 // the tolerance (default 1e-4 m).
 import { readFileSync } from 'node:fs';
-import { pathToFileURL } from 'node:url';
 import path from 'node:path';
+
+import { loadBvh, playFrames } from './three_bvh.mjs';
 
 const [threeDir, bvhPath, fkPath, tolArg] = process.argv.slice(2);
 if (!threeDir || !bvhPath || !fkPath) {
@@ -18,12 +19,8 @@ if (!threeDir || !bvhPath || !fkPath) {
   process.exit(2);
 }
 const tolerance = tolArg ? Number(tolArg) : 1e-4;
-const THREE = await import(pathToFileURL(path.join(threeDir, 'build/three.module.js')).href);
-const { BVHLoader } = await import(
-  pathToFileURL(path.join(threeDir, 'examples/jsm/loaders/BVHLoader.js')).href);
-
-const result = new BVHLoader().parse(readFileSync(bvhPath, 'utf8'));
-const bones = result.skeleton.bones;
+const bvh = await loadBvh(threeDir, bvhPath);
+const { THREE, bones, frames } = bvh;
 const joints = bones.filter((b) => b.name !== 'ENDSITE');
 const endSites = bones.filter((b) => b.name === 'ENDSITE');
 
@@ -41,27 +38,16 @@ for (const line of lines.slice(1)) {
   fkFrames = Math.max(fkFrames, frame + 1);
 }
 
-const times = result.clip.tracks[0].times;
-const frames = times.length;
 const failures = [];
 if (frames !== fkFrames) failures.push(`frames: BVH ${frames}, mfgp ${fkFrames}`);
 if (joints.length !== fk.size) failures.push(`joints: BVH ${joints.length}, mfgp bones ${fk.size}`);
 for (const j of joints) if (!fk.has(j.name)) failures.push(`joint ${j.name} is not an mfgp bone`);
 
-const root = bones[0];
-const mixer = new THREE.AnimationMixer(root);
-const action = mixer.clipAction(result.clip);
-action.setLoop(THREE.LoopOnce, 1);
-action.clampWhenFinished = true;
-action.play();
-
 let worst = 0;
 let worstAt = '';
 let compared = 0;
 const p = new THREE.Vector3();
-for (let f = 0; f < Math.min(frames, fkFrames) && failures.length === 0; ++f) {
-  mixer.setTime(times[f]);
-  root.updateMatrixWorld(true);
+playFrames(bvh, failures.length === 0 ? Math.min(frames, fkFrames) : 0, (f) => {
   const check = (name, expected, what) => {
     const d = Math.hypot(p.x - expected[0], p.y - expected[1], p.z - expected[2]);
     ++compared;
@@ -75,7 +61,7 @@ for (let f = 0; f < Math.min(frames, fkFrames) && failures.length === 0; ++f) {
     e.getWorldPosition(p);
     check(e.parent.name, fk.get(e.parent.name)[f].end, 'end site of');
   }
-}
+});
 console.log(`${path.basename(bvhPath)}: ${joints.length} joints + ${endSites.length} end sites, ` +
             `${frames} frames, ${compared} positions compared, max error ${worst.toExponential(3)} m` +
             (worstAt ? ` (${worstAt})` : ''));

@@ -12,16 +12,16 @@
 // each leg's fraction of frames down. Exits 1 when one differs from the report by more than 1e-3
 // (relative, or 1e-4 m or m/s absolute). --trace prints the lower ankle per frame instead.
 import { readFileSync } from 'node:fs';
-import { pathToFileURL } from 'node:url';
 import path from 'node:path';
+
+import { loadBvh, playFrames } from './three_bvh.mjs';
 
 const [threeDir, bvhPath, reportPath, flag] = process.argv.slice(2);
 if (!threeDir || !bvhPath || !reportPath) {
   console.error('usage: node landing_check.mjs THREE_DIR FILE.bvh REPORT.json [--trace]');
   process.exit(2);
 }
-const THREE = await import(pathToFileURL(path.join(threeDir, 'build/three.module.js')).href);
-const { BVHLoader } = await import(pathToFileURL(path.join(threeDir, 'examples/jsm/loaders/BVHLoader.js')).href);
+const bvh = await loadBvh(threeDir, bvhPath);
 const report = JSON.parse(readFileSync(reportPath, 'utf8'));
 const figures = report.landing ?? report.plausibility?.landing;
 const flags = figures?.down;
@@ -30,31 +30,20 @@ if (!figures || !flags) {
   process.exit(1);
 }
 
-const result = new BVHLoader().parse(readFileSync(bvhPath, 'utf8'));
-const bones = result.skeleton.bones;
+const { THREE, bones, frames, dt } = bvh;
 const ankles = ['lfoot', 'rfoot'].map((n) => bones.find((b) => b.name === n));
 if (ankles.some((a) => !a)) {
   console.error('FAIL: the BVH has no lfoot or rfoot joint');
   process.exit(1);
 }
-const times = result.clip.tracks[0].times;
-const frames = times.length;
-const dt = times.length > 1 ? times[1] - times[0] : 1 / 30;
-const mixer = new THREE.AnimationMixer(bones[0]);
-const action = mixer.clipAction(result.clip);
-action.setLoop(THREE.LoopOnce, 1);
-action.clampWhenFinished = true;
-action.play();
 const pos = [[], []];  // per leg, per frame: [x, y, z]
 const p = new THREE.Vector3();
-for (let f = 0; f < frames; ++f) {
-  mixer.setTime(times[f]);
-  bones[0].updateMatrixWorld(true);
+playFrames(bvh, frames, () => {
   ankles.forEach((a, leg) => {
     a.getWorldPosition(p);
     pos[leg].push([p.x, p.y, p.z]);
   });
-}
+});
 const k = Math.max(1, Math.round(1 / 30 / dt));
 const speed = (t, leg) => {
   const a = Math.max(0, Math.min(t, frames - 1 - k)), b = Math.min(frames - 1, a + k);
