@@ -255,17 +255,18 @@ std::string FormatCsv(const Table& t) {
 
 namespace {
 
-template <typename Num>
-ordered_json GroupsJson(const FeatureGroups& g, Num num) {
-  return {{"angles", num(g.angles)},
-          {"angle_velocities", num(g.angle_velocities)},
-          {"root_velocity", num(g.root_velocity)}};
+ordered_json JsonNumber(double v) { return v == v ? ordered_json(v) : ordered_json(); }  // NaN: null
+
+ordered_json GroupsJson(const FeatureGroups& g) {
+  return {{"angles", JsonNumber(g.angles)},
+          {"angle_velocities", JsonNumber(g.angle_velocities)},
+          {"root_velocity", JsonNumber(g.root_velocity)}};
 }
 
 }  // namespace
 
 ordered_json TableToJson(const Table& t) {
-  auto num = [](double v) { return v == v ? ordered_json(v) : ordered_json(); };
+  const auto num = JsonNumber;
   ordered_json j;
   j["protocol"] = ProtocolName(t.protocol);
   j["unit"] = t.unit;
@@ -289,7 +290,7 @@ ordered_json TableToJson(const Table& t) {
       deg[c] = num(it->second.rms_deg);
       if (t.protocol == Protocol::kShort) se[c] = num(it->second.stderr_rms);
       calibration[c] = {{"coverage2", num(it->second.coverage2)}, {"nlpd", num(it->second.nlpd)}};
-      groups[c] = GroupsJson(it->second.groups, num);
+      groups[c] = GroupsJson(it->second.groups);
       if (!it->second.details.empty()) details[c] = it->second.details;
       double p, ps;
       if (PaperValue(t.protocol, r.paper_key, c, &p, &ps)) paper[c] = num(p);
@@ -310,7 +311,7 @@ ordered_json TableToJson(const Table& t) {
     avg[c] = num(cell.rms);
     avg_deg[c] = num(cell.rms_deg);
     avg_cal[c] = {{"coverage2", num(cell.coverage2)}, {"nlpd", num(cell.nlpd)}};
-    avg_groups[c] = GroupsJson(cell.groups, num);
+    avg_groups[c] = GroupsJson(cell.groups);
   }
   j["average"] = avg;
   j["average_deg"] = avg_deg;
