@@ -41,6 +41,7 @@ eval::PredictionOptions PredictionOptionsFrom(const PredictionFlags& c) {
   eval::ParseFutureContent(c.future, &o.extrapolation.future);
   o.extrapolation.samples = c.samples;
   o.extrapolation.seed = c.sample_seed;
+  o.extrapolation.evidence = c.sample_evidence;
   return o;
 }
 
@@ -66,6 +67,11 @@ void AddPredictionFlags(CLI::App* cmd, PredictionFlags* c) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   cmd->add_option("--sample-seed", c->sample_seed, "seed of the content trajectories")->capture_default_str();
+  cmd->add_option("--sample-evidence", c->sample_evidence,
+                  "--gpdm-future sample: weight each trajectory by exp(-E sum_t D/2 log sigma^2(x_t)), the mapping "
+                  "term of --gpdm-future joint tempered by E (0: equal weights)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
   cmd->add_option("--likelihood", c->likelihood,
                   "inference's likelihood of the given frames: joint (their joint conditional given the training set), "
                   "frames (each frame's own predictive density given the training set), auto (frames for the GPDM "

@@ -68,6 +68,9 @@ void LogInference(const model::Model& m, const eval::CaseResult& r) {
   const eval::ExtrapolationSummary& es = r.extrapolation;
   spdlog::debug("extrapolation: content {}, conditioned on {}, {} iterations, {}; jitter {} times", es.content,
                 es.conditioned, es.iterations, es.termination.empty() ? "-" : es.termination, es.jitter.events);
+  if (es.effective_samples > 0) {
+    spdlog::debug("content samples (member 1): worth {:.1f} equally weighted ones", es.effective_samples);
+  }
 }
 
 int RunClip(const ClipFlags& f) {

@@ -22,8 +22,9 @@ struct PredictionFlags {
   std::string condition = "given";
   std::string future = eval::FutureContentName(eval::ExtrapolationOptions{}.future);
   std::string likelihood = "auto";
-  int samples = 100;
+  int samples = eval::ExtrapolationOptions{}.samples;
   std::uint64_t sample_seed = 1;
+  double sample_evidence = eval::ExtrapolationOptions{}.evidence;
 };
 
 // Adds the flags to a subcommand.

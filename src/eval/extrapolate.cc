@@ -3,7 +3,9 @@
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <vector>
 
 #include "core/error.h"
@@ -60,6 +62,10 @@ void ExtrapolationOptions::Validate() const {
   }
   if (samples < 1) {
     throw Error(ErrorKind::kUsage, "ExtrapolationOptions.samples", "must be >= 1, got " + std::to_string(samples));
+  }
+  if (!(evidence >= 0.0) || !std::isfinite(evidence)) {
+    throw Error(ErrorKind::kUsage, "ExtrapolationOptions.evidence",
+                "must be finite and >= 0, got " + std::to_string(evidence));
   }
 }
 
@@ -129,6 +135,40 @@ model::Inputs GivenInputs(const model::Model& model, const InferredClip& clip) {
 
 }  // namespace
 
+std::vector<double> SampleWeights(const model::Posterior& stacked, int samples, int steps, double evidence) {
+  const Eigen::Index d = stacked.mean.cols();
+  if (samples < 1 || steps < 1 || stacked.variance.rows() != static_cast<Eigen::Index>(samples) * steps ||
+      stacked.noise.size() != d || d < 1) {
+    throw Error(ErrorKind::kInternal, "", "SampleWeights: the stacked posterior does not match samples x steps");
+  }
+  std::vector<double> log_w(static_cast<std::size_t>(samples), 0.0);
+  if (evidence > 0.0) {
+    for (int s = 0; s < samples; ++s) {
+      double sum = 0.0;
+      for (int t = 0; t < steps; ++t) {
+        // w_0^-2 sigma^2(x_t) = variance + noise of output 0: every output shares sigma^2 up to
+        // the constant w_0^-2, which cancels when the weights are normalised.  [WFH07 eq. 15]
+        const Eigen::Index r = static_cast<Eigen::Index>(s) * steps + t;
+        sum += std::log(stacked.variance(r, 0) + stacked.noise[0]);
+      }
+      log_w[static_cast<std::size_t>(s)] = -evidence * 0.5 * static_cast<double>(d) * sum;
+    }
+  }
+  const double top = *std::max_element(log_w.begin(), log_w.end());
+  if (!std::isfinite(top)) throw Error(ErrorKind::kNumeric, "", "the content samples' weights are not finite");
+  for (double& l : log_w) l = std::exp(l - top);  // the largest 1 (equal weights: all exactly 1)
+  return log_w;
+}
+
+double EffectiveSamples(const std::vector<double>& weights) {
+  double sum = 0.0, sum2 = 0.0;
+  for (double w : weights) {
+    sum += w;
+    sum2 += w * w;
+  }
+  return sum2 > 0.0 ? sum * sum / sum2 : 0.0;
+}
+
 Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, const MatrixXd& y_given, int predict,
                           const ExtrapolationOptions& options) {
   options.Validate();
@@ -167,20 +207,27 @@ Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, c
     if (options.future == FutureContent::kSample) {
       out.samples = SampleTrajectories(dynamics, clip.content.row(frames - 1), predict, options.samples, options.seed,
                                        model.DynamicsWeight());
-      // Every sample through the mapping at once, then the equal mixture of their Gaussians.
+      // Every sample through the mapping at once, then the mixture of their Gaussians.
       const int s_count = options.samples;
-      MatrixXd stacked(static_cast<Eigen::Index>(s_count) * predict, clip.content.cols());
-      out.content.setZero();
+      const Eigen::Index q = clip.content.cols();
+      MatrixXd stacked(static_cast<Eigen::Index>(s_count) * predict, q);
       for (int s = 0; s < s_count; ++s) {
         stacked.middleRows(static_cast<Eigen::Index>(s) * predict, predict) = out.samples[static_cast<std::size_t>(s)];
-        out.content += out.samples[static_cast<std::size_t>(s)] / s_count;
       }
       const model::Posterior all = mapping.At(model::FrameInputs(model, clip.factor_vectors, stacked));
+      out.weights = SampleWeights(all, s_count, predict, options.evidence);
+      summary.effective_samples = EffectiveSamples(out.weights);
+      out.content = MatrixXd::Zero(predict, q);
       GaussianMixture mixture;
       for (int s = 0; s < s_count; ++s) {
         const Eigen::Index r = static_cast<Eigen::Index>(s) * predict;
-        mixture.Add(all.mean.middleRows(r, predict), all.variance.middleRows(r, predict));
+        const double w = out.weights[static_cast<std::size_t>(s)];
+        out.content += w * out.samples[static_cast<std::size_t>(s)];
+        mixture.Add(all.mean.middleRows(r, predict), all.variance.middleRows(r, predict), w);
       }
+      const double total = std::accumulate(out.weights.begin(), out.weights.end(), 0.0);
+      out.content /= total;
+      for (double& w : out.weights) w /= total;
       out.poses.mean = mixture.Mean();
       out.poses.variance = mixture.Variance();  // of the latent function; the noise is the same in every sample
       out.poses.noise = all.noise;

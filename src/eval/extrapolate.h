@@ -25,6 +25,12 @@
 //              each mapped through the mapping posterior; the poses are the equal mixture of the
 //              samples' Gaussians (mixture.h): mean = the average of their means, variance by the
 //              law of total variance, so the content's own uncertainty reaches the poses.
+//              With `evidence` e > 0 the samples are weighted by kJoint's mapping term, tempered:
+//                 w_s ∝ exp(-e sum_t D/2 log sigma^2(x_t^s))
+//              (self-normalised importance weights: e = 1 draws from kJoint's target
+//              exp(-L(X_f)) with the dynamics as the proposal; e = 0 the equal mixture). Trajectories
+//              that keep to where the mapping has data weigh more, as kJoint's optimum does, while
+//              the mixture keeps the spread of the content.
 // CDM: linear steps in phase, theta_t = theta0 + t dtheta [WFH07 sec. 3]; no dynamics: the last
 // content held.
 #pragma once
@@ -56,6 +62,9 @@ struct ExtrapolationOptions {
   int max_iterations = 300;  // kDynamics / kJoint: L-BFGS iterations, >= 1
   int samples = 100;         // kSample: trajectories, >= 1
   std::uint64_t seed = 1;    // kSample: seed of the trajectories
+  // kSample: e >= 0, the tempering of the samples' mapping weights (0: equal). 0.002 chosen on the
+  // validation clips (docs/results.md: the lowest mean NLPD of the four GPDM configs over 3 seeds).
+  double evidence = 0.002;
   // Error(kUsage) naming the field.
   void Validate() const;
 };
@@ -65,13 +74,15 @@ struct ExtrapolationSummary {
   std::string conditioned;  // "training" or "training + given"
   int iterations = 0;       // kDynamics / kJoint
   double initial_objective = 0.0, objective = 0.0;
-  std::string termination;  // Ceres's, kDynamics / kJoint
+  double effective_samples = 0.0;  // kSample: (sum w)^2 / sum w^2 of the samples' weights
+  std::string termination;         // Ceres's, kDynamics / kJoint
   model::JitterLog jitter;
 };
 
 struct Extrapolation {
-  MatrixXd content;               // predict x dim: content of the predicted frames (kSample: the samples' average)
+  MatrixXd content;  // predict x dim: content of the predicted frames (kSample: the samples' weighted average)
   std::vector<MatrixXd> samples;  // kSample: every sampled trajectory (predict x dim)
+  std::vector<double> weights;    // kSample: their normalised mixture weights (sum 1)
   model::Posterior poses;         // mean, variance (of the latent function) and noise, normalised units
   ExtrapolationSummary summary;
 };
@@ -81,6 +92,14 @@ struct Extrapolation {
 // fails.
 Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, const MatrixXd& y_given, int predict,
                           const ExtrapolationOptions& options);
+
+// kSample's mixture weights of `samples` trajectories of `steps` frames, from their poses' posterior
+// stacked sample by sample (samples * steps rows): w_s = exp(-e sum_t D/2 log sigma^2(x_t^s)) up to
+// a common factor, scaled so that the largest is 1 (e = 0: every weight exactly 1). Error(kNumeric)
+// when they are not finite.
+std::vector<double> SampleWeights(const model::Posterior& stacked, int samples, int steps, double evidence);
+// (sum w)^2 / sum w^2: how many equally weighted samples the weights are worth.
+double EffectiveSamples(const std::vector<double>& weights);
 
 // The future-content objective of kDynamics (mapping null) and kJoint (mapping given), as a
 // function of the P future rows (row-major): lambda -log p(x_{g+1..g+P} | x_g, dynamics posterior)

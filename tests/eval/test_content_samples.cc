@@ -1,4 +1,5 @@
 // The Monte Carlo future content (content_samples.h) and the mixture it feeds (mixture.h).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -140,6 +141,29 @@ TEST_CASE("sampled content: same seed, same samples (bit for bit), another seed,
   CHECK(e1.samples.size() == 9);
   o.seed = 4;
   CHECK((Extrapolate(m, clip, y, 8, o).poses.mean - e1.poses.mean).norm() > 1e-9);
+  // Equal weights at evidence 0; with evidence, the poses are the mixture under the returned
+  // weights, recomputed here sample by sample, and the content their weighted average.
+  o.seed = 3;
+  REQUIRE(e1.weights.size() == 9);
+  for (double w : e1.weights) CHECK(w == Approx(1.0 / 9.0));
+  o.evidence = 0.05;
+  const Extrapolation ew = Extrapolate(m, clip, y, 8, o);
+  CHECK(ew.summary.effective_samples < 9.0);
+  CHECK(ew.summary.effective_samples >= 1.0);
+  MappingPosterior mapping(m, &jitter);
+  mapping.Condition(FrameInputs(m, clip.factor_vectors, clip.content), y, &jitter);
+  GaussianMixture by_hand;
+  MatrixXd content = MatrixXd::Zero(8, clip.content.cols());
+  for (std::size_t s = 0; s < ew.samples.size(); ++s) {
+    CHECK((ew.samples[s].array() == e1.samples[s].array()).all());  // the same draws, reweighted
+    const Posterior p = mapping.At(FrameInputs(m, clip.factor_vectors, ew.samples[s]));
+    by_hand.Add(p.mean, p.variance, ew.weights[s]);
+    content += ew.weights[s] * ew.samples[s];
+  }
+  CHECK((ew.poses.mean - by_hand.Mean()).norm() < 1e-9 * (1.0 + by_hand.Mean().norm()));
+  CHECK((ew.poses.variance - by_hand.Variance()).norm() < 1e-9 * (1.0 + by_hand.Variance().norm()));
+  CHECK((ew.content - content).norm() < 1e-12 * (1.0 + content.norm()));
+  CHECK((ew.poses.mean - e1.poses.mean).norm() > 1e-9);
 }
 
 TEST_CASE("sampled content: the trajectory's own transitions condition its later steps", "[samples]") {
@@ -206,4 +230,42 @@ TEST_CASE("mixture: mean and variance are the law of total variance, enumerated"
   CHECK_THROWS_AS(g.Add(MatrixXd::Zero(2, 1), MatrixXd::Zero(2, 1)), Error);
   CHECK_THROWS_AS(g.Add(MatrixXd::Zero(1, 1), MatrixXd::Zero(1, 1), -1.0), Error);
   CHECK_THROWS_AS(GaussianMixture().Mean(), Error);
+}
+
+TEST_CASE("evidence-weighted samples: w_s = exp(-e D/2 sum_t log sigma^2), equal at e = 0", "[samples][mixture]") {
+  // Three trajectories of two frames, D = 4 outputs with w_d = 1, 2, 3, 4: every output's variance
+  // is w_d^-2 sigma^2_t, as the mapping posterior gives them [WFH07 eq. 15].
+  const int samples = 3, steps = 2, d = 4;
+  const double beta_inv = 0.05;
+  const double sigma2[samples][steps] = {{0.10, 0.20}, {0.40, 0.05}, {1.00, 0.90}};  // latent variances
+  Posterior stacked;
+  stacked.mean = MatrixXd::Zero(samples * steps, d);
+  stacked.variance.resize(samples * steps, d);
+  stacked.noise.resize(d);
+  for (int k = 0; k < d; ++k) {
+    const double w2 = (k + 1.0) * (k + 1.0);
+    stacked.noise[k] = beta_inv / w2;
+    for (int s = 0; s < samples; ++s) {
+      for (int t = 0; t < steps; ++t) stacked.variance(s * steps + t, k) = sigma2[s][t] / w2;
+    }
+  }
+  const std::vector<double> equal = SampleWeights(stacked, samples, steps, 0.0);
+  for (double w : equal) CHECK(w == 1.0);
+  CHECK(EffectiveSamples(equal) == Approx(3.0));
+  const double e = 0.3;
+  const std::vector<double> w = SampleWeights(stacked, samples, steps, e);
+  // The log weight of sample s, by hand: -e D/2 sum_t log(sigma^2_t + beta^-1).
+  auto log_w = [&](int s) {
+    return -e * 0.5 * d * (std::log(sigma2[s][0] + beta_inv) + std::log(sigma2[s][1] + beta_inv));
+  };
+  const double top = std::max({log_w(0), log_w(1), log_w(2)});
+  for (int s = 0; s < samples; ++s) CHECK(w[static_cast<std::size_t>(s)] == Approx(std::exp(log_w(s) - top)));
+  CHECK(*std::max_element(w.begin(), w.end()) == 1.0);
+  CHECK(w[2] < w[0]);  // the trajectory where the mapping is least sure weighs least
+  CHECK(EffectiveSamples({1.0, 0.0, 0.0}) == Approx(1.0));
+  CHECK(EffectiveSamples(w) < 3.0);
+  CHECK_THROWS_AS(SampleWeights(stacked, samples, steps + 1, e), Error);
+  ExtrapolationOptions bad;
+  bad.evidence = -0.1;
+  CHECK_THROWS_AS(bad.Validate(), Error);
 }
