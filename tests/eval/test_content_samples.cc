@@ -144,8 +144,11 @@ TEST_CASE("sampled content: same seed, same samples (bit for bit), another seed,
   // Equal weights at evidence 0; with evidence, the poses are the mixture under the returned
   // weights, recomputed here sample by sample, and the content their weighted average.
   o.seed = 3;
-  REQUIRE(e1.weights.size() == 9);
-  for (double w : e1.weights) CHECK(w == Approx(1.0 / 9.0));
+  o.evidence = 0.0;
+  const Extrapolation e0 = Extrapolate(m, clip, y, 8, o);
+  REQUIRE(e0.weights.size() == 9);
+  for (double w : e0.weights) CHECK(w == Approx(1.0 / 9.0));
+  CHECK(e0.summary.effective_samples == Approx(9.0));
   o.evidence = 0.05;
   const Extrapolation ew = Extrapolate(m, clip, y, 8, o);
   CHECK(ew.summary.effective_samples < 9.0);
@@ -155,7 +158,7 @@ TEST_CASE("sampled content: same seed, same samples (bit for bit), another seed,
   GaussianMixture by_hand;
   MatrixXd content = MatrixXd::Zero(8, clip.content.cols());
   for (std::size_t s = 0; s < ew.samples.size(); ++s) {
-    CHECK((ew.samples[s].array() == e1.samples[s].array()).all());  // the same draws, reweighted
+    CHECK((ew.samples[s].array() == e0.samples[s].array()).all());  // the same draws, reweighted
     const Posterior p = mapping.At(FrameInputs(m, clip.factor_vectors, ew.samples[s]));
     by_hand.Add(p.mean, p.variance, ew.weights[s]);
     content += ew.weights[s] * ew.samples[s];
@@ -163,7 +166,7 @@ TEST_CASE("sampled content: same seed, same samples (bit for bit), another seed,
   CHECK((ew.poses.mean - by_hand.Mean()).norm() < 1e-9 * (1.0 + by_hand.Mean().norm()));
   CHECK((ew.poses.variance - by_hand.Variance()).norm() < 1e-9 * (1.0 + by_hand.Variance().norm()));
   CHECK((ew.content - content).norm() < 1e-12 * (1.0 + content.norm()));
-  CHECK((ew.poses.mean - e1.poses.mean).norm() > 1e-9);
+  CHECK((ew.poses.mean - e0.poses.mean).norm() > 1e-9);
 }
 
 TEST_CASE("sampled content: the trajectory's own transitions condition its later steps", "[samples]") {
