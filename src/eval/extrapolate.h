@@ -22,12 +22,14 @@
 //              the trajectory collapses to a point: measured on gpdm-style 07_02, steps of 0.005
 //              against 0.2 in the training clips.) From the mean prediction.
 //   kSample:   `samples` trajectories drawn from the dynamics GP's predictive (content_samples.h),
-//              each mapped through the mapping posterior; the poses are the equal mixture of the
-//              samples' Gaussians (mixture.h): mean = the average of their means, variance by the
-//              law of total variance, so the content's own uncertainty reaches the poses.
-//              With `evidence` e > 0 the samples are weighted by kJoint's mapping term, tempered:
+//              each mapped through the mapping posterior; the poses are the mixture of the
+//              samples' Gaussians (mixture.h): mean = the weighted average of their means,
+//              variance by the law of total variance, so the content's own uncertainty reaches
+//              the poses. With `evidence` e > 0 (default 0.002) the samples are weighted by
+//              kJoint's mapping term, tempered:
 //                 w_s ∝ exp(-e sum_t D/2 log sigma^2(x_t^s))
-//              (self-normalised importance weights: e = 1 draws from kJoint's target
+//              (self-normalised importance weights [Owen 2013, "Monte Carlo theory, methods and
+//              examples", ch. 9]: e = 1 draws from kJoint's target
 //              exp(-L(X_f)) with the dynamics as the proposal; e = 0 the equal mixture). Trajectories
 //              that keep to where the mapping has data weigh more, as kJoint's optimum does, while
 //              the mixture keeps the spread of the content.
