@@ -31,6 +31,7 @@ nlohmann::ordered_json CaseDetails(const CaseSpec& c, const CaseResult& r) {
       {"likelihood", i.likelihood},   {"failed_starts", i.failed_starts}, {"jitter", JitterJson(i.jitter)}};
   j["extrapolation"] = {{"content", e.content},     {"conditioned", e.conditioned}, {"iterations", e.iterations},
                         {"objective", e.objective}, {"termination", e.termination}, {"jitter", JitterJson(e.jitter)}};
+  if (e.effective_samples > 0) j["extrapolation"]["effective_samples"] = e.effective_samples;
   if (r.latent_distance.size() > 0) {
     j["latent_distance_first"] = r.latent_distance[0];
     j["latent_distance_last"] = r.latent_distance[r.latent_distance.size() - 1];
@@ -78,6 +79,18 @@ Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<Tes
   table.protocol = o.protocol;
   table.unit = "the normalisation of " + (o.unit ? o.unit_name : models[0].best().config.name);
   table.models = ColumnNames(models);
+  const InferenceOptions& io = o.prediction.inference;
+  const ExtrapolationOptions& eo = o.prediction.extrapolation;
+  table.prediction = {{"condition", ConditioningName(eo.condition)},
+                      {"gpdm_future", FutureContentName(eo.future)},
+                      {"samples", eo.samples},
+                      {"sample_seed", eo.seed},
+                      {"sample_evidence", eo.evidence},
+                      {"likelihood", io.likelihood ? FramesLikelihoodName(*io.likelihood) : "auto"},
+                      {"starts", io.starts},
+                      {"refine", io.refine},
+                      {"screen_iterations", io.screen_iterations},
+                      {"max_iterations", io.max_iterations}};
   const std::vector<Method> baselines = {Method::kTrainingMean, Method::kGivenMean, Method::kNearestNeighbour};
   if (o.baselines) {
     for (Method b : baselines) table.baselines.push_back(MethodName(b));

@@ -272,6 +272,7 @@ ordered_json TableToJson(const Table& t) {
   j["unit"] = t.unit;
   j["models"] = t.models;
   j["baselines"] = t.baselines;
+  if (!t.prediction.is_null()) j["prediction"] = t.prediction;
   std::vector<std::string> columns = t.models;
   columns.insert(columns.end(), t.baselines.begin(), t.baselines.end());
   ordered_json rows = ordered_json::array();

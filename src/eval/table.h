@@ -48,6 +48,10 @@ struct Table {
   std::vector<std::string> baselines;  // baseline columns
   std::vector<TableRow> rows;
   std::map<std::string, Cell> average;  // over the rows present
+  // The prediction options the model columns were made with (RunTable: --gpdm-future, samples,
+  // their seed and evidence weight, conditioning, inference), so a cited table says how it was
+  // made; null when not set.
+  nlohmann::ordered_json prediction;
 
   void ComputeAverage();
 };

@@ -242,6 +242,13 @@ TEST_CASE("tables: every column in one normalisation, swapping the unit scales e
     CHECK(ca.rms_deg == Approx(cb.rms_deg).epsilon(1e-9));  // degrees are raw units
     if (ca.coverage2 == ca.coverage2) CHECK(ca.coverage2 == cb.coverage2);
   }
+  // The table says how its predictions were made.
+  const auto how = TableToJson(in_a)["prediction"];
+  CHECK(how["gpdm_future"] == "sample");
+  CHECK(how["samples"] == 5);
+  CHECK(how["sample_evidence"] == ExtrapolationOptions{}.evidence);
+  CHECK(how["max_iterations"] == 10);
+  CHECK(how["condition"] == "given");
   // Two jobs give the same table, bit for bit.
   o.jobs = 2;
   const Table two = RunTable(models, {clip}, o, nullptr);
