@@ -99,7 +99,9 @@ set_tests_properties(unit/empty-test-fails PROPERTIES LABELS "io"
                      PASS_REGULAR_EXPRESSION "FAILED: test case checked nothing: a test case that checks nothing")
 
 # The MPI path (MFGP_MPI=ON): the shared objective against the one-process one under 1, 2 and 3
-# ranks (3 oversubscribed on 2 cores), and mfgp-train under mpirun (tests/mpi/train_mpi.sh).
+# ranks (3 oversubscribed on 2 cores), and mfgp-train under mpirun (tests/mpi/train_mpi.sh). One
+# mpirun at a time (RESOURCE_LOCK mpi): mpi/train-exact failed once under ctest -j2 beside the
+# other MPI tests (2026-12-22, not reproduced in 20 runs), so no two jobs share the machine.
 if(MFGP_MPI)
   add_executable(mfgp-mpi-objective-check mpi/objective_check.cc)
   target_link_libraries(mfgp-mpi-objective-check PRIVATE mfgp::model mfgp::mpi)
@@ -110,7 +112,7 @@ if(MFGP_MPI)
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe --bind-to none
                      $<TARGET_FILE:mfgp-mpi-objective-check>)
     set_tests_properties(mpi/objective-np${np} PROPERTIES LABELS "mpi" PASS_REGULAR_EXPRESSION "objective-check passed"
-                         FAIL_REGULAR_EXPRESSION "FAILED" TIMEOUT 120
+                         FAIL_REGULAR_EXPRESSION "FAILED" TIMEOUT 120 RESOURCE_LOCK mpi
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
   endforeach()
 endif()
