@@ -3,6 +3,9 @@
 // (predict_table.cc); `clip` predicts one clip and writes the prediction as CSV, BVH and a plot
 // (predict_clip.cc). This file holds main and the flags both share.
 #include <Eigen/Core>
+#include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include "cli_common.h"
 #include "core/error.h"
@@ -70,7 +73,15 @@ void AddPredictionFlags(CLI::App* cmd, PredictionFlags* c) {
   cmd->add_option("--sample-evidence", c->sample_evidence,
                   "--gpdm-future sample: weight each trajectory by exp(-E sum_t D/2 log sigma^2(x_t)), the mapping "
                   "term of --gpdm-future joint tempered by E (0: equal weights)")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(
+          [](const std::string& text) {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            return end != text.c_str() && *end == '\0' && std::isfinite(v) && v >= 0.0
+                       ? std::string()
+                       : "must be a finite number >= 0, got " + text;
+          },
+          "E >= 0")
       ->capture_default_str();
   cmd->add_option("--likelihood", c->likelihood,
                   "inference's likelihood of the given frames: joint (their joint conditional given the training set), "

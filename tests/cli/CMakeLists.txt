@@ -137,6 +137,8 @@ mfgp_cli_test(predict-bad-condition 1 "usage error: --condition: both not in {gi
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --condition both -o @TMP@/pred.csv)
 mfgp_cli_test(predict-bad-future 1 "usage error: --gpdm-future: sampled not in {sample,mean,dynamics,joint}" pred.csv
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --gpdm-future sampled -o @TMP@/pred.csv)
+mfgp_cli_test(predict-bad-evidence 1 "usage error: --sample-evidence: must be a finite number >= 0, got -0.5" pred.csv
+              ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --sample-evidence -0.5 -o @TMP@/pred.csv)
 set_tests_properties(cli/train-cdm-style PROPERTIES FIXTURES_SETUP cdm_model)
 mfgp_cli_test(predict-bad-unit 1 "usage error: --unit: expected 1..1 or a model file" table.json
               ${PREDICT} table --models ${CDM_MODEL} --clips ${CMAKE_CURRENT_SOURCE_DIR}/predict-list.json --unit 3 -o @TMP@)

@@ -62,9 +62,15 @@ for f in e-pred.bvh e-true.bvh; do
   grep -q '^Frames: 65$' "$out/$f" || fail "$f should hold 25 given + 40 predicted frames"
 done
 [ "$(grep -c '<polygon ' "$out/e.svg")" = 6 ] || fail "the plot should draw six bands"
+# --sample-evidence changes the prediction (0: equal weights), and the table records it.
+"$predict" clip --model "$out/e.json" --asf 07/07.asf --amc 07/07_02.amc --given 25 --predict 40 \
+  --max-iterations 10 --starts 1 --gpdm-future sample --samples 20 --sample-evidence 0 -o "$out/e0.csv" \
+  >/dev/null 2>&1 || fail "the prediction with --sample-evidence 0 failed"
+cmp -s "$out/e.csv" "$out/e0.csv" && fail "--sample-evidence 0 predicts the same as the default"
 "$predict" table --models "$out/e.json,$out/m.json" --clips "$src/tests/cli/predict-list.json" --protocol long \
   --max-iterations 5 --starts 1 --gpdm-future sample --samples 10 --unit 2 --no-baselines -o "$out/unit" \
   >"$out/unit.md" 2>/dev/null
 grep -q '^RMS in the normalisation of cdm-style' "$out/unit.md" || fail "the table does not say its unit"
 grep -q '"unit": "the normalisation of cdm-style' "$out/unit/table.json" || fail "table.json does not say its unit"
+grep -q '"sample_evidence": 0.002' "$out/unit/table.json" || fail "table.json does not record the sample evidence"
 echo "8 passed, 0 failed"
