@@ -100,8 +100,7 @@ set_tests_properties(unit/empty-test-fails PROPERTIES LABELS "io"
 
 # The MPI path (MFGP_MPI=ON): the shared objective against the one-process one under 1, 2 and 3
 # ranks (3 oversubscribed on 2 cores), and mfgp-train under mpirun (tests/mpi/train_mpi.sh). One
-# mpirun at a time (RESOURCE_LOCK mpi): mpi/train-exact failed once under ctest -j2 beside the
-# other MPI tests (2026-12-22, not reproduced in 20 runs), so no two jobs share the machine.
+# mpirun at a time (RESOURCE_LOCK mpi), so their ranks do not compete for the 2 cores.
 if(MFGP_MPI)
   add_executable(mfgp-mpi-objective-check mpi/objective_check.cc)
   target_link_libraries(mfgp-mpi-objective-check PRIVATE mfgp::model mfgp::mpi)

@@ -80,7 +80,9 @@ case "$case_name" in
     "$tool" --compare "$out/one.json" "$out/model.json" 0 || fail "1 rank differs from one process"
     ;;
   exact)
-    refused 2 'rank 0/2.*config error: approximation.type: an exact model trains in one process only' \
+    # Every rank finds the error and the first to abort ends the job, so the line may be any rank's
+    # (rank 1 prints first: rank 0 logs the set-up before it checks).
+    refused 2 'rank [01]/2.*config error: approximation.type: an exact model trains in one process only' \
       --config "$src/configs/bgpdm-style.json" "${paper[@]}"
     ;;
   too-many)
