@@ -12,6 +12,7 @@
 #include "eval/borrowed_function.h"
 #include "eval/content_samples.h"
 #include "eval/mixture.h"
+#include "eval/moment_matching.h"
 
 namespace mfgp::eval {
 
@@ -40,13 +41,15 @@ const char* FutureContentName(FutureContent f) {
       return "joint";
     case FutureContent::kSample:
       return "sample";
+    case FutureContent::kMoments:
+      return "moments";
   }
   return "mean";
 }
 
 bool ParseFutureContent(const std::string& text, FutureContent* f) {
-  for (FutureContent v :
-       {FutureContent::kMean, FutureContent::kDynamics, FutureContent::kJoint, FutureContent::kSample}) {
+  for (FutureContent v : {FutureContent::kMean, FutureContent::kDynamics, FutureContent::kJoint, FutureContent::kSample,
+                          FutureContent::kMoments}) {
     if (text == FutureContentName(v)) {
       *f = v;
       return true;
@@ -231,6 +234,13 @@ Extrapolation Extrapolate(const model::Model& model, const InferredClip& clip, c
       out.poses.mean = mixture.Mean();
       out.poses.variance = mixture.Variance();  // of the latent function; the noise is the same in every sample
       out.poses.noise = all.noise;
+      return out;
+    }
+    if (options.future == FutureContent::kMoments) {
+      const std::vector<GaussianInput> steps =
+          MomentTrajectory(model, dynamics, clip.content.row(frames - 1), predict, model.DynamicsWeight());
+      for (int t = 0; t < predict; ++t) out.content.row(t) = steps[static_cast<std::size_t>(t)].mean.transpose();
+      out.poses = MappingMoments(model, mapping, clip.factor_vectors, steps);
       return out;
     }
     if (options.future != FutureContent::kMean) {

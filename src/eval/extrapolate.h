@@ -33,6 +33,8 @@
 //              exp(-L(X_f)) with the dynamics as the proposal; e = 0 the equal mixture). Trajectories
 //              that keep to where the mapping has data weigh more, as kJoint's optimum does, while
 //              the mixture keeps the spread of the content.
+//   kMoments:  the future content as one Gaussian per frame and the poses the mapping's mean and
+//              variance under it, by exact moment matching (moment_matching.h [Girard et al. 2002]).
 // CDM: linear steps in phase, theta_t = theta0 + t dtheta [WFH07 sec. 3]; no dynamics: the last
 // content held.
 #pragma once
@@ -52,8 +54,8 @@ enum class Conditioning { kGiven, kTraining };
 const char* ConditioningName(Conditioning c);  // "given", "training"
 bool ParseConditioning(const std::string& text, Conditioning* c);
 
-enum class FutureContent { kMean, kDynamics, kJoint, kSample };
-const char* FutureContentName(FutureContent f);  // "mean", "dynamics", "joint", "sample"
+enum class FutureContent { kMean, kDynamics, kJoint, kSample, kMoments };
+const char* FutureContentName(FutureContent f);  // "mean", "dynamics", "joint", "sample", "moments"
 bool ParseFutureContent(const std::string& text, FutureContent* f);
 
 struct ExtrapolationOptions {
@@ -72,7 +74,7 @@ struct ExtrapolationOptions {
 };
 
 struct ExtrapolationSummary {
-  std::string content;      // how the future content was made: "phase steps", "mean", "dynamics", "joint", "held"
+  std::string content;  // how the future content was made: "phase steps", "held" or FutureContentName
   std::string conditioned;  // "training" or "training + given"
   int iterations = 0;       // kDynamics / kJoint
   double initial_objective = 0.0, objective = 0.0;
