@@ -63,7 +63,8 @@ void AddPredictionFlags(CLI::App* cmd, PredictionFlags* c) {
   cmd->add_option("--gpdm-future", c->future,
                   "GPDM variants' future content: sample (trajectories drawn from the dynamics, the poses their "
                   "mixture), mean (dynamics mean prediction), dynamics (optimised under the dynamics), joint "
-                  "(optimised under dynamics and mapping), moments (one Gaussian per frame by moment matching, Girard et al. 2002)")
+                  "(optimised under dynamics and mapping), moments (one Gaussian per frame by moment matching, Girard "
+                  "et al. 2002)")
       ->check(CLI::IsMember({"sample", "mean", "dynamics", "joint", "moments"}))
       ->capture_default_str();
   cmd->add_option("--samples", c->samples, "--gpdm-future sample: content trajectories per prediction")

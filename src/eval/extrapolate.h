@@ -74,7 +74,7 @@ struct ExtrapolationOptions {
 };
 
 struct ExtrapolationSummary {
-  std::string content;  // how the future content was made: "phase steps", "held" or FutureContentName
+  std::string content;      // how the future content was made: "phase steps", "held" or FutureContentName
   std::string conditioned;  // "training" or "training + given"
   int iterations = 0;       // kDynamics / kJoint
   double initial_objective = 0.0, objective = 0.0;

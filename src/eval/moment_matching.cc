@@ -65,7 +65,7 @@ KernelExpectations RbfLinearExpectations(const MatrixXd& points, double a1, doub
     out.ll += a1 * a1 * det2 * r2;
     if (a3 != 0.0) {
       // E[rbf_i(x) x] = r_i mu_i, mu_i = m + S P1 (x_i - m) = m - S P1 u_i
-      const MatrixXd mu = (-(u * p1 * s)).rowwise() + m;  // n x q (S, P1 symmetric)
+      const MatrixXd mu = (-(u * p1 * s)).rowwise() + m;                  // n x q (S, P1 symmetric)
       const MatrixXd cross = r.asDiagonal() * (mu * points.transpose());  // (i, j): r_i mu_i^T x_j
       out.ll += a1 * a3 * (cross + cross.transpose());
     }
@@ -83,7 +83,7 @@ std::vector<GaussianInput> MomentTrajectory(const model::Model& model, const mod
   }
   const double* a = model.hyper.alpha;
   const MatrixXd k_inv = gp.Solve(MatrixXd::Identity(n, n));  // K_X^-1, once for every step
-  const MatrixXd& b = gp.weights();                          // K_X^-1 X_out, n x q
+  const MatrixXd& b = gp.weights();                           // K_X^-1 X_out, n x q
   std::vector<GaussianInput> out;
   GaussianInput x{start.transpose(), MatrixXd::Zero(q, q)};
   for (int t = 0; t < steps; ++t) {
@@ -131,7 +131,7 @@ model::Posterior MappingMoments(const model::Model& model, const model::MappingP
   }
   const double gamma = product.gamma(static_cast<std::size_t>(cf));
   const MatrixXd k_inv = gp.Solve(MatrixXd::Identity(n, n));
-  const MatrixXd& weights = gp.weights();  // K^-1 Y, n x D
+  const MatrixXd& weights = gp.weights();                         // K^-1 Y, n x D
   const VectorXd scale = mapping.w().array().square().inverse();  // w_d^-2  [WFH07 eq. 15]
   model::Posterior out;
   out.mean.resize(static_cast<Eigen::Index>(content.size()), d);

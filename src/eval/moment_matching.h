@@ -13,9 +13,9 @@
 // u_i = m - x_i, P = (S + I/g)^-1 and z_ij = (x_i + x_j) / 2:
 //   E[exp(-g/2 |x - x_i|^2)]     = r_i = |I + g S|^-1/2 exp(-u_i^T P u_i / 2)
 //   E[exp(-g/2 |x - x_i|^2) x]   = r_i mu_i,  mu_i = m + S P (x_i - m)
-//   E[rbf_i rbf_j]               = |I + 2 g S|^-1/2 exp(-g/4 |x_i - x_j|^2) exp(-(m - z_ij)^T (S + I/(2g))^-1 (m - z_ij) / 2)
-//   E[x^T x_i x^T x_j]           = x_i^T (S + m m^T) x_j
-//   E[k(x, x)]                   = a1 + a3 (tr S + m^T m)
+//   E[rbf_i rbf_j]               = |I + 2 g S|^-1/2 exp(-g/4 |x_i - x_j|^2) exp(-(m - z_ij)^T (S + I/(2g))^-1 (m -
+//   z_ij) / 2) E[x^T x_i x^T x_j]           = x_i^T (S + m m^T) x_j E[k(x, x)]                   = a1 + a3 (tr S + m^T
+//   m)
 // [Girard et al. 2002, eq. 10-12 for the RBF; the linear terms are the moments of a Gaussian].
 //
 // Each step treats x_t as independent of the function that maps it (Girard's approximation): unlike
@@ -38,7 +38,7 @@ struct GaussianInput {
 
 // l, L and E[k(x, x)] above for the rows x_i of `points` (n x q), without noise.
 struct KernelExpectations {
-  Eigen::VectorXd l;  // n
+  Eigen::VectorXd l;   // n
   Eigen::MatrixXd ll;  // n x n
   double self = 0.0;
 };

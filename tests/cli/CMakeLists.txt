@@ -135,7 +135,7 @@ mfgp_cli_test(predict-bad-fix 1 "usage error: --fix: expected FACTOR=VALUE" pred
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --fix subject -o @TMP@/pred.csv)
 mfgp_cli_test(predict-bad-condition 1 "usage error: --condition: both not in {given,training}" pred.csv
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --condition both -o @TMP@/pred.csv)
-mfgp_cli_test(predict-bad-future 1 "usage error: --gpdm-future: sampled not in {sample,mean,dynamics,joint}" pred.csv
+mfgp_cli_test(predict-bad-future 1 "usage error: --gpdm-future: sampled not in {sample,mean,dynamics,joint,moments}" pred.csv
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --gpdm-future sampled -o @TMP@/pred.csv)
 mfgp_cli_test(predict-bad-evidence 1 "usage error: --sample-evidence: must be a finite number >= 0, got -0.5" pred.csv
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --sample-evidence -0.5 -o @TMP@/pred.csv)

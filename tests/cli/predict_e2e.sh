@@ -67,10 +67,16 @@ done
   --max-iterations 10 --starts 1 --gpdm-future sample --samples 20 --sample-evidence 0 -o "$out/e0.csv" \
   >/dev/null 2>&1 || fail "the prediction with --sample-evidence 0 failed"
 cmp -s "$out/e.csv" "$out/e0.csv" && fail "--sample-evidence 0 predicts the same as the default"
+# --gpdm-future moments predicts, and otherwise than the samples.
+"$predict" clip --model "$out/e.json" --asf 07/07.asf --amc 07/07_02.amc --given 25 --predict 40 \
+  --max-iterations 10 --starts 1 --gpdm-future moments -o "$out/mm.csv" \
+  >/dev/null 2>&1 || fail "the prediction with --gpdm-future moments failed"
+[ "$(wc -l <"$out/mm.csv")" = "$(wc -l <"$out/e.csv")" ] || fail "--gpdm-future moments wrote another number of rows"
+cmp -s "$out/e.csv" "$out/mm.csv" && fail "--gpdm-future moments predicts the same as the samples"
 "$predict" table --models "$out/e.json,$out/m.json" --clips "$src/tests/cli/predict-list.json" --protocol long \
   --max-iterations 5 --starts 1 --gpdm-future sample --samples 10 --unit 2 --no-baselines -o "$out/unit" \
   >"$out/unit.md" 2>/dev/null
 grep -q '^RMS in the normalisation of cdm-style' "$out/unit.md" || fail "the table does not say its unit"
 grep -q '"unit": "the normalisation of cdm-style' "$out/unit/table.json" || fail "table.json does not say its unit"
 grep -q '"sample_evidence": 0.002' "$out/unit/table.json" || fail "table.json does not record the sample evidence"
-echo "8 passed, 0 failed"
+echo "9 passed, 0 failed"

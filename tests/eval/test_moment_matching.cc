@@ -140,8 +140,8 @@ TEST_CASE("moment matching: the dynamics steps match the GP's predictive and its
     var.Add(MatrixXd::Constant(1, 1, (v[0] + gp.noise_variance()) / lambda));
   }
   CheckWithin(steps[1].mean, mean, 5.0, 1e-12);
-  const MatrixXd mc_cov = second.Mean() - mean.Mean() * mean.Mean().transpose() +
-                          var.Mean()(0, 0) * MatrixXd::Identity(3, 3);
+  const MatrixXd mc_cov =
+      second.Mean() - mean.Mean() * mean.Mean().transpose() + var.Mean()(0, 0) * MatrixXd::Identity(3, 3);
   CHECK((steps[1].cov - mc_cov).norm() < 0.02 * steps[1].cov.norm());
   CHECK((steps[1].cov - steps[0].cov).norm() > 0.05 * steps[1].cov.norm());  // the spread is not the point step's
 }
