@@ -19,6 +19,7 @@
 #include "io/training_set.h"
 #include "mocap/amc.h"
 #include "mocap/bvh.h"
+#include "synth/gait_modes.h"
 #include "synth/generate.h"
 #include "synth/report.h"
 #include "synth_commands.h"
@@ -42,6 +43,21 @@ std::vector<synth::ReferenceFigures> References(const model::Model& model, const
   return out;
 }
 
+// Each training clip's mode (analysis::ClassifyGait), measured on the clip as captured; clips whose
+// files are absent are left out.
+std::map<std::string, analysis::GaitMode> TrainingClipModes(const model::Model& model, const std::string& root) {
+  io::ClipList list = io::ClipListFromProvenance(model);
+  const io::LoadedClips loaded = io::LoadClips(list, root, io::MissingClips::kSkip);
+  std::map<std::string, analysis::GaitMode> modes;
+  for (const io::LoadedClip& c : loaded.clips) {
+    modes[c.spec.DisplayName()] = analysis::ClassifyGait(*c.skeleton, c.motion);
+    spdlog::debug("training clip {}: {} (vault correlation {:.3f})", c.spec.DisplayName(),
+                  analysis::GaitModeName(modes[c.spec.DisplayName()]),
+                  analysis::VaultCorrelation(*c.skeleton, c.motion));
+  }
+  return modes;
+}
+
 int GenerateUnmapped(const GenerateOptions& o);
 
 int Generate(const GenerateOptions& o) {
@@ -54,12 +70,17 @@ int Generate(const GenerateOptions& o) {
 
 int GenerateUnmapped(const GenerateOptions& o) {
   const model::Model model = apps::LoadOneModel(o.model);
-  const synth::SynthesisRequest request = MakeRequest(o);
+  synth::SynthesisRequest request = MakeRequest(o);
   std::optional<std::string> root;  // the data folder, only when something needs it
   auto data_root = [&] {
     if (!root) root = DataRootFrom(o.data);
     return *root;
   };
+  bool sampled = false;
+  for (const auto& [name, choice] : request.styles) sampled |= choice.kind == synth::StyleChoice::Kind::kSampled;
+  if (sampled && o.hull_blend == "modes" && request.sample_within == synth::SampleWithin::kHull) {
+    request.hull_groups = synth::ModeGroups(model, TrainingClipModes(model, data_root()));
+  }
   synth::Synthesis synthesis = synth::Synthesise(model, request);
   for (const std::string& w : synthesis.warnings) spdlog::warn("{}", w);
   // The skeleton: --asf, else the ASF of the (nearest) subject's first training clip.
@@ -154,6 +175,12 @@ Subcommand AddGenerate(CLI::App* app) {
                    "(the paper's Gaussian of the learned values), range (that Gaussian, redrawn while the CDM's "
                    "bilinear dtheta is outside the learned range widened by --dtheta-margin)")
       ->check(CLI::IsMember({"hull", "gaussian", "range"}))
+      ->capture_default_str();
+  generate
+      ->add_option("--hull-blend", gen->hull_blend,
+                   "--sample-within hull: modes (blend only gaits of one mode, walking or running, as each training "
+                   "clip's contacts show; docs/synthesis.md) or all (any convex combination of the learned values)")
+      ->check(CLI::IsMember({"modes", "all"}))
       ->capture_default_str();
   generate->add_option("--dtheta-margin", gen->dtheta_margin, "--sample-within range: allowed widening (0.1 = 10%)")
       ->check(kFinite & CLI::Range(0.0, 10.0))

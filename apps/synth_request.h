@@ -13,7 +13,7 @@ namespace mfgp::apps {
 
 struct GenerateOptions {
   std::string model, output, amc, sheet, report, asf, data, subject, gait, transition, start_clip;
-  std::string sample_within = "hull", root_from = "feet", contacts = "learned";
+  std::string sample_within = "hull", hull_blend = "modes", root_from = "feet", contacts = "learned";
   std::vector<std::string> styles;  // --style NAME=VALUE
   double dtheta_margin = 0.1;
   double still_speed = 0.5;  // --still-speed (synth::GenerationOptions)

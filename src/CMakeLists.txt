@@ -79,9 +79,10 @@ mfgp_module(eval DEPS model
             SOURCES eval/inference.cc eval/extrapolate.cc eval/content_samples.cc eval/moment_matching.cc eval/mixture.cc
                     eval/prediction_motion.cc eval/protocol.cc eval/table.cc eval/experiment.cc
             PUBLIC_LIBS nlohmann_json::nlohmann_json)
-mfgp_module(analysis DEPS mocap SOURCES analysis/motion_checks.cc analysis/landing.cc)
+mfgp_module(analysis DEPS mocap SOURCES analysis/motion_checks.cc analysis/landing.cc analysis/gait_mode.cc)
 mfgp_module(synth DEPS analysis io model
             SOURCES synth/synthesis.cc synth/step_model.cc synth/hull.cc synth/generate.cc synth/report.cc synth/grid.cc synth/contacts.cc
+                    synth/gait_modes.cc
                     synth/foot_lock.cc synth/motion_edit.cc)
 mfgp_module(viz DEPS analysis model
             SOURCES viz/svg.cc viz/contact_sheet.cc viz/latent_plot.cc viz/prediction_plot.cc viz/viewer_page.cc

@@ -67,7 +67,7 @@ mfgp_unit_test(test_synth synth
   synth/test_motion_edit.cc
   synth/test_generate.cc)
 mfgp_unit_test(test_analysis analysis
-  analysis/test_motion_checks.cc analysis/test_landing.cc)
+  analysis/test_motion_checks.cc analysis/test_landing.cc analysis/test_gait_mode.cc)
 mfgp_unit_test(test_viz viz
   viz/test_viz.cc)
 mfgp_unit_test(test_io io

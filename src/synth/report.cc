@@ -92,6 +92,12 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
     const auto hull = s.hull_distance.find(name);
     if (hull != s.hull_distance.end() && hull->second > 1e-9)
       out += "; distance to the learned values' hull " + Fixed(hull->second, 3);
+    const auto blend = s.blended.find(name);
+    if (blend != s.blended.end()) {
+      std::string values;
+      for (const std::string& v : blend->second) values += (values.empty() ? "" : ", ") + v;
+      out += "; a blend of " + values;
+    }
     out += ")\n";
   }
   if (s.step_model) {
@@ -266,6 +272,9 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
   // cadence, dtheta against the learned range, how far sampled styles are from the learned ones.
   nlohmann::ordered_json hull = nlohmann::ordered_json::object();
   for (const auto& [factor, d] : g.synthesis.hull_distance) hull[factor] = d;
+  // The learned values each hull-sampled factor blends, and the mode group chosen (-1: none).
+  nlohmann::ordered_json blended = {{"group", g.synthesis.hull_group}, {"values", nlohmann::ordered_json::object()}};
+  for (const auto& [factor, values] : g.synthesis.blended) blended["values"][factor] = values;
   const double d0 = FirstLastDtheta(g, false);
   const double lo = g.synthesis.learned_dtheta_lo, hi = g.synthesis.learned_dtheta_hi;
   j["plausibility"] = {
@@ -297,6 +306,7 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
       {"dtheta_in_learned_range",
        std::isfinite(d0) && lo != 0 && std::abs(d0) >= std::abs(lo) - 1e-12 && std::abs(d0) <= std::abs(hi) + 1e-12},
       {"hull_distance", hull},
+      {"hull_blend", blended},
       {"rejected_samples", g.synthesis.rejected_samples},
       {"bone_length_error_m", g.report.bone_length_error}};
   j["plausibility"]["landing"]["down"] = {Flags(g.landing_contacts[0]), Flags(g.landing_contacts[1])};

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <map>
+#include <random>
 #include <utility>
 
 #include "analysis/motion_checks.h"
@@ -39,8 +41,9 @@ std::string FactorNames(const model::ModelConfig& c) {
 }
 
 // Per output row: the factor's vector under its choice.
+// `members`: kHull's learned values to blend (empty: all).
 MatrixXd StyleTrack(const model::Model& model, int f, const StyleChoice& choice, SampleWithin within, int rows,
-                    std::mt19937_64* rng) {
+                    const std::vector<bool>& members, std::mt19937_64* rng) {
   const int dim = model.config.factors[static_cast<std::size_t>(f)].dim;
   MatrixXd track(rows, dim);
   switch (choice.kind) {
@@ -56,7 +59,10 @@ MatrixXd StyleTrack(const model::Model& model, int f, const StyleChoice& choice,
         // Dirichlet(1, ..., 1) weights: normalised Exp(1) draws.
         std::exponential_distribution<double> exponential(1.0);
         VectorXd w(learned.rows());
-        for (Eigen::Index i = 0; i < w.size(); ++i) w(i) = exponential(*rng);
+        for (Eigen::Index i = 0; i < w.size(); ++i) {
+          w(i) = exponential(*rng);
+          if (!members.empty() && !members[static_cast<std::size_t>(i)]) w(i) = 0.0;  // another group's value
+        }
         track.rowwise() = (learned.transpose() * (w / w.sum())).transpose();
       } else {
         track.rowwise() = FitStyleGaussian(learned).Sample(rng).transpose();
@@ -161,6 +167,18 @@ void SynthesisRequest::Validate(const model::Model& model) const {
       throw Error(ErrorKind::kUsage, "SynthesisRequest.styles." + name,
                   "choose a value for the model's style factor '" + name + "'", ErrorProblem::kMissing);
   }
+  for (const auto& [name, groups] : hull_groups) {
+    const int f = model::FindFactor(c, name);
+    if (f < 0 || c.factors[static_cast<std::size_t>(f)].tie.is_content() ||
+        groups.size() != model.factors[static_cast<std::size_t>(f)].values.size()) {
+      throw Error(ErrorKind::kUsage, "SynthesisRequest.hull_groups",
+                  "need one group per learned value of a style factor, got " + std::to_string(groups.size()) +
+                      " for '" + name + "'");
+    }
+    for (int g : groups) {
+      if (g < 0) throw Error(ErrorKind::kUsage, "SynthesisRequest.hull_groups", "groups are >= 0");
+    }
+  }
   if (c.dynamics.type == DynamicsType::kNone) {
     throw Error(ErrorKind::kModel, "", "the model has no dynamics (dynamics.type none): nothing to run forward");
   }
@@ -208,11 +226,45 @@ void StyleTracks(const model::Model& model, const SynthesisRequest& request, int
   std::optional<BilinearStepModel> step;
   DthetaRange range;
   if (check_range) step = FitStepModel(model), range = LearnedDtheta(model);
+  // kHull's group for this motion (request.hull_groups), and each sampled factor's values.
+  std::map<int, std::vector<bool>> members;
+  if (request.sample_within == SampleWithin::kHull && !request.hull_groups.empty()) {
+    for (int f : tied) {  // a grouped factor's learned value fixes the group
+      const model::FactorConfig& fc = c.factors[static_cast<std::size_t>(f)];
+      const auto g = request.hull_groups.find(fc.name);
+      const StyleChoice choice = ChoiceFor(c, f, request);
+      if (g == request.hull_groups.end() || choice.kind != StyleChoice::Kind::kLearned || out->hull_group >= 0)
+        continue;
+      const std::vector<std::string>& values = model.factors[static_cast<std::size_t>(f)].values;
+      const auto v = std::find(values.begin(), values.end(), choice.value);
+      if (v != values.end()) out->hull_group = g->second[static_cast<std::size_t>(v - values.begin())];
+    }
+    for (int f : tied) {
+      const model::FactorConfig& fc = c.factors[static_cast<std::size_t>(f)];
+      const auto g = request.hull_groups.find(fc.name);
+      if (g == request.hull_groups.end() || ChoiceFor(c, f, request).kind != StyleChoice::Kind::kSampled) continue;
+      if (out->hull_group < 0) {  // that of a learned value drawn uniformly
+        std::uniform_int_distribution<std::size_t> pick(0, g->second.size() - 1);
+        out->hull_group = g->second[pick(rng)];
+      }
+      std::vector<bool>& m = members[f];
+      for (int group : g->second) m.push_back(group == out->hull_group);
+    }
+  }
+  for (int f : tied) {
+    if (ChoiceFor(c, f, request).kind != StyleChoice::Kind::kSampled || request.sample_within != SampleWithin::kHull)
+      continue;
+    const std::vector<std::string>& values = model.factors[static_cast<std::size_t>(f)].values;
+    std::vector<std::string>& names = out->blended[c.factors[static_cast<std::size_t>(f)].name];
+    for (std::size_t v = 0; v < values.size(); ++v)
+      if (!members.count(f) || members[f][v]) names.push_back(values[v]);
+  }
   constexpr int kMaxDraws = 1000;
+  const std::vector<bool> all;
   for (int draw = 0;; ++draw) {
     for (int f : tied) {
-      out->style[static_cast<std::size_t>(f)] =
-          StyleTrack(model, f, ChoiceFor(c, f, request), request.sample_within, rows, &rng);
+      out->style[static_cast<std::size_t>(f)] = StyleTrack(model, f, ChoiceFor(c, f, request), request.sample_within,
+                                                           rows, members.count(f) ? members[f] : all, &rng);
     }
     if (!check_range) break;
     const double d =

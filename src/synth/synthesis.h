@@ -79,6 +79,12 @@ struct SynthesisRequest {
   bool remove_vertical_drift = true;                 // see Synthesis::vertical_drift
   SampleWithin sample_within = SampleWithin::kHull;  // for kSampled styles
   double dtheta_margin = 0.1;  // kRange: |dtheta| within [lo (1 - margin), hi (1 + margin)] of the learned
+  // kHull: per factor, a group per learned value (model.factors[f].values order; gait_modes.h
+  // ModeGroups: 0 walk, 1 run). One group is chosen per motion: that of a grouped factor's learned
+  // value when one is requested, else that of a learned value of the first sampled grouped factor
+  // drawn uniformly; every sampled grouped factor then blends only its values of that group. Empty:
+  // every sample blends all the learned values.
+  std::map<std::string, std::vector<int>> hull_groups;
   // Error(kUsage) naming the problem.
   void Validate(const model::Model& model) const;
 };
@@ -96,6 +102,9 @@ struct Synthesis {
   std::map<std::string, double>
       hull_distance;         // per tied factor: HullDistance of its row-0 vector to the learned values
   int rejected_samples = 0;  // SampleWithin::kRange: draws refused before the one used
+  // kHull: per sampled factor, the learned values its convex weights range over.
+  std::map<std::string, std::vector<std::string>> blended;
+  int hull_group = -1;  // the group of request.hull_groups chosen (-1: none)
   // CDM: the learned |dtheta| range of the training clips (radians per model frame; signed as the
   // model's phase direction, lo closer to 0).
   double learned_dtheta_lo = 0, learned_dtheta_hi = 0;

@@ -163,6 +163,8 @@ set_tests_properties(cli/synth-e2e PROPERTIES LABELS "cli;cmu" TIMEOUT 900 FIXTU
 set(SYNTH_CDM ${CMAKE_BINARY_DIR}/test-tmp/cli/synth-e2e/cdm.json)
 mfgp_cli_test(synth-unknown-subject 2 "model error: factor 'subject' has no learned value '99' \\(learned: 02, 35, 08\\)" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 99 --gait walk --frames 10 -o @TMP@/out.bvh)
+mfgp_cli_test(synth-bad-hull-blend 1 "usage error: --hull-blend: some not in {modes,all}" out.bvh
+              ${SYNTH} generate --model ${SYNTH_CDM} --sample-subject --sample-gait --frames 20 --hull-blend some -o @TMP@/out.bvh)
 mfgp_cli_test(synth-bad-transition 1 "usage error: --transition: expected FROM:TO:START:END \\(e.g. walk:run:40:80\\), got 'walk:run:40'" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --transition walk:run:40 --frames 10 -o @TMP@/out.bvh)
 mfgp_cli_test(synth-transition-order 1 "usage error: --transition: a transition needs 0 <= START < END, got 50:40" out.bvh
@@ -190,7 +192,7 @@ mfgp_cli_test(synth-latent-bad-style 2 "model error: .*bad-style-report.json: st
 mfgp_cli_test(synth-negative-dtheta 1 "usage error: --dtheta: the step size must be positive" out.bvh
               ${SYNTH} generate --model ${SYNTH_CDM} --subject 02 --gait walk --dtheta -0.2 --frames 10 -o @TMP@/out.bvh)
 set_tests_properties(cli/synth-latent-bad-style cli/synth-negative-dtheta PROPERTIES FIXTURES_REQUIRED synth_models)
-set_tests_properties(cli/synth-unknown-subject cli/synth-bad-transition cli/synth-transition-order cli/synth-no-gait
+set_tests_properties(cli/synth-unknown-subject cli/synth-bad-hull-blend cli/synth-bad-transition cli/synth-transition-order cli/synth-no-gait
                      cli/synth-exclusive cli/synth-keeps-good-file cli/synth-style-syntax cli/synth-style-twice
                      cli/synth-style-repeated cli/synth-style-unknown cli/synth-style-value
                      PROPERTIES FIXTURES_REQUIRED synth_models)

@@ -79,6 +79,15 @@ within "$(plaus "$out/sampled-1.json" hull_distance.gait)" 0 1e-9 || fail "hull 
 "$synth" generate --model "$out/cdm.json" --sample-subject --sample-gait --seed 1 --sample-within gaussian --frames 200 \
   -o "$out/sampled-1-gaussian.bvh" --report "$out/sampled-1-gaussian.json" --log-level warn >/dev/null
 ! cmp -s "$out/sampled-1.bvh" "$out/sampled-1-gaussian.bvh" || fail "--sample-within does not change the motion"
+# A hull sample blends the gaits of one mode by default (each training clip's own, measured on the
+# clip: the walks and the stride walk, the runs run); --hull-blend all blends any of them.
+[ "$(plaus "$out/sampled-1.json" 'hull_blend.group >= 0')" = true ] || fail "sampled-1: no gait mode group"
+blend=$(plaus "$out/sampled-1.json" 'hull_blend.values.gait.join(",")')
+case "$blend" in run | walk,stride) ;; *) fail "sampled-1 blends the gaits $blend" ;; esac
+"$synth" generate --model "$out/cdm.json" --sample-subject --sample-gait --seed 1 --hull-blend all --frames 200 \
+  -o "$out/sampled-1-all.bvh" --report "$out/sampled-1-all.json" --log-level warn >/dev/null
+[ "$(plaus "$out/sampled-1-all.json" 'hull_blend.values.gait.join(",")')" = walk,run,stride ] || fail "--hull-blend all"
+! cmp -s "$out/sampled-1.bvh" "$out/sampled-1-all.bvh" || fail "--hull-blend does not change the motion"
 # The root follows the feet by default, at the contacts learned from the training clips: a leg that
 # is down alone does not slide (in double support the root follows the mean of the two, so a little
 # remains). With --contacts detected it follows the lowest foot point, which then does not slide.

@@ -46,6 +46,7 @@ inline std::vector<std::string> ListDir(const std::string& dir) {
 struct ManifestEntry {
   std::string subject, trial, file;
   long frames = 0;
+  std::string description;  // cmu_description, e.g. "walk", "run/jog"
 };
 
 // The manifest's rows (fails the test when it cannot be read).
@@ -66,6 +67,7 @@ inline std::vector<ManifestEntry> ReadManifest() {
     e.trial = cols[1];
     e.file = cols[2];
     e.frames = cols[3].empty() ? 0 : std::stol(cols[3]);
+    if (cols.size() > 6) e.description = cols[6];
     rows.push_back(e);
   }
   return rows;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "analysis/motion_checks.h"
@@ -18,6 +19,7 @@
 #include "support/test_paths.h"
 #include "synth/contacts.h"
 #include "synth/foot_lock.h"
+#include "synth/gait_modes.h"
 #include "synth/synthesis.h"
 
 using mfgp::kPi;
@@ -348,4 +350,74 @@ TEST_CASE("a per-clip factor (tie \"clip\") defaults to its mean, the step model
   no_gait.styles.erase("gait");
   CHECK_THROWS_WITH(Synthesise(m, no_gait),
                     Catch::Matchers::Contains("choose a value for the model's style factor 'gait'"));
+}
+
+TEST_CASE("hull groups: the clips' gait modes group the gaits, and a sample blends one group only",
+          "[synthesis][hull]") {
+  const model::Model m = SynthesisModel("cdm-style");
+  // SyntheticData's clips: (a, walk), (a, run), (b, walk), (b, stride).
+  using analysis::GaitMode;
+  std::map<std::string, GaitMode> modes = {
+      {"clip0", GaitMode::kWalk}, {"clip1", GaitMode::kRun}, {"clip2", GaitMode::kWalk}, {"clip3", GaitMode::kWalk}};
+  const std::map<std::string, std::vector<int>> groups = ModeGroups(m, modes);
+  REQUIRE(groups.count("gait") == 1);
+  CHECK(groups.count("subject") == 0);  // subject a walks and runs
+  const std::vector<std::string>& gaits = m.factors[1].values;
+  REQUIRE(gaits.size() == 3);
+  for (std::size_t v = 0; v < gaits.size(); ++v) CHECK(groups.at("gait")[v] == (gaits[v] == "run" ? 1 : 0));
+  // A value whose clips disagree, or every clip of one mode: no grouping.
+  modes["clip2"] = GaitMode::kRun;
+  CHECK(ModeGroups(m, modes).count("gait") == 0);
+  for (auto& [clip, mode] : modes) mode = GaitMode::kWalk;
+  CHECK(ModeGroups(m, modes).empty());
+  // Clips without a mode are left out; a value with none is not grouped.
+  CHECK(ModeGroups(m, {{"clip1", GaitMode::kRun}, {"clip0", GaitMode::kWalk}}).empty());
+
+  SynthesisRequest r = Learned("a", "walk", 10);
+  r.styles["subject"].kind = StyleChoice::Kind::kSampled;
+  r.styles["gait"].kind = StyleChoice::Kind::kSampled;
+  r.hull_groups = groups;
+  MatrixXd walking(2, m.factors[1].latent.cols());
+  int row = 0, run = 0, blended_walks = 0;
+  for (std::size_t v = 0; v < gaits.size(); ++v)
+    if (gaits[v] != "run") walking.row(row++) = m.factors[1].latent.row(static_cast<Eigen::Index>(v));
+  const VectorXd run_vector = model::LearnedValue(m, 1, "run");
+  const int seeds = 60;
+  for (unsigned seed = 1; seed <= seeds; ++seed) {
+    r.seed = seed;
+    const Synthesis s = Synthesise(m, r);
+    const VectorXd g = s.style[1].row(0).transpose();
+    REQUIRE((s.hull_group == 0 || s.hull_group == 1));
+    CHECK(s.blended.at("subject").size() == 2);  // the subjects are not grouped
+    if (s.hull_group == 1) {
+      ++run;
+      CHECK((g - run_vector).norm() < 1e-12);  // the run group has one value
+      CHECK(s.blended.at("gait") == std::vector<std::string>{"run"});
+    } else {
+      CHECK(HullDistance(walking, g) < 1e-9);  // a blend of walk and stride only
+      CHECK(s.blended.at("gait").size() == 2);
+      blended_walks += (g - walking.row(0).transpose()).norm() > 1e-6 && (g - walking.row(1).transpose()).norm() > 1e-6;
+    }
+  }
+  INFO("run samples " << run << " of " << seeds);
+  CHECK(run >= 10);  // a third expected: the group of a learned value drawn uniformly
+  CHECK(run <= 30);
+  CHECK(blended_walks == seeds - run);
+  // Without groups the same seeds blend all three gaits.
+  r.hull_groups.clear();
+  int outside = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    r.seed = seed;
+    const Synthesis s = Synthesise(m, r);
+    CHECK(s.hull_group == -1);
+    outside += HullDistance(walking, s.style[1].row(0).transpose()) > 1e-6;
+  }
+  CHECK(outside >= 15);
+  // A learned gait fixes the group: a sampled factor of that group would follow it.
+  r.hull_groups = groups;
+  r.styles["gait"] = {StyleChoice::Kind::kLearned, "run", "", 0, 0};
+  CHECK(Synthesise(m, r).hull_group == 1);
+  // Groups must cover the factor's learned values.
+  r.hull_groups["gait"] = {0, 1};
+  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("SynthesisRequest.hull_groups"));
 }
