@@ -79,7 +79,12 @@ int GenerateUnmapped(const GenerateOptions& o) {
   bool sampled = false;
   for (const auto& [name, choice] : request.styles) sampled |= choice.kind == synth::StyleChoice::Kind::kSampled;
   if (sampled && o.hull_blend == "modes" && request.sample_within == synth::SampleWithin::kHull) {
-    request.hull_groups = synth::ModeGroups(model, TrainingClipModes(model, data_root()));
+    try {
+      request.hull_groups = synth::ModeGroups(model, TrainingClipModes(model, data_root()));
+    } catch (const Error& e) {
+      spdlog::warn("the training clips' gait modes are unknown, so sampled gaits blend every learned value: {}",
+                   e.message());
+    }
   }
   synth::Synthesis synthesis = synth::Synthesise(model, request);
   for (const std::string& w : synthesis.warnings) spdlog::warn("{}", w);

@@ -11,7 +11,7 @@
 # the lock changed; then how the feet land (analysis/landing.h) against the real clips of the
 # nearest gait: the low-ankle speed, the approach speed, the stride length and the time a leg is
 # down, with the targets of issue 27. Variants: +nolock (--no-foot-lock), +detected (--contacts detected: the root
-# follows the lowest foot point, the lock pins what it detects), +model-root (--root-from model), +nostill (--still-speed 0: learned contacts as regressed).
+# follows the lowest foot point, the lock pins what it detects), +model-root (--root-from model), +nostill (--still-speed 0: learned contacts as regressed), +all (--hull-blend all: walk/run blends too).
 # Usage: bench/sampled_styles.sh [--model M] [--seeds N] [--data DIR] [--out DIR]   (about 3 min)
 set -euo pipefail
 source "$(dirname "$0")/../scripts/common.sh"
@@ -28,7 +28,7 @@ mfgp_options "bench/sampled_styles.sh [--model M] [--seeds N] [--data DIR] [--ou
 [ -f "$model" ] || { echo "no model at $model: run scripts/demo.sh first (or give --model)" >&2; exit 1; }
 mfgp_build mfgp-synth
 rm -rf "$out" && mkdir -p "$out"
-modes=(hull hull+nostill hull+nolock hull+detected hull+detected+nolock gaussian gaussian+nolock range
+modes=(hull hull+all hull+nostill hull+nolock hull+detected hull+detected+nolock gaussian gaussian+nolock range
        gaussian+model-root gaussian+model-root+nolock)
 for mode in "${modes[@]}"; do
   flags=(--sample-within "${mode%%+*}")
@@ -36,6 +36,7 @@ for mode in "${modes[@]}"; do
   case $mode in *model-root*) flags+=(--root-from model) ;; esac
   case $mode in *detected*) flags+=(--contacts detected) ;; esac
   case $mode in *nostill*) flags+=(--still-speed 0) ;; esac
+  case $mode in *+all*) flags+=(--hull-blend all) ;; esac
   for seed in $(seq 1 "$seeds"); do
     "$bin/mfgp-synth" generate --model "$model" --sample-subject --sample-gait --seed "$seed" --frames 240 \
       "${flags[@]}" -o "$out/$mode-$seed.bvh" --report "$out/$mode-$seed.json" --log-level error \
@@ -91,6 +92,24 @@ for (const mode of process.argv.slice(4)) {
   }
   const fin = (a) => a.filter((v) => Number.isFinite(v));
   console.log(`| ${mode} | ${f(q(fin(low), 0.5), 2)} / ${f(Math.max(...fin(low)), 2)} | ${low.filter((v) => !(v <= 1.5)).length} | ${f(q(fin(appr), 0.5), 2)} / ${f(Math.max(...fin(appr)), 2)} | ${appr.filter((v) => !(v <= 1.5)).length} | ${strideOut} | ${downDetected} / ${downLearned} | ${f(skateMax)} |`);
+}
+// Stride length (speed / cadence) per nearest gait, against its real clips' range widened by 15%.
+console.log('\nStride length (m) per nearest gait: the real clips\' range widened by 15% (lo / 1.15 .. hi x 1.15) and the samples\'.\n');
+console.log('| sampler | nearest gait | samples | widened real range | samples: min .. max | outside |');
+console.log('| --- | --- | ---: | --- | --- | ---: |');
+for (const mode of process.argv.slice(4).filter((m) => ['hull', 'hull+all', 'gaussian'].includes(m))) {
+  const by = new Map();
+  for (let s = 1; s <= n; ++s) {
+    const x = JSON.parse(fs.readFileSync(`${dir}/${mode}-${s}.json`, 'utf8'));
+    const g = x.styles.gait.nearest;
+    if (!by.has(g)) by.set(g, { range: x.references[0].stride_length_m, strides: [] });
+    by.get(g).strides.push(x.plausibility.stride_length_m);
+  }
+  for (const [g, { range, strides }] of [...by].sort()) {
+    const [lo, hi] = range, ok = strides.filter((v) => Number.isFinite(v));
+    const out = strides.filter((v) => !(v >= lo / 1.15 && v <= hi * 1.15)).length;
+    console.log(`| ${mode} | ${g} | ${strides.length} | ${f(lo / 1.15, 2)} .. ${f(hi * 1.15, 2)} | ${f(Math.min(...ok), 2)} .. ${f(Math.max(...ok), 2)} | ${out} |`);
+  }
 }
 const refs = new Map();
 for (let s = 1; s <= n; ++s) {
