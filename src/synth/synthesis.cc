@@ -249,6 +249,10 @@ void StyleTracks(const model::Model& model, const SynthesisRequest& request, int
       }
       std::vector<bool>& m = members[f];
       for (int group : g->second) m.push_back(group == out->hull_group);
+      if (std::find(m.begin(), m.end(), true) == m.end()) {
+        throw Error(ErrorKind::kUsage, "SynthesisRequest.hull_groups",
+                    "factor '" + fc.name + "' has no learned value in group " + std::to_string(out->hull_group));
+      }
     }
   }
   for (int f : tied) {

@@ -417,6 +417,13 @@ TEST_CASE("hull groups: the clips' gait modes group the gaits, and a sample blen
   r.hull_groups = groups;
   r.styles["gait"] = {StyleChoice::Kind::kLearned, "run", "", 0, 0};
   CHECK(Synthesise(m, r).hull_group == 1);
+  // A sampled grouped factor with no value in the chosen group.
+  r.styles["gait"].kind = StyleChoice::Kind::kSampled;
+  r.hull_groups["gait"] = {2, 2, 2};
+  r.hull_groups["subject"] = {0, 0};
+  r.styles["subject"] = {StyleChoice::Kind::kSampled, "", "", 0, 0};
+  CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("has no learned value in group"));
+  r.hull_groups.erase("subject");
   // Groups must cover the factor's learned values.
   r.hull_groups["gait"] = {0, 1};
   CHECK_THROWS_WITH(Synthesise(m, r), Catch::Contains("SynthesisRequest.hull_groups"));
