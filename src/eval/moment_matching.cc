@@ -40,7 +40,8 @@ KernelExpectations RbfLinearExpectations(const MatrixXd& points, double a1, doub
   out.ll = a3 * a3 * (points * (s + x.mean * m) * points.transpose());
   if (a1 != 0.0) {
     const MatrixXd u = (-points).rowwise() + m;  // rows u_i = m - x_i
-    // r_i = |I + g S|^-1/2 exp(-u_i^T (S + I/g)^-1 u_i / 2)  [Girard et al. 2002, eq. 10]
+    // r_i = |I + g S|^-1/2 exp(-u_i^T (S + I/g)^-1 u_i / 2)  (the product of two Gaussians [Rasmussen & Williams 2006,
+    // eq. A.7])
     double det1 = 0.0, det2 = 0.0, unused = 0.0;
     MatrixXd p1, p2, tmp;
     FactorSpd(id + gamma * s, &det1, &tmp);
@@ -48,7 +49,7 @@ KernelExpectations RbfLinearExpectations(const MatrixXd& points, double a1, doub
     const VectorXd r = det1 * (-0.5 * ((u * p1).cwiseProduct(u)).rowwise().sum()).array().exp().matrix();
     out.l += a1 * r;
     // E[rbf_i rbf_j] = |I + 2g S|^-1/2 exp(-g/4 |x_i - x_j|^2) exp(-(m - z_ij)^T P2 (m - z_ij) / 2),
-    // m - z_ij = (u_i + u_j) / 2, P2 = (S + I/(2g))^-1  [Girard et al. 2002, eq. 12]
+    // m - z_ij = (u_i + u_j) / 2, P2 = (S + I/(2g))^-1  (the same, for exp(-g |x - z_ij|^2))
     FactorSpd(id + 2.0 * gamma * s, &det2, &tmp);
     FactorSpd(s + id / (2.0 * gamma), &unused, &p2);
     const MatrixXd g = u * p2 * u.transpose();
@@ -89,8 +90,9 @@ std::vector<GaussianInput> MomentTrajectory(const model::Model& model, const mod
   for (int t = 0; t < steps; ++t) {
     const KernelExpectations e = RbfLinearExpectations(points, a[0], a[1], a[2], x);
     GaussianInput next;
-    next.mean = b.transpose() * e.l;  // [Girard et al. 2002, eq. 6]
-    // Cov = B^T L B - m m^T + (E[sigma^2] + a4^-1) / lambda I  [Girard et al. 2002, eq. 7-9]
+    next.mean = b.transpose() * e.l;  // E_x[k(x, X) K^-1 X_out]  [WFH07 eq. 6 averaged over x]
+    // Cov = B^T L B - m m^T + (E[sigma^2] + a4^-1) / lambda I: the law of total variance over x of
+    // [WFH07 eq. 6-7]
     const double expected_var = std::max(0.0, e.self - k_inv.cwiseProduct(e.ll).sum());
     next.cov = b.transpose() * e.ll * b - next.mean * next.mean.transpose();
     next.cov = 0.5 * (next.cov + next.cov.transpose());
@@ -142,7 +144,7 @@ model::Posterior MappingMoments(const model::Model& model, const model::MappingP
     const KernelExpectations e = RbfLinearExpectations(points, a1, gamma, a3, content[t]);
     const VectorXd l = c.cwiseProduct(e.l);
     const MatrixXd ll = c.asDiagonal() * e.ll * c.asDiagonal();
-    const Eigen::RowVectorXd mean = l.transpose() * weights;  // [Girard et al. 2002, eq. 6]
+    const Eigen::RowVectorXd mean = l.transpose() * weights;  // [WFH07 eq. 6 averaged over x]
     const double expected_var = std::max(0.0, c_self * e.self - k_inv.cwiseProduct(ll).sum());
     const Eigen::RowVectorXd second = (weights.cwiseProduct(ll * weights)).colwise().sum();  // a_d^T L a_d
     const Eigen::Index row = static_cast<Eigen::Index>(t);

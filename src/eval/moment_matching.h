@@ -4,7 +4,9 @@
 // one Gaussian N(m_t, S_t) per frame, and the poses the mapping's exact mean and variance under it.
 //
 // A GP f with kernel k, weights b = K^-1 Y and posterior solve K^-1 (gp().Solve), at an uncertain
-// input x ~ N(m, S) [Girard et al. 2002, eq. 6-9]:
+// input x ~ N(m, S), the law of total expectation and variance over x (the Gaussian approximation of
+// Girard et al. 2002, whose equation numbers are not cited here: the formulas below were derived
+// for this kernel and are tested against Monte Carlo, tests/eval/test_moment_matching.cc):
 //   E[f_a(x)]          = l^T b_a,                         l_i   = E[k(x, x_i)]
 //   Cov[f_a(x), f_b(x)] = b_a^T L b_b - E[f_a] E[f_b] + delta_ab E[sigma^2(x)],
 //   E[sigma^2(x)]       = E[k(x, x)] - tr(K^-1 L),         L_ij = E[k(x, x_i) k(x, x_j)]
@@ -16,7 +18,8 @@
 //   E[rbf_i rbf_j]               = |I + 2 g S|^-1/2 exp(-g/4 |x_i - x_j|^2) exp(-(m - z_ij)^T (S + I/(2g))^-1 (m -
 //   z_ij) / 2) E[x^T x_i x^T x_j]           = x_i^T (S + m m^T) x_j E[k(x, x)]                   = a1 + a3 (tr S + m^T
 //   m)
-// [Girard et al. 2002, eq. 10-12 for the RBF; the linear terms are the moments of a Gaussian].
+// (the RBF terms are Gaussian integrals of products of Gaussians [Rasmussen & Williams 2006, eq.
+// A.7]; the linear terms the first and second moments of a Gaussian).
 //
 // Each step treats x_t as independent of the function that maps it (Girard's approximation): unlike
 // the sampled trajectories (content_samples.h) a trajectory does not condition on its own earlier
