@@ -20,6 +20,9 @@
 // Only the legs' femur, tibia and foot DOFs and the root's TY change.
 #pragma once
 
+#include <utility>
+#include <vector>
+
 #include "analysis/motion_checks.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
@@ -33,6 +36,11 @@ struct FootLockOptions {
   double blend = 0.1;              // seconds of linear ramp at each end of a contact
   double max_root_drop = 0.05;     // metres
   bool limits = true;              // clamp to the ASF's limits (off: the bare IK, for its tests)
+  // Per channel of the skeleton (empty: none), a range of values the limits are widened to
+  // include: the captured clips can pass the ASF's limits (CMU 08_07's hips reach 36 degrees of
+  // extension against the ASF's 20), and a lock held to the ASF then lets a planted foot slide
+  // where the motion needs what the captured ones did (synth::TrainingChannelRanges).
+  std::vector<std::pair<double, double>> channel_ranges;
 };
 
 struct FootLockReport {

@@ -12,6 +12,25 @@
 
 namespace mfgp::synth {
 
+std::vector<std::pair<double, double>> TrainingChannelRanges(const model::Model& model,
+                                                             const mocap::Skeleton& skeleton) {
+  if (model.data.num_dims() != mocap::kNumFeatures)
+    throw Error(ErrorKind::kModel, "", "the training clips' joint ranges need a model of the 89-D pose feature");
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, double>> ranges(static_cast<std::size_t>(skeleton.num_channels()), {inf, -inf});
+  const double frame_time = model::ModelFrameTime(model);
+  for (const model::ClipRows& clip : model.data.clips) {
+    const Eigen::MatrixXd features = model.data.normalisation.Undo(model.data.y.middleRows(clip.start, clip.length));
+    const mocap::Motion m = mocap::DecodeFeatures(skeleton, features, mocap::StartState{}, frame_time);
+    for (std::size_t c = 0; c < ranges.size(); ++c) {
+      const auto column = m.values.col(static_cast<Eigen::Index>(c));
+      ranges[c].first = std::min(ranges[c].first, column.minCoeff());
+      ranges[c].second = std::max(ranges[c].second, column.maxCoeff());
+    }
+  }
+  return ranges;
+}
+
 GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton& skeleton, Synthesis synthesis,
                                const GenerationOptions& options) {
   if (model.data.num_dims() != mocap::kNumFeatures) {
@@ -57,7 +76,9 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
     g.contact_skate_before_lock = SkateAtContacts(skeleton, g.motion, g.contacts.down);
     g.landing_before_lock = analysis::MeasureLanding(skeleton, g.motion, DetectContacts(skeleton, g.motion));
     const bool learned = options.contacts == GenerationOptions::Contacts::kLearned;
-    g.lock = FootLock(skeleton, &g.motion, FootLockOptions{}, learned ? &g.contacts.down : nullptr);
+    FootLockOptions lock;
+    lock.channel_ranges = TrainingChannelRanges(model, skeleton);  // the ASF's limits widened to the training clips'
+    g.lock = FootLock(skeleton, &g.motion, lock, learned ? &g.contacts.down : nullptr);
     g.report = analysis::CheckMotion(skeleton, g.motion);
   }
   g.contact_skate = SkateAtContacts(skeleton, g.motion, g.contacts.down);

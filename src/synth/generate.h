@@ -8,6 +8,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/landing.h"
@@ -80,6 +81,12 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
 // data folder) of the first training clip with that subject label, or of the first clip when no
 // clip has it. Error(kModel) when the model records no clips.
 std::string DefaultSkeletonAsf(const model::Model& model, const std::string& subject);
+
+// Per channel of `skeleton`, the smallest and largest value over every training clip's feature
+// rows decoded on it (mocap::DecodeFeatures): what the captured motions did with these joints, for
+// FootLockOptions::channel_ranges. Error(kModel) when the model's outputs are not the 89-D feature.
+std::vector<std::pair<double, double>> TrainingChannelRanges(const model::Model& model,
+                                                             const mocap::Skeleton& skeleton);
 
 // The same figures for real clips (the training clips of a gait), as the generated motion's
 // reference: skate pooled over the clips, cycle frequency averaged over them.

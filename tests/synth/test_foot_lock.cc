@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "analysis/motion_checks.h"
 #include "core/constants.h"
@@ -18,6 +21,7 @@
 #include "support/test_paths.h"
 #include "synth/contacts.h"
 #include "synth/foot_lock.h"
+#include "synth/generate.h"
 #include "synth/synthesis.h"
 
 using namespace mfgp;
@@ -80,4 +84,39 @@ TEST_CASE("foot lock at given contacts pins both feet in double support", "[synt
                                 << r.p95_hip_knee_change_deg << " deg");
   CHECK(after.mean_speed < 0.2 * before.mean_speed);
   CHECK(r.p95_hip_knee_change_deg < 15);
+}
+
+TEST_CASE("foot lock: channel ranges widen the ASF's limits, and the training clips give them",
+          "[synthesis][footlock][cmu]") {
+  const mocap::Skeleton s = mocap::LoadSkeleton(testing::CmuRoot() + "/02/02.asf");
+  const mocap::Motion walk = mocap::Downsample(mocap::LoadMotion(testing::CmuRoot() + "/02/02_01.amc", s), 4);
+  mocap::Motion held = walk, same = walk, free = walk;
+  const FootLockReport limited = FootLock(s, &held);
+  REQUIRE(limited.max_target_miss > 1e-6);  // the ASF's limits hold a foot back here
+  // Ranges inside the limits change nothing; ranges past them let the IK reach every target.
+  FootLockOptions inside;
+  inside.channel_ranges.assign(static_cast<std::size_t>(s.num_channels()),
+                               {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()});
+  FootLock(s, &same, inside);
+  CHECK((same.values - held.values).cwiseAbs().maxCoeff() == 0.0);
+  FootLockOptions wide;
+  wide.channel_ranges.assign(static_cast<std::size_t>(s.num_channels()), {-kPi, kPi});
+  const FootLockReport widened = FootLock(s, &free, wide);
+  CHECK(widened.max_target_miss < 1e-9);
+  wide.channel_ranges.pop_back();
+  mocap::Motion m = walk;
+  CHECK_THROWS_WITH(FootLock(s, &m, wide), Catch::Contains("FootLockOptions.channel_ranges"));
+  // The training clips' ranges: every decoded training frame inside, the extremes attained.
+  const model::Model model = testing::RealWalkModel(s, walk);
+  const std::vector<std::pair<double, double>> ranges = TrainingChannelRanges(model, s);
+  REQUIRE(ranges.size() == static_cast<std::size_t>(s.num_channels()));
+  const Eigen::MatrixXd features = model.data.normalisation.Undo(model.data.y);
+  const mocap::Motion decoded = mocap::DecodeFeatures(s, features, mocap::StartState{}, model::ModelFrameTime(model));
+  const int rx = s.bone(s.BoneIndex("lfemur")).first_channel;  // lfemur rx
+  CHECK(ranges[static_cast<std::size_t>(rx)].first == decoded.values.col(rx).minCoeff());
+  CHECK(ranges[static_cast<std::size_t>(rx)].second == decoded.values.col(rx).maxCoeff());
+  for (int c = 0; c < s.num_channels(); ++c) {
+    CHECK(decoded.values.col(c).minCoeff() >= ranges[static_cast<std::size_t>(c)].first);
+    CHECK(decoded.values.col(c).maxCoeff() <= ranges[static_cast<std::size_t>(c)].second);
+  }
 }
