@@ -14,7 +14,8 @@
 //    orientation is kept (as far as its DOFs allow), so the whole foot moves with the ankle.
 // 4. Two-bone IK on the femur / tibia / foot chain per frame and leg (mocap/two_bone_ik.h): the
 //    knee's hinge angle in closed form, the hip turned onto the target, the foot's world rotation
-//    kept; every DOF clamped to the ASF's limits where the ASF gives them.
+//    kept; every DOF clamped to the ASF's limits where the ASF gives them, widened to
+//    `channel_ranges` (the ranges the model's training clips reach) and to the input's value.
 // 5. Where a target is out of the leg's reach, the root is lowered (at most `max_root_drop`),
 //    the drop smoothed over `blend` seconds; what is still out of reach is counted.
 // Only the legs' femur, tibia and foot DOFs and the root's TY change.
