@@ -50,10 +50,10 @@ std::map<std::string, analysis::GaitMode> TrainingClipModes(const model::Model& 
   const io::LoadedClips loaded = io::LoadClips(list, root, io::MissingClips::kSkip);
   std::map<std::string, analysis::GaitMode> modes;
   for (const io::LoadedClip& c : loaded.clips) {
-    modes[c.spec.DisplayName()] = analysis::ClassifyGait(*c.skeleton, c.motion);
-    spdlog::debug("training clip {}: {} (vault correlation {:.3f})", c.spec.DisplayName(),
-                  analysis::GaitModeName(modes[c.spec.DisplayName()]),
-                  analysis::VaultCorrelation(*c.skeleton, c.motion));
+    const double r = analysis::VaultCorrelation(*c.skeleton, c.motion);
+    const analysis::GaitMode mode = modes[c.spec.DisplayName()] = analysis::GaitModeOf(r);
+    spdlog::debug("training clip {}: {} (vault correlation {:.3f})", c.spec.DisplayName(), analysis::GaitModeName(mode),
+                  r);
   }
   return modes;
 }
@@ -76,9 +76,7 @@ int GenerateUnmapped(const GenerateOptions& o) {
     if (!root) root = DataRootFrom(o.data);
     return *root;
   };
-  bool sampled = false;
-  for (const auto& [name, choice] : request.styles) sampled |= choice.kind == synth::StyleChoice::Kind::kSampled;
-  if (sampled && o.hull_blend == "modes" && request.sample_within == synth::SampleWithin::kHull) {
+  if (request.HasSampledStyle() && o.hull_blend == "modes" && request.sample_within == synth::SampleWithin::kHull) {
     try {
       request.hull_groups = synth::ModeGroups(model, TrainingClipModes(model, data_root()));
     } catch (const Error& e) {
@@ -184,7 +182,7 @@ Subcommand AddGenerate(CLI::App* app) {
   generate
       ->add_option("--hull-blend", gen->hull_blend,
                    "--sample-within hull: modes (blend only gaits of one mode, walking or running, as each training "
-                   "clip's contacts show; docs/synthesis.md) or all (any convex combination of the learned values)")
+                   "clip's own motion shows; docs/synthesis.md) or all (any convex combination of the learned values)")
       ->check(CLI::IsMember({"modes", "all"}))
       ->capture_default_str();
   generate->add_option("--dtheta-margin", gen->dtheta_margin, "--sample-within range: allowed widening (0.1 = 10%)")

@@ -42,8 +42,10 @@ double VaultCorrelation(const mocap::Skeleton& skeleton, const mocap::Motion& mo
   return denom > 0.0 ? h.dot(d) / denom : 0.0;
 }
 
+GaitMode GaitModeOf(double vault_correlation) { return vault_correlation > 0.0 ? GaitMode::kRun : GaitMode::kWalk; }
+
 GaitMode ClassifyGait(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const GaitModeOptions& o) {
-  return VaultCorrelation(skeleton, motion, o) > 0.0 ? GaitMode::kRun : GaitMode::kWalk;
+  return GaitModeOf(VaultCorrelation(skeleton, motion, o));
 }
 
 }  // namespace mfgp::analysis

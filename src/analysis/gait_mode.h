@@ -32,7 +32,9 @@ struct GaitModeOptions {
 // frames; 0 when either does not vary.
 double VaultCorrelation(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const GaitModeOptions& o = {});
 
-// kRun when VaultCorrelation > 0, else kWalk.
+// The mode a vault correlation says: kRun when it is > 0, else kWalk.
+GaitMode GaitModeOf(double vault_correlation);
+// GaitModeOf(VaultCorrelation(...)).
 GaitMode ClassifyGait(const mocap::Skeleton& skeleton, const mocap::Motion& motion, const GaitModeOptions& o = {});
 
 }  // namespace mfgp::analysis

@@ -83,8 +83,10 @@ std::vector<GaussianInput> MomentTrajectory(const model::Model& model, const mod
     throw Error(ErrorKind::kInternal, "", "MomentTrajectory: bad start, steps or dynamics weight");
   }
   const double* a = model.hyper.alpha;
-  const MatrixXd k_inv = gp.Solve(MatrixXd::Identity(n, n));  // K_X^-1, once for every step
-  const MatrixXd& b = gp.weights();                           // K_X^-1 X_out, n x q
+  // K_X^-1 by two triangular solves, once: tr(K^-1 L) at each step is then an O(n^2) elementwise sum
+  // (a solve per step would cost O(n^3)); it is never used to solve for the weights.
+  const MatrixXd k_inv = gp.Solve(MatrixXd::Identity(n, n));
+  const MatrixXd& b = gp.weights();  // K_X^-1 X_out, n x q
   std::vector<GaussianInput> out;
   GaussianInput x{start.transpose(), MatrixXd::Zero(q, q)};
   for (int t = 0; t < steps; ++t) {

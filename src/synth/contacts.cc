@@ -16,6 +16,18 @@
 
 namespace mfgp::synth {
 
+std::vector<mocap::Motion> DecodeTrainingClips(const model::Model& model, const mocap::Skeleton& skeleton) {
+  if (model.data.num_dims() != mocap::kNumFeatures)
+    throw Error(ErrorKind::kModel, "", "decoding the training clips needs a model of the 89-D pose feature");
+  std::vector<mocap::Motion> out;
+  const double frame_time = model::ModelFrameTime(model);
+  for (const model::ClipRows& clip : model.data.clips) {
+    const Eigen::MatrixXd features = model.data.normalisation.Undo(model.data.y.middleRows(clip.start, clip.length));
+    out.push_back(mocap::DecodeFeatures(skeleton, features, mocap::StartState{}, frame_time));
+  }
+  return out;
+}
+
 LearnedContacts LearnContacts(const model::Model& model, const mocap::Skeleton& skeleton, const Synthesis& synthesis,
                               const FootLockOptions& options) {
   if (model.data.num_dims() != mocap::kNumFeatures)
@@ -24,11 +36,10 @@ LearnedContacts LearnContacts(const model::Model& model, const mocap::Skeleton& 
   // 1. Labels of the training rows (row r of a clip is its frame r + 1).
   const int n = model.data.num_points();
   out.labels.resize(n, 2);
-  const double frame_time = model::ModelFrameTime(model);
-  for (const model::ClipRows& clip : model.data.clips) {
-    const Eigen::MatrixXd features = model.data.normalisation.Undo(model.data.y.middleRows(clip.start, clip.length));
-    const mocap::Motion motion = mocap::DecodeFeatures(skeleton, features, mocap::StartState{}, frame_time);
-    const LegContactMask down = DetectContacts(skeleton, motion, options);
+  const std::vector<mocap::Motion> decoded = DecodeTrainingClips(model, skeleton);
+  for (std::size_t c = 0; c < decoded.size(); ++c) {
+    const model::ClipRows& clip = model.data.clips[c];
+    const LegContactMask down = DetectContacts(skeleton, decoded[c], options);
     for (int r = 0; r < clip.length; ++r)
       for (int leg = 0; leg < 2; ++leg)
         out.labels(clip.start + r, leg) = down[static_cast<std::size_t>(leg)][static_cast<std::size_t>(r + 1)] ? 1 : 0;

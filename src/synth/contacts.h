@@ -25,6 +25,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "analysis/motion_checks.h"
 #include "mocap/motion.h"
@@ -44,6 +45,11 @@ struct LearnedContacts {
   int raised = 0;                     // (frame, leg) flags step 4 cleared
   int extended = 0;                   // (frame, leg) flags step 5 set
 };
+
+// Every training clip's feature rows (model.data.clips order) decoded on `skeleton`
+// (mocap::DecodeFeatures at the model's frame time; row r of a clip is frame r + 1). Error(kModel)
+// when the model's outputs are not the 89-D feature.
+std::vector<mocap::Motion> DecodeTrainingClips(const model::Model& model, const mocap::Skeleton& skeleton);
 
 // Error(kModel) when the model's outputs are not the 89-D feature or the skeleton lacks the legs.
 LearnedContacts LearnContacts(const model::Model& model, const mocap::Skeleton& skeleton, const Synthesis& synthesis,

@@ -14,14 +14,9 @@ namespace mfgp::synth {
 
 std::vector<std::pair<double, double>> TrainingChannelRanges(const model::Model& model,
                                                              const mocap::Skeleton& skeleton) {
-  if (model.data.num_dims() != mocap::kNumFeatures)
-    throw Error(ErrorKind::kModel, "", "the training clips' joint ranges need a model of the 89-D pose feature");
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<std::pair<double, double>> ranges(static_cast<std::size_t>(skeleton.num_channels()), {inf, -inf});
-  const double frame_time = model::ModelFrameTime(model);
-  for (const model::ClipRows& clip : model.data.clips) {
-    const Eigen::MatrixXd features = model.data.normalisation.Undo(model.data.y.middleRows(clip.start, clip.length));
-    const mocap::Motion m = mocap::DecodeFeatures(skeleton, features, mocap::StartState{}, frame_time);
+  for (const mocap::Motion& m : DecodeTrainingClips(model, skeleton)) {
     for (std::size_t c = 0; c < ranges.size(); ++c) {
       const auto column = m.values.col(static_cast<Eigen::Index>(c));
       ranges[c].first = std::min(ranges[c].first, column.minCoeff());

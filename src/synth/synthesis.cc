@@ -136,6 +136,12 @@ std::string NearestValue(const model::Model& model, int factor, const VectorXd& 
   return s.values[static_cast<std::size_t>(best)];
 }
 
+bool SynthesisRequest::HasSampledStyle() const {
+  for (const auto& [name, choice] : styles)
+    if (choice.kind == StyleChoice::Kind::kSampled) return true;
+  return false;
+}
+
 void SynthesisRequest::Validate(const model::Model& model) const {
   const model::ModelConfig& c = model.config;
   if (frames < 2 || frames > kMaxFrames) {
@@ -219,9 +225,7 @@ void StyleTracks(const model::Model& model, const SynthesisRequest& request, int
   std::mt19937_64 rng(request.seed);
   out->style.resize(c.factors.size());
   const std::vector<int> tied = TiedFactors(c), step_factors = StepFactors(c);
-  bool any_sampled = false;
-  for (const auto& [name, choice] : request.styles) any_sampled |= choice.kind == StyleChoice::Kind::kSampled;
-  const bool check_range = request.sample_within == SampleWithin::kRange && any_sampled &&
+  const bool check_range = request.sample_within == SampleWithin::kRange && request.HasSampledStyle() &&
                            c.dynamics.type == DynamicsType::kCdm && step_factors.size() == 2 && !model.phases.empty();
   std::optional<BilinearStepModel> step;
   DthetaRange range;

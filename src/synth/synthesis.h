@@ -87,6 +87,7 @@ struct SynthesisRequest {
   std::map<std::string, std::vector<int>> hull_groups;
   // Error(kUsage) naming the problem.
   void Validate(const model::Model& model) const;
+  bool HasSampledStyle() const;  // some factor's choice is kSampled
 };
 
 struct Synthesis {
