@@ -60,6 +60,7 @@ function(mfgp_module name)
 endfunction()
 
 mfgp_module(core SOURCES core/error.cc core/atomic_file.cc core/text.cc core/parallel.cc core/cycle.cc core/sha256.cc
+                    core/split_sum.cc
             PUBLIC_LIBS OpenSSL::Crypto)
 mfgp_module(mocap DEPS core
             SOURCES mocap/rotation.cc mocap/asf.cc mocap/skeleton.cc mocap/amc.cc mocap/motion.cc

@@ -18,6 +18,9 @@ class Collective {
   // Every rank's `n` values summed elementwise, the sum on the root only (the others' values are
   // left unspecified). All ranks call it together.
   virtual void SumToRoot(double* values, std::size_t n) = 0;
+  // Every rank's `n` values, the elementwise maximum on every rank (exact: the same bits on every
+  // rank). All ranks call it together.
+  virtual void MaxAll(double* values, std::size_t n) = 0;
   // The root's `n` values copied to every rank. All ranks call it together.
   virtual void Broadcast(double* values, std::size_t n) = 0;
   // Bytes this process sent and received in collectives so far (for the benchmarks).

@@ -65,46 +65,85 @@ double GpdmTerm::Evaluate(const MatrixXd& x, const std::vector<ClipRows>& clips,
   return value;
 }
 
-double SparseGpdmTerm::Evaluate(Approximation type, const MatrixXd& x, const std::vector<ClipRows>& clips,
-                                const MatrixXd& z, const double alpha[4], MatrixXd* dx, MatrixXd* dz,
-                                double d_log_alpha[4], JitterLog* jitter, Collective* collective) {
-  const Eigen::Index q = x.cols();
-  const double first_prior = SplitTransitions(x, clips, &x_in_, &x_out_);
-  // [Wang et al. 2006, eq. 11] on the inducing inputs, the cross block and the diagonal
-  r_uf_ = CrossKernel(KernelType::kRbf, alpha[1], z, x_in_);
-  RbfKernel(z, alpha[1], &r_uu_);
-  const MatrixXd lin_uf = z * x_in_.transpose();
-  const MatrixXd lin_uu = z * z.transpose();
-  const MatrixXd kuf = alpha[0] * r_uf_ + alpha[2] * lin_uf;
-  const MatrixXd kuu = alpha[0] * r_uu_ + alpha[2] * lin_uu;
-  const VectorXd sq = x_in_.rowwise().squaredNorm();
-  const VectorXd kdiag = (alpha[0] + alpha[2] * sq.array()).matrix();
-  const bool want = dx != nullptr;
-  const double value =
-      core_.Evaluate(type, kuu, kuf, kdiag, x_out_, alpha[3], want ? &g_ : nullptr, jitter, collective) + first_prior +
-      0.5 * static_cast<double>(static_cast<Eigen::Index>(clips.size()) * q) * kLog2Pi;
-  if (!want) return value;
-  const MatrixXd& h_uf = g_.d_kuf;
-  const MatrixXd& h_uu = g_.d_kuu;
-  const VectorXd& h_diag = g_.d_kdiag;
-  d_log_alpha[0] = alpha[0] * (h_uu.cwiseProduct(r_uu_).sum() + h_uf.cwiseProduct(r_uf_).sum() + h_diag.sum());
-  d_log_alpha[2] = alpha[2] * (h_uu.cwiseProduct(lin_uu).sum() + h_uf.cwiseProduct(lin_uf).sum() + h_diag.dot(sq));
-  d_log_alpha[3] = g_.d_log_beta;
-  MatrixXd dz_rbf, dz_cross, din_cross, dz_lin, din_lin, scratch;
-  d_log_alpha[1] = RbfKernelGradient(z, alpha[1], r_uu_, alpha[0] * h_uu, &scratch, &dz_rbf) +
-                   CrossGradients(KernelType::kRbf, alpha[1], z, x_in_, r_uf_, alpha[0] * h_uf, &dz_cross, &din_cross);
-  CrossGradients(KernelType::kLinear, 0.0, z, x_in_, MatrixXd(), alpha[2] * h_uf, &dz_lin, &din_lin);
-  if (dz != nullptr) *dz = dz_rbf + dz_cross + dz_lin + 2.0 * alpha[2] * (h_uu * z);
-  MatrixXd d_in = din_cross + din_lin + 2.0 * alpha[2] * (x_in_.array().colwise() * h_diag.array()).matrix();
-  dx->setZero(x.rows(), q);
-  Eigen::Index r = 0;
-  for (const ClipRows& c : clips) {
-    dx->middleRows(c.start, c.length - 1) += d_in.middleRows(r, c.length - 1);
-    dx->middleRows(c.start + 1, c.length - 1) += g_.d_y.middleRows(r, c.length - 1);
-    dx->row(c.start) += x.row(c.start);
-    r += c.length - 1;
+void SparseGpdmTerm::AddKuuGradient(const MatrixXd& h_uu, const MatrixXd& z, const double alpha[4],
+                                    DynamicsPart* part) const {
+  MatrixXd dz_rbf, scratch;
+  part->d_log_alpha[0] += alpha[0] * h_uu.cwiseProduct(r_uu_).sum();
+  part->d_log_alpha[2] += alpha[2] * h_uu.cwiseProduct(lin_uu_).sum();
+  part->d_log_alpha[1] += RbfKernelGradient(z, alpha[1], r_uu_, alpha[0] * h_uu, &scratch, &dz_rbf);
+  dz_rbf += 2.0 * alpha[2] * (h_uu * z);
+  if (part->dz.size() == 0) {
+    part->dz = dz_rbf;
+  } else {
+    part->dz += dz_rbf;
   }
-  return value;
+}
+
+void SparseGpdmTerm::Evaluate(Approximation type, const MatrixXd& x, const std::vector<ClipRows>& clips, int total,
+                              const MatrixXd& z, const double alpha[4], bool gradient, bool root_part,
+                              std::vector<DynamicsPart>* parts, DynamicsPart* root, JitterLog* jitter,
+                              Collective* collective) {
+  const Eigen::Index q = x.cols();
+  const std::size_t nb = clips.size();
+  // [Wang et al. 2006, eq. 11] on the inducing inputs, and per clip (on its own matrices, sparse.h
+  // SparseBlock) the cross block and the diagonal of its transitions.
+  RbfKernel(z, alpha[1], &r_uu_);
+  lin_uu_.noalias() = z * z.transpose();
+  const MatrixXd kuu = alpha[0] * r_uu_ + alpha[2] * lin_uu_;
+  blocks_.resize(nb);
+  x_in_.resize(nb);
+  r_uf_.resize(nb);
+  lin_uf_.resize(nb);
+  parts->resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const ClipRows& c = clips[b];
+    const Eigen::Index n = c.length - 1;
+    x_in_[b] = x.middleRows(c.start, n);
+    r_uf_[b] = CrossKernel(KernelType::kRbf, alpha[1], z, x_in_[b]);
+    lin_uf_[b].noalias() = z * x_in_[b].transpose();
+    SparseBlock& blk = blocks_[b];
+    blk.kuf = alpha[0] * r_uf_[b] + alpha[2] * lin_uf_[b];
+    blk.kdiag = (alpha[0] + alpha[2] * x_in_[b].rowwise().squaredNorm().array()).matrix();
+    blk.y = x.middleRows(c.start + 1, n);
+  }
+  core_.Evaluate(type, kuu, blocks_, total, alpha[3], gradient, root_part, &result_, jitter, collective);
+  for (std::size_t b = 0; b < nb; ++b) {
+    // + 1/2 |x_1|^2 + q/2 log 2 pi: the clip's first point ~ N(0, I)  [Wang et al. 2006, eq. 8]
+    const VectorXd first = x.row(clips[b].start).transpose();
+    (*parts)[b].value = result_.blocks[b].value + 0.5 * first.squaredNorm() + 0.5 * static_cast<double>(q) * kLog2Pi;
+  }
+  root->value = root_part ? result_.value : 0.0;
+  if (!gradient) return;
+  MatrixXd dz_cross, din_cross, dz_lin, din_lin;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const ClipRows& c = clips[b];
+    const SparseBlockPart& g = result_.blocks[b];
+    DynamicsPart& part = (*parts)[b];
+    const MatrixXd& h_uf = g.d_kuf;
+    const VectorXd& h_diag = g.d_kdiag;
+    const VectorXd sq = x_in_[b].rowwise().squaredNorm();
+    part.d_log_alpha[0] = alpha[0] * (h_uf.cwiseProduct(r_uf_[b]).sum() + h_diag.sum());
+    part.d_log_alpha[2] = alpha[2] * (h_uf.cwiseProduct(lin_uf_[b]).sum() + h_diag.dot(sq));
+    part.d_log_alpha[3] = g.d_log_beta;
+    part.d_log_alpha[1] =
+        CrossGradients(KernelType::kRbf, alpha[1], z, x_in_[b], r_uf_[b], alpha[0] * h_uf, &dz_cross, &din_cross);
+    CrossGradients(KernelType::kLinear, 0.0, z, x_in_[b], MatrixXd(), alpha[2] * h_uf, &dz_lin, &din_lin);
+    part.dz = dz_cross + dz_lin;
+    if (g.d_kuu.size() > 0) AddKuuGradient(g.d_kuu, z, alpha, &part);
+    const MatrixXd d_in = din_cross + din_lin + 2.0 * alpha[2] * (x_in_[b].array().colwise() * h_diag.array()).matrix();
+    // The clip's rows: in-points, out-points, first-point prior.
+    const Eigen::Index n = c.length - 1;
+    part.dx = MatrixXd::Zero(c.length, q);
+    part.dx.topRows(n) += d_in;
+    part.dx.bottomRows(n) += g.d_y;
+    part.dx.row(0) += x.row(c.start);
+  }
+  if (!root_part) return;
+  for (double& a : root->d_log_alpha) a = 0.0;
+  root->d_log_alpha[3] = result_.d_log_beta;
+  root->dx.resize(0, 0);
+  root->dz.resize(0, 0);
+  AddKuuGradient(result_.d_kuu, z, alpha, root);
 }
 
 void CircleBackprop(const std::vector<double>& theta0, const std::vector<double>& dtheta,

@@ -40,18 +40,33 @@ class GpdmTerm {
 //   L_X = SparseGaussian(K_uu, K_uf, diag, X_out, beta = a4) + 1/2 sum_clips |x_1|^2
 //         + clips q/2 log 2 pi                                           [Wang et al. 2006, eq. 8]
 // Gradients reach X_in (through K_uf and the diagonal), X_out (dL/dY), Z and log a_k.
-// With a collective, `clips` are this rank's (x holds every row): the value, dz and d_log_alpha are
-// this rank's share (sparse.h), dx is non-zero on its clips' rows only.
+// A clip's terms of the sparse GPDM term (its transitions, its first point's prior), or the
+// statistics' terms (dx empty).
+struct DynamicsPart {
+  double value = 0.0;
+  MatrixXd dx;  // the clip's rows (length x q)
+  MatrixXd dz;  // M_X x q
+  double d_log_alpha[4] = {0, 0, 0, 0};
+};
+
 class SparseGpdmTerm {
  public:
-  double Evaluate(Approximation type, const MatrixXd& x, const std::vector<ClipRows>& clips, const MatrixXd& z,
-                  const double alpha[4], MatrixXd* dx, MatrixXd* dz, double d_log_alpha[4], JitterLog* jitter,
-                  Collective* collective = nullptr);
+  // x: every row of the content; `clips`: this rank's (every clip in one process), `total` the
+  // number of clips over all the ranks. Fills one part per clip and, with `root_part`, the
+  // statistics' part (sparse.h). L_X is the sum of every part's value over the ranks. Every rank
+  // calls it together.
+  void Evaluate(Approximation type, const MatrixXd& x, const std::vector<ClipRows>& clips, int total, const MatrixXd& z,
+                const double alpha[4], bool gradient, bool root_part, std::vector<DynamicsPart>* parts,
+                DynamicsPart* root, JitterLog* jitter, Collective* collective = nullptr);
 
  private:
+  // dL/dZ and dL/dlog a_k through K_uu from an upstream dL/dK_uu, added to `part`.
+  void AddKuuGradient(const MatrixXd& h_uu, const MatrixXd& z, const double alpha[4], DynamicsPart* part) const;
   SparseGaussian core_;
-  SparseGradient g_;
-  MatrixXd x_in_, x_out_, r_uf_, r_uu_;
+  SparseResult result_;
+  std::vector<SparseBlock> blocks_;
+  std::vector<MatrixXd> x_in_, r_uf_, lin_uf_;  // per clip
+  MatrixXd r_uu_, lin_uu_;
 };
 
 // Chain rule of the CDM circle: from dL/dx (N x 2) to dL/dtheta0 and dL/ddtheta per clip,

@@ -39,6 +39,19 @@ class MappingTerm {
   MatrixXd k_, kinv_, z_, g_, h_, a_;
 };
 
+// A clip's (block's) terms of a sparse term: its value and its share of the gradient (d_points:
+// the block's frames; the shared parameters' entries: its frames' terms). The statistics' terms
+// come as one more part, with empty d_points.
+struct MappingPart {
+  double value = 0.0;
+  MappingGradient grad;
+};
+
+// Rows [start, start + rows) of a rank's frames: one clip.
+struct RowBlock {
+  Eigen::Index start = 0, rows = 0;
+};
+
 // The same likelihood with inducing points (sparse.h): every output d scaled, y~_d = w_d y_d ~
 // N(0, Q + Lambda) with the product kernel of [WFH07 eq. 14] in K_uu, K_uf and diag K_ff:
 //   K_uf = prod_f k_f(U_f, X_f),  K_uu = prod_f k_f(U_f, U_f),  k_ii = prod_f k_f(x_fi, x_fi)
@@ -48,18 +61,28 @@ class MappingTerm {
 // y~_d^T alpha_d - N.
 class SparseMappingTerm {
  public:
-  // With a collective, y and points are this rank's frames: the value and the gradients of the
-  // shared parameters are this rank's share (sparse.h), d_points its frames'.
-  double Evaluate(Approximation type, const MatrixXd& y, const std::vector<MatrixXd>& points,
-                  const std::vector<MatrixXd>& inducing, const std::vector<KernelType>& kernels,
-                  const std::vector<double>& gamma, double beta, const VectorXd& w, MappingGradient* grad,
-                  JitterLog* jitter, Collective* collective = nullptr);
+  // y and points: this rank's frames (every frame in one process), `blocks` their clips, `clips` the
+  // number of clips over all the ranks. Fills one part per block and, with `root_part`, the
+  // statistics' part `root` (sparse.h). L_Y is the sum of all the parts' values over the ranks.
+  // Every rank calls it together.
+  void Evaluate(Approximation type, const MatrixXd& y, const std::vector<MatrixXd>& points,
+                const std::vector<RowBlock>& blocks, int clips, const std::vector<MatrixXd>& inducing,
+                const std::vector<KernelType>& kernels, const std::vector<double>& gamma, double beta,
+                const VectorXd& w, bool gradient, bool root_part, std::vector<MappingPart>* parts, MappingPart* root,
+                JitterLog* jitter, Collective* collective = nullptr);
 
  private:
+  // dL/dU_f and dL/dlog gamma_f through K_uu from an upstream dL/dK_uu (the product rule over the
+  // factors' K_uu), added to `grad`.
+  void AddKuuGradient(const MatrixXd& d_kuu, std::size_t f, const std::vector<MatrixXd>& inducing,
+                      const std::vector<KernelType>& kernels, const std::vector<double>& gamma, MatrixXd* d_inducing,
+                      double* d_log_gamma);
   SparseGaussian core_;
-  std::vector<MatrixXd> cross_, self_;
-  std::vector<VectorXd> diag_;
-  SparseGradient g_;
+  std::vector<MatrixXd> self_;
+  std::vector<SparseBlock> blocks_;
+  std::vector<std::vector<MatrixXd>> points_, cross_;  // per block, per factor
+  std::vector<std::vector<VectorXd>> diag_;
+  SparseResult result_;
 };
 
 }  // namespace mfgp::model

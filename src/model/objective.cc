@@ -12,20 +12,37 @@ MfgpObjective::MfgpObjective(const Model& model, const ObjectiveShare* share) : 
   if (share == nullptr || share->collective == nullptr) {
     first_row_ = 0;
     rows_ = work_.data.y.rows();
-    return;
+    own_clips_ = work_.data.clips;
+  } else {
+    RequireSparse(work_.config);
+    const int clips = static_cast<int>(work_.data.clips.size());
+    if (share->first_clip < 0 || share->end_clip > clips || share->first_clip >= share->end_clip)
+      throw Error(ErrorKind::kInternal, "ObjectiveShare",
+                  "clips [" + std::to_string(share->first_clip) + ", " + std::to_string(share->end_clip) + ") of " +
+                      std::to_string(clips));
+    share_ = *share;
+    shared_ = true;
+    first_clip_ = share->first_clip;
+    own_clips_.assign(work_.data.clips.begin() + share->first_clip, work_.data.clips.begin() + share->end_clip);
+    first_row_ = own_clips_.front().start;
+    rows_ = own_clips_.back().start + own_clips_.back().length - first_row_;
+    own_y_ = work_.data.y.middleRows(first_row_, rows_);
   }
-  RequireSparse(work_.config);
-  const int clips = static_cast<int>(work_.data.clips.size());
-  if (share->first_clip < 0 || share->end_clip > clips || share->first_clip >= share->end_clip)
-    throw Error(ErrorKind::kInternal, "ObjectiveShare",
-                "clips [" + std::to_string(share->first_clip) + ", " + std::to_string(share->end_clip) + ") of " +
-                    std::to_string(clips));
-  share_ = *share;
-  shared_ = true;
-  own_clips_.assign(work_.data.clips.begin() + share->first_clip, work_.data.clips.begin() + share->end_clip);
-  first_row_ = own_clips_.front().start;
-  rows_ = own_clips_.back().start + own_clips_.back().length - first_row_;
-  own_y_ = work_.data.y.middleRows(first_row_, rows_);
+  for (const ClipRows& c : own_clips_) blocks_.push_back(RowBlock{c.start - first_row_, c.length});
+  // A slice is a clip's own (its entries come from that clip's frames only, so they are summed as
+  // they are) when it holds phases or a per-frame factor; a tied factor's values (style vectors)
+  // and a linear factor (whose gauge mixes every row) are shared, like the hyperparameters.
+  const Eigen::Index n = work_.data.y.rows();
+  for (const Slice& s : layout_.slices()) {
+    bool own = s.kind == SliceKind::kPhase;
+    if (s.kind == SliceKind::kFactor) {
+      const FactorState& fs = work_.factors[static_cast<std::size_t>(s.factor)];
+      bool frame_wise = fs.latent.rows() == n && static_cast<Eigen::Index>(fs.index.size()) == n;
+      for (std::size_t i = 0; frame_wise && i < fs.index.size(); ++i) frame_wise = fs.index[i] == static_cast<int>(i);
+      own = frame_wise && work_.config.factors[static_cast<std::size_t>(s.factor)].kernel != KernelType::kLinear;
+    }
+    shared_slice_.push_back(!own);
+  }
 }
 
 bool MfgpObjective::Evaluate(const double* parameters, double* cost, double* gradient) const {
@@ -68,23 +85,8 @@ double MfgpObjective::EvaluateShare(const Eigen::VectorXd& p, Eigen::VectorXd* g
   const bool sparse = c.approximation.sparse();
   Collective* collective = shared_ ? share_.collective : nullptr;
   const bool root = collective == nullptr || collective->root();  // the priors are the root's share
-  if (sparse && shared_) {
-    std::vector<MatrixXd> own_points(m);
-    for (std::size_t f = 0; f < m; ++f) own_points[f] = points[f].middleRows(first_row_, rows_);
-    t.mapping = sparse_mapping_.Evaluate(c.approximation.type, own_y_, own_points, work_.inducing, kernels,
-                                         work_.hyper.gamma, work_.hyper.beta, work_.hyper.w,
-                                         gradient != nullptr ? &mg : nullptr, &jitter_, collective);
-    if (gradient != nullptr) {
-      for (std::size_t f = 0; f < m; ++f) {
-        MatrixXd full = MatrixXd::Zero(points[f].rows(), points[f].cols());
-        full.middleRows(first_row_, rows_) = mg.d_points[f];
-        mg.d_points[f] = std::move(full);
-      }
-    }
-  } else if (sparse) {
-    t.mapping =
-        sparse_mapping_.Evaluate(c.approximation.type, work_.data.y, points, work_.inducing, kernels, work_.hyper.gamma,
-                                 work_.hyper.beta, work_.hyper.w, gradient != nullptr ? &mg : nullptr, &jitter_);
+  if (sparse) {
+    EvaluateSparse(points, kernels, gradient, &t);
   } else {
     t.mapping = mapping_.Evaluate(work_.data.y, points, kernels, work_.hyper.gamma, work_.hyper.beta, work_.hyper.w,
                                   gradient != nullptr ? &mg : nullptr, &jitter_);
@@ -92,16 +94,10 @@ double MfgpObjective::EvaluateShare(const Eigen::VectorXd& p, Eigen::VectorXd* g
   MatrixXd d_content, d_dyn_inducing;
   double d_log_alpha[4] = {0, 0, 0, 0};
   const double lambda = work_.DynamicsWeight();
-  if (c.dynamics.type == DynamicsType::kGpdm) {
+  if (c.dynamics.type == DynamicsType::kGpdm && !sparse) {
     const MatrixXd& x = points[static_cast<std::size_t>(content)];
-    MatrixXd* dx = gradient != nullptr ? &d_content : nullptr;
-    if (sparse) {
-      t.dynamics = lambda * sparse_gpdm_.Evaluate(c.approximation.type, x, shared_ ? own_clips_ : work_.data.clips,
-                                                  work_.dynamics_inducing, work_.hyper.alpha, dx, &d_dyn_inducing,
-                                                  d_log_alpha, &jitter_, collective);
-    } else {
-      t.dynamics = lambda * gpdm_.Evaluate(x, work_.data.clips, work_.hyper.alpha, dx, d_log_alpha, &jitter_);
-    }
+    t.dynamics = lambda * gpdm_.Evaluate(x, work_.data.clips, work_.hyper.alpha,
+                                         gradient != nullptr ? &d_content : nullptr, d_log_alpha, &jitter_);
   }
   // Priors: p(beta, gamma) ~ (beta gamma)^-1 -> + log beta + log gamma  [WFH07 sec. 3]
   if (c.learn_beta) t.prior += std::log(work_.hyper.beta);
@@ -132,23 +128,10 @@ double MfgpObjective::EvaluateShare(const Eigen::VectorXd& p, Eigen::VectorXd* g
   // The priors are the root's share of a shared evaluation.
   const double own = root ? 1.0 : 0.0;
   t.prior *= own;
-  if (gradient != nullptr) Assemble(mg, d_content, d_dyn_inducing, d_log_alpha, d_log_gamma_prior, own, p, gradient);
-  if (shared_) {
-    // One sum over the ranks: the three terms, then the gradient (the latents' entries are non-zero
-    // on their owner only).
-    const std::size_t size = 3 + static_cast<std::size_t>(gradient != nullptr ? gradient->size() : 0);
-    sum_.resize(size);
-    sum_[0] = t.mapping;
-    sum_[1] = t.dynamics;
-    sum_[2] = t.prior;
-    if (gradient != nullptr) std::copy(gradient->data(), gradient->data() + gradient->size(), sum_.begin() + 3);
-    // The root alone needs the sums (the optimiser runs there): a reduction, no broadcast back.
-    collective->SumToRoot(sum_.data(), size);
-    t.mapping = sum_[0];
-    t.dynamics = sum_[1];
-    t.prior = sum_[2];
-    if (gradient != nullptr) std::copy(sum_.begin() + 3, sum_.end(), gradient->data());
-  }
+  if (gradient != nullptr && !sparse)
+    Assemble(mg, d_content, d_dyn_inducing, d_log_alpha, d_log_gamma_prior, own, p, gradient);
+  if (gradient != nullptr && sparse && root) AddPriorsAndGauge(d_log_gamma_prior, p, gradient);
+  if (!root) return t.total();  // a shared evaluation's sums are the root's
   const double value = t.total();
   if (!std::isfinite(value)) throw Error(ErrorKind::kNumeric, "", "objective is not finite");
   if (terms != nullptr) *terms = t;
@@ -221,6 +204,177 @@ void MfgpObjective::Assemble(const MappingGradient& mg, const MatrixXd& d_conten
       for (Eigen::Index r = 0; r < d_dyn_inducing.rows(); ++r) {
         for (Eigen::Index k = 0; k < d_dyn_inducing.cols(); ++k) *out++ = lambda * d_dyn_inducing(r, k);
       }
+    }
+  }
+}
+
+void MfgpObjective::EvaluateSparse(const std::vector<MatrixXd>& points, const std::vector<KernelType>& kernels,
+                                   Eigen::VectorXd* gradient, ObjectiveTerms* t) const {
+  const ModelConfig& c = work_.config;
+  const std::size_t m = c.factors.size();
+  Collective* collective = shared_ ? share_.collective : nullptr;
+  const bool root = collective == nullptr || collective->root();
+  const bool want = gradient != nullptr;
+  const int clips = static_cast<int>(work_.data.clips.size());
+  std::vector<MatrixXd> own_points;
+  if (shared_) {
+    own_points.resize(m);
+    for (std::size_t f = 0; f < m; ++f) own_points[f] = points[f].middleRows(first_row_, rows_);
+  }
+  sparse_mapping_.Evaluate(c.approximation.type, shared_ ? own_y_ : work_.data.y, shared_ ? own_points : points,
+                           blocks_, clips, work_.inducing, kernels, work_.hyper.gamma, work_.hyper.beta, work_.hyper.w,
+                           want, root, &mapping_parts_, &mapping_root_, &jitter_, collective);
+  const bool gpdm = c.dynamics.type == DynamicsType::kGpdm;
+  const double lambda = work_.DynamicsWeight();
+  if (gpdm) {
+    sparse_gpdm_.Evaluate(c.approximation.type, points[static_cast<std::size_t>(c.ContentFactor())], own_clips_, clips,
+                          work_.dynamics_inducing, work_.hyper.alpha, want, root, &dynamics_parts_, &dynamics_root_,
+                          &jitter_, collective);
+  }
+  // One term per clip and one for the statistics (the root's), summed by SplitSum so that the bits
+  // do not depend on the split: the two values, then every shared slice's entries; a clip's own
+  // entries (its latents) travel as they are, in the gradient itself.
+  std::vector<std::size_t> segments = {2};
+  if (want) {
+    for (std::size_t k = 0; k < shared_slice_.size(); ++k) {
+      if (shared_slice_[k]) segments.push_back(static_cast<std::size_t>(layout_.slices()[k].size));
+    }
+    gradient->setZero(layout_.size());
+  }
+  sum_.Reset(segments, clips + 1);
+  for (std::size_t b = 0; b < own_clips_.size(); ++b) {
+    double* term = sum_.NewTerm();
+    term[0] = mapping_parts_[b].value;
+    term[1] = gpdm ? lambda * dynamics_parts_[b].value : 0.0;
+    if (want)
+      AssembleSparse(static_cast<int>(b), mapping_parts_[b].grad, gpdm ? &dynamics_parts_[b] : nullptr, term + 2,
+                     gradient);
+  }
+  if (root) {
+    double* term = sum_.NewTerm();
+    term[0] = mapping_root_.value;
+    term[1] = gpdm ? lambda * dynamics_root_.value : 0.0;
+    if (want) AssembleSparse(-1, mapping_root_.grad, gpdm ? &dynamics_root_ : nullptr, term + 2, nullptr);
+  }
+  totals_.resize(sum_.size());
+  sum_.Finish(collective, /*all=*/false, totals_.data(), want ? gradient->data() : nullptr,
+              want ? static_cast<std::size_t>(gradient->size()) : 0);
+  t->mapping = totals_[0];
+  t->dynamics = totals_[1];
+  if (!want) return;
+  const double* in = totals_.data() + 2;
+  for (std::size_t k = 0; k < shared_slice_.size(); ++k) {
+    if (!shared_slice_[k]) continue;
+    const Slice& s = layout_.slices()[k];
+    std::copy(in, in + s.size, gradient->data() + s.offset);
+    in += s.size;
+  }
+}
+
+void MfgpObjective::AssembleSparse(int block, const MappingGradient& mg, const DynamicsPart* dynamics, double* shared,
+                                   Eigen::VectorXd* own) const {
+  const ModelConfig& c = work_.config;
+  const int content = c.ContentFactor();
+  const double lambda = work_.DynamicsWeight();
+  const std::vector<Slice>& slices = layout_.slices();
+  for (std::size_t k = 0; k < slices.size(); ++k) {
+    const Slice& s = slices[k];
+    double* out = shared_slice_[k] ? shared : (own != nullptr ? own->data() + s.offset : nullptr);
+    if (shared_slice_[k]) shared += s.size;
+    switch (s.kind) {
+      case SliceKind::kPhase: {
+        if (block < 0) break;
+        // The clip's two phase entries [theta0_c, dtheta_c] (dynamics.h CircleBackprop).
+        const int clip = first_clip_ + block;
+        const ClipRows& rows = work_.data.clips[static_cast<std::size_t>(clip)];
+        const ClipPhase& ph = work_.phases[static_cast<std::size_t>(clip)];
+        ClipRows local = rows;
+        local.start = 0;
+        CircleBackprop({ph.theta0}, {ph.dtheta}, {local}, mg.d_points[static_cast<std::size_t>(s.factor)],
+                       out + 2 * clip);
+        out[2 * clip + 1] /= PhaseScale(c, rows);
+        break;
+      }
+      case SliceKind::kFactor: {
+        if (block < 0) break;
+        const std::size_t f = static_cast<std::size_t>(s.factor);
+        MatrixXd d = mg.d_points[f];
+        if (static_cast<int>(f) == content && dynamics != nullptr) d += lambda * dynamics->dx;
+        const FactorState& fs = work_.factors[f];
+        const Eigen::Index cols = fs.latent.cols();
+        const int start = own_clips_[static_cast<std::size_t>(block)].start;
+        for (Eigen::Index r = 0; r < d.rows(); ++r) {
+          // Tied factors: a value's gradient is the sum over its points.
+          const Eigen::Index row =
+              shared_slice_[k] ? fs.index[static_cast<std::size_t>(start + r)] : static_cast<Eigen::Index>(start + r);
+          for (Eigen::Index j = 0; j < cols; ++j) out[row * cols + j] += d(r, j);
+        }
+        break;
+      }
+      case SliceKind::kLogBeta:
+        *out = mg.d_log_beta;
+        break;
+      case SliceKind::kLogGamma:
+        *out = mg.d_log_gamma[static_cast<std::size_t>(s.factor)];
+        break;
+      case SliceKind::kLogW:
+        for (Eigen::Index d = 0; d < mg.d_log_w.size(); ++d) out[d] = mg.d_log_w[d];
+        break;
+      case SliceKind::kLogAlpha:
+        if (dynamics != nullptr) {
+          for (int a = 0; a < 4; ++a) out[a] = lambda * dynamics->d_log_alpha[a];
+        }
+        break;
+      case SliceKind::kInducing:
+        for (const MatrixXd& du : mg.d_inducing) {
+          for (Eigen::Index r = 0; r < du.rows(); ++r) {
+            for (Eigen::Index j = 0; j < du.cols(); ++j) *out++ = du(r, j);
+          }
+        }
+        break;
+      case SliceKind::kDynamicsInducing:
+        if (dynamics != nullptr) {
+          for (Eigen::Index r = 0; r < dynamics->dz.rows(); ++r) {
+            for (Eigen::Index j = 0; j < dynamics->dz.cols(); ++j) *out++ = lambda * dynamics->dz(r, j);
+          }
+        }
+        break;
+    }
+  }
+}
+
+void MfgpObjective::AddPriorsAndGauge(const std::vector<double>& d_log_gamma_prior, const Eigen::VectorXd& p,
+                                      Eigen::VectorXd* gradient) const {
+  const ModelConfig& c = work_.config;
+  const double w_sd = c.priors.w_log_sd;
+  const bool alpha_prior =
+      c.dynamics.type == DynamicsType::kGpdm && c.dynamics.learn_alpha && c.dynamics.alpha_inverse_prior;
+  for (const Slice& s : layout_.slices()) {
+    double* out = gradient->data() + s.offset;
+    if (s.kind == SliceKind::kLogBeta) {
+      *out += 1.0;
+    } else if (s.kind == SliceKind::kLogGamma) {
+      *out += d_log_gamma_prior[static_cast<std::size_t>(s.factor)];
+    } else if (s.kind == SliceKind::kLogW) {
+      if (w_sd > 0) {
+        for (Eigen::Index d = 0; d < work_.hyper.w.size(); ++d) out[d] += std::log(work_.hyper.w[d]) / (w_sd * w_sd);
+      }
+    } else if (s.kind == SliceKind::kLogAlpha) {
+      if (alpha_prior) {
+        for (int k = 0; k < 4; ++k) out[k] += 1.0;
+      }
+    } else if (s.kind == SliceKind::kFactor &&
+               c.factors[static_cast<std::size_t>(s.factor)].kernel == KernelType::kLinear) {
+      // Gauge s = a z / |z| (a = sqrt(V)): dL/dz = (a/|z|) (g - (g . zhat) zhat), row-major z.
+      const FactorState& fs = work_.factors[static_cast<std::size_t>(s.factor)];
+      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+      Eigen::Map<const RowMajor> z(p.data() + s.offset, fs.latent.rows(), fs.latent.cols());
+      Eigen::Map<RowMajor> g(out, fs.latent.rows(), fs.latent.cols());
+      const double norm = z.norm();
+      const double a = std::sqrt(static_cast<double>(fs.latent.rows()));
+      const RowMajor zhat = z / norm;
+      const double proj = g.cwiseProduct(zhat).sum();
+      g = (a / norm) * (g - proj * zhat);
     }
   }
 }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/collective.h"
+#include "core/split_sum.h"
 #include "model/dynamics.h"
 #include "model/gplvm.h"
 #include "model/model.h"
@@ -74,14 +75,34 @@ class MfgpObjective : public ceres::FirstOrderFunction {
                 const double d_log_alpha[4], const std::vector<double>& d_log_gamma_prior, double own,
                 const Eigen::VectorXd& p, Eigen::VectorXd* gradient) const;
 
+  // The sparse terms over this rank's clips and their sum over every rank (core/split_sum.h): the
+  // terms' values into t and, with a gradient, its every entry but the priors', on the root.
+  void EvaluateSparse(const std::vector<MatrixXd>& points, const std::vector<KernelType>& kernels,
+                      Eigen::VectorXd* gradient, ObjectiveTerms* t) const;
+  // One clip's (block >= 0, of this rank's) or the statistics' (block -1) gradient entries: the
+  // shared slices' into `shared` (in layout order), the clip's own into `own`.
+  void AssembleSparse(int block, const MappingGradient& mg, const DynamicsPart* dynamics, double* shared,
+                      Eigen::VectorXd* own) const;
+  // The priors' gradient and the linear factors' gauge, on the summed gradient of a sparse model.
+  void AddPriorsAndGauge(const std::vector<double>& d_log_gamma_prior, const Eigen::VectorXd& p,
+                         Eigen::VectorXd* gradient) const;
+
   ParameterLayout layout_;
   mutable Model work_;
   ObjectiveShare share_;
   bool shared_ = false;
-  std::vector<ClipRows> own_clips_;  // shared: this rank's clips
+  std::vector<ClipRows> own_clips_;  // this rank's clips (every clip in one process)
+  int first_clip_ = 0;
   Eigen::Index first_row_ = 0, rows_ = 0;
-  MatrixXd own_y_;  // shared: this rank's rows of Y
-  mutable std::vector<double> sum_;
+  MatrixXd own_y_;                  // shared: this rank's rows of Y
+  std::vector<RowBlock> blocks_;    // own_clips_ as rows of this rank's frames
+  std::vector<bool> shared_slice_;  // per layout slice: summed over the clips (else a clip's own)
+  mutable SplitSum sum_;
+  mutable std::vector<double> totals_;
+  mutable std::vector<MappingPart> mapping_parts_;
+  mutable MappingPart mapping_root_;
+  mutable std::vector<DynamicsPart> dynamics_parts_;
+  mutable DynamicsPart dynamics_root_;
   mutable MappingTerm mapping_;
   mutable SparseMappingTerm sparse_mapping_;
   mutable GpdmTerm gpdm_;

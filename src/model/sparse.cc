@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/constants.h"
+#include "core/error.h"
 
 namespace mfgp::model {
 
@@ -91,119 +92,106 @@ void AddInducingJitter(MatrixXd* kuu) {
 
 namespace {
 
-// The frames' statistics, summed over the ranks sharing them: the lower triangle of S (M x M,
-// symmetric) and R (M x D), packed into one buffer for one collective.
-void SumStatistics(MatrixXd* s, MatrixXd* r, std::vector<double>* buffer, Collective* collective) {
-  if (collective == nullptr) return;
-  const Eigen::Index m = s->rows();
-  buffer->resize(static_cast<std::size_t>(m * (m + 1) / 2 + r->size()));
-  double* out = buffer->data();
-  for (Eigen::Index j = 0; j < m; ++j)
-    for (Eigen::Index i = j; i < m; ++i) *out++ = (*s)(i, j);
-  std::copy(r->data(), r->data() + r->size(), out);
-  collective->SumAll(buffer->data(), buffer->size());
-  const double* in = buffer->data();
-  for (Eigen::Index j = 0; j < m; ++j)
-    for (Eigen::Index i = j; i < m; ++i) (*s)(i, j) = *in++;
-  std::copy(in, in + r->size(), r->data());
+// dL/dK_uu made symmetric, with the fixed jitter's part: eps mean(diag K_uu) depends on K_uu's
+// diagonal, so d/dK_ii adds eps/M tr(dL/dK_uu). Linear, so it applies to each part alone.
+void FinishKuuGradient(MatrixXd* d_kuu) {
+  *d_kuu = 0.5 * (*d_kuu + d_kuu->transpose());
+  d_kuu->diagonal().array() += kInducingJitter / static_cast<double>(d_kuu->rows()) * d_kuu->trace();
 }
+
+double MaxRowSquaredNorm(const MatrixXd& v) { return v.rows() == 0 ? 0.0 : v.rowwise().squaredNorm().maxCoeff(); }
+double MaxColumnNorm(const MatrixXd& y) { return y.cols() == 0 ? 0.0 : y.colwise().norm().maxCoeff(); }
 
 }  // namespace
 
-// Shared over ranks (collective non-null), each rank holds some of the frames (columns of K_uf,
-// rows of Y): the value and the gradients of the M x M quantities returned here are this rank's
-// share, whose sum over the ranks is the whole (terms of the frames are the rank's own; terms of
-// the summed statistics are the root's). dL/dK_uf, dL/dk_ii and dL/dY are those of the rank's
-// own frames.
-double SparseGaussian::EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag, const MatrixXd& y,
-                                    double beta, SparseGradient* grad, JitterLog* jitter, Collective* collective) {
-  const Eigen::Index m = kuf.rows();
-  const Eigen::Index n = kuf.cols();
-  const double d = static_cast<double>(y.cols());
-  const double s2 = 1.0 / beta;
-  const double own = collective == nullptr || collective->root() ? 1.0 : 0.0;  // terms of the summed statistics
-  // K_uu = L_uu L_uu^T (with the fixed inducing jitter). The M x N products below go through the
+// Per block (its own matrices): V_b = L_uu^-1 K_uf,b; for fitc Lambda_b = diag(K_ff - Q) + beta^-1
+// [QR05 eq. 20]; the terms S_b = V_b Lambda_b^-1 V_b^T (lower triangle) and R_b = V_b Lambda_b^-1 Y_b,
+// bounded a priori by Cauchy-Schwarz (|S_ij| <= max_i |row i of V_b Lambda_b^-1/2|^2, |R_id| <= that
+// row's norm times |Lambda_b^-1/2 y_d|), so that they are summed as they are made.
+void SparseGaussian::SumStatistics(const std::vector<SparseBlock>& blocks, int clips, bool fitc, double beta,
+                                   Collective* collective) {
+  const Eigen::Index m = luu_.rows();
+  const Eigen::Index d = blocks.front().y.cols();
+  v_.resize(blocks.size());
+  if (fitc) {
+    lambda_.resize(blocks.size());
+    inv_l_.resize(blocks.size());
+  }
+  double bound_s = 0.0, bound_r = 0.0;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    v_[b].noalias() = linv_ * blocks[b].kuf;
+    if (fitc) {
+      const VectorXd qdiag = v_[b].colwise().squaredNorm().transpose();
+      lambda_[b] = (blocks[b].kdiag - qdiag).cwiseMax(0.0).array() + 1.0 / beta;
+      inv_l_[b] = lambda_[b].cwiseInverse();
+      const VectorXd root = inv_l_[b].cwiseSqrt();
+      const double rows = MaxRowSquaredNorm(v_[b] * root.asDiagonal());
+      bound_s = std::max(bound_s, rows);
+      bound_r = std::max(bound_r, std::sqrt(rows) * MaxColumnNorm(root.asDiagonal() * blocks[b].y));
+    } else {
+      const double rows = MaxRowSquaredNorm(v_[b]);
+      bound_s = std::max(bound_s, rows);
+      bound_r = std::max(bound_r, std::sqrt(rows) * MaxColumnNorm(blocks[b].y));
+    }
+  }
+  const std::size_t tri = static_cast<std::size_t>(m * (m + 1) / 2), rect = static_cast<std::size_t>(m * d);
+  sum_.Reset({tri, rect}, clips);
+  sum_.SetBounds({bound_s, bound_r}, collective);
+  packed_.resize(tri + rect);
+  MatrixXd sb(m, m), rb, vs;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    sb.setZero();
+    if (fitc) {
+      vs.noalias() = v_[b] * inv_l_[b].cwiseSqrt().asDiagonal();
+      sb.selfadjointView<Eigen::Lower>().rankUpdate(vs);
+      rb.noalias() = v_[b] * (inv_l_[b].asDiagonal() * blocks[b].y);
+    } else {
+      sb.selfadjointView<Eigen::Lower>().rankUpdate(v_[b]);
+      rb.noalias() = v_[b] * blocks[b].y;
+    }
+    double* out = packed_.data();
+    for (Eigen::Index j = 0; j < m; ++j)
+      for (Eigen::Index i = j; i < m; ++i) *out++ = sb(i, j);
+    std::copy(rb.data(), rb.data() + rb.size(), out);
+    sum_.Add(packed_.data());
+  }
+  sum_.Finish(collective, /*all=*/true, packed_.data());
+  s_.resize(m, m);
+  const double* in = packed_.data();
+  for (Eigen::Index j = 0; j < m; ++j)
+    for (Eigen::Index i = j; i < m; ++i) s_(i, j) = *in++;
+  s_.triangularView<Eigen::StrictlyUpper>() = s_.transpose();
+  c_ = Eigen::Map<const MatrixXd>(in, m, d);
+}
+
+void SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const std::vector<SparseBlock>& blocks,
+                              int clips, double beta, bool gradient, bool root_part, SparseResult* result,
+                              JitterLog* jitter, Collective* collective) {
+  if (blocks.empty()) throw Error(ErrorKind::kInternal, "SparseGaussian", "no blocks");
+  const Eigen::Index m = kuu.rows();
+  const double d = static_cast<double>(blocks.front().y.cols());
+  // K_uu = L_uu L_uu^T (with the fixed inducing jitter). The M x n products below go through the
   // explicit M x M inverses L_uu^-1 and A^-1 (GEMM at the machine's dense rate, where a triangular
-  // solve with N right-hand sides runs at a fraction of it); the M x M algebra stays factored.
+  // solve with n right-hand sides runs at a fraction of it); the M x M algebra stays factored.
   luu_ = kuu;
   AddInducingJitter(&luu_);
   FactoriseWithJitter(&luu_, jitter);
   luu_.triangularView<Eigen::StrictlyUpper>().setZero();
   linv_ = MatrixXd::Identity(m, m);
-  luu_.triangularView<Eigen::Lower>().solveInPlace(linv_);        // L_uu^-1
-  v_.noalias() = linv_ * kuf;                                     // V = L_uu^-1 K_uf
-  const VectorXd qdiag = v_.colwise().squaredNorm().transpose();  // diag Q
-  // Lambda = diag(K_ff - Q) + beta^-1  [QR05 eq. 20]
-  lambda_ = (kdiag - qdiag).cwiseMax(0.0).array() + s2;
-  const VectorXd inv_l = lambda_.cwiseInverse();
-  // Statistics over the frames: S = V Lambda^-1 V^T, R = V Lambda^-1 Y; B = I + S.
-  vs_.noalias() = v_ * inv_l.cwiseSqrt().asDiagonal();
-  s_ = MatrixXd::Zero(m, m);
-  s_.selfadjointView<Eigen::Lower>().rankUpdate(vs_);
-  ly_.noalias() = inv_l.asDiagonal() * y;
-  c_.noalias() = v_ * ly_;
-  SumStatistics(&s_, &c_, &buffer_, collective);
-  b_ = s_;
-  b_.diagonal().array() += 1.0;
-  b_.triangularView<Eigen::StrictlyUpper>() = b_.transpose();
-  lb_ = b_;
-  FactoriseWithJitter(&lb_, jitter);
-  lb_.triangularView<Eigen::StrictlyUpper>().setZero();
-  // log|Q + Lambda| = log|B| + sum_i log Lambda_i; y^T (Q + Lambda)^-1 y = y^T Lambda^-1 y - |L_B^-1 R|^2
-  lb_.triangularView<Eigen::Lower>().solveInPlace(c_);  // c = L_B^-1 R
-  double value = own * (0.5 * d * LogDetFromFactor(lb_) - 0.5 * c_.squaredNorm());
-  value += 0.5 * d * lambda_.array().log().sum() + 0.5 * y.cwiseProduct(ly_).sum() +
-           0.5 * static_cast<double>(n) * d * kLog2Pi;
-  if (grad == nullptr) return value;
-
-  // alpha = Lambda^-1 (Y - V^T B^-1 R)
-  MatrixXd e = c_;
-  lb_.triangularView<Eigen::Lower>().transpose().solveInPlace(e);  // B^-1 R (M x D)
-  alpha_ = ly_;
-  alpha_.noalias() -= inv_l.asDiagonal() * (v_.transpose() * e);
-  grad->d_y = alpha_;
-  // K_uu^-1 K_uf alpha = L_uu^-T V alpha, and V alpha (over all frames) = R - S B^-1 R = B^-1 R.
-  ba_ = e;
-  luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(ba_);
-  // A^-1 = L_uu^-T B^-1 L_uu^-1 and K_uu^-1 - A^-1 = L_uu^-T (I - B^-1) L_uu^-1 (M x M)
-  InverseFromFactor(lb_, &binv_);
-  ainv_.noalias() = linv_.transpose() * binv_ * linv_;
-  kinv_.noalias() = linv_.transpose() * linv_;
-  // W = A^-1 K_uf Lambda^-1; [(Q + Lambda)^-1]_ii = 1/Lambda_i - k_i^T A^-1 k_i / Lambda_i^2
-  w_.noalias() = ainv_ * kuf;
-  const VectorXd kak = kuf.cwiseProduct(w_).colwise().sum().transpose();
-  w_ = w_ * inv_l.asDiagonal();
-  const VectorXd sinv_diag = inv_l.array() - kak.array() * inv_l.array().square();
-  const VectorXd g = 0.5 * (d * sinv_diag.array() - alpha_.rowwise().squaredNorm().array());
-  grad->d_kuf.noalias() = d * w_;
-  grad->d_kuf.noalias() -= ba_ * alpha_.transpose();
-  grad->d_kuu = (-0.5 * d * own) * (kinv_ - ainv_);
-  grad->d_kuu.noalias() += (0.5 * own) * ba_ * ba_.transpose();
-  grad->d_log_beta = -s2 * g.sum();
-  // Lambda_ii = k_ii - q_ii + beta^-1: dL/dk_ii = g_i and -g_i through Q
-  u_.noalias() = kinv_ * kuf;  // K_uu^-1 K_uf
-  grad->d_kuf.noalias() -= 2.0 * (u_ * g.asDiagonal());
-  vs_.noalias() = u_ * g.asDiagonal();
-  grad->d_kuu.noalias() += vs_ * u_.transpose();
-  grad->d_kdiag = g;
-  grad->d_kuu = 0.5 * (grad->d_kuu + grad->d_kuu.transpose());
-  // The fixed jitter eps mean(diag K_uu) depends on K_uu's diagonal: d/dK_ii adds eps/M tr(dL/dK_uu).
-  grad->d_kuu.diagonal().array() += kInducingJitter / static_cast<double>(m) * grad->d_kuu.trace();
-  return value;
-}
-
-double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag,
-                                const MatrixXd& y, double beta, SparseGradient* grad, JitterLog* jitter,
-                                Collective* collective) {
-  if (type == Approximation::kFitc) return EvaluateFitc(kuu, kuf, kdiag, y, beta, grad, jitter, collective);
-  const Eigen::Index m = kuf.rows();
-  const Eigen::Index n = kuf.cols();
-  const double d = static_cast<double>(y.cols());
-  const double own = collective == nullptr || collective->root() ? 1.0 : 0.0;  // terms of the summed statistics
+  luu_.triangularView<Eigen::Lower>().solveInPlace(linv_);  // L_uu^-1
+  result->blocks.resize(blocks.size());
+  result->value = 0.0;
+  result->d_log_beta = 0.0;
+  result->d_kuu.resize(0, 0);
+  if (type == Approximation::kFitc) {
+    SumStatistics(blocks, clips, true, beta, collective);
+    EvaluateFitc(blocks, beta, gradient, root_part, result, jitter);
+    return;
+  }
   // dtc and vfe, Lambda = beta^-1 I, in the whitened basis V = L_uu^-1 K_uf (an unwhitened
   // A = K_uu + beta K_uf K_fu loses the objective to rounding when K_uu is ill-conditioned:
   // measured noise of 1e2 on an objective of 3e5 at N = 4254), with the statistics S = V V^T and
-  // R = V Y over the frames:
+  // R = V Y summed over the blocks:
   //   B = I + beta S = L_B L_B^T,  log|Q + Lambda| = log|B| - N log beta,  tr Q = |V|_F^2,
   //   c = L_B^-1 beta R,  y^T (Q + Lambda)^-1 y = beta |Y|^2 - |c|^2,
   //   alpha = beta Y - beta V^T B^-1 (beta R),  tr (Q + Lambda)^-1 = beta (N - M + tr B^-1),
@@ -211,63 +199,118 @@ double SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const M
   //   P = K_uu^-1 - A^-1 = L_uu^-T (I - B^-1) L_uu^-1,  A^-1 = L_uu^-T B^-1 L_uu^-1,
   //   dL/dK_uf = D beta A^-1 K_uf - K_uu^-1 K_uf alpha alpha^T  [dtc],
   //   and with vfe's -D beta K_uu^-1 K_uf: -D beta P K_uf - ...
-  // The M x N products go through the explicit M x M inverse L_uu^-1 (GEMM at the machine's dense
-  // rate, where a triangular solve with N right-hand sides runs at a fraction of it).
-  luu_ = kuu;
-  AddInducingJitter(&luu_);
-  FactoriseWithJitter(&luu_, jitter);
-  luu_.triangularView<Eigen::StrictlyUpper>().setZero();
-  linv_ = MatrixXd::Identity(m, m);
-  luu_.triangularView<Eigen::Lower>().solveInPlace(linv_);
-  v_.noalias() = linv_ * kuf;
-  s_ = MatrixXd::Zero(m, m);
-  s_.selfadjointView<Eigen::Lower>().rankUpdate(v_);
-  c_.noalias() = v_ * y;  // R = V Y (M x D)
-  SumStatistics(&s_, &c_, &buffer_, collective);
+  // A block's terms are its frames' (N -> n_b, |Y|^2 -> |Y_b|^2, tr(K_ff - Q) over its frames);
+  // log|B|, |c|^2, tr B^-1 - M and dL/dK_uu are the statistics'.
+  SumStatistics(blocks, clips, false, beta, collective);
   b_ = beta * s_;
   b_.diagonal().array() += 1.0;
-  b_.triangularView<Eigen::StrictlyUpper>() = b_.transpose();
   lb_ = b_;
   FactoriseWithJitter(&lb_, jitter);
   lb_.triangularView<Eigen::StrictlyUpper>().setZero();
   c_ *= beta;  // beta R
   e_ = c_;
   lb_.triangularView<Eigen::Lower>().solveInPlace(e_);  // L_B^-1 beta R
-  double value = own * (0.5 * d * LogDetFromFactor(lb_) - 0.5 * e_.squaredNorm());
-  value += -0.5 * d * static_cast<double>(n) * std::log(beta) + 0.5 * beta * y.squaredNorm() +
-           0.5 * static_cast<double>(n) * d * kLog2Pi;
-  const double trace = kdiag.sum() - v_.squaredNorm();               // this rank's share of tr(K_ff - Q)
-  if (type == Approximation::kVfe) value += 0.5 * d * beta * trace;  // [T09 eq. 9]
-  if (grad == nullptr) return value;
+  if (root_part) result->value = 0.5 * d * LogDetFromFactor(lb_) - 0.5 * e_.squaredNorm();
+  const bool vfe = type == Approximation::kVfe;
+  std::vector<double> trace(blocks.size(), 0.0);
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const SparseBlock& blk = blocks[b];
+    const double n = static_cast<double>(blk.y.rows());
+    double value = -0.5 * d * n * std::log(beta) + 0.5 * beta * blk.y.squaredNorm() + 0.5 * n * d * kLog2Pi;
+    trace[b] = blk.kdiag.sum() - v_[b].squaredNorm();  // the block's tr(K_ff - Q)
+    if (vfe) value += 0.5 * d * beta * trace[b];       // [T09 eq. 9]
+    result->blocks[b].value = value;
+  }
+  if (!gradient) return;
 
   lb_.triangularView<Eigen::Lower>().transpose().solveInPlace(e_);  // B^-1 beta R
-  alpha_ = beta * y;
-  alpha_.noalias() -= beta * (v_.transpose() * e_);
-  grad->d_y = alpha_;
   ba_ = e_;  // V alpha = B^-1 beta R, then K_uu^-1 K_uf alpha = L_uu^-T V alpha
   luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(ba_);
   InverseFromFactor(lb_, &binv_);
   const MatrixXd p = linv_.transpose() * (MatrixXd::Identity(m, m) - binv_) * linv_;  // K_uu^-1 - A^-1
-  const MatrixXd left = type == Approximation::kVfe ? MatrixXd(-(d * beta) * p)
-                                                    : MatrixXd((d * beta) * (linv_.transpose() * binv_ * linv_));
-  grad->d_kuf.noalias() = left * kuf;
-  grad->d_kuf.noalias() -= ba_ * alpha_.transpose();
-  grad->d_kuu = (-0.5 * d * own) * p;
-  grad->d_kuu.noalias() += (0.5 * own) * ba_ * ba_.transpose();
-  // tr (Q + Lambda)^-1 = beta (N - M + tr B^-1): the frames' N here, the rest the root's.
-  const double trace_sinv = beta * (static_cast<double>(n) + own * (binv_.trace() - static_cast<double>(m)));
-  grad->d_log_beta = -(0.5 * (d * trace_sinv - alpha_.squaredNorm())) / beta;
-  grad->d_kdiag = VectorXd::Zero(n);
-  if (type == Approximation::kVfe) {
-    // D beta/2 K_uu^-1 K_uf K_fu K_uu^-1 = D/2 L_uu^-T (B - I) L_uu^-1
-    grad->d_kuu.noalias() += (0.5 * d * own) * (linv_.transpose() * (b_ - MatrixXd::Identity(m, m)) * linv_);
-    grad->d_kdiag.setConstant(0.5 * d * beta);
-    grad->d_log_beta += 0.5 * d * beta * trace;
+  const MatrixXd left = vfe ? MatrixXd(-(d * beta) * p) : MatrixXd((d * beta) * (linv_.transpose() * binv_ * linv_));
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const SparseBlock& blk = blocks[b];
+    SparseBlockPart& part = result->blocks[b];
+    const double n = static_cast<double>(blk.y.rows());
+    part.d_y = beta * blk.y;
+    part.d_y.noalias() -= beta * (v_[b].transpose() * e_);  // alpha
+    part.d_kuf.noalias() = left * blk.kuf;
+    part.d_kuf.noalias() -= ba_ * part.d_y.transpose();
+    // tr (Q + Lambda)^-1 = beta (N - M + tr B^-1): the block's beta n_b here, the rest the statistics'.
+    part.d_log_beta = -(0.5 * (d * beta * n - part.d_y.squaredNorm())) / beta;
+    part.d_kdiag = VectorXd::Constant(blk.y.rows(), vfe ? 0.5 * d * beta : 0.0);
+    if (vfe) part.d_log_beta += 0.5 * d * beta * trace[b];
+    part.d_kuu.resize(0, 0);
   }
-  grad->d_kuu = 0.5 * (grad->d_kuu + grad->d_kuu.transpose());
-  // The fixed jitter eps mean(diag K_uu) depends on K_uu's diagonal: d/dK_ii adds eps/M tr(dL/dK_uu).
-  grad->d_kuu.diagonal().array() += kInducingJitter / static_cast<double>(m) * grad->d_kuu.trace();
-  return value;
+  if (!root_part) return;
+  result->d_kuu = (-0.5 * d) * p;
+  result->d_kuu.noalias() += 0.5 * ba_ * ba_.transpose();
+  result->d_log_beta = -0.5 * d * (binv_.trace() - static_cast<double>(m));
+  // D beta/2 K_uu^-1 K_uf K_fu K_uu^-1 = D/2 L_uu^-T (B - I) L_uu^-1
+  if (vfe) result->d_kuu.noalias() += (0.5 * d) * (linv_.transpose() * (b_ - MatrixXd::Identity(m, m)) * linv_);
+  FinishKuuGradient(&result->d_kuu);
+}
+
+// fitc: heteroscedastic Lambda in the whitened basis: B = I + S,
+// log|Q + Lambda| = log|B| + sum_i log Lambda_i, y^T (Q + Lambda)^-1 y = y^T Lambda^-1 y - |L_B^-1 R|^2.
+void SparseGaussian::EvaluateFitc(const std::vector<SparseBlock>& blocks, double beta, bool gradient, bool root_part,
+                                  SparseResult* result, JitterLog* jitter) {
+  const double d = static_cast<double>(blocks.front().y.cols());
+  const double s2 = 1.0 / beta;
+  b_ = s_;
+  b_.diagonal().array() += 1.0;
+  lb_ = b_;
+  FactoriseWithJitter(&lb_, jitter);
+  lb_.triangularView<Eigen::StrictlyUpper>().setZero();
+  lb_.triangularView<Eigen::Lower>().solveInPlace(c_);  // c = L_B^-1 R
+  if (root_part) result->value = 0.5 * d * LogDetFromFactor(lb_) - 0.5 * c_.squaredNorm();
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const SparseBlock& blk = blocks[b];
+    const double n = static_cast<double>(blk.y.rows());
+    result->blocks[b].value = 0.5 * d * lambda_[b].array().log().sum() +
+                              0.5 * blk.y.cwiseProduct(inv_l_[b].asDiagonal() * blk.y).sum() + 0.5 * n * d * kLog2Pi;
+  }
+  if (!gradient) return;
+
+  // alpha = Lambda^-1 (Y - V^T B^-1 R)
+  e_ = c_;
+  lb_.triangularView<Eigen::Lower>().transpose().solveInPlace(e_);  // B^-1 R (M x D)
+  // K_uu^-1 K_uf alpha = L_uu^-T V alpha, and V alpha (over all frames) = R - S B^-1 R = B^-1 R.
+  ba_ = e_;
+  luu_.triangularView<Eigen::Lower>().transpose().solveInPlace(ba_);
+  // A^-1 = L_uu^-T B^-1 L_uu^-1 and K_uu^-1 - A^-1 = L_uu^-T (I - B^-1) L_uu^-1 (M x M)
+  InverseFromFactor(lb_, &binv_);
+  ainv_.noalias() = linv_.transpose() * binv_ * linv_;
+  kinv_.noalias() = linv_.transpose() * linv_;
+  MatrixXd w, u, ug;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const SparseBlock& blk = blocks[b];
+    SparseBlockPart& part = result->blocks[b];
+    const VectorXd& inv_l = inv_l_[b];
+    part.d_y = inv_l.asDiagonal() * blk.y;
+    part.d_y.noalias() -= inv_l.asDiagonal() * (v_[b].transpose() * e_);  // alpha
+    // W = A^-1 K_uf Lambda^-1; [(Q + Lambda)^-1]_ii = 1/Lambda_i - k_i^T A^-1 k_i / Lambda_i^2
+    w.noalias() = ainv_ * blk.kuf;
+    const VectorXd kak = blk.kuf.cwiseProduct(w).colwise().sum().transpose();
+    w = w * inv_l.asDiagonal();
+    const VectorXd sinv_diag = inv_l.array() - kak.array() * inv_l.array().square();
+    const VectorXd g = 0.5 * (d * sinv_diag.array() - part.d_y.rowwise().squaredNorm().array());
+    part.d_kuf.noalias() = d * w;
+    part.d_kuf.noalias() -= ba_ * part.d_y.transpose();
+    part.d_log_beta = -s2 * g.sum();
+    // Lambda_ii = k_ii - q_ii + beta^-1: dL/dk_ii = g_i and -g_i through Q
+    u.noalias() = kinv_ * blk.kuf;  // K_uu^-1 K_uf
+    part.d_kuf.noalias() -= 2.0 * (u * g.asDiagonal());
+    ug.noalias() = u * g.asDiagonal();
+    part.d_kuu.noalias() = ug * u.transpose();
+    FinishKuuGradient(&part.d_kuu);
+    part.d_kdiag = g;
+  }
+  if (!root_part) return;
+  result->d_kuu = (-0.5 * d) * (kinv_ - ainv_);
+  result->d_kuu.noalias() += 0.5 * ba_ * ba_.transpose();
+  FinishKuuGradient(&result->d_kuu);
 }
 
 }  // namespace mfgp::model

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "core/collective.h"
+#include "core/split_sum.h"
 #include "model/linalg.h"
 
 namespace mfgp::model {
@@ -55,35 +56,61 @@ MatrixXd KMeansCentres(const MatrixXd& x, int k, int iterations = 25);
 // Rows round(i (n - 1) / (k - 1)), i = 0..k-1, of x (evenly spaced; all of x when k == rows).
 MatrixXd EvenSubset(const MatrixXd& x, int k);
 
-struct SparseGradient {
-  MatrixXd d_kuu;    // M x M, symmetric
-  MatrixXd d_kuf;    // M x N
-  VectorXd d_kdiag;  // N: dL/dk(x_i, x_i) (zero for dtc)
-  MatrixXd d_y;      // N x D
+// One clip's frames (a block): its columns of K_uf, k(x_i, x_i) and rows of Y (scaled).
+//
+// Blocks make a shared evaluation equal to the one-process one to the last bit (docs/mpi.md):
+// every sum over frames is a sum over blocks of a block's own terms, each computed on matrices of
+// that block alone (so the same operations on the same shapes whichever rank holds it; Eigen's
+// products and vectorised exp round differently for other shapes and offsets), combined by
+// core/split_sum.h, whose sums do not depend on the order or the split.
+struct SparseBlock {
+  MatrixXd kuf;    // M x n
+  VectorXd kdiag;  // n
+  MatrixXd y;      // n x D
+};
+
+// A block's terms of L and of its gradient.
+struct SparseBlockPart {
+  double value = 0.0;
+  MatrixXd d_kuf;    // M x n
+  VectorXd d_kdiag;  // n: dL/dk(x_i, x_i) (zero for dtc)
+  MatrixXd d_y;      // n x D
+  double d_log_beta = 0.0;
+  MatrixXd d_kuu;  // fitc: the block's part of dL/dK_uu (M x M, symmetric); empty otherwise
+};
+
+struct SparseResult {
+  std::vector<SparseBlockPart> blocks;
+  // The terms of the summed statistics (log|B|, the quadratic form through B^-1, and their
+  // gradients): computed where asked (the root of a shared evaluation, or the one process).
+  double value = 0.0;
+  MatrixXd d_kuu;  // M x M, symmetric
   double d_log_beta = 0.0;
 };
 
 class SparseGaussian {
  public:
-  // kuu: M x M without jitter (added here); kuf: M x N; kdiag: k(x_i, x_i) (N); y: N x D, scaled;
-  // beta: noise precision. Returns L above plus N D/2 log 2 pi. Error(kNumeric) on a failed factor.
-  // With a collective, the frames (columns of K_uf, rows of Y) are shared among its ranks: the
-  // statistics V Lambda^-1 V^T and V Lambda^-1 Y are summed over them (one collective), and the value,
-  // d_kuu and d_log_beta returned are this rank's share (their sum over the ranks is the whole; the
-  // frames' terms on their own rank, the rest on the root); d_kuf, d_kdiag and d_y are this rank's
-  // frames'. Every rank must call it together.
-  double Evaluate(Approximation type, const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag,
-                  const MatrixXd& y, double beta, SparseGradient* grad, JitterLog* jitter,
-                  Collective* collective = nullptr);
+  // kuu: M x M without jitter (added here); blocks: this rank's clips (every clip in one process),
+  // `clips` their number over all the ranks; beta: noise precision. L (plus N D/2 log 2 pi) is the
+  // sum of every block's value and the statistics' value. The statistics V Lambda^-1 V^T and
+  // V Lambda^-1 Y are summed over every rank's blocks (core/split_sum.h; the collective may be
+  // null). `root_part`: compute the statistics' terms (value, d_kuu, d_log_beta); the blocks'
+  // gradients need no root part. Error(kNumeric) on a failed factor, on every rank together.
+  // Every rank must call it together.
+  void Evaluate(Approximation type, const MatrixXd& kuu, const std::vector<SparseBlock>& blocks, int clips, double beta,
+                bool gradient, bool root_part, SparseResult* result, JitterLog* jitter,
+                Collective* collective = nullptr);
 
  private:
-  // fitc: heteroscedastic Lambda, computed in the whitened basis V = L_uu^-1 K_uf.
-  double EvaluateFitc(const MatrixXd& kuu, const MatrixXd& kuf, const VectorXd& kdiag, const MatrixXd& y, double beta,
-                      SparseGradient* grad, JitterLog* jitter, Collective* collective);
-  MatrixXd e_, s_;
-  std::vector<double> buffer_;
-  MatrixXd luu_, linv_, v_, vs_, b_, lb_, ly_, c_, w_, u_, alpha_, ba_, binv_, ainv_, kinv_;
-  VectorXd lambda_;
+  // The whitened statistics over every rank's blocks into s_ (lower triangle) and c_.
+  void SumStatistics(const std::vector<SparseBlock>& blocks, int clips, bool fitc, double beta, Collective* collective);
+  void EvaluateFitc(const std::vector<SparseBlock>& blocks, double beta, bool gradient, bool root_part,
+                    SparseResult* result, JitterLog* jitter);
+  SplitSum sum_;
+  std::vector<double> packed_;
+  std::vector<MatrixXd> v_;               // per block V = L_uu^-1 K_uf
+  std::vector<VectorXd> lambda_, inv_l_;  // fitc, per block
+  MatrixXd luu_, linv_, s_, c_, e_, b_, lb_, ba_, binv_, ainv_, kinv_;
 };
 
 }  // namespace mfgp::model

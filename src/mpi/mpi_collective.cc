@@ -54,6 +54,11 @@ void MpiCollective::SumToRoot(double* values, std::size_t n) {
   bytes_ += 8.0 * static_cast<double>(n);  // this rank's contribution to (or share of) the reduction
 }
 
+void MpiCollective::MaxAll(double* values, std::size_t n) {
+  Check(MPI_Allreduce(MPI_IN_PLACE, values, Count(n), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce");
+  bytes_ += 8.0 * static_cast<double>(n);
+}
+
 void MpiCollective::Broadcast(double* values, std::size_t n) {
   Check(MPI_Bcast(values, Count(n), MPI_DOUBLE, 0, MPI_COMM_WORLD), "MPI_Bcast");
   bytes_ += 8.0 * static_cast<double>(n);

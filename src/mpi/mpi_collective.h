@@ -22,6 +22,7 @@ class MpiCollective : public Collective {
   // promise the same bits on every rank, and the ranks must take the same numerical decisions).
   void SumAll(double* values, std::size_t n) override;
   void SumToRoot(double* values, std::size_t n) override;
+  void MaxAll(double* values, std::size_t n) override;
   void Broadcast(double* values, std::size_t n) override;
   double bytes() const override { return bytes_; }
 
