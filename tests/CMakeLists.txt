@@ -51,7 +51,8 @@ mfgp_unit_test(test_model model
   model/test_objective.cc
   model/test_train.cc
   model/test_posterior.cc
-  model/test_sparse.cc)
+  model/test_sparse.cc
+  model/test_split_sum.cc)
 mfgp_unit_test(test_eval eval
   eval/test_inference.cc
   eval/test_protocol.cc

@@ -31,7 +31,7 @@ void SplitSum::MakeGrids(const std::vector<double>& bounds) {
     if (!g.finite) continue;
     int e = 0;
     std::frexp(static_cast<double>(terms_) * b, &e);  // C B <= 2^e
-    const int hi = e + 2;                              // every |x| <= 2^(hi-2), sums < 2^(hi+1)
+    const int hi = e + 2;                             // every |x| <= 2^(hi-2), sums < 2^(hi+1)
     const int lo = std::max(hi - 53 + e_terms + 2, -1000);
     if (hi > 1000) {
       g.finite = false;
@@ -62,8 +62,8 @@ void SplitSum::PreRound(const double* term) {
     const double s = g.sigma_hi, s2 = g.sigma_lo;
     for (; i < end; ++i) {
       const double x = term[i];
-      const double h = (s + x) - s;   // x on the grid 2^(E-52), exactly
-      const double r = x - h;         // exact
+      const double h = (s + x) - s;    // x on the grid 2^(E-52), exactly
+      const double r = x - h;          // exact
       const double l = (s2 + r) - s2;  // r on the grid 2^(E2-52)
       hi_[i] += h;
       lo_[i] += l;
@@ -117,8 +117,8 @@ void SplitSum::Finish(Collective* collective, bool all, double* out, double* raw
       collective->SumToRoot(buffer_.data(), buffer_.size());
     }
     std::copy(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(size_), hi_.begin());
-    std::copy(buffer_.begin() + static_cast<std::ptrdiff_t>(size_), buffer_.begin() + static_cast<std::ptrdiff_t>(2 * size_),
-              lo_.begin());
+    std::copy(buffer_.begin() + static_cast<std::ptrdiff_t>(size_),
+              buffer_.begin() + static_cast<std::ptrdiff_t>(2 * size_), lo_.begin());
     if (n_raw > 0) std::copy(buffer_.begin() + static_cast<std::ptrdiff_t>(2 * size_), buffer_.end(), raw);
   }
   std::size_t i = 0;

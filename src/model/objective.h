@@ -46,10 +46,11 @@ class MfgpObjective : public ceres::FirstOrderFunction {
   // `model` fixes the structure (configuration, data, factor indices, fixed hyperparameters);
   // its learnable values are overwritten from the parameter vector at each evaluation.
   // With a share (sparse models only; Error(kConfig) otherwise) each rank evaluates the terms of its
-  // own frames and the sum over the ranks is returned on the root: the value, the terms and the
-  // whole gradient (summed, so each latent's gradient comes from the rank that owns its frame). On
-  // the other ranks the returned value and gradient are their own share only, and the finiteness
-  // checks are the root's.
+  // own clips and the sum over the ranks is returned on the root: the value, the terms and the
+  // whole gradient, equal to the last bit to one process's (split-independent sums,
+  // core/split_sum.h; each latent's gradient comes from the rank that owns its frame). On the
+  // other ranks the returned value and gradient are unspecified, and the finiteness checks are
+  // the root's. A sparse model in one process is evaluated clip by clip the same way.
   // On the root, Evaluate first tells the other ranks to evaluate at the same point
   // (shared_training.h, AnnounceEvaluation); they call EvaluateShare.
   explicit MfgpObjective(const Model& model, const ObjectiveShare* share = nullptr);

@@ -1,8 +1,9 @@
 // Run under mpirun -np P: the objective and gradient of a sparse model shared over P ranks
 // (model/shared_training.h) against the one-process objective, at random parameter points, for
-// every sparse approximation and model type. Prints one line per case; exit 1 when any differs by
-// more than 1e-10 relative (value, and the gradient's largest entry relative to its norm). The
-// sums are the root's (objective.h), so the root compares.
+// every sparse approximation and model type. Prints one line per case; exit 1 when any value, term
+// or gradient entry differs in any bit (the sums are split-independent, core/split_sum.h); the
+// relative difference printed shows by how much. The sums are the root's (objective.h), so the
+// root compares.
 #include <mpi.h>
 
 #include <algorithm>
@@ -78,7 +79,9 @@ int main(int argc, char** argv) {
         const double e = std::max({dv, dg, dt});
         worst = std::max(worst, e);
         ++cases;
-        const bool ok = e <= 1e-10;
+        // Every sum over frames is split-independent (core/split_sum.h): the bits must agree.
+        const bool ok = v1 == v2 && t1.mapping == t2.mapping && t1.dynamics == t2.dynamics && t1.prior == t2.prior &&
+                        g1.size() == g2.size() && (g1.array() == g2.array()).all();
         failures += ok ? 0 : 1;
         if (collective.root() && (!ok || point == 0)) {
           std::printf("%-12s %-4s point %d: value %.12e, relative difference value %.1e, gradient %.1e, terms %.1e%s\n",

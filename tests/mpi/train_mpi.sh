@@ -51,15 +51,19 @@ wait_for() {  # wait_for PATTERN FILE PID: up to 60 s for PATTERN in FILE
 }
 case "$case_name" in
   equal)
-    "$train" --config "$src/configs/bgpdm-style-sparse.json" "${paper[@]}" --max-iterations 10 -o "$out/one.json" \
-      >"$out/one.log" 2>&1 || fail "one process: $(tail -3 "$out/one.log")"
-    run 2 --config "$src/configs/bgpdm-style-sparse.json" "${paper[@]}" --max-iterations 10 -o "$out/model.json" \
-      >"$out/two.log" 2>&1 || fail "2 ranks: $(tail -5 "$out/two.log")"
-    grep -q '2 ranks share every evaluation' "$out/two.log" || fail "no shared evaluation logged"
-    [ "$(grep -c 'wrote ' "$out/two.log")" = 1 ] || fail "the model was not written exactly once"
-    [ "$(ls "$out" | grep -c json)" = 2 ] || fail "unexpected files: $(ls "$out")"
-    "$tool" --compare "$out/one.json" "$out/model.json" 1e-5 || fail "parameters differ"
-    "$tool" "$out/model.json" || fail "the 2-rank model does not re-evaluate to its recorded objective"
+    # Split-independent sums (core/split_sum.h): 2 ranks train the one-process model to the last bit.
+    for cfg in bgpdm-style-sparse cdm-style-sparse; do
+      "$train" --config "$src/configs/$cfg.json" "${paper[@]}" --max-iterations 100 -o "$out/one.json" \
+        >"$out/one.log" 2>&1 || fail "one process: $(tail -3 "$out/one.log")"
+      run 2 --config "$src/configs/$cfg.json" "${paper[@]}" --max-iterations 100 -o "$out/model.json" \
+        >"$out/two.log" 2>&1 || fail "2 ranks: $(tail -5 "$out/two.log")"
+      grep -q '2 ranks share every evaluation' "$out/two.log" || fail "no shared evaluation logged"
+      [ "$(grep -c 'wrote ' "$out/two.log")" = 1 ] || fail "the model was not written exactly once"
+      [ "$(ls "$out" | grep -c json)" = 2 ] || fail "unexpected files: $(ls "$out")"
+      "$tool" --compare "$out/one.json" "$out/model.json" 0 || fail "$cfg: parameters differ"
+      "$tool" "$out/model.json" || fail "the 2-rank model does not re-evaluate to its recorded objective"
+      rm -f "$out/model.json" "$out/one.json"
+    done
     ;;
   restarts)
     several=(--config "$src/configs/bgpdm-style-sparse.json" --clips "$src/configs/paper-train.json" --restarts 3
@@ -70,7 +74,7 @@ case "$case_name" in
     grep -q '^| 3 (best) | 3 | 8 |' "$out/two.log" || fail "the summary does not keep start 3 as the best"
     grep -q '^| 1 (member 2) | 1 | 8 |' "$out/two.log" || fail "the summary does not keep start 1 as member 2"
     grep -q 'an ensemble of 2 fits' "$out/two.log" || fail "no ensemble written"
-    "$tool" --compare "$out/one.json" "$out/model.json" 1e-5 || fail "the best members differ"
+    "$tool" --compare "$out/one.json" "$out/model.json" 0 || fail "the best members differ"
     ;;
   np1)
     "$train" --config "$src/configs/cdm-style-sparse.json" "${paper[@]}" --max-iterations 15 -o "$out/one.json" \
