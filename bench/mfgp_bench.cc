@@ -284,10 +284,11 @@ double PeakRssMb() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
 
-ordered_json RunSparseEval(int n, int inducing, const std::string& name, const Rates& rates, int repeats) {
+ordered_json RunSparseEval(int n, int inducing, const std::string& name, const Rates& rates, int repeats,
+                           model::Approximation type) {
   const model::TrainingData data = SyntheticData(n, mocap::kNumFeatures);
   model::ModelConfig config = BenchModel(name);
-  config.approximation.type = model::Approximation::kVfe;
+  config.approximation.type = type;
   config.approximation.inducing = inducing;
   config.approximation.init = model::InducingInit::kSubset;
   const auto t_init = Clock::now();
@@ -302,6 +303,7 @@ ordered_json RunSparseEval(int n, int inducing, const std::string& name, const R
           {"N", n},
           {"M", inducing},
           {"model", name},
+          {"approximation", model::ApproximationName(type)},
           {"parameters", objective.NumParameters()},
           {"ms_per_eval", ms},
           {"cold_ms", t.cold_ms},
@@ -515,7 +517,12 @@ int main(int argc, char** argv) {
   app.add_option("--sparse-sizes", sparse_sizes, "N of the sparse benchmark");
   auto* inducing_opt = app.add_option("--inducing", inducing, "M of the sparse benchmark (and of mpi: default 200)");
   app.add_option("--sparse-models", sparse_models, "models of the sparse benchmark (cdm-style, gpdm-style, ...)");
+  std::string approximation = "vfe";
+  app.add_option("--approximation", approximation, "the sparse benchmark's approximation")
+      ->check(CLI::IsMember({"vfe", "fitc", "dtc"}));
   CLI11_PARSE(app, argc, argv);
+  model::Approximation sparse_type = model::Approximation::kVfe;
+  model::ParseApproximation(approximation, &sparse_type);
   apps::KeepFreedMemory();
   Eigen::setNbThreads(threads);
   auto wanted = [&](const std::string& b) {
@@ -576,7 +583,8 @@ int main(int argc, char** argv) {
         for (const std::string& name : sparse_models) {
           for (int mm : inducing) {
             if (mm > n / 2) continue;
-            rows.push_back(RunSparseEval(n, mm, name, rates, n >= 20000 ? std::max(3, repeats / 3) : repeats));
+            rows.push_back(
+                RunSparseEval(n, mm, name, rates, n >= 20000 ? std::max(3, repeats / 3) : repeats, sparse_type));
           }
         }
       }

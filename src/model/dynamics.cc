@@ -129,7 +129,6 @@ void SparseGpdmTerm::Evaluate(Approximation type, const MatrixXd& x, const std::
         CrossGradients(KernelType::kRbf, alpha[1], z, x_in_[b], r_uf_[b], alpha[0] * h_uf, &dz_cross, &din_cross);
     CrossGradients(KernelType::kLinear, 0.0, z, x_in_[b], MatrixXd(), alpha[2] * h_uf, &dz_lin, &din_lin);
     part.dz = dz_cross + dz_lin;
-    if (g.d_kuu.size() > 0) AddKuuGradient(g.d_kuu, z, alpha, &part);
     const MatrixXd d_in = din_cross + din_lin + 2.0 * alpha[2] * (x_in_[b].array().colwise() * h_diag.array()).matrix();
     // The clip's rows: in-points, out-points, first-point prior.
     const Eigen::Index n = c.length - 1;

@@ -189,7 +189,6 @@ void SparseMappingTerm::Evaluate(Approximation type, const MatrixXd& y, const st
         // k_ii = |x_i|^2
         grad.d_points[f] += 2.0 * (pts[f].array().colwise() * h_diag.array()).matrix();
       }
-      if (g.d_kuu.size() > 0) AddKuuGradient(g.d_kuu, f, inducing, kernels, gamma, &grad.d_inducing[f], &dlg);
       grad.d_log_gamma[f] = dlg;
     }
   }

@@ -185,7 +185,7 @@ void SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const std
   result->d_kuu.resize(0, 0);
   if (type == Approximation::kFitc) {
     SumStatistics(blocks, clips, true, beta, collective);
-    EvaluateFitc(blocks, beta, gradient, root_part, result, jitter);
+    EvaluateFitc(blocks, clips, beta, gradient, root_part, result, jitter, collective);
     return;
   }
   // dtc and vfe, Lambda = beta^-1 I, in the whitened basis V = L_uu^-1 K_uf (an unwhitened
@@ -241,7 +241,6 @@ void SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const std
     part.d_log_beta = -(0.5 * (d * beta * n - part.d_y.squaredNorm())) / beta;
     part.d_kdiag = VectorXd::Constant(blk.y.rows(), vfe ? 0.5 * d * beta : 0.0);
     if (vfe) part.d_log_beta += 0.5 * d * beta * trace[b];
-    part.d_kuu.resize(0, 0);
   }
   if (!root_part) return;
   result->d_kuu = (-0.5 * d) * p;
@@ -254,8 +253,8 @@ void SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const std
 
 // fitc: heteroscedastic Lambda in the whitened basis: B = I + S,
 // log|Q + Lambda| = log|B| + sum_i log Lambda_i, y^T (Q + Lambda)^-1 y = y^T Lambda^-1 y - |L_B^-1 R|^2.
-void SparseGaussian::EvaluateFitc(const std::vector<SparseBlock>& blocks, double beta, bool gradient, bool root_part,
-                                  SparseResult* result, JitterLog* jitter) {
+void SparseGaussian::EvaluateFitc(const std::vector<SparseBlock>& blocks, int clips, double beta, bool gradient,
+                                  bool root_part, SparseResult* result, JitterLog* jitter, Collective* collective) {
   const double d = static_cast<double>(blocks.front().y.cols());
   const double s2 = 1.0 / beta;
   b_ = s_;
@@ -283,7 +282,9 @@ void SparseGaussian::EvaluateFitc(const std::vector<SparseBlock>& blocks, double
   InverseFromFactor(lb_, &binv_);
   ainv_.noalias() = linv_.transpose() * binv_ * linv_;
   kinv_.noalias() = linv_.transpose() * linv_;
-  MatrixXd w, u, ug;
+  MatrixXd w, ug, frames;
+  u_.resize(blocks.size());
+  double bound = 0.0;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     const SparseBlock& blk = blocks[b];
     SparseBlockPart& part = result->blocks[b];
@@ -295,21 +296,45 @@ void SparseGaussian::EvaluateFitc(const std::vector<SparseBlock>& blocks, double
     const VectorXd kak = blk.kuf.cwiseProduct(w).colwise().sum().transpose();
     w = w * inv_l.asDiagonal();
     const VectorXd sinv_diag = inv_l.array() - kak.array() * inv_l.array().square();
-    const VectorXd g = 0.5 * (d * sinv_diag.array() - part.d_y.rowwise().squaredNorm().array());
+    part.d_kdiag = 0.5 * (d * sinv_diag.array() - part.d_y.rowwise().squaredNorm().array());
+    const VectorXd& g = part.d_kdiag;
     part.d_kuf.noalias() = d * w;
     part.d_kuf.noalias() -= ba_ * part.d_y.transpose();
     part.d_log_beta = -s2 * g.sum();
     // Lambda_ii = k_ii - q_ii + beta^-1: dL/dk_ii = g_i and -g_i through Q
-    u.noalias() = kinv_ * blk.kuf;  // K_uu^-1 K_uf
-    part.d_kuf.noalias() -= 2.0 * (u * g.asDiagonal());
-    ug.noalias() = u * g.asDiagonal();
-    part.d_kuu.noalias() = ug * u.transpose();
-    FinishKuuGradient(&part.d_kuu);
-    part.d_kdiag = g;
+    u_[b].noalias() = kinv_ * blk.kuf;  // K_uu^-1 K_uf
+    part.d_kuf.noalias() -= 2.0 * (u_[b] * g.asDiagonal());
+    // |(U diag(g) U^T)_ij| <= max |g| max_i |row i of U|^2
+    if (g.size() > 0) bound = std::max(bound, g.cwiseAbs().maxCoeff() * MaxRowSquaredNorm(u_[b]));
   }
+  // The frames' part of dL/dK_uu, sum_b U_b diag(g_b) U_b^T, summed over every rank's blocks like
+  // the statistics (to the root: only its gradient needs it), so that the kernel's chain rule
+  // runs once on the sum.
+  const Eigen::Index m = luu_.rows();
+  const std::size_t tri = static_cast<std::size_t>(m * (m + 1) / 2);
+  sum_.Reset({tri}, clips);
+  sum_.SetBounds({bound}, collective);
+  packed_.resize(tri);
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    ug.noalias() = u_[b] * result->blocks[b].d_kdiag.asDiagonal();
+    frames.noalias() = ug * u_[b].transpose();
+    double* out = packed_.data();
+    for (Eigen::Index j = 0; j < m; ++j)
+      for (Eigen::Index i = j; i < m; ++i) *out++ = frames(i, j);
+    sum_.Add(packed_.data());
+  }
+  sum_.Finish(collective, /*all=*/false, packed_.data());
   if (!root_part) return;
   result->d_kuu = (-0.5 * d) * (kinv_ - ainv_);
   result->d_kuu.noalias() += 0.5 * ba_ * ba_.transpose();
+  const double* in = packed_.data();
+  for (Eigen::Index j = 0; j < m; ++j) {
+    for (Eigen::Index i = j; i < m; ++i) {
+      result->d_kuu(i, j) += *in;
+      if (i != j) result->d_kuu(j, i) += *in;
+      ++in;
+    }
+  }
   FinishKuuGradient(&result->d_kuu);
 }
 

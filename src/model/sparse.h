@@ -76,7 +76,6 @@ struct SparseBlockPart {
   VectorXd d_kdiag;  // n: dL/dk(x_i, x_i) (zero for dtc)
   MatrixXd d_y;      // n x D
   double d_log_beta = 0.0;
-  MatrixXd d_kuu;  // fitc: the block's part of dL/dK_uu (M x M, symmetric); empty otherwise
 };
 
 struct SparseResult {
@@ -104,12 +103,15 @@ class SparseGaussian {
  private:
   // The whitened statistics over every rank's blocks into s_ (lower triangle) and c_.
   void SumStatistics(const std::vector<SparseBlock>& blocks, int clips, bool fitc, double beta, Collective* collective);
-  void EvaluateFitc(const std::vector<SparseBlock>& blocks, double beta, bool gradient, bool root_part,
-                    SparseResult* result, JitterLog* jitter);
+  // fitc: heteroscedastic Lambda; the frames' part of dL/dK_uu is a second sum over the blocks
+  // (to the root), so that the kernel's chain rule runs once.
+  void EvaluateFitc(const std::vector<SparseBlock>& blocks, int clips, double beta, bool gradient, bool root_part,
+                    SparseResult* result, JitterLog* jitter, Collective* collective);
   SplitSum sum_;
   std::vector<double> packed_;
   std::vector<MatrixXd> v_;               // per block V = L_uu^-1 K_uf
   std::vector<VectorXd> lambda_, inv_l_;  // fitc, per block
+  std::vector<MatrixXd> u_;               // fitc, per block: K_uu^-1 K_uf
   MatrixXd luu_, linv_, s_, c_, e_, b_, lb_, ba_, binv_, ainv_, kinv_;
 };
 
