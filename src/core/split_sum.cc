@@ -1,5 +1,6 @@
 #include "core/split_sum.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -54,20 +55,17 @@ void SplitSum::PreRound(const double* term) {
   std::size_t i = 0;
   for (std::size_t k = 0; k < segment_.size(); ++k) {
     const Grid& g = grid_[k];
-    const std::size_t end = i + segment_[k];
-    if (!g.finite) {
-      i = end;
-      continue;
+    const Eigen::Index n = static_cast<Eigen::Index>(segment_[k]);
+    if (g.finite && n > 0) {
+      const double s = g.sigma_hi, s2 = g.sigma_lo;
+      // h = (s + x) - s is x on the grid 2^(E-52), exactly; x - h is exact, and on the grid
+      // 2^(E2-52) it is (s2 + (x - h)) - s2. Additions round the same in SIMD lanes as in scalar
+      // code, so Eigen's vectorised loop gives the scalar bits.
+      const Eigen::Map<const Eigen::ArrayXd> x(term + i, n);
+      Eigen::Map<Eigen::ArrayXd>(hi_.data() + i, n) += (s + x) - s;
+      Eigen::Map<Eigen::ArrayXd>(lo_.data() + i, n) += (s2 + (x - ((s + x) - s))) - s2;
     }
-    const double s = g.sigma_hi, s2 = g.sigma_lo;
-    for (; i < end; ++i) {
-      const double x = term[i];
-      const double h = (s + x) - s;    // x on the grid 2^(E-52), exactly
-      const double r = x - h;          // exact
-      const double l = (s2 + r) - s2;  // r on the grid 2^(E2-52)
-      hi_[i] += h;
-      lo_[i] += l;
-    }
+    i += segment_[k];
   }
 }
 
