@@ -143,7 +143,7 @@ TEST_CASE("split sums: streaming with the measured bound equals the stored sum",
   for (int i = 0; i < 5; ++i) CHECK(streamed[static_cast<std::size_t>(i)] == stored[static_cast<std::size_t>(i)]);
 }
 
-TEST_CASE("split sums: a non-finite term makes its segment NaN, the other stays; raw values pass", "[split_sum]") {
+TEST_CASE("split sums: a non-finite term makes its segment NaN and the other stays, raw values pass", "[split_sum]") {
   auto terms = Terms();
   terms[17][3] = std::numeric_limits<double>::infinity();
   std::vector<int> all(60);
