@@ -91,7 +91,7 @@ double MfgpObjective::EvaluateShare(const Eigen::VectorXd& p, Eigen::VectorXd* g
     t.mapping = mapping_.Evaluate(work_.data.y, points, kernels, work_.hyper.gamma, work_.hyper.beta, work_.hyper.w,
                                   gradient != nullptr ? &mg : nullptr, &jitter_);
   }
-  MatrixXd d_content, d_dyn_inducing;
+  MatrixXd d_content;
   double d_log_alpha[4] = {0, 0, 0, 0};
   const double lambda = work_.DynamicsWeight();
   if (c.dynamics.type == DynamicsType::kGpdm && !sparse) {
@@ -128,8 +128,7 @@ double MfgpObjective::EvaluateShare(const Eigen::VectorXd& p, Eigen::VectorXd* g
   // The priors are the root's share of a shared evaluation.
   const double own = root ? 1.0 : 0.0;
   t.prior *= own;
-  if (gradient != nullptr && !sparse)
-    Assemble(mg, d_content, d_dyn_inducing, d_log_alpha, d_log_gamma_prior, own, p, gradient);
+  if (gradient != nullptr && !sparse) Assemble(mg, d_content, d_log_alpha, d_log_gamma_prior, p, gradient);
   if (gradient != nullptr && sparse && root) AddPriorsAndGauge(d_log_gamma_prior, p, gradient);
   if (!root) return t.total();  // a shared evaluation's sums are the root's
   const double value = t.total();
@@ -139,9 +138,9 @@ double MfgpObjective::EvaluateShare(const Eigen::VectorXd& p, Eigen::VectorXd* g
   return value;
 }
 
-void MfgpObjective::Assemble(const MappingGradient& mg, const MatrixXd& d_content, const MatrixXd& d_dyn_inducing,
-                             const double d_log_alpha[4], const std::vector<double>& d_log_gamma_prior, double own,
-                             const Eigen::VectorXd& p, Eigen::VectorXd* gradient) const {
+void MfgpObjective::Assemble(const MappingGradient& mg, const MatrixXd& d_content, const double d_log_alpha[4],
+                             const std::vector<double>& d_log_gamma_prior, const Eigen::VectorXd& p,
+                             Eigen::VectorXd* gradient) const {
   const ModelConfig& c = work_.config;
   const int content = c.ContentFactor();
   const double lambda = work_.DynamicsWeight();
@@ -184,26 +183,15 @@ void MfgpObjective::Assemble(const MappingGradient& mg, const MatrixXd& d_conten
         for (Eigen::Index k = 0; k < d_latent.cols(); ++k) *out++ = d_latent(r, k);
       }
     } else if (s.kind == SliceKind::kLogBeta) {
-      *out = mg.d_log_beta + own;
+      *out = mg.d_log_beta + 1.0;
     } else if (s.kind == SliceKind::kLogGamma) {
-      *out = mg.d_log_gamma[static_cast<std::size_t>(s.factor)] +
-             own * d_log_gamma_prior[static_cast<std::size_t>(s.factor)];
+      *out = mg.d_log_gamma[static_cast<std::size_t>(s.factor)] + d_log_gamma_prior[static_cast<std::size_t>(s.factor)];
     } else if (s.kind == SliceKind::kLogW) {
       for (Eigen::Index d = 0; d < mg.d_log_w.size(); ++d) {
-        out[d] = mg.d_log_w[d] + own * (w_sd > 0 ? std::log(work_.hyper.w[d]) / (w_sd * w_sd) : 0.0);
+        out[d] = mg.d_log_w[d] + (w_sd > 0 ? std::log(work_.hyper.w[d]) / (w_sd * w_sd) : 0.0);
       }
     } else if (s.kind == SliceKind::kLogAlpha) {
-      for (int k = 0; k < 4; ++k) out[k] = lambda * d_log_alpha[k] + (alpha_prior ? own : 0.0);
-    } else if (s.kind == SliceKind::kInducing) {
-      for (const MatrixXd& du : mg.d_inducing) {
-        for (Eigen::Index r = 0; r < du.rows(); ++r) {
-          for (Eigen::Index k = 0; k < du.cols(); ++k) *out++ = du(r, k);
-        }
-      }
-    } else if (s.kind == SliceKind::kDynamicsInducing) {
-      for (Eigen::Index r = 0; r < d_dyn_inducing.rows(); ++r) {
-        for (Eigen::Index k = 0; k < d_dyn_inducing.cols(); ++k) *out++ = lambda * d_dyn_inducing(r, k);
-      }
+      for (int k = 0; k < 4; ++k) out[k] = lambda * d_log_alpha[k] + (alpha_prior ? 1.0 : 0.0);
     }
   }
 }

@@ -71,10 +71,10 @@ class MfgpObjective : public ceres::FirstOrderFunction {
   int evaluations() const { return evaluations_; }
 
  private:
-  // The gradient in layout order from the terms' gradients (`own`: the weight of the priors).
-  void Assemble(const MappingGradient& mg, const MatrixXd& d_content, const MatrixXd& d_dyn_inducing,
-                const double d_log_alpha[4], const std::vector<double>& d_log_gamma_prior, double own,
-                const Eigen::VectorXd& p, Eigen::VectorXd* gradient) const;
+  // An exact model's gradient in layout order from the terms' gradients and the priors'.
+  void Assemble(const MappingGradient& mg, const MatrixXd& d_content, const double d_log_alpha[4],
+                const std::vector<double>& d_log_gamma_prior, const Eigen::VectorXd& p,
+                Eigen::VectorXd* gradient) const;
 
   // The sparse terms over this rank's clips and their sum over every rank (core/split_sum.h): the
   // terms' values into t and, with a gradient, its every entry but the priors', on the root.
