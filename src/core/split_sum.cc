@@ -85,19 +85,14 @@ void SplitSum::Finish(Collective* collective, bool all, double* out, double* raw
   if (!streaming_) {
     std::vector<double> bounds(segment_.size(), 0.0);
     for (std::size_t t = 0; t < used_; ++t) {
-      const std::vector<double>& term = stored_[t];
       std::size_t i = 0;
       for (std::size_t k = 0; k < segment_.size(); ++k) {
-        double b = bounds[k];
-        for (const std::size_t end = i + segment_[k]; i < end; ++i) {
-          const double a = std::abs(term[i]);
-          b = std::isnan(a) ? std::numeric_limits<double>::infinity() : std::max(b, a);
-          if (std::isinf(b)) {
-            i = end;
-            break;
-          }
-        }
-        bounds[k] = b;
+        const Eigen::Map<const Eigen::ArrayXd> x(stored_[t].data() + i, static_cast<Eigen::Index>(segment_[k]));
+        i += segment_[k];
+        if (x.size() == 0) continue;
+        // NaN counts as infinite, so that the segment comes out NaN on every rank.
+        const double b = x.isNaN().any() ? std::numeric_limits<double>::infinity() : x.abs().maxCoeff();
+        bounds[k] = std::max(bounds[k], b);
       }
     }
     if (collective != nullptr) collective->MaxAll(bounds.data(), bounds.size());

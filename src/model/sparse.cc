@@ -99,6 +99,23 @@ void FinishKuuGradient(MatrixXd* d_kuu) {
   d_kuu->diagonal().array() += kInducingJitter / static_cast<double>(d_kuu->rows()) * d_kuu->trace();
 }
 
+// The lower triangle of a symmetric M x M matrix, column by column, to and from a buffer.
+double* PackLower(const MatrixXd& a, double* out) {
+  for (Eigen::Index j = 0; j < a.cols(); ++j)
+    for (Eigen::Index i = j; i < a.rows(); ++i) *out++ = a(i, j);
+  return out;
+}
+// a += the packed lower triangle, mirrored to the upper one. Returns the end of what was read.
+const double* AddPackedLower(const double* in, MatrixXd* a) {
+  for (Eigen::Index j = 0; j < a->cols(); ++j) {
+    for (Eigen::Index i = j; i < a->rows(); ++i, ++in) {
+      (*a)(i, j) += *in;
+      if (i != j) (*a)(j, i) += *in;
+    }
+  }
+  return in;
+}
+
 double MaxRowSquaredNorm(const MatrixXd& v) { return v.rows() == 0 ? 0.0 : v.rowwise().squaredNorm().maxCoeff(); }
 double MaxColumnNorm(const MatrixXd& y) { return y.cols() == 0 ? 0.0 : y.colwise().norm().maxCoeff(); }
 
@@ -149,19 +166,13 @@ void SparseGaussian::SumStatistics(const std::vector<SparseBlock>& blocks, int c
       sb.selfadjointView<Eigen::Lower>().rankUpdate(v_[b]);
       rb.noalias() = v_[b] * blocks[b].y;
     }
-    double* out = packed_.data();
-    for (Eigen::Index j = 0; j < m; ++j)
-      for (Eigen::Index i = j; i < m; ++i) *out++ = sb(i, j);
+    double* out = PackLower(sb, packed_.data());
     std::copy(rb.data(), rb.data() + rb.size(), out);
     sum_.Add(packed_.data());
   }
   sum_.Finish(collective, /*all=*/true, packed_.data());
-  s_.resize(m, m);
-  const double* in = packed_.data();
-  for (Eigen::Index j = 0; j < m; ++j)
-    for (Eigen::Index i = j; i < m; ++i) s_(i, j) = *in++;
-  s_.triangularView<Eigen::StrictlyUpper>() = s_.transpose();
-  c_ = Eigen::Map<const MatrixXd>(in, m, d);
+  s_ = MatrixXd::Zero(m, m);
+  c_ = Eigen::Map<const MatrixXd>(AddPackedLower(packed_.data(), &s_), m, d);
 }
 
 void SparseGaussian::Evaluate(Approximation type, const MatrixXd& kuu, const std::vector<SparseBlock>& blocks,
@@ -318,23 +329,14 @@ void SparseGaussian::EvaluateFitc(const std::vector<SparseBlock>& blocks, int cl
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     ug.noalias() = u_[b] * result->blocks[b].d_kdiag.asDiagonal();
     frames.noalias() = ug * u_[b].transpose();
-    double* out = packed_.data();
-    for (Eigen::Index j = 0; j < m; ++j)
-      for (Eigen::Index i = j; i < m; ++i) *out++ = frames(i, j);
+    PackLower(frames, packed_.data());
     sum_.Add(packed_.data());
   }
   sum_.Finish(collective, /*all=*/false, packed_.data());
   if (!root_part) return;
   result->d_kuu = (-0.5 * d) * (kinv_ - ainv_);
   result->d_kuu.noalias() += 0.5 * ba_ * ba_.transpose();
-  const double* in = packed_.data();
-  for (Eigen::Index j = 0; j < m; ++j) {
-    for (Eigen::Index i = j; i < m; ++i) {
-      result->d_kuu(i, j) += *in;
-      if (i != j) result->d_kuu(j, i) += *in;
-      ++in;
-    }
-  }
+  AddPackedLower(packed_.data(), &result->d_kuu);
   FinishKuuGradient(&result->d_kuu);
 }
 

@@ -55,6 +55,13 @@ std::vector<std::vector<double>> Terms() {
   return terms;
 }
 
+// Term indices 0..59, in order.
+std::vector<int> InOrder() {
+  std::vector<int> all(60);
+  std::iota(all.begin(), all.end(), 0);
+  return all;
+}
+
 std::vector<double> SumOf(const std::vector<std::vector<double>>& terms, const std::vector<int>& order,
                           Collective* collective = nullptr) {
   SplitSum sum;
@@ -80,8 +87,7 @@ std::vector<double> SegmentBounds(const std::vector<std::vector<double>>& terms)
 
 TEST_CASE("split sums: the same bits in every order, where plain double sums differ", "[split_sum]") {
   const auto terms = Terms();
-  std::vector<int> order(60);
-  std::iota(order.begin(), order.end(), 0);
+  std::vector<int> order = InOrder();
   const std::vector<double> first = SumOf(terms, order);
   std::mt19937 rng(11);
   int plain_differs = 0;
@@ -99,8 +105,7 @@ TEST_CASE("split sums: the same bits in every order, where plain double sums dif
 
 TEST_CASE("split sums: two ranks' shares give the one-process bits for every split", "[split_sum]") {
   const auto terms = Terms();
-  std::vector<int> all(60);
-  std::iota(all.begin(), all.end(), 0);
+  const std::vector<int> all = InOrder();
   const std::vector<double> one = SumOf(terms, all);
   const std::vector<double> bounds = SegmentBounds(terms);
   for (int split : {1, 7, 30, 59}) {
@@ -114,8 +119,7 @@ TEST_CASE("split sums: two ranks' shares give the one-process bits for every spl
 
 TEST_CASE("split sums: within rounding of the exact sum", "[split_sum]") {
   const auto terms = Terms();
-  std::vector<int> all(60);
-  std::iota(all.begin(), all.end(), 0);
+  const std::vector<int> all = InOrder();
   const std::vector<double> got = SumOf(terms, all);
   const std::vector<double> bounds = SegmentBounds(terms);
   for (int i = 0; i < 5; ++i) {
@@ -137,8 +141,7 @@ TEST_CASE("split sums: streaming with the measured bound equals the stored sum",
   for (const auto& t : terms) sum.Add(t.data());
   std::vector<double> streamed(5);
   sum.Finish(nullptr, true, streamed.data());
-  std::vector<int> all(60);
-  std::iota(all.begin(), all.end(), 0);
+  const std::vector<int> all = InOrder();
   const std::vector<double> stored = SumOf(terms, all);
   for (int i = 0; i < 5; ++i) CHECK(streamed[static_cast<std::size_t>(i)] == stored[static_cast<std::size_t>(i)]);
 }
@@ -146,8 +149,7 @@ TEST_CASE("split sums: streaming with the measured bound equals the stored sum",
 TEST_CASE("split sums: a non-finite term makes its segment NaN and the other stays, raw values pass", "[split_sum]") {
   auto terms = Terms();
   terms[17][3] = std::numeric_limits<double>::infinity();
-  std::vector<int> all(60);
-  std::iota(all.begin(), all.end(), 0);
+  const std::vector<int> all = InOrder();
   const std::vector<double> got = SumOf(terms, all);
   CHECK(std::isfinite(got[0]));
   CHECK(std::isfinite(got[1]));
