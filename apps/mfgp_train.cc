@@ -112,12 +112,26 @@ int main(int argc, char** argv) {
     }
     if (clips_path.empty()) throw Error(ErrorKind::kUsage, "--clips", "required (unless --dump-config)");
     if (output.empty()) throw Error(ErrorKind::kUsage, "--output", "required (unless --dump-config)");
-    const io::LoadedTrainingSet loaded =
-        io::LoadTrainingSet(io::LoadClipList(clips_path), apps::DataRootFrom(data), config.model.std_floor);
+    const io::ClipList list = io::LoadClipList(clips_path);
+    // Under mpirun each rank loads its own clips only (io::LoadTrainingShare); an exact model is
+    // refused first, before anything is loaded.
+    if (ranks.collective() != nullptr) model::RequireSparse(config.model);
+    const io::SharedTrainingSet shared =
+        io::LoadTrainingShare(list, apps::DataRootFrom(data), config.model.std_floor, ranks.collective());
+    const io::LoadedTrainingSet& loaded = shared.loaded;
     const model::TrainingData& training = loaded.data;
     model::CheckFactorLabels(config.model, training, config_path);
+    if (ranks.root() && ranks.collective() != nullptr) {
+      std::string parts;
+      for (std::size_t r = 0, first = 1; r < shared.rank_clips.size(); first += shared.rank_clips[r], ++r) {
+        parts += StringPrintf("%srank %zu: clips %zu..%zu, %lld frames", r == 0 ? "" : "; ", r, first,
+                              first + shared.rank_clips[r] - 1, shared.rank_frames[r]);
+      }
+      spdlog::info("each rank loaded its own clips ({})", parts);
+    }
     if (!ranks.root()) {
-      model::ServeTraining(config.model, training, mocap::FeatureNames(), config.train, ranks.collective());
+      model::ServeTraining(config.model, training, &shared.own_y, mocap::FeatureNames(), config.train,
+                           ranks.collective());
       return g_interrupted.load() ? apps::kExitInterrupted : apps::kExitOk;
     }
     spdlog::info(

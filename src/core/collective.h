@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
+#include <vector>
 
 namespace mfgp {
 
@@ -23,6 +25,9 @@ class Collective {
   virtual void MaxAll(double* values, std::size_t n) = 0;
   // The root's `n` values copied to every rank. All ranks call it together.
   virtual void Broadcast(double* values, std::size_t n) = 0;
+  // Every rank's bytes, on the root in rank order (the others get an empty list). All ranks call
+  // it together.
+  virtual std::vector<std::string> GatherToRoot(const std::string& mine) = 0;
   // Bytes this process sent and received in collectives so far (for the benchmarks).
   virtual double bytes() const = 0;
 };

@@ -1,5 +1,6 @@
 #include "io/clip_list.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -79,23 +80,45 @@ ClipList ParseClipList(const std::string& text, const std::string& file_name) {
 
 ClipList LoadClipList(const std::string& path) { return ParseClipList(ReadFile(path), path); }
 
+namespace {
+
+// The clip's ASF and AMC paths under `data_root`; false when either file is absent.
+bool ClipFiles(const ClipSpec& spec, const std::string& data_root, std::string* asf, std::string* amc) {
+  *asf = (fs::path(data_root) / spec.asf).string();
+  *amc = (fs::path(data_root) / spec.amc).string();
+  std::error_code ec;
+  return fs::is_regular_file(*asf, ec) && fs::is_regular_file(*amc, ec);
+}
+
+[[noreturn]] void MissingClip(const ClipList& list, const ClipSpec& spec, const std::string& asf,
+                              const std::string& amc) {
+  std::error_code ec;
+  throw Error(ErrorKind::kConfig, list.file + ": " + spec.json_path,
+              "clip " + spec.DisplayName() + ": file not found: " + (fs::is_regular_file(asf, ec) ? amc : asf));
+}
+
+void CheckListFrames(const ClipList& list, const ClipSpec& spec, long long frames) {
+  if (frames > kMaxListFrames) {
+    throw Error(ErrorKind::kConfig, list.file + ": " + spec.json_path,
+                "the listed clips hold more than " + std::to_string(kMaxListFrames) +
+                    " frames after downsampling (kMaxListFrames): split the list");
+  }
+}
+
+}  // namespace
+
 LoadedClips LoadClips(const ClipList& list, const std::string& data_root, MissingClips policy) {
   LoadedClips out;
   std::map<std::string, std::shared_ptr<const mocap::Skeleton>> skeletons;
   long long frames = 0;
   for (const ClipSpec& spec : list.clips) {
-    const std::string asf = (fs::path(data_root) / spec.asf).string();
-    const std::string amc = (fs::path(data_root) / spec.amc).string();
-    std::error_code ec;
-    const bool have_asf = fs::is_regular_file(asf, ec);
-    const bool have_amc = fs::is_regular_file(amc, ec);
-    if (!have_asf || !have_amc) {
+    std::string asf, amc;
+    if (!ClipFiles(spec, data_root, &asf, &amc)) {
       if (policy == MissingClips::kSkip) {
         out.missing.push_back(spec);
         continue;
       }
-      throw Error(ErrorKind::kConfig, list.file + ": " + spec.json_path,
-                  "clip " + spec.DisplayName() + ": file not found: " + (have_asf ? amc : asf));
+      MissingClip(list, spec, asf, amc);
     }
     auto& skeleton = skeletons[asf];
     if (!skeleton) skeleton = std::make_shared<const mocap::Skeleton>(mocap::LoadSkeleton(asf));
@@ -112,14 +135,28 @@ LoadedClips LoadClips(const ClipList& list, const std::string& data_root, Missin
       throw Error(ErrorKind::kConfig, list.file + ": " + spec.json_path, e.what());
     }
     frames += clip.motion.num_frames();
-    if (frames > kMaxListFrames) {
-      throw Error(ErrorKind::kConfig, list.file + ": " + spec.json_path,
-                  "the listed clips hold more than " + std::to_string(kMaxListFrames) +
-                      " frames after downsampling (kMaxListFrames): split the list");
-    }
+    CheckListFrames(list, spec, frames);
     out.clips.push_back(std::move(clip));
   }
   return out;
+}
+
+std::vector<int> CountClipFrames(const ClipList& list, const std::string& data_root) {
+  std::vector<int> counts;
+  long long frames = 0;
+  for (const ClipSpec& spec : list.clips) {
+    std::string asf, amc;
+    if (!ClipFiles(spec, data_root, &asf, &amc)) MissingClip(list, spec, asf, amc);
+    // As LoadClips: every downsample-th frame (mocap::Downsample), then [first, last]
+    // (mocap::FrameRange; a range that does not fit is the loading rank's error to report).
+    const int all = (mocap::CountAmcFrames(amc) + list.downsample - 1) / list.downsample;
+    const int end = spec.last < 0 ? all - 1 : std::min(spec.last, all - 1);
+    const int count = std::max(0, end - spec.first + 1);
+    frames += count;
+    CheckListFrames(list, spec, frames);
+    counts.push_back(count);
+  }
+  return counts;
 }
 
 }  // namespace mfgp::io

@@ -77,4 +77,11 @@ struct LoadedClips {
 // in `missing` (kSkip). Malformed files are always errors.
 LoadedClips LoadClips(const ClipList& list, const std::string& data_root, MissingClips policy);
 
+// Each listed clip's frames after downsampling and its frame range, counted from the AMC files'
+// frame-number lines without parsing them (mocap::CountAmcFrames): what LoadClips would load, for
+// planning which process loads which clip. A missing file and a list past kMaxListFrames are the
+// errors LoadClips gives; a frame range that does not fit counts the frames that do (loading
+// reports it).
+std::vector<int> CountClipFrames(const ClipList& list, const std::string& data_root);
+
 }  // namespace mfgp::io

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/collective.h"
 #include "io/clip_list.h"
 #include "model/data.h"
 #include "model/model.h"
@@ -28,6 +29,27 @@ struct LoadedTrainingSet {
   model::TrainingData data;
 };
 LoadedTrainingSet LoadTrainingSet(const ClipList& list, const std::string& data_root, double std_floor);
+
+// The same, loaded by several processes (ranks) that train together (model/shared_training.h):
+// the root counts every clip's frames (io::CountClipFrames, no parsing), each rank loads and
+// encodes only its own clips (model::ShareClips: contiguous, balanced by frames), and the root
+// gathers their features and hashes and builds `loaded` exactly as LoadTrainingSet would (the
+// same bits: one model, however many ranks). The root then sends every rank the clips' rows and
+// the normalisation. On the root `loaded.data` is every clip's and `own_y` is empty; on another
+// rank `loaded.data` has every clip's rows and labels and the normalisation but no feature rows
+// (0 x D), `own_y` holds its own clips' normalised rows, and `loaded.clips` and `loaded.set` are
+// empty. All ranks call it together. A clip whose counted frames differ from its loaded ones is
+// Error(kParse) naming its file. Without a collective: LoadTrainingSet, every clip this process's.
+struct SharedTrainingSet {
+  LoadedTrainingSet loaded;
+  Eigen::MatrixXd own_y;
+  int first_clip = 0, end_clip = 0;     // this rank's clips
+  long long own_frames = 0;             // their feature rows
+  std::vector<std::size_t> rank_clips;  // the root: each rank's clips and feature rows
+  std::vector<long long> rank_frames;
+};
+SharedTrainingSet LoadTrainingShare(const ClipList& list, const std::string& data_root, double std_floor,
+                                    Collective* collective);
 
 // The inverse, for commands that need a model's training clips again (e.g. the real-motion
 // reference figures of mfgp-synth generate): a clip list of the recorded files, frame ranges,

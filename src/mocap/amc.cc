@@ -129,6 +129,20 @@ Motion LoadMotion(const std::string& path, const Skeleton& skeleton) {
   return ParseAmc(ReadFile(path), path, skeleton);
 }
 
+int CountAmcFrames(const std::string& path) {
+  const std::string text = ReadFile(path);
+  LineCursor cursor(text);
+  std::string_view line;
+  std::vector<std::string_view> tokens;
+  int frames = 0;
+  long number = 0;
+  while (cursor.Next(&line)) {
+    Tokenize(line, &tokens);
+    if (tokens.size() == 1 && ParseInt(tokens[0], &number)) ++frames;  // as ParseAmc's frame lines
+  }
+  return frames;
+}
+
 std::string FormatAmc(const Skeleton& skeleton, const Motion& motion) {
   if (motion.values.cols() != skeleton.num_channels()) {
     throw Error(ErrorKind::kUsage, motion.source,

@@ -18,6 +18,12 @@ namespace mfgp::mocap {
 Motion ParseAmc(const std::string& text, const std::string& file_name, const Skeleton& skeleton);
 Motion LoadMotion(const std::string& path, const Skeleton& skeleton);
 
+// The number of frames of an AMC file, counted by its frame-number lines (a line holding one
+// integer) without reading the values or needing the skeleton: ParseAmc's count for every file it
+// accepts. For planning which process loads which clip (io::CountClipFrames). Error(kIo) when the
+// file cannot be read.
+int CountAmcFrames(const std::string& path);
+
 // AMC text in degrees, frames numbered from motion.first_frame_number, bones in skeleton order,
 // fixed precision (6 decimals).
 std::string FormatAmc(const Skeleton& skeleton, const Motion& motion);

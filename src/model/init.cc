@@ -112,15 +112,13 @@ void CheckFactorLabels(const ModelConfig& config, const TrainingData& data, cons
   }
 }
 
-Model InitialModel(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
-                   unsigned seed) {
+Model ModelFrame(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names) {
   Model m;
   m.config = config;
   m.feature_names = feature_names;
   m.data = data;
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const int n = data.num_points();
+  int n = 0;
+  for (const ClipRows& c : data.clips) n += c.length;
   const int content = config.ContentFactor();
   for (std::size_t f = 0; f < config.factors.size(); ++f) {
     const FactorConfig& fc = config.factors[f];
@@ -128,6 +126,44 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data, const st
     if (static_cast<int>(f) == content) {
       s.index.resize(static_cast<std::size_t>(n));
       for (int i = 0; i < n; ++i) s.index[static_cast<std::size_t>(i)] = i;
+    } else {
+      for (const ClipRows& c : data.clips) {
+        const std::string* value = TieValue(c, fc.tie);
+        if (value == nullptr) CheckFactorLabels(config, data, "");
+        int v = -1;
+        for (std::size_t k = 0; k < s.values.size(); ++k) {
+          if (s.values[k] == *value) v = static_cast<int>(k);
+        }
+        if (v < 0) {
+          v = static_cast<int>(s.values.size());
+          s.values.push_back(*value);
+        }
+        for (int t = 0; t < c.length; ++t) s.index.push_back(v);
+      }
+    }
+    m.factors.push_back(std::move(s));
+  }
+  m.hyper.beta = config.beta;
+  m.hyper.gamma.assign(config.factors.size(), 0.0);
+  for (std::size_t f = 0; f < config.factors.size(); ++f) {
+    if (config.factors[f].kernel == KernelType::kRbf) m.hyper.gamma[f] = config.factors[f].gamma;
+  }
+  m.hyper.w = VectorXd::Ones(data.num_dims());
+  for (int k = 0; k < 4; ++k) m.hyper.alpha[k] = config.dynamics.alpha[k];
+  return m;
+}
+
+Model InitialModel(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
+                   unsigned seed) {
+  Model m = ModelFrame(config, data, feature_names);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = data.num_points();
+  const int content = config.ContentFactor();
+  for (std::size_t f = 0; f < config.factors.size(); ++f) {
+    const FactorConfig& fc = config.factors[f];
+    FactorState& s = m.factors[f];
+    if (static_cast<int>(f) == content) {
       if (config.dynamics.type == DynamicsType::kCdm) {
         m.phases = EstimatePhases(data, config.dynamics.phase);
         s.latent = CircleContent(m.phases, data.clips);
@@ -144,19 +180,6 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data, const st
         if (sd > 0) s.latent /= sd;
       }
     } else {
-      for (const ClipRows& c : data.clips) {
-        const std::string* value = TieValue(c, fc.tie);
-        if (value == nullptr) CheckFactorLabels(config, data, "");
-        int v = -1;
-        for (std::size_t k = 0; k < s.values.size(); ++k) {
-          if (s.values[k] == *value) v = static_cast<int>(k);
-        }
-        if (v < 0) {
-          v = static_cast<int>(s.values.size());
-          s.values.push_back(*value);
-        }
-        for (int t = 0; t < c.length; ++t) s.index.push_back(v);
-      }
       const int num_values = static_cast<int>(s.values.size());
       if (config.init.style == StyleInit::kOrthogonal && num_values <= fc.dim) {
         s.latent = MatrixXd::Zero(num_values, fc.dim);
@@ -180,7 +203,6 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data, const st
       for (Eigen::Index i = 0; i < s.latent.size(); ++i) s.latent.data()[i] += config.init.noise * normal(rng);
     }
     if (fc.kernel == KernelType::kLinear) NormaliseGauge(&s.latent);
-    m.factors.push_back(std::move(s));
   }
   if (config.dynamics.type == DynamicsType::kCdm) {
     for (ClipPhase& p : m.phases) {
@@ -188,13 +210,6 @@ Model InitialModel(const ModelConfig& config, const TrainingData& data, const st
       p.dtheta *= 1.0 + config.init.noise * normal(rng);
     }
   }
-  m.hyper.beta = config.beta;
-  m.hyper.gamma.assign(config.factors.size(), 0.0);
-  for (std::size_t f = 0; f < config.factors.size(); ++f) {
-    if (config.factors[f].kernel == KernelType::kRbf) m.hyper.gamma[f] = config.factors[f].gamma;
-  }
-  m.hyper.w = VectorXd::Ones(data.num_dims());
-  for (int k = 0; k < 4; ++k) m.hyper.alpha[k] = config.dynamics.alpha[k];
   InitialiseInducing(&m, seed);
   return m;
 }

@@ -13,7 +13,14 @@
 
 namespace mfgp::model {
 
-// Builds the model structure for `data`: factor values from the clips' labels (Error(kConfig)
+// The model's structure without its values: configuration, feature names, `data`, each factor's
+// index over the frames and its label values (Error(kConfig) naming factors[i].tie when a clip
+// lacks the label), and the configured hyperparameters. It needs no feature rows: a rank that
+// holds only its own clips' rows builds it from the clips' rows and labels (shared_training.h) and
+// receives the values. The factors' latents, the phases and the inducing inputs are empty.
+Model ModelFrame(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names);
+
+// Builds the model structure for `data` (ModelFrame): factor values from the clips' labels (Error(kConfig)
 // naming factors[i].tie when a clip lacks the label), and the initial state (content by PCA or
 // CDM phase estimate, style vectors, hyperparameters), with a seeded perturbation.
 Model InitialModel(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,

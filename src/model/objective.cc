@@ -26,13 +26,22 @@ MfgpObjective::MfgpObjective(const Model& model, const ObjectiveShare* share) : 
     own_clips_.assign(work_.data.clips.begin() + share->first_clip, work_.data.clips.begin() + share->end_clip);
     first_row_ = own_clips_.front().start;
     rows_ = own_clips_.back().start + own_clips_.back().length - first_row_;
-    own_y_ = work_.data.y.middleRows(first_row_, rows_);
+    if (share->own_y != nullptr) {
+      if (share->own_y->rows() != rows_ || share->own_y->cols() != work_.data.num_dims())
+        throw Error(ErrorKind::kInternal, "ObjectiveShare.own_y",
+                    std::to_string(share->own_y->rows()) + " x " + std::to_string(share->own_y->cols()) +
+                        " rows for clips of " + std::to_string(rows_) + " frames");
+      own_y_ = *share->own_y;
+    } else {
+      own_y_ = work_.data.y.middleRows(first_row_, rows_);
+    }
   }
   for (const ClipRows& c : own_clips_) blocks_.push_back(RowBlock{c.start - first_row_, c.length});
   // A slice is a clip's own (its entries come from that clip's frames only, so they are summed as
   // they are) when it holds phases or a per-frame factor; a tied factor's values (style vectors)
   // and a linear factor (whose gauge mixes every row) are shared, like the hyperparameters.
-  const Eigen::Index n = work_.data.y.rows();
+  Eigen::Index n = 0;  // every clip's frames (a rank with its own rows only has no data.y rows)
+  for (const ClipRows& c : work_.data.clips) n += c.length;
   for (const Slice& s : layout_.slices()) {
     bool own = s.kind == SliceKind::kPhase;
     if (s.kind == SliceKind::kFactor) {

@@ -34,11 +34,14 @@ struct ObjectiveTerms {
 };
 
 // One rank's share of an evaluation shared by several processes (model/shared_training.h): its
-// clips [first_clip, end_clip) of data.clips, contiguous, so its frames are contiguous rows.
+// clips [first_clip, end_clip) of data.clips, contiguous, so its frames are contiguous rows. Their
+// normalised feature rows are the model's data.y rows, or `own_y` when the rank holds only its own
+// (io::LoadTrainingShare: the model's data then has the clips' rows and labels and no feature rows).
 struct ObjectiveShare {
   Collective* collective = nullptr;
   int first_clip = 0;
   int end_clip = 0;
+  const Eigen::MatrixXd* own_y = nullptr;
 };
 
 class MfgpObjective : public ceres::FirstOrderFunction {

@@ -73,9 +73,95 @@ void AnnounceEvaluation(Collective* collective, const Eigen::VectorXd& parameter
 
 void AnnounceDone(Collective* collective) { Announce(collective, kDone, 0); }
 
-void ServeTraining(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
-                   const TrainOptions& options, Collective* collective) {
-  const ObjectiveShare share = PlanShare(config, data, options, collective);  // as the root's Train does
+namespace {
+
+// The model's values in one order: each factor's latents, the phases, the hyperparameters, the
+// inducing inputs; appended to `out` (kRead), or written from it into the model (kWrite), or only
+// counted (kCount). Returns how many.
+enum class StateAccess { kCount, kRead, kWrite };
+std::size_t StateValues(Model* model, std::vector<double>* out, StateAccess access) {
+  std::size_t k = 0;
+  auto visit = [&](double* values, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i, ++k) {
+      if (access == StateAccess::kWrite) values[i] = (*out)[k];
+      if (access == StateAccess::kRead) out->push_back(values[i]);
+    }
+  };
+  for (FactorState& s : model->factors) visit(s.latent.data(), static_cast<std::size_t>(s.latent.size()));
+  for (ClipPhase& p : model->phases) {
+    visit(&p.theta0, 1);
+    visit(&p.dtheta, 1);
+  }
+  visit(&model->hyper.beta, 1);
+  visit(model->hyper.gamma.data(), model->hyper.gamma.size());
+  visit(model->hyper.w.data(), static_cast<std::size_t>(model->hyper.w.size()));
+  visit(model->hyper.alpha, 4);
+  for (MatrixXd& u : model->inducing) visit(u.data(), static_cast<std::size_t>(u.size()));
+  visit(model->dynamics_inducing.data(), static_cast<std::size_t>(model->dynamics_inducing.size()));
+  return k;
+}
+
+// The shapes of the values StateValues visits.
+std::vector<double> StateShapes(const Model& model) {
+  std::vector<double> shapes;
+  for (const FactorState& s : model.factors) {
+    shapes.push_back(static_cast<double>(s.latent.rows()));
+    shapes.push_back(static_cast<double>(s.latent.cols()));
+  }
+  shapes.push_back(static_cast<double>(model.phases.size()));
+  shapes.push_back(static_cast<double>(model.hyper.gamma.size()));
+  shapes.push_back(static_cast<double>(model.hyper.w.size()));
+  shapes.push_back(static_cast<double>(model.inducing.size()));
+  for (const MatrixXd& u : model.inducing) {
+    shapes.push_back(static_cast<double>(u.rows()));
+    shapes.push_back(static_cast<double>(u.cols()));
+  }
+  shapes.push_back(static_cast<double>(model.dynamics_inducing.rows()));
+  shapes.push_back(static_cast<double>(model.dynamics_inducing.cols()));
+  return shapes;
+}
+
+}  // namespace
+
+void ShareModelState(Collective* collective, Model* model) {
+  std::vector<double> shapes = StateShapes(*model);
+  double count = static_cast<double>(shapes.size());
+  collective->Broadcast(&count, 1);
+  shapes.resize(static_cast<std::size_t>(count));
+  collective->Broadcast(shapes.data(), shapes.size());
+  std::vector<double> values;
+  if (collective->root()) {
+    StateValues(model, &values, StateAccess::kRead);
+  } else {
+    const std::size_t nf = model->factors.size();
+    std::size_t k = 0;
+    auto next = [&] { return static_cast<Eigen::Index>(k < shapes.size() ? shapes[k++] : -1); };
+    for (std::size_t f = 0; f < nf; ++f) {
+      const Eigen::Index rows = next(), cols = next();
+      model->factors[f].latent.resize(rows, cols);
+    }
+    model->phases.resize(static_cast<std::size_t>(next()));
+    model->hyper.gamma.resize(static_cast<std::size_t>(next()));
+    model->hyper.w.resize(next());
+    model->inducing.resize(static_cast<std::size_t>(next()));
+    for (MatrixXd& u : model->inducing) {
+      const Eigen::Index rows = next(), cols = next();
+      u.resize(rows, cols);
+    }
+    const Eigen::Index rows = next(), cols = next();
+    model->dynamics_inducing.resize(rows, cols);
+    if (k != shapes.size() || StateShapes(*model) != shapes)
+      throw Error(ErrorKind::kInternal, "ShareModelState", "the root's model has another structure than this rank's");
+    values.resize(StateValues(model, nullptr, StateAccess::kCount));
+  }
+  collective->Broadcast(values.data(), values.size());
+  if (!collective->root()) StateValues(model, &values, StateAccess::kWrite);
+}
+
+void ServeTraining(const ModelConfig& config, const TrainingData& data, const MatrixXd* own_y,
+                   const std::vector<std::string>& feature_names, const TrainOptions& options, Collective* collective) {
+  ObjectiveShare share = PlanShare(config, data, options, collective);  // as the root's Train does
+  share.own_y = own_y;
   std::unique_ptr<MfgpObjective> objective;
   Eigen::VectorXd p, g;
   for (;;) {
@@ -84,8 +170,9 @@ void ServeTraining(const ModelConfig& config, const TrainingData& data, const st
     const int command = static_cast<int>(message[0]);
     if (command == kDone) return;
     if (command == kRestart) {
-      const unsigned seed = options.seed + static_cast<unsigned>(message[1]);
-      const Model model = InitialModel(config, data, feature_names, seed);
+      // The root's InitialModel(seed + restart), which needs every clip's rows: its values arrive.
+      Model model = ModelFrame(config, data, feature_names);
+      ShareModelState(collective, &model);
       objective = std::make_unique<MfgpObjective>(model, &share);
       continue;
     }

@@ -4,7 +4,8 @@
 // (objective.h ObjectiveShare; the inducing-point statistics are summed inside, sparse.h).
 //
 // The root runs the optimiser (train.h Train with a collective) and tells the others what to do
-// with one broadcast per step: start restart r (every rank builds the same InitialModel(seed + r)),
+// with one broadcast per step: start restart r (the root builds InitialModel(seed + r) and sends
+// its values, ShareModelState: the other ranks may hold their own clips' feature rows only),
 // evaluate at the parameters that follow (with or without the gradient), or stop. The other ranks
 // run ServeTraining until told to stop.
 #pragma once
@@ -37,11 +38,18 @@ void AnnounceRestart(Collective* collective, int restart);
 void AnnounceEvaluation(Collective* collective, const Eigen::VectorXd& parameters, bool gradient);
 void AnnounceDone(Collective* collective);
 
-// A rank other than the root: follows the root's commands, building the same models as the root's
-// Train(config, data, feature_names, options, callbacks, collective) does, until told to stop.
+// The root's model values (every factor's latents, the phases, the hyperparameters, the inducing
+// inputs) copied to every rank's `model`, which has the structure (ModelFrame) and gets the shapes
+// too; Error(kInternal) when the structures differ. All ranks call it together.
+void ShareModelState(Collective* collective, Model* model);
+
+// A rank other than the root: follows the root's commands, with the models the root's
+// Train(config, data, feature_names, options, callbacks, collective) builds, until told to stop.
+// `data` gives every clip's rows and labels; its feature rows are `own_y` (this rank's clips'
+// normalised rows, io::LoadTrainingShare) or, when that is null, data.y (every clip's).
 // Evaluation errors are the root's to report (they happen on every rank alike: the statistics and
 // the parameters are the same everywhere).
-void ServeTraining(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
-                   const TrainOptions& options, Collective* collective);
+void ServeTraining(const ModelConfig& config, const TrainingData& data, const MatrixXd* own_y,
+                   const std::vector<std::string>& feature_names, const TrainOptions& options, Collective* collective);
 
 }  // namespace mfgp::model

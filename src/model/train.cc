@@ -69,8 +69,11 @@ void RunRestart(const ModelConfig& config, const TrainingData& data, const std::
                 const ObjectiveShare* share, RestartOutcome* out) {
   const unsigned seed = options.seed + static_cast<unsigned>(r);
   Model model = InitialModel(config, data, feature_names, seed);
-  if (share != nullptr) AnnounceRestart(share->collective, r);  // the other ranks build the same initial model
-  auto* objective = new MfgpObjective(model, share);            // owned by the problem below
+  if (share != nullptr) {  // the other ranks start from the same model
+    AnnounceRestart(share->collective, r);
+    ShareModelState(share->collective, &model);
+  }
+  auto* objective = new MfgpObjective(model, share);  // owned by the problem below
   ceres::GradientProblem problem(objective);
   Eigen::VectorXd p = objective->layout().Pack(model);
   double initial = 0.0;

@@ -40,9 +40,10 @@ struct TrainResult {
 // and starts no more; each kept model's summary says whether it was interrupted. Error(kNumeric) when the objective is
 // not finite at the start; Error(kConfig) for labels the data lacks.
 // With a collective of several ranks (shared_training.h; sparse models only) this is the root's
-// side: restarts run one at a time, every evaluation is shared by the ranks, each rank holding the
-// same `data` and evaluating its own clips' frames; the other ranks run ServeTraining meanwhile.
-// The result equals the one-process result up to the order of the sums.
+// side: restarts run one at a time, every evaluation is shared by the ranks, each evaluating its
+// own clips' frames; the other ranks run ServeTraining meanwhile. `data` is every clip's (the
+// other ranks may hold only their own clips' rows). The result equals the one-process result to
+// the last bit (split-independent sums, core/split_sum.h).
 TrainResult Train(const ModelConfig& config, const TrainingData& data, const std::vector<std::string>& feature_names,
                   const TrainOptions& options, const TrainCallbacks& callbacks, Collective* collective = nullptr);
 

@@ -5,6 +5,7 @@
 #include <climits>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 
@@ -62,6 +63,26 @@ void MpiCollective::MaxAll(double* values, std::size_t n) {
 void MpiCollective::Broadcast(double* values, std::size_t n) {
   Check(MPI_Bcast(values, Count(n), MPI_DOUBLE, 0, MPI_COMM_WORLD), "MPI_Bcast");
   bytes_ += 8.0 * static_cast<double>(n);
+}
+
+std::vector<std::string> MpiCollective::GatherToRoot(const std::string& mine) {
+  const int size = Count(mine.size());
+  std::vector<int> sizes(rank_ == 0 ? static_cast<std::size_t>(ranks_) : 0);
+  Check(MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
+  std::vector<int> offsets(sizes.size(), 0);
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < sizes.size(); ++r) {
+    offsets[r] = Count(total);
+    total += static_cast<std::size_t>(sizes[r]);
+  }
+  std::string all(Count(total), '\0');
+  Check(MPI_Gatherv(mine.data(), size, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD),
+        "MPI_Gatherv");
+  bytes_ += static_cast<double>(rank_ == 0 ? total : mine.size());
+  std::vector<std::string> out;
+  for (std::size_t r = 0; r < sizes.size(); ++r)
+    out.push_back(all.substr(static_cast<std::size_t>(offsets[r]), static_cast<std::size_t>(sizes[r])));
+  return out;
 }
 
 MpiSession::MpiSession(int* argc, char*** argv) {

@@ -24,6 +24,8 @@ class MpiCollective : public Collective {
   void SumToRoot(double* values, std::size_t n) override;
   void MaxAll(double* values, std::size_t n) override;
   void Broadcast(double* values, std::size_t n) override;
+  // MPI_Gather of the sizes, then MPI_Gatherv (at most INT_MAX bytes from a rank and in all).
+  std::vector<std::string> GatherToRoot(const std::string& mine) override;
   double bytes() const override { return bytes_; }
 
  private:

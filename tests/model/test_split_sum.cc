@@ -36,6 +36,7 @@ class TwoRanks : public Collective {
     for (std::size_t i = 0; i < n; ++i) values[i] = std::max(values[i], bounds_[i]);
   }
   void Broadcast(double*, std::size_t) override {}
+  std::vector<std::string> GatherToRoot(const std::string&) override { return {}; }
   double bytes() const override { return 0; }
 
  private:
