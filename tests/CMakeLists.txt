@@ -52,7 +52,8 @@ mfgp_unit_test(test_model model
   model/test_train.cc
   model/test_posterior.cc
   model/test_sparse.cc
-  model/test_split_sum.cc)
+  model/test_split_sum.cc
+  model/test_shared_training.cc)
 mfgp_unit_test(test_eval eval
   eval/test_inference.cc
   eval/test_protocol.cc
@@ -118,7 +119,7 @@ if(MFGP_MPI)
   endforeach()
 endif()
 if(MFGP_MPI)
-  foreach(case equal restarts np1 exact too-many bad-clip kill interrupt)
+  foreach(case equal restarts np1 exact too-many bad-clip own-clips kill interrupt)
     add_test(NAME mpi/train-${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/train_mpi.sh ${case} ${MPIEXEC_EXECUTABLE}
                      $<TARGET_FILE:mfgp-train> $<TARGET_FILE:mfgp-test-model> ${CMAKE_SOURCE_DIR}

@@ -121,24 +121,56 @@ std::vector<double> StateShapes(const Model& model) {
   return shapes;
 }
 
+// The shapes StateShapes gives for a model of `frame`'s structure (ModelFrame: configuration,
+// clips, factor indices and values): what InitialModel makes of it.
+std::vector<double> ExpectedShapes(const Model& frame) {
+  const ModelConfig& c = frame.config;
+  const int content = c.ContentFactor();
+  const bool cdm = c.dynamics.type == DynamicsType::kCdm;
+  std::vector<double> shapes, columns;
+  for (std::size_t f = 0; f < c.factors.size(); ++f) {
+    const bool is_content = static_cast<int>(f) == content;
+    shapes.push_back(static_cast<double>(is_content ? frame.factors[f].index.size() : frame.factors[f].values.size()));
+    columns.push_back(is_content && cdm ? 2.0 : c.factors[f].dim);
+    shapes.push_back(columns.back());
+  }
+  shapes.push_back(cdm ? static_cast<double>(frame.data.clips.size()) : 0.0);
+  shapes.push_back(static_cast<double>(c.factors.size()));
+  shapes.push_back(static_cast<double>(frame.data.num_dims()));
+  const bool sparse = c.approximation.sparse();
+  shapes.push_back(sparse ? static_cast<double>(c.factors.size()) : 0.0);
+  for (std::size_t f = 0; sparse && f < c.factors.size(); ++f) {
+    shapes.push_back(c.approximation.inducing);
+    shapes.push_back(columns[f]);
+  }
+  const bool dynamics = sparse && c.dynamics.type == DynamicsType::kGpdm && content >= 0;
+  shapes.push_back(
+      dynamics ? (c.approximation.dynamics_inducing > 0 ? c.approximation.dynamics_inducing : c.approximation.inducing)
+               : 0.0);
+  shapes.push_back(dynamics ? columns[static_cast<std::size_t>(content)] : 0.0);
+  return shapes;
+}
+
 }  // namespace
 
 void ShareModelState(Collective* collective, Model* model) {
-  std::vector<double> shapes = StateShapes(*model);
+  std::vector<double> shapes = collective->root() ? StateShapes(*model) : ExpectedShapes(*model);
+  const std::vector<double> mine = shapes;
   double count = static_cast<double>(shapes.size());
   collective->Broadcast(&count, 1);
   shapes.resize(static_cast<std::size_t>(count));
   collective->Broadcast(shapes.data(), shapes.size());
+  if (shapes != mine)
+    throw Error(ErrorKind::kInternal, "ShareModelState", "the root's model has another structure than this rank's");
   std::vector<double> values;
   if (collective->root()) {
     StateValues(model, &values, StateAccess::kRead);
   } else {
-    const std::size_t nf = model->factors.size();
     std::size_t k = 0;
-    auto next = [&] { return static_cast<Eigen::Index>(k < shapes.size() ? shapes[k++] : -1); };
-    for (std::size_t f = 0; f < nf; ++f) {
+    auto next = [&] { return static_cast<Eigen::Index>(shapes[k++]); };
+    for (FactorState& s : model->factors) {
       const Eigen::Index rows = next(), cols = next();
-      model->factors[f].latent.resize(rows, cols);
+      s.latent.resize(rows, cols);
     }
     model->phases.resize(static_cast<std::size_t>(next()));
     model->hyper.gamma.resize(static_cast<std::size_t>(next()));
@@ -150,8 +182,6 @@ void ShareModelState(Collective* collective, Model* model) {
     }
     const Eigen::Index rows = next(), cols = next();
     model->dynamics_inducing.resize(rows, cols);
-    if (k != shapes.size() || StateShapes(*model) != shapes)
-      throw Error(ErrorKind::kInternal, "ShareModelState", "the root's model has another structure than this rank's");
     values.resize(StateValues(model, nullptr, StateAccess::kCount));
   }
   collective->Broadcast(values.data(), values.size());

@@ -109,6 +109,42 @@ TEST_CASE("frame ranges count frames after downsampling", "[cliplist][cmu]") {
                     Catch::Matchers::Contains("clips[0]") && Catch::Matchers::Contains("does not fit"));
 }
 
+TEST_CASE("frames counted from the AMC frame lines are the frames LoadClips loads", "[cliplist][cmu]") {
+  for (const char* name : {"paper-train.json", "unseen-validation.json", "unseen-test.json"}) {
+    ClipList list = LoadClipList(ConfigPath(name));
+    for (int downsample : {1, 3, list.downsample}) {
+      list.downsample = downsample;
+      const std::vector<int> counts = CountClipFrames(list, CmuRoot());
+      const LoadedClips loaded = LoadClips(list, CmuRoot(), MissingClips::kError);
+      REQUIRE(counts.size() == loaded.clips.size());
+      for (std::size_t k = 0; k < counts.size(); ++k) {
+        INFO(name << " clip " << k << " downsample " << downsample);
+        CHECK(counts[k] == loaded.clips[k].motion.num_frames());
+      }
+    }
+  }
+  // A frame range whose end is past the clip counts the frames that are there (loading refuses it).
+  const ClipList too_long = ParseClipList(
+      R"({"downsample": 4, "clips": [{"amc": "02/02_02.amc", "asf": "02/02.asf", "first": 20, "last": 500}]})",
+      "x.json");
+  CHECK(
+      CountClipFrames(too_long, CmuRoot())[0] ==
+      LoadClips(ParseClipList(R"({"downsample": 4, "clips": [{"amc": "02/02_02.amc", "asf": "02/02.asf"}]})", "y.json"),
+                CmuRoot(), MissingClips::kError)
+              .clips[0]
+              .motion.num_frames() -
+          20);
+  // A missing clip is LoadClips' error: the list's JSON path and the clip.
+  try {
+    CountClipFrames(LoadClipList(ConfigPath("paper-test.json")), CmuRoot());
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::kConfig);
+    CHECK_THAT(e.context(), Catch::Matchers::EndsWith("clips[5]"));
+    CHECK_THAT(e.message(), Catch::Matchers::Contains("07_12"));
+  }
+}
+
 TEST_CASE("data root: --data, then $MFGP_DATA, then the default, else one clear error", "[dataroot]") {
   const std::string fixtures = FixturePath("");
   CHECK(ResolveDataRoot(fixtures, "/nonexistent").origin == "--data");

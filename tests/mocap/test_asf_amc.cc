@@ -16,6 +16,11 @@ using mfgp::testing::CmuRoot;
 using mfgp::testing::FixturePath;
 
 TEST_CASE("every CMU skeleton and clip parses - frame counts equal MANIFEST.tsv", "[cmu]") {
+  // Counting frame lines reads no values: a malformed value is loading's error, not counting's.
+  CHECK(CountAmcFrames(FixturePath("tiny.amc")) ==
+        ParseAmc(ReadFile(FixturePath("tiny.amc")), "tiny.amc", LoadSkeleton(FixturePath("tiny.asf"))).num_frames());
+  CHECK(CountAmcFrames(FixturePath("bad/nonnumeric.amc")) >= 1);
+  CHECK_THROWS_AS(CountAmcFrames(FixturePath("no_such.amc")), Error);
   const auto manifest = mfgp::testing::ReadManifest();
   std::map<std::string, Skeleton> skeletons;
   int clips = 0;
@@ -36,6 +41,7 @@ TEST_CASE("every CMU skeleton and clip parses - frame counts equal MANIFEST.tsv"
       REQUIRE(skeletons.count(e.subject));
       const Motion m = LoadMotion(CmuRoot() + "/" + e.file, skeletons.at(e.subject));
       CHECK(m.num_frames() == e.frames);
+      CHECK(CountAmcFrames(CmuRoot() + "/" + e.file) == e.frames);  // without parsing (io::CountClipFrames)
       CHECK(m.values.allFinite());
       ++clips;
     }

@@ -12,6 +12,9 @@
 #   exact      an exact model on 2 ranks: exit 2 naming approximation.type, no model written
 #   too-many   7 ranks for the paper's 6 clips: exit 2 naming the ranks and the clips
 #   bad-clip   a clip that does not exist: every rank exits with 2 naming the file, the job ends
+#   own-clips  each rank loads only its own clips: the root logs each rank's share; a malformed AMC
+#              among rank 1's clips is rank 1's parse error (exit 2, its file and line), found by
+#              rank 1 alone (the root counts its frames without parsing it), no model written
 #   kill       rank 1 killed (SIGKILL) mid-training: mpirun ends within 30 s, non-zero, no model written
 #   interrupt  Ctrl-C (SIGINT) to mpirun mid-training (mpirun passes it on to the ranks as SIGTERM):
 #              rank 0 writes the model marked interrupted, once, no temporary file
@@ -97,6 +100,25 @@ case "$case_name" in
     echo '{"downsample": 4, "clips": [{"amc": "02/02_99.amc", "asf": "02/02.asf", "subject": "02", "gait": "walk"}]}' \
       >"$out/list.json"
     refused 2 'rank [01]/2.*02_99.amc' --config "$src/configs/bgpdm-style-sparse.json" --clips "$out/list.json"
+    ;;
+  own-clips)
+    cmu=${MFGP_DATA:-$src/../shared/cmu}
+    mkdir -p "$out/data/02"
+    ln -s "$cmu/02/02.asf" "$cmu/02/02_01.amc" "$out/data/02/"
+    # 02_02 with one value of frame 3's lfemur line made a word (a copy in the build tree, not committed).
+    awk '/^3$/ { f = 1 } f && $1 == "lfemur" { $2 = "oops"; f = 0 } { print }' "$cmu/02/02_02.amc" >"$out/data/02/02_bad.amc"
+    bad_line=$(grep -n '^lfemur oops' "$out/data/02/02_bad.amc" | cut -d: -f1)
+    [ -n "$bad_line" ] || fail "the malformed copy was not made"
+    echo '{"downsample": 4, "clips": [{"amc": "02/02_01.amc", "asf": "02/02.asf", "subject": "02", "gait": "walk"},
+           {"amc": "02/02_bad.amc", "asf": "02/02.asf", "subject": "02", "gait": "walk"}]}' >"$out/list.json"
+    refused 2 "rank 1/2.*parse error: .*02_bad.amc:$bad_line: near 'oops'" --config "$src/configs/cdm-style-sparse.json" \
+      --clips "$out/list.json" --data "$out/data" --inducing 20
+    grep -q 'rank 0/2.*parse error' "$out/log" && fail "rank 0 parsed rank 1's clip"
+    # A good list: the root names each rank's clips and frames.
+    run 2 --config "$src/configs/cdm-style-sparse.json" "${paper[@]}" --max-iterations 2 -o "$out/model.json" \
+      >"$out/log" 2>&1 || fail "2 ranks: $(tail -3 "$out/log")"
+    grep -q 'each rank loaded its own clips (rank 0: clips 1..3, 157 frames; rank 1: clips 4..6, 157 frames)' \
+      "$out/log" || fail "no share line: $(head -3 "$out/log")"
     ;;
   kill)
     run 2 --config "$src/configs/bgpdm-style-sparse.json" "${paper[@]}" --max-iterations 100000 --progress-every 5 \
