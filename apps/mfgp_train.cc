@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -116,8 +117,10 @@ int main(int argc, char** argv) {
     // Under mpirun each rank loads its own clips only (io::LoadTrainingShare); an exact model is
     // refused first, before anything is loaded.
     if (ranks.collective() != nullptr) model::RequireSparse(config.model);
+    const auto load_start = std::chrono::steady_clock::now();
     const io::SharedTrainingSet shared =
         io::LoadTrainingShare(list, apps::DataRootFrom(data), config.model.std_floor, ranks.collective());
+    const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
     const io::LoadedTrainingSet& loaded = shared.loaded;
     const model::TrainingData& training = loaded.data;
     model::CheckFactorLabels(config.model, training, config_path);
@@ -127,7 +130,9 @@ int main(int argc, char** argv) {
         parts += StringPrintf("%srank %zu: clips %zu..%zu, %lld frames", r == 0 ? "" : "; ", r, first,
                               first + shared.rank_clips[r] - 1, shared.rank_frames[r]);
       }
-      spdlog::info("each rank loaded its own clips ({})", parts);
+      spdlog::info("each rank loaded its own clips in {:.2f} s ({})", load_seconds, parts);
+    } else if (ranks.root()) {
+      spdlog::info("loaded {} clips, {} frames, in {:.2f} s", list.clips.size(), shared.own_frames, load_seconds);
     }
     if (!ranks.root()) {
       model::ServeTraining(config.model, training, &shared.own_y, mocap::FeatureNames(), config.train,

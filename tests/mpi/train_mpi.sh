@@ -117,7 +117,7 @@ case "$case_name" in
     # A good list: the root names each rank's clips and frames.
     run 2 --config "$src/configs/cdm-style-sparse.json" "${paper[@]}" --max-iterations 2 -o "$out/model.json" \
       >"$out/log" 2>&1 || fail "2 ranks: $(tail -3 "$out/log")"
-    grep -q 'each rank loaded its own clips (rank 0: clips 1..3, 157 frames; rank 1: clips 4..6, 157 frames)' \
+    grep -q 'each rank loaded its own clips in [0-9.]* s (rank 0: clips 1..3, 157 frames; rank 1: clips 4..6, 157 frames)' \
       "$out/log" || fail "no share line: $(head -3 "$out/log")"
     ;;
   kill)
