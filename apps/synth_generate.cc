@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <tuple>
 
 #include "cli_common.h"
 #include "core/atomic_file.h"
@@ -84,38 +85,89 @@ int GenerateUnmapped(const GenerateOptions& o) {
                    e.message());
     }
   }
-  synth::Synthesis synthesis = synth::Synthesise(model, request);
-  for (const std::string& w : synthesis.warnings) spdlog::warn("{}", w);
-  // The skeleton: --asf, else the ASF of the (nearest) subject's first training clip.
-  const auto subject = synthesis.nearest.find("subject");
-  const std::string asf_arg =
-      !o.asf.empty() ? o.asf
-                     : synth::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second);
-  const std::string asf = io::ResolveInputPath(asf_arg, DataRootFor({asf_arg}, o.data));
-  const mocap::Skeleton skeleton = mocap::LoadSkeleton(asf);
   synth::GenerationOptions generation;
   generation.root_from_feet = o.root_from == "feet";
   generation.foot_lock = o.foot_lock;
   generation.still_speed = o.still_speed;
   generation.contacts = o.contacts == "learned" ? synth::GenerationOptions::Contacts::kLearned
                                                 : synth::GenerationOptions::Contacts::kDetected;
-  const synth::GeneratedMotion g = synth::GenerateMotion(model, skeleton, std::move(synthesis), generation);
-
-  std::vector<synth::ReferenceFigures> references;
-  if (!o.no_reference && model::FindFactor(model.config, "gait") >= 0) {
-    std::vector<std::string> gaits;
-    const auto& gait = request.styles.at("gait");
-    if (gait.kind == synth::StyleChoice::Kind::kTransition) {
-      gaits = {gait.value, gait.to};
-    } else {
-      gaits = {g.synthesis.nearest.at("gait")};
+  const bool have_gait = model::FindFactor(model.config, "gait") >= 0;
+  std::map<std::string, std::vector<synth::ReferenceFigures>> reference_cache;  // by nearest gait(s)
+  struct Drawn {
+    std::string asf;
+    std::unique_ptr<mocap::Skeleton> skeleton;
+    std::unique_ptr<synth::GeneratedMotion> g;
+    std::vector<synth::ReferenceFigures> references;
+  };
+  auto draw = [&](unsigned seed, int hull_group) {
+    synth::SynthesisRequest r = request;
+    r.seed = seed;
+    r.hull_group = hull_group;
+    synth::Synthesis synthesis = synth::Synthesise(model, r);
+    // The skeleton: --asf, else the ASF of the (nearest) subject's first training clip.
+    const auto subject = synthesis.nearest.find("subject");
+    const std::string asf_arg =
+        !o.asf.empty() ? o.asf
+                       : synth::DefaultSkeletonAsf(model, subject == synthesis.nearest.end() ? "" : subject->second);
+    Drawn d;
+    d.asf = io::ResolveInputPath(asf_arg, DataRootFor({asf_arg}, o.data));
+    d.skeleton = std::make_unique<mocap::Skeleton>(mocap::LoadSkeleton(d.asf));
+    d.g = std::make_unique<synth::GeneratedMotion>(
+        synth::GenerateMotion(model, *d.skeleton, std::move(synthesis), generation));
+    if (!o.no_reference && have_gait) {
+      std::vector<std::string> gaits;
+      const auto& gait = request.styles.at("gait");
+      if (gait.kind == synth::StyleChoice::Kind::kTransition) {
+        gaits = {gait.value, gait.to};
+      } else {
+        gaits = {d.g->synthesis.nearest.at("gait")};
+      }
+      std::string key;
+      for (const std::string& name : gaits) key += name + "\n";
+      auto cached = reference_cache.find(key);
+      if (cached == reference_cache.end()) {
+        std::vector<synth::ReferenceFigures> references;
+        try {
+          references = References(model, data_root(), gaits);
+        } catch (const Error& e) {
+          spdlog::warn("no reference figures from the training clips: {}", e.message());
+        }
+        cached = reference_cache.emplace(key, std::move(references)).first;
+      }
+      d.references = cached->second;
     }
-    try {
-      references = References(model, data_root(), gaits);
-    } catch (const Error& e) {
-      spdlog::warn("no reference figures from the training clips: {}", e.message());
+    return d;
+  };
+  Drawn d = draw(request.seed, -1);
+  // A sampled gait (hull sampler) is redrawn while its stride lies outside the real clips' of its
+  // nearest gait, widened (synth::StrideOutside), in the first draw's mode group (walking or
+  // running); the closest draw is kept if none is inside.
+  const auto gait_choice = request.styles.find("gait");
+  const bool bounded = o.stride_redraws > 0 && request.sample_within == synth::SampleWithin::kHull &&
+                       gait_choice != request.styles.end() &&
+                       gait_choice->second.kind == synth::StyleChoice::Kind::kSampled && !d.references.empty();
+  if (bounded) {
+    double outside = synth::StrideOutside(*d.g, d.references.front(), o.stride_margin);
+    int redraws = 0;
+    const int group = d.g->synthesis.hull_group;
+    for (int k = 1; outside > 0 && k <= o.stride_redraws; ++k) {
+      Drawn e = draw(synth::RedrawSeed(request.seed, k), group);
+      ++redraws;
+      if (e.references.empty()) continue;
+      const double e_outside = synth::StrideOutside(*e.g, e.references.front(), o.stride_margin);
+      if (e_outside < outside) outside = e_outside, d = std::move(e);
     }
+    std::tie(d.g->stride_lo, d.g->stride_hi) = synth::StrideRange(d.references.front(), o.stride_margin);
+    d.g->stride_redraws = redraws;
+    if (outside > 0)
+      spdlog::warn("no sampled gait in {} draws strides within {:.2f} .. {:.2f} m; kept the closest ({:.2f} m)",
+                   redraws + 1, d.g->stride_lo, d.g->stride_hi, analysis::StrideLength(d.g->report));
   }
+  for (const std::string& w : d.g->synthesis.warnings) spdlog::warn("{}", w);
+  const std::string& asf = d.asf;
+  const mocap::Skeleton& skeleton = *d.skeleton;
+  const synth::GeneratedMotion& g = *d.g;
+  const std::vector<synth::ReferenceFigures>& references = d.references;
   // Every output is staged first and all are renamed together: one that cannot be written leaves
   // every destination as it was.
   AtomicOutputs outputs;
@@ -184,6 +236,18 @@ Subcommand AddGenerate(CLI::App* app) {
                    "--sample-within hull: modes (blend only gaits of one mode, walking or running, as each training "
                    "clip's own motion shows; docs/synthesis.md) or all (any convex combination of the learned values)")
       ->check(CLI::IsMember({"modes", "all"}))
+      ->capture_default_str();
+  generate
+      ->add_option("--stride-redraws", gen->stride_redraws,
+                   "--sample-within hull, a sampled gait: redraw the styles (up to this many times) while the stride "
+                   "length lies outside the real training clips' of the nearest gait widened by --stride-margin; "
+                   "the closest draw is kept if none is inside (0: off; docs/synthesis.md)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  generate
+      ->add_option("--stride-margin", gen->stride_margin,
+                   "--stride-redraws: widening of the real stride range (0.15: [min / 1.15, max x 1.15])")
+      ->check(kFinite & CLI::Range(0.0, 10.0))
       ->capture_default_str();
   generate->add_option("--dtheta-margin", gen->dtheta_margin, "--sample-within range: allowed widening (0.1 = 10%)")
       ->check(kFinite & CLI::Range(0.0, 10.0))

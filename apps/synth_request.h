@@ -16,7 +16,9 @@ struct GenerateOptions {
   std::string sample_within = "hull", hull_blend = "modes", root_from = "feet", contacts = "learned";
   std::vector<std::string> styles;  // --style NAME=VALUE
   double dtheta_margin = 0.1;
-  double still_speed = 0.5;  // --still-speed (synth::GenerationOptions)
+  double still_speed = 0.5;     // --still-speed (synth::GenerationOptions)
+  int stride_redraws = 50;      // --stride-redraws (synth::StrideOutside; 0: off)
+  double stride_margin = 0.15;  // --stride-margin
   bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false, foot_lock = true;
   int frames = 0;
   unsigned seed = 1;

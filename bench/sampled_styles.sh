@@ -11,24 +11,27 @@
 # the lock changed; then how the feet land (analysis/landing.h) against the real clips of the
 # nearest gait: the low-ankle speed, the approach speed, the stride length and the time a leg is
 # down, with the targets of issue 27. Variants: +nolock (--no-foot-lock), +detected (--contacts detected: the root
-# follows the lowest foot point, the lock pins what it detects), +model-root (--root-from model), +nostill (--still-speed 0: learned contacts as regressed), +all (--hull-blend all: walk/run blends too).
-# Usage: bench/sampled_styles.sh [--model M] [--seeds N] [--data DIR] [--out DIR]   (about 3 min)
+# follows the lowest foot point, the lock pins what it detects), +model-root (--root-from model), +nostill (--still-speed 0: learned contacts as regressed), +all (--hull-blend all: walk/run blends too), +nobound (--stride-redraws 0: no stride bound).
+# Usage: bench/sampled_styles.sh [--model M] [--seeds N] [--first F] [--data DIR] [--out DIR]   (about 3 min)
+#   seeds F..F+N-1 (default 1..100; the options were chosen on 101..200: --first 101)
 set -euo pipefail
 source "$(dirname "$0")/../scripts/common.sh"
 model=out/demo/models/cdm-style.json
 seeds=100
+first=1
 mfgp_option() {
   case "$1" in
     --model) model=$2 ;;
     --seeds) seeds=$2 ;;
+    --first) first=$2 ;;
     *) return 1 ;;
   esac
 }
-mfgp_options "bench/sampled_styles.sh [--model M] [--seeds N] [--data DIR] [--out DIR]" out/sampled-styles "$@"
+mfgp_options "bench/sampled_styles.sh [--model M] [--seeds N] [--first F] [--data DIR] [--out DIR]" out/sampled-styles "$@"
 [ -f "$model" ] || { echo "no model at $model: run scripts/demo.sh first (or give --model)" >&2; exit 1; }
 mfgp_build mfgp-synth
 rm -rf "$out" && mkdir -p "$out"
-modes=(hull hull+all hull+nostill hull+nolock hull+detected hull+detected+nolock gaussian gaussian+nolock range
+modes=(hull hull+nobound hull+all hull+nostill hull+nolock hull+detected hull+detected+nolock gaussian gaussian+nolock range
        gaussian+model-root gaussian+model-root+nolock)
 for mode in "${modes[@]}"; do
   flags=(--sample-within "${mode%%+*}")
@@ -37,24 +40,26 @@ for mode in "${modes[@]}"; do
   case $mode in *detected*) flags+=(--contacts detected) ;; esac
   case $mode in *nostill*) flags+=(--still-speed 0) ;; esac
   case $mode in *+all*) flags+=(--hull-blend all) ;; esac
-  for seed in $(seq 1 "$seeds"); do
+  case $mode in *nobound*) flags+=(--stride-redraws 0) ;; esac
+  for seed in $(seq "$first" $((first + seeds - 1))); do
     "$bin/mfgp-synth" generate --model "$model" --sample-subject --sample-gait --seed "$seed" --frames 240 \
       "${flags[@]}" -o "$out/$mode-$seed.bvh" --report "$out/$mode-$seed.json" --log-level error \
       "${data_args[@]}" >/dev/null
   done
 done
-node - "$out" "$seeds" "${modes[@]}" <<'JS'
+node - "$out" "$seeds" "$first" "${modes[@]}" <<'JS'
 const fs = require('fs');
-const [dir, n] = [process.argv[2], Number(process.argv[3])];
+const [dir, n, first] = [process.argv[2], Number(process.argv[3]), Number(process.argv[4])];
+const last = first + n - 1;
 const q = (a, p) => { const s = [...a].sort((x, y) => x - y); return s[Math.min(s.length - 1, Math.floor(p * (s.length - 1) + 0.5))]; };
 const f = (v, d = 3) => (v === null || v === undefined || Number.isNaN(v) ? 'n/a' : v.toFixed(d));
 const stats = (a) => `${f(a.reduce((x, y) => x + y, 0) / a.length)} / ${f(q(a, 0.95))} / ${f(Math.max(...a))}`;
-console.log(`Sampled styles, seeds 1..${n}, 240 frames at 30 Hz. Skate: mean / 95th percentile / max over the motions of each motion's mean skate (m/s).\n`);
+console.log(`Sampled styles, seeds ${first}..${last}, 240 frames at 30 Hz. Skate: mean / 95th percentile / max over the motions of each motion's mean skate (m/s).\n`);
 console.log('| sampler | cadence min..max (Hz) | outside 0.6..2.0 Hz | skate at the learned contacts, model root | skate at the learned contacts, output | ratio to real clips of the nearest gait at their contacts, output (max) | over 1.5x | lowest-point skate, output | every-foot skate, output | hull distance subject / gait (max) | redrawn | clearance, min of the two legs: mean / min (m) | foot lock: p95 hip/knee change (deg), max | max root drop (m) |');
 console.log('| --- | --- | ---: | --- | --- | ---: | ---: | --- | --- | --- | ---: | --- | --- | ---: |');
-for (const mode of process.argv.slice(4)) {
+for (const mode of process.argv.slice(5)) {
   const r = [];
-  for (let s = 1; s <= n; ++s) r.push(JSON.parse(fs.readFileSync(`${dir}/${mode}-${s}.json`, 'utf8')));
+  for (let s = first; s <= last; ++s) r.push(JSON.parse(fs.readFileSync(`${dir}/${mode}-${s}.json`, 'utf8')));
   const cad = r.map((x) => x.plausibility.cadence_hz).filter((v) => v !== null);
   const outside = r.filter((x) => x.plausibility.cadence_hz === null || x.plausibility.cadence_hz < 0.6 || x.plausibility.cadence_hz > 2.0).length;
   const before = r.map((x) => x.plausibility.skate_at_learned_contacts_model_root_m_per_s);
@@ -64,7 +69,7 @@ for (const mode of process.argv.slice(4)) {
   const ratio = r.map((x) => x.plausibility.skate_at_learned_contacts_m_per_s / x.references[0].skate_at_contacts_m_per_s);
   const hs = r.map((x) => x.plausibility.hull_distance.subject), hg = r.map((x) => x.plausibility.hull_distance.gait);
   const clear = r.map((x) => Math.min(...x.plausibility.clearance_m));
-  const redrawn = r.reduce((a, x) => a + x.plausibility.rejected_samples, 0);
+  const redrawn = r.reduce((a, x) => a + x.plausibility.rejected_samples + x.plausibility.stride_bound.redraws, 0);
   const lock = r.filter((x) => x.plausibility.foot_lock_changes).map((x) => x.plausibility.foot_lock_changes);
   const lockText = lock.length ? `${f(q(lock.map((l) => l.p95_hip_knee_change_deg), 0.95), 1)}, ${f(Math.max(...lock.map((l) => Math.max(l.max_hip_change_deg, l.max_knee_change_deg))), 1)}` : '';
   const dropText = lock.length ? f(Math.max(...lock.map((l) => l.max_root_drop_m))) : '';
@@ -74,10 +79,10 @@ for (const mode of process.argv.slice(4)) {
 console.log(`\nHow the feet land against the real clips of each motion's nearest gait (ratios sample / real; targets: every low-ankle ratio within 1.5x and the median within 1.1x, approach within 1.5x, stride inside the real range widened by 15%, no walk or stride with a leg down under 15% of the frames, skate at the learned contacts at most 0.01 m/s).\n`);
 console.log('| sampler | low-ankle speed ratio: median / max | over 1.5x | approach speed ratio: median / max | over 1.5x | stride outside the widened range | walks and strides with a leg down < 15%: detected / learned | skate at the learned contacts, max (m/s) |');
 console.log('| --- | --- | ---: | --- | ---: | ---: | --- | ---: |');
-for (const mode of process.argv.slice(4)) {
+for (const mode of process.argv.slice(5)) {
   const low = [], appr = [];
   let strideOut = 0, downDetected = 0, downLearned = 0, skateMax = 0;
-  for (let s = 1; s <= n; ++s) {
+  for (let s = first; s <= last; ++s) {
     const x = JSON.parse(fs.readFileSync(`${dir}/${mode}-${s}.json`, 'utf8'));
     const p = x.plausibility, ref = x.references[0];
     low.push(p.landing.low_ankle_speed_m_per_s / ref.landing.low_ankle_speed_m_per_s);
@@ -97,9 +102,9 @@ for (const mode of process.argv.slice(4)) {
 console.log('\nStride length (m) per nearest gait: the real clips\' range widened by 15% (lo / 1.15 .. hi x 1.15) and the samples\'.\n');
 console.log('| sampler | nearest gait | samples | widened real range | samples: min .. max | outside |');
 console.log('| --- | --- | ---: | --- | --- | ---: |');
-for (const mode of process.argv.slice(4).filter((m) => ['hull', 'hull+all', 'gaussian'].includes(m))) {
+for (const mode of process.argv.slice(5).filter((m) => ['hull', 'hull+nobound', 'hull+all', 'gaussian'].includes(m))) {
   const by = new Map();
-  for (let s = 1; s <= n; ++s) {
+  for (let s = first; s <= last; ++s) {
     const x = JSON.parse(fs.readFileSync(`${dir}/${mode}-${s}.json`, 'utf8'));
     const g = x.styles.gait.nearest;
     if (!by.has(g)) by.set(g, { range: x.references[0].stride_length_m, strides: [] });
@@ -112,7 +117,7 @@ for (const mode of process.argv.slice(4).filter((m) => ['hull', 'hull+all', 'gau
   }
 }
 const refs = new Map();
-for (let s = 1; s <= n; ++s) {
+for (let s = first; s <= last; ++s) {
   for (const x of JSON.parse(fs.readFileSync(`${dir}/hull-${s}.json`, 'utf8')).references) refs.set(x.label, x);
 }
 console.log('\nThe real training clips of each gait (the references of the reports): skate at their own contacts / of the lowest point / of every foot point (m/s), clearance left / right (m); how their feet land at their detected contacts: low-ankle speed, approach speed (m/s), onsets, ankle height 5 / 3 / 1 frames before a contact (m), stride length range (m), the less of the legs\' down fractions.\n');

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <random>
 #include <utility>
 
 #include "core/constants.h"
@@ -136,6 +138,25 @@ ReferenceFigures MeasureReference(const std::string& label, const std::vector<Re
   }
   r.frequency_hz = n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
   return r;
+}
+
+std::pair<double, double> StrideRange(const ReferenceFigures& reference, double margin) {
+  return {reference.stride_min / (1.0 + margin), reference.stride_max * (1.0 + margin)};
+}
+
+double StrideOutside(const GeneratedMotion& g, const ReferenceFigures& reference, double margin) {
+  const auto [lo, hi] = StrideRange(reference, margin);
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return 0.0;
+  const double stride = analysis::StrideLength(g.report);
+  if (!std::isfinite(stride)) return std::numeric_limits<double>::infinity();
+  if (stride < lo) return (lo - stride) / lo;
+  if (stride > hi) return (stride - hi) / hi;
+  return 0.0;
+}
+
+unsigned RedrawSeed(unsigned seed, int k) {
+  std::mt19937_64 mix((static_cast<std::uint64_t>(seed) << 32) | static_cast<std::uint32_t>(k));
+  return static_cast<unsigned>(mix() >> 32);
 }
 
 }  // namespace mfgp::synth

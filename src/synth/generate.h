@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -69,6 +70,10 @@ struct GeneratedMotion {
   // Cycle frequency the model asks for, dtheta / (2 pi model frame time), when dtheta is constant
   // over the motion (CDM); NaN otherwise.
   double expected_frequency_hz = 0;
+  // The stride bound of a sampled gait (StrideOutside; set by the caller that redraws): the samples
+  // redrawn before this one, and the stride range it had to meet (NaN when no bound was applied).
+  int stride_redraws = 0;
+  double stride_lo = std::numeric_limits<double>::quiet_NaN(), stride_hi = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Decodes `synthesis` (from Synthesise) on `skeleton`. Error(kModel) when the model's outputs are
@@ -112,5 +117,17 @@ struct ReferenceFigures {
   double stride_min = 0, stride_max = 0;
 };
 ReferenceFigures MeasureReference(const std::string& label, const std::vector<ReferenceClip>& clips);
+
+// The stride bound of a sampled gait (issue 27: a stride length that the real clips of the nearest
+// gait bound): the reference's real stride range widened by `margin`, [stride_min / (1 + margin),
+// stride_max (1 + margin)] (NaN, NaN without a reference range), and how far the motion's stride
+// (analysis::StrideLength of its report) lies outside it, relative to the nearer end: 0 inside,
+// +inf for a motion without a cycle, 0 when the reference has no range (nothing to bound).
+std::pair<double, double> StrideRange(const ReferenceFigures& reference, double margin);
+double StrideOutside(const GeneratedMotion& g, const ReferenceFigures& reference, double margin);
+
+// The seed of the k-th redraw (k >= 1) of a sampled style first drawn with `seed`: a hash of both,
+// so that redraws do not repeat the first draws of the seeds next to it.
+unsigned RedrawSeed(unsigned seed, int k);
 
 }  // namespace mfgp::synth

@@ -117,6 +117,9 @@ std::string FormatGenerationReport(const model::Model& model, const GeneratedMot
   }
   if (s.rejected_samples > 0)
     out += "- " + std::to_string(s.rejected_samples) + " Gaussian samples redrawn (dtheta outside the learned range)\n";
+  if (std::isfinite(g.stride_lo))
+    out += "- stride bound " + Fixed(g.stride_lo, 2) + " .. " + Fixed(g.stride_hi, 2) +
+           " m (the nearest gait's real clips, widened): " + std::to_string(g.stride_redraws) + " sample(s) redrawn\n";
   for (const std::string& w : s.warnings) out += "- warning: " + w + "\n";
   if (!s.start_clip.empty())
     out += "- dynamics started at the first content point of training clip " + s.start_clip + "\n";
@@ -308,6 +311,7 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
       {"hull_distance", hull},
       {"hull_blend", blended},
       {"rejected_samples", g.synthesis.rejected_samples},
+      {"stride_bound", {{"lo_m", Num(g.stride_lo)}, {"hi_m", Num(g.stride_hi)}, {"redraws", g.stride_redraws}}},
       {"bone_length_error_m", g.report.bone_length_error}};
   j["plausibility"]["landing"]["down"] = {Flags(g.landing_contacts[0]), Flags(g.landing_contacts[1])};
   if (g.foot_locked) {

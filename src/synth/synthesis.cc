@@ -233,6 +233,7 @@ void StyleTracks(const model::Model& model, const SynthesisRequest& request, int
   // kHull's group for this motion (request.hull_groups), and each sampled factor's values.
   std::map<int, std::vector<bool>> members;
   if (request.sample_within == SampleWithin::kHull && !request.hull_groups.empty()) {
+    out->hull_group = request.hull_group;
     for (int f : tied) {  // a grouped factor's learned value fixes the group
       const model::FactorConfig& fc = c.factors[static_cast<std::size_t>(f)];
       const auto g = request.hull_groups.find(fc.name);

@@ -85,6 +85,9 @@ struct SynthesisRequest {
   // drawn uniformly; every sampled grouped factor then blends only its values of that group. Empty:
   // every sample blends all the learned values.
   std::map<std::string, std::vector<int>> hull_groups;
+  // kHull with hull_groups: the group to blend (e.g. a redraw's: the first draw's group), instead of
+  // choosing one as above; -1: choose.
+  int hull_group = -1;
   // Error(kUsage) naming the problem.
   void Validate(const model::Model& model) const;
   bool HasSampledStyle() const;  // some factor's choice is kSampled

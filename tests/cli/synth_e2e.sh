@@ -88,6 +88,27 @@ case "$blend" in run | walk,stride) ;; *) fail "sampled-1 blends the gaits $blen
   -o "$out/sampled-1-all.bvh" --report "$out/sampled-1-all.json" --log-level warn >/dev/null
 [ "$(plaus "$out/sampled-1-all.json" 'hull_blend.values.gait.join(",")')" = walk,run,stride ] || fail "--hull-blend all"
 ! cmp -s "$out/sampled-1.bvh" "$out/sampled-1-all.bvh" || fail "--hull-blend does not change the motion"
+# A sampled gait strides within the real clips' of its nearest gait, widened by 15% (--stride-margin):
+# it is redrawn in its mode group while it does not (--stride-redraws); 0 keeps the first draw.
+outside=0
+for seed in 1 2; do
+  "$synth" generate --model "$out/cdm.json" --sample-subject --sample-gait --seed $seed --frames 200 --stride-redraws 0 \
+    -o "$out/sampled-$seed-first.bvh" --report "$out/sampled-$seed-first.json" --log-level warn >/dev/null
+  [ "$(plaus "$out/sampled-$seed-first.json" 'stride_bound.redraws')" = 0 ] || fail "--stride-redraws 0 redraws"
+  [ "$(plaus "$out/sampled-$seed-first.json" 'stride_bound.lo_m')" = null ] || fail "--stride-redraws 0 has a bound"
+  [ "$(plaus "$out/sampled-$seed.json" 'hull_blend.group')" = "$(plaus "$out/sampled-$seed-first.json" 'hull_blend.group')" ] ||
+    fail "sampled-$seed: a redraw left the first draw's mode group"
+  inside=$(plaus "$out/sampled-$seed.json" 'stride_length_m >= stride_bound.lo_m && stride_length_m <= stride_bound.hi_m')
+  [ "$quick" = 1 ] || [ "$inside" = true ] || fail "sampled-$seed: stride $(plaus "$out/sampled-$seed.json" stride_length_m) outside the bound"
+  redraws=$(plaus "$out/sampled-$seed.json" 'stride_bound.redraws')
+  if [ "$redraws" -gt 0 ]; then
+    outside=$((outside + 1))
+    ! cmp -s "$out/sampled-$seed.bvh" "$out/sampled-$seed-first.bvh" || fail "sampled-$seed: redrawn, yet the first draw"
+  else
+    cmp -s "$out/sampled-$seed.bvh" "$out/sampled-$seed-first.bvh" || fail "sampled-$seed: not redrawn, yet another motion"
+  fi
+done
+[ "$quick" = 1 ] || [ "$outside" -gt 0 ] || fail "neither seed's first draw was outside the bound: the test checks nothing"
 # The root follows the feet by default, at the contacts learned from the training clips: a leg that
 # is down alone does not slide (in double support the root follows the mean of the two, so a little
 # remains). With --contacts detected it follows the lowest foot point, which then does not slide.

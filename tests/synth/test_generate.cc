@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <set>
 
 #include "core/error.h"
 #include "mocap/amc.h"
@@ -71,4 +73,35 @@ TEST_CASE("generate: a GPDM run decoded, its root from the learned contacts, loc
   CHECK_THROWS_AS(ReadReportStyles(dir + "/bad.json", m), Error);
   // The default skeleton: the recorded ASF of the model's clips (none recorded here).
   CHECK_THROWS_AS(DefaultSkeletonAsf(m, "02"), Error);
+}
+
+TEST_CASE("the stride bound: the real range widened, how far a motion lies outside it, redraw seeds",
+          "[synthesis][generate]") {
+  ReferenceFigures ref;
+  ref.stride_min = 1.44;
+  ref.stride_max = 1.58;
+  const auto [lo, hi] = StrideRange(ref, 0.15);
+  CHECK(lo == Approx(1.44 / 1.15));
+  CHECK(hi == Approx(1.58 * 1.15));
+  GeneratedMotion g;
+  g.report.frequency_hz = 1.0;  // stride = speed / frequency
+  g.report.speed = 1.5;
+  CHECK(StrideOutside(g, ref, 0.15) == 0.0);
+  g.report.speed = 2.0;
+  CHECK(StrideOutside(g, ref, 0.15) == Approx((2.0 - hi) / hi));
+  g.report.speed = 1.0;
+  CHECK(StrideOutside(g, ref, 0.15) == Approx((lo - 1.0) / lo));
+  CHECK(StrideOutside(g, ref, 1.0) == 0.0);                          // inside a wider bound
+  g.report.frequency_hz = std::numeric_limits<double>::quiet_NaN();  // no cycle: never inside
+  CHECK(std::isinf(StrideOutside(g, ref, 0.15)));
+  ReferenceFigures none;  // no reference range: nothing to bound
+  none.stride_min = none.stride_max = std::numeric_limits<double>::quiet_NaN();
+  CHECK(StrideOutside(g, none, 0.15) == 0.0);
+  // Redraw seeds differ from the first draws of the seeds around, and from each other.
+  std::set<unsigned> seeds;
+  for (unsigned s = 1; s <= 100; ++s) seeds.insert(s);
+  for (unsigned s = 1; s <= 100; ++s)
+    for (int k = 1; k <= 20; ++k) seeds.insert(RedrawSeed(s, k));
+  CHECK(seeds.size() == 100 + 100 * 20);
+  CHECK(RedrawSeed(7, 3) == RedrawSeed(7, 3));
 }
