@@ -98,7 +98,7 @@ for seed in 1 2; do
   [ "$(plaus "$out/sampled-$seed-first.json" 'stride_bound.lo_m')" = null ] || fail "--stride-redraws 0 has a bound"
   [ "$(plaus "$out/sampled-$seed.json" 'hull_blend.group')" = "$(plaus "$out/sampled-$seed-first.json" 'hull_blend.group')" ] ||
     fail "sampled-$seed: a redraw left the first draw's mode group"
-  inside=$(plaus "$out/sampled-$seed.json" 'stride_length_m >= stride_bound.lo_m && stride_length_m <= stride_bound.hi_m')
+  inside=$(plaus "$out/sampled-$seed.json" 'stride_length_m >= p.stride_bound.lo_m && p.stride_length_m <= p.stride_bound.hi_m')
   [ "$quick" = 1 ] || [ "$inside" = true ] || fail "sampled-$seed: stride $(plaus "$out/sampled-$seed.json" stride_length_m) outside the bound"
   redraws=$(plaus "$out/sampled-$seed.json" 'stride_bound.redraws')
   if [ "$redraws" -gt 0 ]; then
