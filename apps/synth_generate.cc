@@ -89,6 +89,7 @@ int GenerateUnmapped(const GenerateOptions& o) {
   generation.root_from_feet = o.root_from == "feet";
   generation.foot_lock = o.foot_lock;
   generation.still_speed = o.still_speed;
+  generation.swing_clearance = o.swing_clearance;
   generation.contacts = o.contacts == "learned" ? synth::GenerationOptions::Contacts::kLearned
                                                 : synth::GenerationOptions::Contacts::kDetected;
   const bool have_gait = model::FindFactor(model.config, "gait") >= 0;
@@ -237,6 +238,12 @@ Subcommand AddGenerate(CLI::App* app) {
                    "clip's own motion shows; docs/synthesis.md) or all (any convex combination of the learned values)")
       ->check(CLI::IsMember({"modes", "all"}))
       ->capture_default_str();
+  generate
+      ->add_option("--swing-clearance", gen->swing_clearance,
+                   "lift a swinging ankle, by two-bone IK after the foot lock, to this percentile (0..1) of the "
+                   "nearest gait's training clips' ankle heights at the same time before a contact (off by "
+                   "default; docs/synthesis.md)")
+      ->check(CLI::Range(0.0, 1.0));
   generate
       ->add_option("--stride-redraws", gen->stride_redraws,
                    "--sample-within hull, a sampled gait: redraw the styles (up to this many times) while the stride "

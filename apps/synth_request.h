@@ -19,6 +19,7 @@ struct GenerateOptions {
   double still_speed = 0.5;     // --still-speed (synth::GenerationOptions)
   int stride_redraws = 50;      // --stride-redraws (synth::StrideOutside; 0: off)
   double stride_margin = 0.15;  // --stride-margin
+  double swing_clearance = -1;  // --swing-clearance (a percentile; < 0: off)
   bool sample_subject = false, sample_gait = false, no_reference = false, keep_drift = false, foot_lock = true;
   int frames = 0;
   unsigned seed = 1;

@@ -11,7 +11,7 @@
 # the lock changed; then how the feet land (analysis/landing.h) against the real clips of the
 # nearest gait: the low-ankle speed, the approach speed, the stride length and the time a leg is
 # down, with the targets of issue 27. Variants: +nolock (--no-foot-lock), +detected (--contacts detected: the root
-# follows the lowest foot point, the lock pins what it detects), +model-root (--root-from model), +nostill (--still-speed 0: learned contacts as regressed), +all (--hull-blend all: walk/run blends too), +nobound (--stride-redraws 0: no stride bound).
+# follows the lowest foot point, the lock pins what it detects), +model-root (--root-from model), +nostill (--still-speed 0: learned contacts as regressed), +all (--hull-blend all: walk/run blends too), +nobound (--stride-redraws 0: no stride bound), +clear05 / +clear25 (--swing-clearance 0.05 / 0.25: swinging ankles kept above that percentile of the real clips').
 # Usage: bench/sampled_styles.sh [--model M] [--seeds N] [--first F] [--data DIR] [--out DIR]   (about 3 min)
 #   seeds F..F+N-1 (default 1..100; the options were chosen on 101..200: --first 101)
 set -euo pipefail
@@ -31,7 +31,7 @@ mfgp_options "bench/sampled_styles.sh [--model M] [--seeds N] [--first F] [--dat
 [ -f "$model" ] || { echo "no model at $model: run scripts/demo.sh first (or give --model)" >&2; exit 1; }
 mfgp_build mfgp-synth
 rm -rf "$out" && mkdir -p "$out"
-modes=(hull hull+nobound hull+all hull+nostill hull+nolock hull+detected hull+detected+nolock gaussian gaussian+nolock range
+modes=(hull hull+nobound hull+clear05 hull+clear25 hull+all hull+nostill hull+nolock hull+detected hull+detected+nolock gaussian gaussian+nolock range
        gaussian+model-root gaussian+model-root+nolock)
 for mode in "${modes[@]}"; do
   flags=(--sample-within "${mode%%+*}")
@@ -41,6 +41,7 @@ for mode in "${modes[@]}"; do
   case $mode in *nostill*) flags+=(--still-speed 0) ;; esac
   case $mode in *+all*) flags+=(--hull-blend all) ;; esac
   case $mode in *nobound*) flags+=(--stride-redraws 0) ;; esac
+  case $mode in *clear05*) flags+=(--swing-clearance 0.05) ;; *clear25*) flags+=(--swing-clearance 0.25) ;; esac
   for seed in $(seq "$first" $((first + seeds - 1))); do
     "$bin/mfgp-synth" generate --model "$model" --sample-subject --sample-gait --seed "$seed" --frames 240 \
       "${flags[@]}" -o "$out/$mode-$seed.bvh" --report "$out/$mode-$seed.json" --log-level error \

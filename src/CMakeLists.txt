@@ -84,7 +84,7 @@ mfgp_module(analysis DEPS mocap SOURCES analysis/motion_checks.cc analysis/landi
 mfgp_module(synth DEPS analysis io model
             SOURCES synth/synthesis.cc synth/step_model.cc synth/hull.cc synth/generate.cc synth/report.cc synth/grid.cc synth/contacts.cc
                     synth/gait_modes.cc
-                    synth/foot_lock.cc synth/motion_edit.cc)
+                    synth/foot_lock.cc synth/motion_edit.cc synth/swing_clearance.cc)
 mfgp_module(viz DEPS analysis model
             SOURCES viz/svg.cc viz/contact_sheet.cc viz/latent_plot.cc viz/prediction_plot.cc viz/viewer_page.cc
                     ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cc)

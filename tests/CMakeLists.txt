@@ -67,7 +67,8 @@ mfgp_unit_test(test_synth synth
   synth/test_contacts.cc
   synth/test_grid.cc
   synth/test_motion_edit.cc
-  synth/test_generate.cc)
+  synth/test_generate.cc
+  synth/test_swing_clearance.cc)
 mfgp_unit_test(test_analysis analysis
   analysis/test_motion_checks.cc analysis/test_landing.cc analysis/test_gait_mode.cc)
 mfgp_unit_test(test_viz viz

@@ -225,27 +225,33 @@ LegContactMask DetectContacts(const mocap::Skeleton& s, const mocap::Motion& mot
   return {LegContacts(j, legs[0], ground, motion.frame_time, o), LegContacts(j, legs[1], ground, motion.frame_time, o)};
 }
 
-FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const FootLockOptions& o,
-                        const LegContactMask* contacts) {
+std::array<mocap::TwoBoneChain, 2> LegChains(const mocap::Skeleton& s,
+                                             const std::vector<std::pair<double, double>>& channel_ranges) {
   const std::array<Leg, 2> legs = LegsOf(s);
   std::array<mocap::TwoBoneChain, 2> chains = {mocap::MakeTwoBoneChain(s, legs[0].femur, legs[0].tibia, legs[0].foot),
                                                mocap::MakeTwoBoneChain(s, legs[1].femur, legs[1].tibia, legs[1].foot)};
-  if (!o.channel_ranges.empty()) {
-    if (o.channel_ranges.size() != static_cast<std::size_t>(s.num_channels())) {
-      throw Error(ErrorKind::kUsage, "FootLockOptions.channel_ranges",
-                  "need one range per channel (" + std::to_string(s.num_channels()) + "), got " +
-                      std::to_string(o.channel_ranges.size()));
-    }
-    for (mocap::TwoBoneChain& c : chains) {
-      for (mocap::RotationDofs* d : {&c.upper_dofs, &c.lower_dofs, &c.end_dofs}) {
-        for (std::size_t k = 0; k < d->limits.size(); ++k) {
-          const std::pair<double, double>& r = o.channel_ranges[static_cast<std::size_t>(d->channel[k])];
-          d->limits[k].first = std::min(d->limits[k].first, r.first);
-          d->limits[k].second = std::max(d->limits[k].second, r.second);
-        }
+  if (channel_ranges.empty()) return chains;
+  if (channel_ranges.size() != static_cast<std::size_t>(s.num_channels())) {
+    throw Error(ErrorKind::kUsage, "FootLockOptions.channel_ranges",
+                "need one range per channel (" + std::to_string(s.num_channels()) + "), got " +
+                    std::to_string(channel_ranges.size()));
+  }
+  for (mocap::TwoBoneChain& c : chains) {
+    for (mocap::RotationDofs* d : {&c.upper_dofs, &c.lower_dofs, &c.end_dofs}) {
+      for (std::size_t k = 0; k < d->limits.size(); ++k) {
+        const std::pair<double, double>& r = channel_ranges[static_cast<std::size_t>(d->channel[k])];
+        d->limits[k].first = std::min(d->limits[k].first, r.first);
+        d->limits[k].second = std::max(d->limits[k].second, r.second);
       }
     }
   }
+  return chains;
+}
+
+FootLockReport FootLock(const mocap::Skeleton& s, mocap::Motion* motion, const FootLockOptions& o,
+                        const LegContactMask* contacts) {
+  const std::array<Leg, 2> legs = LegsOf(s);
+  const std::array<mocap::TwoBoneChain, 2> chains = LegChains(s, o.channel_ranges);
   const int ty = s.bone(0).Channel(mocap::Dof::kTy);
   if (ty < 0) throw Error(ErrorKind::kModel, s.source(), "foot lock needs the root's TY channel");
 

@@ -21,12 +21,14 @@
 // Only the legs' femur, tibia and foot DOFs and the root's TY change.
 #pragma once
 
+#include <array>
 #include <utility>
 #include <vector>
 
 #include "analysis/motion_checks.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
+#include "mocap/two_bone_ik.h"
 
 namespace mfgp::synth {
 
@@ -64,6 +66,12 @@ using analysis::LegContactMask;
 // learns the contacts from the training clips instead).
 LegContactMask DetectContacts(const mocap::Skeleton& skeleton, const mocap::Motion& motion,
                               const FootLockOptions& options = {});
+
+// The left and right femur / tibia / foot chains for mocap::SolveTwoBone, each DOF's ASF limits
+// widened to `channel_ranges` (one per channel, or empty; Error(kUsage) for another size).
+// Error(kModel) when the skeleton lacks the legs or a tibia has not exactly one rotation DOF.
+std::array<mocap::TwoBoneChain, 2> LegChains(const mocap::Skeleton& skeleton,
+                                             const std::vector<std::pair<double, double>>& channel_ranges);
 
 // Error(kModel) when the skeleton lacks lfemur/ltibia/lfoot or the r... bones, a tibia has not
 // exactly one rotation DOF, or the root has no TY channel. With `contacts` (one flag per frame and

@@ -78,6 +78,29 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
     g.lock = FootLock(skeleton, &g.motion, lock, learned ? &g.contacts.down : nullptr);
     g.report = analysis::CheckMotion(skeleton, g.motion);
   }
+  if (options.swing_clearance >= 0) {
+    // The floor of the nearest gait's training clips (every clip's when the model has no gait).
+    const auto gait = g.synthesis.nearest.find("gait");
+    std::vector<mocap::Motion> clips;
+    std::vector<LegContactMask> down;
+    const std::vector<mocap::Motion> decoded = DecodeTrainingClips(model, skeleton);
+    for (std::size_t c = 0; c < decoded.size(); ++c) {
+      const auto label = model.data.clips[c].labels.find("gait");
+      if (gait != g.synthesis.nearest.end() &&
+          (label == model.data.clips[c].labels.end() || label->second != gait->second))
+        continue;
+      clips.push_back(decoded[c]);
+      down.push_back(DetectContacts(skeleton, decoded[c]));
+    }
+    g.swing_clearance = true;
+    g.clearance_floor = MeasureClearanceFloor(skeleton, clips, down, options.swing_clearance);
+    const LegContactMask pinned = options.contacts == GenerationOptions::Contacts::kLearned
+                                      ? g.contacts.down
+                                      : DetectContacts(skeleton, g.motion);  // the contacts the lock pinned
+    g.clearance =
+        SwingClearance(skeleton, &g.motion, pinned, g.clearance_floor, TrainingChannelRanges(model, skeleton));
+    g.report = analysis::CheckMotion(skeleton, g.motion);
+  }
   g.contact_skate = SkateAtContacts(skeleton, g.motion, g.contacts.down);
   g.landing_contacts = DetectContacts(skeleton, g.motion);
   g.landing = analysis::MeasureLanding(skeleton, g.motion, g.landing_contacts);

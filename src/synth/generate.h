@@ -19,6 +19,7 @@
 #include "synth/contacts.h"
 #include "synth/foot_lock.h"
 #include "synth/motion_edit.h"
+#include "synth/swing_clearance.h"
 #include "synth/synthesis.h"
 
 namespace mfgp::synth {
@@ -42,6 +43,10 @@ struct GenerationOptions {
   // Learned contacts grow onto the adjacent frames where the foot is low (within 5 cm of the floor)
   // and still, slower than this (m/s; synth/contacts.h, step 5); 0 turns it off.
   double still_speed = 0.5;
+  // The swing clearance (synth/swing_clearance.h), after the lock: a swinging ankle is lifted to the
+  // `swing_clearance` percentile (0..1) of the nearest gait's training clips' ankle heights at the
+  // same time before a contact (decoded on the skeleton, at their own contacts); < 0: off.
+  double swing_clearance = -1;
 };
 
 struct GeneratedMotion {
@@ -67,6 +72,10 @@ struct GeneratedMotion {
   // rule that labels the real clips, so the figures compare like with like); the output's contacts.
   analysis::LandingReport landing, landing_model_root, landing_before_lock;
   LegContactMask landing_contacts;
+  // With swing_clearance >= 0: the floor and what the constraint lifted.
+  bool swing_clearance = false;
+  ClearanceFloor clearance_floor;
+  SwingClearanceReport clearance;
   // Cycle frequency the model asks for, dtheta / (2 pi model frame time), when dtheta is constant
   // over the motion (CDM); NaN otherwise.
   double expected_frequency_hz = 0;

@@ -314,6 +314,19 @@ nlohmann::ordered_json GenerationReportJson(const model::Model& model, const Gen
       {"stride_bound", {{"lo_m", Num(g.stride_lo)}, {"hi_m", Num(g.stride_hi)}, {"redraws", g.stride_redraws}}},
       {"bone_length_error_m", g.report.bone_length_error}};
   j["plausibility"]["landing"]["down"] = {Flags(g.landing_contacts[0]), Flags(g.landing_contacts[1])};
+  if (g.swing_clearance) {
+    nlohmann::ordered_json floor = nlohmann::ordered_json::array();
+    for (double h : g.clearance_floor.before_onset) floor.push_back(h);
+    j["plausibility"]["swing_clearance"] = {{"floor_before_onset_m", floor},
+                                            {"floor_frame_time_s", g.clearance_floor.frame_time},
+                                            {"floor_swing_m", g.clearance_floor.swing},
+                                            {"real_onsets", g.clearance_floor.onsets},
+                                            {"frames_lifted", g.clearance.frames_lifted},
+                                            {"max_lift_m", g.clearance.max_lift},
+                                            {"max_miss_m", g.clearance.max_miss},
+                                            {"max_hip_change_deg", g.clearance.max_hip_change_deg},
+                                            {"max_knee_change_deg", g.clearance.max_knee_change_deg}};
+  }
   if (g.foot_locked) {
     const FootLockReport& l = g.lock;
     j["plausibility"]["before_foot_lock"] = {
