@@ -1,7 +1,6 @@
 #include "io/training_set.h"
 
 #include <cstring>
-#include <numeric>
 
 #include "core/error.h"
 #include "core/sha256.h"
@@ -98,8 +97,13 @@ std::string PackClips(const TrainingSet& set) {
     const long long shape[2] = {f.rows(), f.cols()};
     AppendBytes(shape, sizeof shape, &out);
     AppendBytes(f.data(), sizeof(double) * static_cast<std::size_t>(f.size()), &out);
-    out += set.provenance.clips[k].amc_sha256;
-    out += set.provenance.clips[k].asf_sha256;
+    for (const std::string* digest : {&set.provenance.clips[k].amc_sha256, &set.provenance.clips[k].asf_sha256}) {
+      if (digest->size() != 64)
+        throw Error(
+            ErrorKind::kInternal, "LoadTrainingShare",
+            "a SHA-256 digest of " + std::to_string(digest->size()) + " characters for clip " + set.clips[k].name);
+      out += *digest;
+    }
   }
   return out;
 }
