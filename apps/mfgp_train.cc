@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "mfgp-train: learn a multifactor GP model of motion from a clip list. Under mpirun -np P (a build "
       "with MFGP_MPI=ON), P processes share every evaluation of a sparse model (vfe, fitc, dtc), each "
-      "owning a contiguous share of the clips; an exact model trains in one process",
+      "loading and owning a contiguous share of the clips; an exact model trains in one process",
       "mfgp-train" + ranks.Tag()};
   apps::CommonOptions common;
   apps::AddCommonOptions(&app, &common);
