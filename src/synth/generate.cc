@@ -14,11 +14,13 @@
 
 namespace mfgp::synth {
 
-std::vector<std::pair<double, double>> TrainingChannelRanges(const model::Model& model,
-                                                             const mocap::Skeleton& skeleton) {
+namespace {
+
+// Per channel, the smallest and largest value over the decoded training clips.
+std::vector<std::pair<double, double>> ChannelRanges(const std::vector<mocap::Motion>& decoded, int channels) {
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<std::pair<double, double>> ranges(static_cast<std::size_t>(skeleton.num_channels()), {inf, -inf});
-  for (const mocap::Motion& m : DecodeTrainingClips(model, skeleton)) {
+  std::vector<std::pair<double, double>> ranges(static_cast<std::size_t>(channels), {inf, -inf});
+  for (const mocap::Motion& m : decoded) {
     for (std::size_t c = 0; c < ranges.size(); ++c) {
       const auto column = m.values.col(static_cast<Eigen::Index>(c));
       ranges[c].first = std::min(ranges[c].first, column.minCoeff());
@@ -26,6 +28,13 @@ std::vector<std::pair<double, double>> TrainingChannelRanges(const model::Model&
     }
   }
   return ranges;
+}
+
+}  // namespace
+
+std::vector<std::pair<double, double>> TrainingChannelRanges(const model::Model& model,
+                                                             const mocap::Skeleton& skeleton) {
+  return ChannelRanges(DecodeTrainingClips(model, skeleton), skeleton.num_channels());
 }
 
 GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton& skeleton, Synthesis synthesis,
@@ -44,6 +53,14 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
   g.motion = mocap::DecodeFeatures(skeleton, g.synthesis.features, mocap::StartState{}, g.synthesis.frame_time);
   if (!g.motion.values.allFinite()) throw Error(ErrorKind::kNumeric, "", "the decoded motion has non-finite values");
   PlaceOnGround(skeleton, 0.0, &g.motion);
+  // The training clips decoded on the skeleton, and the channel ranges they reach, for the lock and
+  // the swing clearance: computed once, when one of them needs them.
+  std::vector<mocap::Motion> decoded;
+  std::vector<std::pair<double, double>> ranges;
+  if (options.foot_lock || options.swing_clearance >= 0) {
+    decoded = DecodeTrainingClips(model, skeleton);
+    ranges = ChannelRanges(decoded, skeleton.num_channels());
+  }
   g.contacts = LearnContacts(model, skeleton, g.synthesis);
   DropRaisedContacts(skeleton, g.motion, options.max_contact_height, &g.contacts);
   g.model_root = analysis::CheckMotion(skeleton, g.motion);
@@ -74,7 +91,7 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
     g.landing_before_lock = analysis::MeasureLanding(skeleton, g.motion, DetectContacts(skeleton, g.motion));
     const bool learned = options.contacts == GenerationOptions::Contacts::kLearned;
     FootLockOptions lock;
-    lock.channel_ranges = TrainingChannelRanges(model, skeleton);  // the ASF's limits widened to the training clips'
+    lock.channel_ranges = ranges;  // the ASF's limits widened to the training clips'
     g.lock = FootLock(skeleton, &g.motion, lock, learned ? &g.contacts.down : nullptr);
     g.report = analysis::CheckMotion(skeleton, g.motion);
   }
@@ -83,7 +100,6 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
     const auto gait = g.synthesis.nearest.find("gait");
     std::vector<mocap::Motion> clips;
     std::vector<LegContactMask> down;
-    const std::vector<mocap::Motion> decoded = DecodeTrainingClips(model, skeleton);
     for (std::size_t c = 0; c < decoded.size(); ++c) {
       const auto label = model.data.clips[c].labels.find("gait");
       if (gait != g.synthesis.nearest.end() &&
@@ -97,8 +113,7 @@ GeneratedMotion GenerateMotion(const model::Model& model, const mocap::Skeleton&
     const LegContactMask pinned = options.contacts == GenerationOptions::Contacts::kLearned
                                       ? g.contacts.down
                                       : DetectContacts(skeleton, g.motion);  // the contacts the lock pinned
-    g.clearance =
-        SwingClearance(skeleton, &g.motion, pinned, g.clearance_floor, TrainingChannelRanges(model, skeleton));
+    g.clearance = SwingClearance(skeleton, &g.motion, pinned, g.clearance_floor, ranges);
     g.report = analysis::CheckMotion(skeleton, g.motion);
   }
   g.contact_skate = SkateAtContacts(skeleton, g.motion, g.contacts.down);

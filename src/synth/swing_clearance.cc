@@ -12,12 +12,11 @@
 namespace mfgp::synth {
 namespace {
 
-// Per leg, the tibia's bone index (its end is the ankle joint).
+// Per leg, the tibia's bone index (its end is the ankle joint): the lower bone of the foot lock's
+// leg chains.
 std::array<int, 2> Tibias(const mocap::Skeleton& s) {
-  std::array<int, 2> tibia = {s.BoneIndex("ltibia"), s.BoneIndex("rtibia")};
-  for (int b : tibia)
-    if (b < 0) throw Error(ErrorKind::kModel, s.source(), "the swing clearance needs the bones ltibia and rtibia");
-  return tibia;
+  const std::array<mocap::TwoBoneChain, 2> chains = LegChains(s, {});
+  return {chains[0].lower, chains[1].lower};
 }
 
 // Frames from t to the leg's next contact onset (a frame down whose previous frame is not), or -1.
@@ -95,8 +94,8 @@ ClearanceFloor MeasureClearanceFloor(const mocap::Skeleton& s, const std::vector
 SwingClearanceReport SwingClearance(const mocap::Skeleton& s, mocap::Motion* motion,
                                     const analysis::LegContactMask& contacts, const ClearanceFloor& floor,
                                     const std::vector<std::pair<double, double>>& channel_ranges) {
-  const std::array<int, 2> tibia = Tibias(s);
   const std::array<mocap::TwoBoneChain, 2> chains = LegChains(s, channel_ranges);
+  const std::array<int, 2> tibia = {chains[0].lower, chains[1].lower};
   const int n = motion->num_frames();
   for (const std::vector<bool>& down : contacts) {
     if (static_cast<int>(down.size()) != n)
