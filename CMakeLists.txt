@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(mfgp VERSION 0.9.1 LANGUAGES C CXX)
+project(mfgp VERSION 0.10.0 LANGUAGES C CXX)
 
 option(MFGP_BUILD_TESTS "Build the test suite" ON)
 option(MFGP_WERROR "Treat warnings in the project's own targets as errors" OFF)

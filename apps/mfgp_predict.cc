@@ -9,6 +9,7 @@
 
 #include "cli_common.h"
 #include "core/error.h"
+#include "io/model_json.h"
 #include "predict_commands.h"
 
 namespace mfgp::apps {
@@ -100,6 +101,15 @@ void AddPredictionFlags(CLI::App* cmd, PredictionFlags* c) {
   cmd->add_option("--screen-iterations", c->screen_iterations, "iterations of every start before --refine picks")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  cmd->add_flag("--no-variance-scale", c->no_variance_scale,
+                "ignore a model file's fitted variance scale (table --fit-variance-scale): the variance as the model "
+                "predicts it");
+}
+
+model::Ensemble LoadPredictionModel(const std::string& path, const PredictionFlags& flags) {
+  model::Ensemble e = io::LoadEnsemble(path);
+  if (flags.no_variance_scale) e.variance_scale = model::VarianceScale{};
+  return e;
 }
 
 }  // namespace mfgp::apps

@@ -74,7 +74,7 @@ void LogInference(const model::Model& m, const eval::CaseResult& r) {
 }
 
 int RunClip(const ClipFlags& f) {
-  const model::Ensemble ensemble = io::LoadEnsemble(f.model);
+  const model::Ensemble ensemble = LoadPredictionModel(f.model, f.prediction);
   const model::Model& m = ensemble.best();
   const std::string root = DataRootFor({f.asf, f.amc}, f.prediction.data);
   const mocap::Skeleton skeleton = mocap::LoadSkeleton(io::ResolveInputPath(f.asf, root));

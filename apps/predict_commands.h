@@ -25,12 +25,16 @@ struct PredictionFlags {
   int samples = eval::ExtrapolationOptions{}.samples;
   std::uint64_t sample_seed = 1;
   double sample_evidence = eval::ExtrapolationOptions{}.evidence;
+  bool no_variance_scale = false;
 };
 
 // Adds the flags to a subcommand.
 void AddPredictionFlags(CLI::App* cmd, PredictionFlags* flags);
 // The library's options from the flags (the one place they are translated).
 eval::PredictionOptions PredictionOptionsFrom(const PredictionFlags& flags);
+
+// A model or ensemble file for prediction; without its variance scale under --no-variance-scale.
+model::Ensemble LoadPredictionModel(const std::string& path, const PredictionFlags& flags);
 
 // table (predict_table.cc).
 Subcommand AddTable(CLI::App* app);

@@ -2,8 +2,9 @@
 # The main job: installs what is missing, builds mfgp, and runs the paper's pipeline as far as this
 # release goes: converts the training and test clips of [WFH07] to the 89-D features (CSV) and to
 # BVH (directly and through the features), trains the paper's five models on the training clips,
-# prints the paper's Tables 1 and 2 (long and short prediction) with its values beside ours, and
-# Table 1's protocol on the validation clips (configs/unseen-validation.json), draws one prediction
+# runs Table 1's protocol on the validation clips (configs/unseen-validation.json) and fits each
+# model's per-feature variance scale there (out/demo/models/scaled), prints the paper's Tables 1
+# and 2 (long and short prediction) with the scaled models and the paper's values beside ours, draws one prediction
 # per model family (given frames, truth, predicted mean and +-2 sd) and writes it as BVH,
 # synthesises new motions [WFH07 sec. 4.2] (the three subject/gait combinations missing from
 # training, two sampled styles, walk -> run and run -> stride transitions for subject 02, a GPDM
@@ -48,20 +49,24 @@ for v in gpdm gpdm-style bgpdm bgpdm-style cdm-style; do
 done
 m=$out/models
 echo
-echo "## Table 1: long prediction ([WFH07] sec. 4.1; walk 25 given / 40 predicted, run 13 / 20)"
-echo
-all="$m/gpdm.json,$m/gpdm-style.json,$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json"
-"$bin/mfgp-predict" table --models "$all" --clips configs/paper-test.json --protocol long --calibration --jobs "$jobs" \
-  -o "$out/table1" --log-level warn "${data_args[@]}"
-echo
 echo "## Table 1's protocol on the validation clips (configs/unseen-validation.json: subjects 07 and 09, no Table 1 clip)"
 echo
+echo "Each model's per-feature variance scale is fitted here (docs/results.md), and Tables 1 and 2 use it."
+echo
+all="$m/gpdm.json,$m/gpdm-style.json,$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json"
 "$bin/mfgp-predict" table --models "$all" --clips configs/unseen-validation.json --protocol long --calibration \
-  --jobs "$jobs" -o "$out/validation" --log-level warn "${data_args[@]}"
+  --jobs "$jobs" -o "$out/validation" --fit-variance-scale "$m/scaled" --log-level warn "${data_args[@]}"
+scaled=$m/scaled
+echo
+echo "## Table 1: long prediction ([WFH07] sec. 4.1; walk 25 given / 40 predicted, run 13 / 20)"
+echo
+"$bin/mfgp-predict" table --models "$scaled/gpdm.json,$scaled/gpdm-style.json,$scaled/bgpdm.json,$scaled/bgpdm-style.json,$scaled/cdm-style.json" \
+  --clips configs/paper-test.json --protocol long --calibration --jobs "$jobs" -o "$out/table1" --log-level warn \
+  "${data_args[@]}"
 echo
 echo "## Table 2: short prediction (10 given / 20 predicted, 24 random starts, seed 1; mean ± standard error)"
 echo
-"$bin/mfgp-predict" table --models "$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json" \
+"$bin/mfgp-predict" table --models "$scaled/bgpdm.json,$scaled/bgpdm-style.json,$scaled/cdm-style.json" \
   --clips configs/paper-test-short.json --protocol short --calibration --jobs "$jobs" -o "$out/table2" --log-level warn \
   "${data_args[@]}"
 echo
@@ -70,7 +75,7 @@ echo
 pred=$out/predict
 mkdir -p "$pred"
 for v in bgpdm-style cdm-style; do
-  "$bin/mfgp-predict" clip --model "$m/$v.json" --asf 07/07.asf --amc 07/07_02.amc -o "$pred/$v-07_02.csv" \
+  "$bin/mfgp-predict" clip --model "$scaled/$v.json" --asf 07/07.asf --amc 07/07_02.amc -o "$pred/$v-07_02.csv" \
     --bvh "$pred/$v-07_02.bvh" --truth-bvh "$pred/07_02-truth.bvh" --plot "$pred/$v-07_02.svg" --log-level warn \
     "${data_args[@]}"
 done

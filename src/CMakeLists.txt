@@ -79,6 +79,7 @@ target_compile_definitions(mfgp_io PRIVATE MFGP_DEFAULT_DATA_ROOT="${MFGP_DEFAUL
 mfgp_module(eval DEPS model
             SOURCES eval/inference.cc eval/extrapolate.cc eval/content_samples.cc eval/moment_matching.cc eval/mixture.cc
                     eval/prediction_motion.cc eval/protocol.cc eval/table.cc eval/experiment.cc
+                    eval/variance_scale.cc
             PUBLIC_LIBS nlohmann_json::nlohmann_json)
 mfgp_module(analysis DEPS mocap SOURCES analysis/motion_checks.cc analysis/landing.cc analysis/gait_mode.cc)
 mfgp_module(synth DEPS analysis io model

@@ -58,7 +58,8 @@ mfgp_unit_test(test_eval eval
   eval/test_inference.cc
   eval/test_protocol.cc
   eval/test_content_samples.cc
-  eval/test_moment_matching.cc)
+  eval/test_moment_matching.cc
+  eval/test_variance_scale.cc)
 mfgp_unit_test(test_synth synth
   synth/test_synthesis.cc
   synth/test_step_model.cc

@@ -62,7 +62,8 @@ std::vector<std::string> ColumnNames(const std::vector<model::Ensemble>& models)
 }
 
 Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<TestClip>& clips, const TableOptions& o,
-               const std::function<void(const std::string&)>& progress) {
+               const std::function<void(const std::string&)>& progress,
+               std::vector<std::vector<std::vector<CaseResult>>>* model_cases) {
   if (models.empty()) throw Error(ErrorKind::kUsage, "", "no models to evaluate");
   o.prediction.Validate();
   for (const model::Ensemble& e : models) {
@@ -91,6 +92,13 @@ Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<Tes
                       {"refine", io.refine},
                       {"screen_iterations", io.screen_iterations},
                       {"max_iterations", io.max_iterations}};
+  // Each model column's fitted variance scale, if any (what it was fitted on).
+  table.prediction["variance_scale"] = nlohmann::ordered_json::object();
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    const model::VarianceScale& v = models[k].variance_scale;
+    table.prediction["variance_scale"][table.models[k]] =
+        v.present() ? nlohmann::ordered_json(v.fitted_on) : nlohmann::ordered_json(nullptr);
+  }
   const std::vector<Method> baselines = {Method::kTrainingMean, Method::kGivenMean, Method::kNearestNeighbour};
   if (o.baselines) {
     for (Method b : baselines) table.baselines.push_back(MethodName(b));
@@ -147,6 +155,13 @@ Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<Tes
       progress(clips[it.clip].name + " / " + col.name + ": done");
     }
   });
+  if (model_cases) {
+    model_cases->assign(models.size(), std::vector<std::vector<CaseResult>>(clips.size()));
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      const Item& it = items[k];
+      if (columns[it.column].method == Method::kModel) (*model_cases)[it.column][it.clip].push_back(results[k]);
+    }
+  }
   std::size_t k = 0;
   for (std::size_t i = 0; i < clips.size(); ++i) {
     TableRow row;

@@ -46,7 +46,10 @@ struct TableOptions {
 // (two models of one configuration stay two columns).
 std::vector<std::string> ColumnNames(const std::vector<model::Ensemble>& models);
 
+// With `model_cases`, it also receives every model column's case results, [model][clip][case]
+// (an empty list for a missing clip), for fitting a variance scale (variance_scale.h).
 Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<TestClip>& clips,
-               const TableOptions& options, const std::function<void(const std::string&)>& progress);
+               const TableOptions& options, const std::function<void(const std::string&)>& progress,
+               std::vector<std::vector<std::vector<CaseResult>>>* model_cases = nullptr);
 
 }  // namespace mfgp::eval

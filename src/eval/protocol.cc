@@ -236,6 +236,15 @@ CaseResult RunCase(const model::Ensemble& ensemble, const MatrixXd& raw_clip, co
   if (!mixture.empty()) {
     r.predicted = mixture.Mean();
     r.variance = mixture.Variance();
+    // A fitted per-feature variance scale (eval/variance_scale.h); a factor per feature commutes
+    // with the affine change to `unit`.
+    const model::VarianceScale& scale = ensemble.variance_scale;
+    if (model_column && scale.present()) {
+      if (scale.factors.size() != r.variance.cols()) {
+        throw Error(ErrorKind::kModel, "variance_scale", "has another number of features than the model");
+      }
+      r.variance = (r.variance.array().rowwise() * scale.factors.transpose().array()).matrix();
+    }
   }
   r.members = members;
   Score(unit.Apply(raw_clip.middleRows(c.start + c.given, c.predict)), unit, &r);

@@ -12,6 +12,8 @@
 // An ensemble (model/ensemble.h) predicts the equal mixture of its members' predictive Gaussians
 // (mixture.h); member k draws its content samples with seed + k. The baselines use its first
 // member's training set.
+// An ensemble with a fitted variance scale (model::VarianceScale, variance_scale.h) multiplies
+// its mixture's variance per feature by it; the mean, and so every RMS, is unchanged.
 // Calibration of a predictive N(m, v) per value (normalised units): the fraction of predicted
 // values within m +- 2 sqrt(v) (ideal 0.954 for a calibrated Gaussian), and the mean negative log
 // predictive density 1/2 log(2 pi v) + (y - m)^2 / (2 v). The model's v is the posterior predictive

@@ -1,5 +1,7 @@
 #include "io/model_json.h"
 
+#include <cmath>
+
 #include "core/atomic_file.h"
 #include "io/config_json.h"
 #include "io/json_reader.h"
@@ -364,10 +366,15 @@ Model ParseModel(const std::string& text, const std::string& file_name) {
 Model LoadModel(const std::string& path) { return ParseModel(ReadFile(path), path); }
 
 ordered_json EnsembleToJson(const model::Ensemble& e) {
-  if (e.size() == 1) return ModelToJson(e.best());
+  if (e.size() == 1 && !e.variance_scale.present()) return ModelToJson(e.best());
   ordered_json j;
   j["schema_version"] = kModelSchemaVersion;
   j["ensemble"] = {{"weighting", "equal"}};
+  if (e.variance_scale.present()) {
+    j["variance_scale"] = {{"fitted_on", e.variance_scale.fitted_on},
+                           {"values", e.variance_scale.values},
+                           {"factors", Vector(e.variance_scale.factors)}};
+  }
   j["members"] = ordered_json::array();
   for (const Model& m : e.members) j["members"].push_back(ModelToJson(m));
   return j;
@@ -377,7 +384,7 @@ model::Ensemble EnsembleFromJson(const ordered_json& j, const std::string& file)
   const JsonReader r(file, ErrorKind::kModel);
   if (!j.is_object()) r.Fail("", "expected an object");
   if (!j.contains("members")) return model::MakeEnsemble({ModelFromJson(j, file)});
-  r.Keys(j, "", {"schema_version", "ensemble", "members"}, {"schema_version", "ensemble", "members"});
+  r.Keys(j, "", {"schema_version", "ensemble", "variance_scale", "members"}, {"schema_version", "ensemble", "members"});
   if (r.Int(j, "", "schema_version") != kModelSchemaVersion) {
     r.Fail("schema_version", "expected " + std::to_string(kModelSchemaVersion));
   }
@@ -385,13 +392,31 @@ model::Ensemble EnsembleFromJson(const ordered_json& j, const std::string& file)
   r.Keys(e, "ensemble", {"weighting"}, {"weighting"});
   if (r.String(e, "ensemble", "weighting") != "equal") r.Fail("ensemble.weighting", "expected \"equal\"");
   const ordered_json& members = r.Array(j, "", "members");
-  if (members.size() < 2) r.Fail("members", "an ensemble file holds at least 2 members");
+  const bool scaled = j.contains("variance_scale");
+  if (members.size() < (scaled ? 1u : 2u)) {
+    r.Fail("members", scaled ? "expected at least 1 member" : "an ensemble file holds at least 2 members");
+  }
   std::vector<Model> models;
   for (std::size_t k = 0; k < members.size(); ++k) {
     models.push_back(ModelFromJson(members[k], file + ": " + JsonReader::Index("members", k)));
   }
+  model::VarianceScale scale;
+  if (scaled) {
+    const ordered_json& v = j.at("variance_scale");
+    r.Keys(v, "variance_scale", {"fitted_on", "values", "factors"}, {"fitted_on", "values", "factors"});
+    scale.fitted_on = r.String(v, "variance_scale", "fitted_on", true);
+    scale.values = static_cast<long>(r.Int(v, "variance_scale", "values"));
+    const Eigen::Index dims = static_cast<Eigen::Index>(models.front().feature_names.size());
+    scale.factors = ModelReader(file).Vec(v.at("factors"), "variance_scale.factors", dims);
+    for (Eigen::Index d = 0; d < dims; ++d) {
+      if (!(std::isfinite(scale.factors[d]) && scale.factors[d] > 0)) {
+        r.Fail(JsonReader::Index("variance_scale.factors", static_cast<std::size_t>(d)), "expected a positive number");
+      }
+    }
+  }
   try {
     model::Ensemble out = model::MakeEnsemble(std::move(models));
+    out.variance_scale = std::move(scale);
     return out;
   } catch (const Error& err) {
     throw Error(err.kind(), file + ": " + err.context(), err.message());

@@ -26,7 +26,9 @@ Ensemble MakeEnsemble(std::vector<Model> members) {
   std::stable_sort(members.begin(), members.end(), [](const Model& a, const Model& b) {
     return a.summary.final_objective < b.summary.final_objective;
   });
-  return Ensemble{std::move(members)};
+  Ensemble ensemble;
+  ensemble.members = std::move(members);
+  return ensemble;
 }
 
 }  // namespace mfgp::model

@@ -6,14 +6,26 @@
 // first is the MAP estimate, and what synthesis and the plots use.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "model/model.h"
 
 namespace mfgp::model {
 
+// A per-feature factor on the predictive variance, fitted on held-out clips (eval/variance_scale.h):
+// a prediction's variance of feature d is multiplied by factors[d]; the mean is unchanged. Empty
+// factors: the variance as the model predicts it.
+struct VarianceScale {
+  VectorXd factors;
+  std::string fitted_on;  // what it was fitted on (clip list, protocol, number of clips), for the reader
+  long values = 0;        // predicted values it was fitted from, per feature
+  bool present() const { return factors.size() > 0; }
+};
+
 struct Ensemble {
   std::vector<Model> members;
+  VarianceScale variance_scale;  // of the ensemble's mixture; none unless fitted
 
   int size() const { return static_cast<int>(members.size()); }
   const Model& best() const { return members.front(); }

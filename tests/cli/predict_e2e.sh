@@ -79,4 +79,29 @@ cmp -s "$out/e.csv" "$out/mm.csv" && fail "--gpdm-future moments predicts the sa
 grep -q '^RMS in the normalisation of cdm-style' "$out/unit.md" || fail "the table does not say its unit"
 grep -q '"unit": "the normalisation of cdm-style' "$out/unit/table.json" || fail "table.json does not say its unit"
 grep -q '"sample_evidence": 0.002' "$out/unit/table.json" || fail "table.json does not record the sample evidence"
-echo "9 passed, 0 failed"
+# --fit-variance-scale: fitted on the table's clips (07_02 and 16_35; 07_12 is missing), the scaled
+# copies predict the same means with other variances, the table records the scale, and
+# --no-variance-scale restores the model's own.
+"$predict" table --models "$out/m.json,$out/e.json" --clips "$src/tests/cli/predict-list.json" --protocol long \
+  --max-iterations 10 --starts 1 --samples 10 -o "$out/vs-table" --fit-variance-scale "$out/vs" \
+  >"$out/vs.md" 2>"$out/vs.err" || fail "--fit-variance-scale failed: $(tail -3 "$out/vs.err")"
+grep -q '^## Variance scale fitted on these clips' "$out/vs.md" || fail "no variance-scale section"
+grep -q "^| cdm-style | [0-9.]* / [0-9.-]* | [0-9.]* / [0-9.-]* | [0-9.]* / [0-9.]* / [0-9.]* | $out/vs/m.json |" "$out/vs.md" \
+  || fail "variance-scale row of cdm-style: $(grep '^| cdm-style' "$out/vs.md")"
+grep -q '| given-mean (baseline) |' "$out/vs.md" || fail "the variance-scale section lacks the baselines"
+for f in m.json e.json variance_scale.json; do [ -s "$out/vs/$f" ] || fail "no $f"; done
+grep -q '"fitted_on": "predict-list.json, long protocol, 2 clips"' "$out/vs/m.json" || fail "the scaled model does not say what it was fitted on"
+grep -q '"left_one_out": {' "$out/vs/variance_scale.json" || fail "variance_scale.json lacks the cross-fitted scores"
+"$predict" clip --model "$out/vs/m.json" --asf 07/07.asf --amc 07/07_02.amc --given 25 --predict 40 \
+  --max-iterations 10 --starts 1 -o "$out/vs-pred.csv" >/dev/null 2>&1 || fail "the scaled model does not predict"
+"$predict" clip --model "$out/vs/m.json" --asf 07/07.asf --amc 07/07_02.amc --given 25 --predict 40 \
+  --max-iterations 10 --starts 1 --no-variance-scale -o "$out/vs-off.csv" >/dev/null 2>&1 || fail "--no-variance-scale failed"
+cmp -s "$out/vs-off.csv" "$out/pred.csv" || fail "--no-variance-scale does not give the model's own prediction"
+cmp -s "$out/vs-pred.csv" "$out/pred.csv" && fail "the scaled model predicts the same variances"
+pred_cols() { cut -d, -f1-94 "$1"; }  # clip, frame, source frame, RMS, latent distance and the 89 means
+[ "$(pred_cols "$out/vs-pred.csv")" = "$(pred_cols "$out/pred.csv")" ] || fail "the scale changed the predicted means"
+"$predict" table --models "$out/vs/m.json" --clips "$src/tests/cli/predict-list.json" --protocol long \
+  --max-iterations 10 --starts 1 -o "$out/vs-scaled" >/dev/null 2>&1 || fail "the table of the scaled model failed"
+grep -q '"cdm-style": "predict-list.json, long protocol, 2 clips"' "$out/vs-scaled/table.json" \
+  || fail "table.json does not record the variance scale"
+echo "10 passed, 0 failed"

@@ -229,3 +229,43 @@ TEST_CASE("ensemble files: members round-trip in objective order, one member is 
   j["members"].erase(1);
   expect("e.json: members", "at least 2");
 }
+
+TEST_CASE("ensemble files: a fitted variance scale round-trips, also on one member, and is checked", "[io][ensemble]") {
+  const TrainingData data = SyntheticData(8, 4);
+  TrainOptions options;
+  options.max_iterations = 10;
+  TrainResult r = Train(PaperVariant("gpdm"), data, {"f0", "f1", "f2", "f3"}, options, {});
+  r.model.provenance.mfgp_version = "test";
+  Ensemble e = MakeEnsemble({r.model});
+  e.variance_scale.factors = Eigen::Vector4d(0.5, 1.25, 2.0, 1e-3);
+  e.variance_scale.fitted_on = "v.json, long protocol, 3 clips";
+  e.variance_scale.values = 120;
+  const std::string dir = mfgp::testing::TempDir("variance_scale_json");
+  io::SaveEnsemble(dir + "/s.json", e);
+  const std::string text = ReadFile(dir + "/s.json");
+  CHECK(text != io::FormatModel(e.best()));  // one member with a scale keeps the ensemble form
+  const Ensemble back = io::LoadEnsemble(dir + "/s.json");
+  REQUIRE(back.size() == 1);
+  REQUIRE(back.variance_scale.present());
+  CHECK(back.variance_scale.factors == e.variance_scale.factors);  // bit for bit
+  CHECK(back.variance_scale.fitted_on == e.variance_scale.fitted_on);
+  CHECK(back.variance_scale.values == 120);
+  CHECK(io::FormatEnsemble(back) == text);
+  CHECK(io::FormatModel(io::LoadModel(dir + "/s.json")) == io::FormatModel(e.best()));
+  json j = json::parse(text);
+  auto expect = [&](const std::string& context, const std::string& message) {
+    mfgp::testing::ExpectError([&] { io::EnsembleFromJson(j, "s.json"); }, ErrorKind::kModel, context, message,
+                               context);
+  };
+  j["variance_scale"]["factors"][2] = -1.0;
+  expect("s.json: variance_scale.factors[2]", "positive");
+  j = json::parse(text);
+  j["variance_scale"]["factors"].erase(0);
+  expect("s.json: variance_scale.factors", "expected 4 numbers, found 3");
+  j = json::parse(text);
+  j["variance_scale"].erase("values");
+  expect("s.json: variance_scale.values", "missing key");
+  j = json::parse(text);
+  j.erase("variance_scale");
+  expect("s.json: members", "at least 2");  // one member needs a scale to be an ensemble file
+}
