@@ -2,13 +2,10 @@
 // 1 and 2] as Markdown on stdout and table.csv / table.json, every column in one normalisation.
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <set>
-#include <sstream>
 
 #include "cli_common.h"
 #include "core/atomic_file.h"
@@ -50,105 +47,32 @@ void SetUnit(const TableFlags& f, const std::vector<model::Ensemble>& models, ev
   options->unit_name = m.config.name + " (" + f.unit + ")";
 }
 
-std::string Fixed(double v, int digits) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
-  return buffer;
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// The factors' medians over the 89-D layout's groups (the angles, their velocities, the root's),
-// or over every feature for another layout.
-std::string FactorMedians(const Eigen::VectorXd& s) {
-  std::vector<double> all(s.data(), s.data() + s.size());
-  if (s.size() != mocap::kNumFeatures) return Fixed(Median(all), 2);
-  const auto part = [&](int first, int count) {
-    return Median(std::vector<double>(all.begin() + first, all.begin() + first + count));
-  };
-  const int a = mocap::kNumAngleFeatures;
-  return Fixed(part(0, a), 2) + " / " + Fixed(part(a, a), 2) + " / " +
-         Fixed(part(2 * a, mocap::kNumFeatures - 2 * a), 2);
-}
-
-// --fit-variance-scale: each model's per-feature variance scale fitted on every case of the
-// table's clips (eval/variance_scale.h), scored by leave-one-clip-out cross-fitting, the scaled
-// models and a summary written to `dir`; the summary printed as Markdown.
-void FitScales(const TableFlags& f, const std::vector<model::Ensemble>& models, const eval::Table& table,
-               const std::vector<eval::TestClip>& clips,
-               const std::vector<std::vector<std::vector<eval::CaseResult>>>& cases) {
-  std::ostringstream md;
-  md << "\n## Variance scale fitted on these clips (within 2 sd / NLPD)\n\n"
-     << "Each model's predictive variance times one factor per feature, the factor fitted by maximum "
-        "likelihood on every clip above (mfgp-predict table --fit-variance-scale). Leave one clip out: each clip "
-        "scored with the factors fitted on the other clips only.\n\n"
-     << "| column | as predicted | leave one clip out | factors, median: angles / velocities / root | written to |\n"
-     << "| --- | --- | --- | --- | --- |\n";
+// --fit-variance-scale: each model's per-feature variance scale fitted on the table's clips
+// (eval/variance_scale.h), the scaled models and variance_scale.json written to the folder (all or
+// none), the summary printed as Markdown.
+void WriteScales(const TableFlags& f, const std::vector<model::Ensemble>& models, const eval::Table& table,
+                 const std::vector<eval::TestClip>& clips,
+                 const std::vector<std::vector<std::vector<eval::CaseResult>>>& cases) {
+  int present = 0;
+  for (const eval::TestClip& c : clips) present += c.missing ? 0 : 1;
+  const std::string fitted_on = std::filesystem::path(f.clips).filename().string() + ", " + f.protocol + " protocol, " +
+                                std::to_string(present) + " clips";
+  const std::vector<eval::ScaleFit> fits = eval::FitScales(table.models, clips, cases, fitted_on);
+  AtomicOutputs outputs;
+  std::vector<std::string> paths;
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    model::Ensemble scaled = models[k];
+    scaled.variance_scale = fits[k].scale;
+    paths.push_back((std::filesystem::path(f.fit_scale_dir) / std::filesystem::path(f.models[k]).filename()).string());
+    outputs.Add(paths.back(), io::FormatEnsemble(scaled));
+  }
   nlohmann::ordered_json summary;
   summary["clips"] = f.clips;
   summary["protocol"] = f.protocol;
-  summary["models"] = nlohmann::ordered_json::array();
-  AtomicOutputs outputs;
-  int present = 0;
-  for (const eval::TestClip& c : clips) present += c.missing ? 0 : 1;
-  for (std::size_t k = 0; k < models.size(); ++k) {
-    std::vector<eval::ClipCases> per_clip;
-    std::vector<std::string> names;
-    long values = 0;
-    for (std::size_t i = 0; i < clips.size(); ++i) {
-      if (clips[i].missing) continue;
-      per_clip.push_back(cases[k][i]);
-      names.push_back(clips[i].name);
-      for (const eval::CaseResult& r : cases[k][i]) values += static_cast<long>(r.truth.rows());
-    }
-    const eval::CrossFitted cross = eval::CrossFit(per_clip);
-    model::Ensemble scaled = models[k];
-    scaled.variance_scale.factors = eval::FitVarianceScale(per_clip);
-    scaled.variance_scale.values = values;
-    scaled.variance_scale.fitted_on = std::filesystem::path(f.clips).filename().string() + ", " + f.protocol +
-                                      " protocol, " + std::to_string(present) + " clips";
-    const std::string path =
-        (std::filesystem::path(f.fit_scale_dir) / std::filesystem::path(f.models[k]).filename()).string();
-    outputs.Add(path, io::FormatEnsemble(scaled));
-    md << "| " << table.models[k] << " | " << Fixed(cross.average_before.coverage2, 2) << " / "
-       << Fixed(cross.average_before.nlpd, 3) << " | " << Fixed(cross.average_after.coverage2, 2) << " / "
-       << Fixed(cross.average_after.nlpd, 3) << " | " << FactorMedians(scaled.variance_scale.factors) << " | " << path
-       << " |\n";
-    nlohmann::ordered_json m;
-    m["column"] = table.models[k];
-    m["model"] = f.models[k];
-    m["written_to"] = path;
-    m["values_per_feature"] = values;
-    m["average"] = {
-        {"before", {{"coverage2", cross.average_before.coverage2}, {"nlpd", cross.average_before.nlpd}}},
-        {"left_one_out", {{"coverage2", cross.average_after.coverage2}, {"nlpd", cross.average_after.nlpd}}}};
-    m["clips"] = nlohmann::ordered_json::array();
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      m["clips"].push_back(
-          {{"clip", names[i]},
-           {"before", {{"coverage2", cross.before[i].coverage2}, {"nlpd", cross.before[i].nlpd}}},
-           {"left_one_out", {{"coverage2", cross.after[i].coverage2}, {"nlpd", cross.after[i].nlpd}}}});
-    }
-    m["factors"] = nlohmann::ordered_json::object();
-    const std::vector<std::string>& features = models[k].best().feature_names;
-    for (std::size_t d = 0; d < features.size(); ++d) {
-      m["factors"][features[d]] = scaled.variance_scale.factors[static_cast<Eigen::Index>(d)];
-    }
-    summary["models"].push_back(m);
-  }
-  for (const std::string& b : table.baselines) {
-    const auto it = table.average.find(b);
-    if (it == table.average.end() || !(it->second.nlpd == it->second.nlpd)) continue;
-    md << "| " << b << " (baseline) | " << Fixed(it->second.coverage2, 2) << " / " << Fixed(it->second.nlpd, 3)
-       << " | | | |\n";
-  }
+  summary["models"] = eval::ScaleFitsToJson(fits, models[0].best().feature_names, paths);
   outputs.Add(f.fit_scale_dir + "/variance_scale.json", summary.dump(1) + "\n");
   outputs.Commit();
-  std::cout << md.str();
+  std::cout << eval::FormatScaleFits(fits, table, paths);
   spdlog::info("wrote the scaled models and {}/variance_scale.json", f.fit_scale_dir);
 }
 
@@ -194,7 +118,7 @@ int RunTable(const TableFlags& f) {
       models, clips, options, [](const std::string& line) { spdlog::info("{}", line); },
       f.fit_scale_dir.empty() ? nullptr : &cases);
   std::cout << eval::FormatMarkdown(table, f.calibration);
-  if (!f.fit_scale_dir.empty()) FitScales(f, models, table, clips, cases);
+  if (!f.fit_scale_dir.empty()) WriteScales(f, models, table, clips, cases);
   std::filesystem::create_directories(f.out_dir);
   AtomicOutputs outputs;  // both or neither
   outputs.Add(f.out_dir + "/table.csv", eval::FormatCsv(table));

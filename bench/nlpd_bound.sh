@@ -14,7 +14,7 @@
 # a closer mean or a variance that changes from clip to clip. The baselines' NLPD comes from
 # `mfgp-predict table` on the same clips.
 # Usage: bench/nlpd_bound.sh [--models "A.json B.json"] [--clips L.json] [--data DIR] [--out DIR]
-#   default the main job's four GPDM-family models (out/demo/models), configs/unseen-validation.json,
+#   default the main job's five models (out/demo/models, as trained), configs/unseen-validation.json,
 #   out out/nlpd-bound
 set -euo pipefail
 source "$(dirname "$0")/../scripts/common.sh"
@@ -28,7 +28,7 @@ mfgp_option() {
 }
 mfgp_options "bench/nlpd_bound.sh [--models \"A.json B.json\"] [--clips L.json] [--data DIR] [--out DIR]" \
   out/nlpd-bound "$@"
-[ -n "$models" ] || models="out/demo/models/gpdm.json out/demo/models/gpdm-style.json out/demo/models/bgpdm.json out/demo/models/bgpdm-style.json"
+[ -n "$models" ] || models="out/demo/models/gpdm.json out/demo/models/gpdm-style.json out/demo/models/bgpdm.json out/demo/models/bgpdm-style.json out/demo/models/cdm-style.json"
 scripts/setup.sh  # the build dependencies and node (the summary)
 mfgp_build mfgp-predict
 mkdir -p "$out"

@@ -3,7 +3,9 @@
 # (configs/*.json, their restarts and ensembles included) trained from K disjoint seed sets, then
 # Table 1 (long protocol) on the test clips and on the validation clips, and Table 2 (short) on
 # its clips, for every seed; then per model and table the K averages' mean and sd, with the
-# baselines and the paper's value.
+# baselines and the paper's value. As in the main job, each seed's models get their variance scale
+# fitted on the validation clips, and Tables 1 and 2 use it; the validation rows' calibration is
+# the models' own, and the leave-one-clip-out calibration with the scale follows them.
 # Usage: bench/seed_spread.sh [--data DIR] [--out DIR] [--seeds K] [--jobs J] [--tables "1 v 2"]
 #   Seed k (1..K) trains config C from --seed 1 + (k - 1) R, R = C's train.restarts, so no two
 #   seeds share a restart. --tables picks the tables (1: Table 1, v: Table 1 on
@@ -34,11 +36,17 @@ for seed in $(seq 1 "$seeds"); do
       -o "$dir/models/$v.json" --seed "$first" --jobs "$jobs" --log-level warn "${data_args[@]}" >/dev/null
   done
   m=$dir/models
+  # The validation table first: it fits each model's variance scale (models/scaled), which Tables
+  # 1 and 2 then use, as in the main job; without it they use the models as trained.
+  [[ " $tables " == *" v "* ]] && m=$dir/models/scaled
   all="$m/gpdm.json,$m/gpdm-style.json,$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json"
-  for t in $tables; do
+  trained="$dir/models/gpdm.json,$dir/models/gpdm-style.json,$dir/models/bgpdm.json,$dir/models/bgpdm-style.json"
+  trained="$trained,$dir/models/cdm-style.json"
+  for t in $(for x in $tables; do [ "$x" = v ] && echo v; done) $(for x in $tables; do [ "$x" != v ] && echo "$x"; done); do
     case $t in
       1) args=(--models "$all" --clips configs/paper-test.json --protocol long) ;;
-      v) args=(--models "$all" --clips configs/unseen-validation.json --protocol long) ;;
+      v) args=(--models "$trained" --clips configs/unseen-validation.json --protocol long
+               --fit-variance-scale "$dir/models/scaled") ;;
       2) args=(--models "$m/bgpdm.json,$m/bgpdm-style.json,$m/cdm-style.json" --clips configs/paper-test-short.json
                --protocol short) ;;
     esac
@@ -73,6 +81,18 @@ for (const t of tablesText.split(" ")) {
     const p = paper[c] ? mean(paper[c]) : NaN;  // over the paper's rows that are present here
     console.log(`| ${c} | ${f(mean(a))} | ${f(sd(a))} | ${f(Math.min(...a))} | ${f(Math.max(...a))} | ${f(mean(deg), 1)} | ` +
                 `${cov.length ? f(mean(cov)) : ""} | ${nlpd.length ? f(mean(nlpd)) : ""} | ${f(p, 2)} |`);
+  }
+  if (t === "v" && fs.existsSync(`${out}/seed1/models/scaled/variance_scale.json`)) {
+    console.log("");
+    console.log("| column (variance scale, leave one clip out) | within 2 sd (mean) | NLPD (mean) | NLPD sd |");
+    console.log("| --- | ---: | ---: | ---: |");
+    const fits = [];
+    for (let s = 1; s <= seeds; ++s) fits.push(JSON.parse(fs.readFileSync(`${out}/seed${s}/models/scaled/variance_scale.json`)));
+    for (const m of fits[0].models) {
+      const of = fits.map((x) => x.models.find((y) => y.column === m.column).average.left_one_out);
+      const n = of.map((x) => x.nlpd);
+      console.log(`| ${m.column} | ${f(mean(of.map((x) => x.coverage2)))} | ${f(mean(n))} | ${f(sd(n))} |`);
+    }
   }
   console.log("");
   console.log(`Per seed: ${columns.map((c) => `${c} ${tables.map((x) => f(x.average[c])).join(" ")}`).join("; ")}\n`);

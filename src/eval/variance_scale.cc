@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
+#include "mocap/features.h"
 
 namespace mfgp::eval {
 
@@ -20,6 +23,30 @@ void CheckCase(const CaseResult& c, Eigen::Index dims) {
     throw Error(ErrorKind::kUsage, "", "variance scaling: a predictive variance is not positive");
   }
 }
+
+std::string Fixed(double v, int digits) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
+  return buffer;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string FactorMedians(const Eigen::VectorXd& s) {
+  std::vector<double> all(s.data(), s.data() + s.size());
+  if (s.size() != mocap::kNumFeatures) return Fixed(Median(all), 2);
+  const auto part = [&](int first, int count) {
+    return Fixed(Median(std::vector<double>(all.begin() + first, all.begin() + first + count)), 2);
+  };
+  const int a = mocap::kNumAngleFeatures;
+  return part(0, a) + " / " + part(a, a) + " / " + part(2 * a, mocap::kNumFeatures - 2 * a);
+}
+
+nlohmann::ordered_json CalibrationJson(const Calibration& c) { return {{"coverage2", c.coverage2}, {"nlpd", c.nlpd}}; }
 
 }  // namespace
 
@@ -84,6 +111,80 @@ CrossFitted CrossFit(const std::vector<ClipCases>& clips) {
     x->nlpd /= n;
   }
   return out;
+}
+
+std::vector<ScaleFit> FitScales(const std::vector<std::string>& columns, const std::vector<TestClip>& clips,
+                                const std::vector<std::vector<std::vector<CaseResult>>>& model_cases,
+                                const std::string& fitted_on) {
+  if (model_cases.size() != columns.size()) throw Error(ErrorKind::kUsage, "", "one case list per model column");
+  std::vector<ScaleFit> fits;
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    ScaleFit fit;
+    fit.column = columns[k];
+    std::vector<ClipCases> per_clip;
+    for (std::size_t i = 0; i < clips.size() && i < model_cases[k].size(); ++i) {
+      if (clips[i].missing) continue;
+      per_clip.push_back(model_cases[k][i]);
+      fit.clips.push_back(clips[i].name);
+      for (const CaseResult& r : model_cases[k][i]) fit.scale.values += static_cast<long>(r.truth.rows());
+    }
+    fit.cross = CrossFit(per_clip);
+    fit.scale.factors = FitVarianceScale(per_clip);
+    fit.scale.fitted_on = fitted_on;
+    fits.push_back(std::move(fit));
+  }
+  return fits;
+}
+
+std::string FormatScaleFits(const std::vector<ScaleFit>& fits, const Table& table,
+                            const std::vector<std::string>& written_to) {
+  std::ostringstream md;
+  md << "\n## Variance scale fitted on these clips (within 2 sd / NLPD)\n\n"
+     << "Each model's predictive variance times one factor per feature, the factor fitted by maximum likelihood on "
+        "every clip above. Leave one clip out: each clip scored with the factors fitted on the other clips only.\n\n"
+     << "| column | as predicted | leave one clip out | factors, median: angles / velocities / root | written to |\n"
+     << "| --- | --- | --- | --- | --- |\n";
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    const CrossFitted& c = fits[k].cross;
+    md << "| " << fits[k].column << " | " << Fixed(c.average_before.coverage2, 2) << " / "
+       << Fixed(c.average_before.nlpd, 3) << " | " << Fixed(c.average_after.coverage2, 2) << " / "
+       << Fixed(c.average_after.nlpd, 3) << " | " << FactorMedians(fits[k].scale.factors) << " | "
+       << (k < written_to.size() ? written_to[k] : "") << " |\n";
+  }
+  for (const std::string& b : table.baselines) {
+    const auto it = table.average.find(b);
+    if (it == table.average.end() || !(it->second.nlpd == it->second.nlpd)) continue;  // no variance
+    md << "| " << b << " (baseline) | " << Fixed(it->second.coverage2, 2) << " / " << Fixed(it->second.nlpd, 3)
+       << " | | | |\n";
+  }
+  return md.str();
+}
+
+nlohmann::ordered_json ScaleFitsToJson(const std::vector<ScaleFit>& fits, const std::vector<std::string>& feature_names,
+                                       const std::vector<std::string>& written_to) {
+  nlohmann::ordered_json models = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    const ScaleFit& f = fits[k];
+    nlohmann::ordered_json m;
+    m["column"] = f.column;
+    m["written_to"] = k < written_to.size() ? written_to[k] : "";
+    m["fitted_on"] = f.scale.fitted_on;
+    m["values_per_feature"] = f.scale.values;
+    m["average"] = {{"before", CalibrationJson(f.cross.average_before)},
+                    {"left_one_out", CalibrationJson(f.cross.average_after)}};
+    m["clips"] = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < f.clips.size(); ++i) {
+      m["clips"].push_back({{"clip", f.clips[i]},
+                            {"before", CalibrationJson(f.cross.before[i])},
+                            {"left_one_out", CalibrationJson(f.cross.after[i])}});
+    }
+    m["factors"] = nlohmann::ordered_json::object();
+    for (std::size_t d = 0; d < feature_names.size() && static_cast<Eigen::Index>(d) < f.scale.factors.size(); ++d) {
+      m["factors"][feature_names[d]] = f.scale.factors[static_cast<Eigen::Index>(d)];
+    }
+    models.push_back(m);
+  }
+  return models;
 }
 
 }  // namespace mfgp::eval

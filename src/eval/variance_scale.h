@@ -16,9 +16,13 @@
 // with the factors fitted on every other clip's, never on its own.
 #pragma once
 
+#include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
+#include "eval/experiment.h"
 #include "eval/protocol.h"
+#include "eval/table.h"
 #include "model/ensemble.h"
 
 namespace mfgp::eval {
@@ -44,5 +48,28 @@ struct CrossFitted {
 };
 // Leave-one-clip-out: needs at least 2 clips.
 CrossFitted CrossFit(const std::vector<ClipCases>& clips);
+
+// One model column's fit on a table's clips (mfgp-predict table --fit-variance-scale).
+struct ScaleFit {
+  std::string column;
+  model::VarianceScale scale;      // fitted on every present clip; fitted_on as given
+  CrossFitted cross;               // its leave-one-clip-out score
+  std::vector<std::string> clips;  // the present clips, in the table's order
+};
+// For every model column of a RunTable (its column names, clips and model_cases): the scale and
+// its cross-fitted score.
+std::vector<ScaleFit> FitScales(const std::vector<std::string>& columns, const std::vector<TestClip>& clips,
+                                const std::vector<std::vector<std::vector<CaseResult>>>& model_cases,
+                                const std::string& fitted_on);
+// The Markdown section "Variance scale fitted on these clips": per column the coverage and NLPD as
+// predicted and leaving one clip out, the factors' medians over the angles, their velocities and
+// the root's velocities (89-D layout; over every feature otherwise) and `written_to`; then the
+// baselines' calibration from `table`.
+std::string FormatScaleFits(const std::vector<ScaleFit>& fits, const Table& table,
+                            const std::vector<std::string>& written_to);
+// Per column: the file written, the values per feature, the factors by feature name and the
+// calibration before and leaving one clip out, per clip and on average.
+nlohmann::ordered_json ScaleFitsToJson(const std::vector<ScaleFit>& fits, const std::vector<std::string>& feature_names,
+                                       const std::vector<std::string>& written_to);
 
 }  // namespace mfgp::eval
