@@ -89,7 +89,7 @@ for (const t of tablesText.split(" ")) {
     const fits = [];
     for (let s = 1; s <= seeds; ++s) fits.push(JSON.parse(fs.readFileSync(`${out}/seed${s}/models/scaled/variance_scale.json`)));
     for (const m of fits[0].models) {
-      const of = fits.map((x) => x.models.find((y) => y.column === m.column).average.left_one_out);
+      const of = fits.map((x) => x.models.find((y) => y.column === m.column).average.leave_one_clip_out);
       const n = of.map((x) => x.nlpd);
       console.log(`| ${m.column} | ${f(mean(of.map((x) => x.coverage2)))} | ${f(mean(n))} | ${f(sd(n))} |`);
     }

@@ -171,12 +171,12 @@ nlohmann::ordered_json ScaleFitsToJson(const std::vector<ScaleFit>& fits, const 
     m["fitted_on"] = f.scale.fitted_on;
     m["values_per_feature"] = f.scale.values;
     m["average"] = {{"before", CalibrationJson(f.cross.average_before)},
-                    {"left_one_out", CalibrationJson(f.cross.average_after)}};
+                    {"leave_one_clip_out", CalibrationJson(f.cross.average_after)}};
     m["clips"] = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < f.clips.size(); ++i) {
       m["clips"].push_back({{"clip", f.clips[i]},
                             {"before", CalibrationJson(f.cross.before[i])},
-                            {"left_one_out", CalibrationJson(f.cross.after[i])}});
+                            {"leave_one_clip_out", CalibrationJson(f.cross.after[i])}});
     }
     m["factors"] = nlohmann::ordered_json::object();
     for (std::size_t d = 0; d < feature_names.size() && static_cast<Eigen::Index>(d) < f.scale.factors.size(); ++d) {

@@ -91,7 +91,7 @@ grep -q "^| cdm-style | [0-9.]* / [0-9.-]* | [0-9.]* / [0-9.-]* | [0-9.]* / [0-9
 grep -q '| given-mean (baseline) |' "$out/vs.md" || fail "the variance-scale section lacks the baselines"
 for f in m.json e.json variance_scale.json; do [ -s "$out/vs/$f" ] || fail "no $f"; done
 grep -q '"fitted_on": "predict-list.json, long protocol, 2 clips"' "$out/vs/m.json" || fail "the scaled model does not say what it was fitted on"
-grep -q '"left_one_out": {' "$out/vs/variance_scale.json" || fail "variance_scale.json lacks the cross-fitted scores"
+grep -q '"leave_one_clip_out": {' "$out/vs/variance_scale.json" || fail "variance_scale.json lacks the cross-fitted scores"
 "$predict" clip --model "$out/vs/m.json" --asf 07/07.asf --amc 07/07_02.amc --given 25 --predict 40 \
   --max-iterations 10 --starts 1 -o "$out/vs-pred.csv" >/dev/null 2>&1 || fail "the scaled model does not predict"
 "$predict" clip --model "$out/vs/m.json" --asf 07/07.asf --amc 07/07_02.amc --given 25 --predict 40 \
