@@ -97,6 +97,10 @@ int RunTable(const TableFlags& f) {
   SetUnit(f, models, &options);
   const io::ClipList list = io::LoadClipList(f.clips);
   const io::LoadedClips loaded = io::LoadClips(list, DataRootFrom(f.prediction.data), io::MissingClips::kSkip);
+  if (!f.fit_scale_dir.empty() && loaded.clips.size() < 2) {  // checked before the predictions
+    throw Error(ErrorKind::kUsage, "--fit-variance-scale",
+                "needs at least 2 clips present to score the fit leaving one out");
+  }
   std::vector<eval::TestClip> clips;
   for (const io::ClipSpec& spec : list.clips) {
     eval::TestClip t;

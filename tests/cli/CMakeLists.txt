@@ -142,11 +142,15 @@ mfgp_cli_test(predict-bad-evidence 1 "usage error: --sample-evidence: must be a 
 set_tests_properties(cli/train-cdm-style PROPERTIES FIXTURES_SETUP cdm_model)
 mfgp_cli_test(predict-bad-unit 1 "usage error: --unit: expected 1..1 or a model file" table.json
               ${PREDICT} table --models ${CDM_MODEL} --clips ${CMAKE_CURRENT_SOURCE_DIR}/predict-list.json --unit 3 -o @TMP@)
+mfgp_cli_test(predict-scale-one-clip 1 "usage error: --fit-variance-scale: needs at least 2 clips present" table.json
+              ${PREDICT} table --models ${CDM_MODEL} --clips ${CMAKE_CURRENT_SOURCE_DIR}/tiny-list.json --data ${FIX}
+              --fit-variance-scale @TMP@/scaled -o @TMP@)
 mfgp_cli_test(predict-bad-plot-feature 1 "usage error: --plot-features: no feature 'knee'" pred.csv
               ${PREDICT} clip --model ${CDM_MODEL} --asf 07/07.asf --amc 07/07_02.amc --max-iterations 2 --starts 1
               --plot @TMP@/p.svg --plot-features knee -o @TMP@/pred.csv)
 set_tests_properties(cli/predict-unknown-label cli/predict-bad-fix cli/predict-bad-condition cli/predict-bad-future
-                     cli/predict-bad-unit cli/predict-bad-plot-feature PROPERTIES FIXTURES_REQUIRED cdm_model)
+                     cli/predict-bad-unit cli/predict-bad-plot-feature cli/predict-scale-one-clip
+                     PROPERTIES FIXTURES_REQUIRED cdm_model)
 mfgp_cli_test(predict-bad-model-file 2 "parse error: .*cliplist_bad_json.json: invalid JSON" pred.csv
               ${PREDICT} clip --model ${FIX}/bad/cliplist_bad_json.json --asf 07/07.asf --amc 07/07_02.amc -o @TMP@/pred.csv)
 add_test(NAME cli/train-interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_train.sh ${TRAIN}
