@@ -7,10 +7,10 @@
 // the coverage and the NLPD move. s_d does not depend on the normalisation the values are in
 // (an affine change per feature scales (y - m)^2 and v alike).
 //
-// Why (docs/results.md, "Predictive uncertainty"): on clips of new subjects every model's variance
-// is too narrow on the joint angles (a new subject's posture differs from every training subject's)
-// and too wide on their velocities; one factor per feature fixes the shape, and fitted on the
-// validation clips it lowers every model's NLPD on the Table 1 clips it never saw.
+// Why (docs/results.md, "The variance scale"): on clips of new subjects most models' variance is
+// too narrow on the joint angles (a new subject's posture differs from every training subject's),
+// the GPDM family's too wide on their velocities; one factor per feature fixes the shape, and
+// fitted on the validation clips it lowers every model's NLPD on the Table 1 clips it never saw.
 //
 // The fit is scored honestly by leave-one-clip-out cross-fitting: each clip's cases are scored
 // with the factors fitted on every other clip's, never on its own.
