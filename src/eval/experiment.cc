@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <utility>
 
 #include "core/error.h"
 #include "core/parallel.h"
@@ -155,13 +156,6 @@ Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<Tes
       progress(clips[it.clip].name + " / " + col.name + ": done");
     }
   });
-  if (model_cases) {
-    model_cases->assign(models.size(), std::vector<std::vector<CaseResult>>(clips.size()));
-    for (std::size_t k = 0; k < items.size(); ++k) {
-      const Item& it = items[k];
-      if (columns[it.column].method == Method::kModel) (*model_cases)[it.column][it.clip].push_back(results[k]);
-    }
-  }
   std::size_t k = 0;
   for (std::size_t i = 0; i < clips.size(); ++i) {
     TableRow row;
@@ -200,6 +194,15 @@ Table RunTable(const std::vector<model::Ensemble>& models, const std::vector<Tes
     table.rows.push_back(row);
   }
   table.ComputeAverage();
+  if (model_cases) {  // the results are no longer needed: moved, not copied
+    model_cases->assign(models.size(), std::vector<std::vector<CaseResult>>(clips.size()));
+    for (std::size_t j = 0; j < items.size(); ++j) {
+      const Item& it = items[j];
+      if (columns[it.column].method == Method::kModel) {
+        (*model_cases)[it.column][it.clip].push_back(std::move(results[j]));
+      }
+    }
+  }
   return table;
 }
 

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 #include <string>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "mocap/features.h"
 
 namespace mfgp::eval {
@@ -24,11 +24,7 @@ void CheckCase(const CaseResult& c, Eigen::Index dims) {
   }
 }
 
-std::string Fixed(double v, int digits) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
-  return buffer;
-}
+std::string Fixed(double v, int digits) { return StringPrintf("%.*f", digits, v); }
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -78,38 +74,36 @@ Calibration ScaledCalibration(const CaseResult& c, const Eigen::VectorXd& scale)
 
 CrossFitted CrossFit(const std::vector<ClipCases>& clips) {
   if (clips.size() < 2) throw Error(ErrorKind::kUsage, "", "cross-fitting needs at least 2 clips");
+  const auto add = [](Calibration* sum, const Calibration& c) {
+    sum->coverage2 += c.coverage2;
+    sum->nlpd += c.nlpd;
+  };
+  const auto divide = [](Calibration* sum, std::size_t n) {
+    sum->coverage2 /= static_cast<double>(n);
+    sum->nlpd /= static_cast<double>(n);
+  };
   CrossFitted out;
   out.average_before = out.average_after = Calibration{0.0, 0.0};
   for (std::size_t i = 0; i < clips.size(); ++i) {
-    if (clips[i].empty())
+    if (clips[i].empty()) {
       throw Error(ErrorKind::kUsage, "", "cross-fitting: clip " + std::to_string(i) + " has no case");
+    }
     const Eigen::VectorXd scale = FitVarianceScale(clips, static_cast<int>(i));
     const Eigen::VectorXd none = Eigen::VectorXd::Ones(scale.size());
-    Calibration before{0.0, 0.0}, after{0.0, 0.0};
+    Calibration before{0.0, 0.0}, after{0.0, 0.0};  // means over the clip's cases
     for (const CaseResult& c : clips[i]) {
-      const Calibration b = ScaledCalibration(c, none), a = ScaledCalibration(c, scale);
-      before.coverage2 += b.coverage2;
-      before.nlpd += b.nlpd;
-      after.coverage2 += a.coverage2;
-      after.nlpd += a.nlpd;
+      add(&before, ScaledCalibration(c, none));
+      add(&after, ScaledCalibration(c, scale));
     }
-    const double n = static_cast<double>(clips[i].size());
-    for (Calibration* x : {&before, &after}) {
-      x->coverage2 /= n;
-      x->nlpd /= n;
-    }
+    divide(&before, clips[i].size());
+    divide(&after, clips[i].size());
     out.before.push_back(before);
     out.after.push_back(after);
-    out.average_before.coverage2 += before.coverage2;
-    out.average_before.nlpd += before.nlpd;
-    out.average_after.coverage2 += after.coverage2;
-    out.average_after.nlpd += after.nlpd;
+    add(&out.average_before, before);
+    add(&out.average_after, after);
   }
-  const double n = static_cast<double>(clips.size());
-  for (Calibration* x : {&out.average_before, &out.average_after}) {
-    x->coverage2 /= n;
-    x->nlpd /= n;
-  }
+  divide(&out.average_before, clips.size());
+  divide(&out.average_after, clips.size());
   return out;
 }
 
