@@ -37,13 +37,7 @@ read -r -a model_files <<<"$models"
   -o "$out/table" --log-level warn "${data_args[@]}" >/dev/null
 for m in "${model_files[@]}"; do
   name=$(basename "$m" .json)
-  mkdir -p "$out/$name"
-  node -e 'const l = require(process.argv[1]);
-    for (const c of l.clips) console.log(c.asf, c.amc, c.gait === "run" ? "13 20" : "25 40");' "$PWD/$clips" |
-  while read -r asf amc given predict; do
-    "$bin/mfgp-predict" clip --model "$m" --asf "$asf" --amc "$amc" --given "$given" --predict "$predict" \
-      -o "$out/$name/$(basename "$amc" .amc).csv" --log-level warn "${data_args[@]}" >/dev/null
-  done
+  mfgp_predict_clips "$m" "$clips" "$out/$name"
 done
 node - "$out" "$PWD/$clips" "${model_files[@]}" <<'JS'
 const fs = require("fs");

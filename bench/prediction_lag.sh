@@ -23,13 +23,7 @@ mfgp_options "$usage" out/prediction-lag "$@"
 [ -n "$model" ] || { echo "usage: $usage" >&2; exit 1; }
 scripts/setup.sh  # the build dependencies and node (the summary)
 mfgp_build mfgp-predict
-mkdir -p "$out"
-node -e 'const l = require(process.argv[1]);
-  for (const c of l.clips) console.log(c.asf, c.amc, c.gait === "run" ? "13 20" : "25 40");' "$PWD/$clips" |
-while read -r asf amc given predict; do
-  "$bin/mfgp-predict" clip --model "$model" --asf "$asf" --amc "$amc" --given "$given" --predict "$predict" \
-    -o "$out/$(basename "$amc" .amc).csv" --log-level warn "${data_args[@]}" >/dev/null
-done
+mfgp_predict_clips "$model" "$clips" "$out"
 node - "$out" "$PWD/$clips" <<'JS'
 const fs = require("fs");
 const [out, list] = process.argv.slice(2);

@@ -41,3 +41,17 @@ mfgp_build() {
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target "$@" >/dev/null
 }
+
+# Table 1's long-protocol prediction of every clip of a list by one model (walks 25 given / 40
+# predicted, runs 13 / 20, from frame 0), as `mfgp-predict clip` CSVs OUT_DIR/<clip>.csv.
+#   mfgp_predict_clips MODEL.json LIST.json OUT_DIR
+mfgp_predict_clips() {
+  local model=$1 list=$2 dir=$3 asf amc given predict
+  mkdir -p "$dir"
+  node -e 'const l = require(process.argv[1]);
+    for (const c of l.clips) console.log(c.asf, c.amc, c.gait === "run" ? "13 20" : "25 40");' "$PWD/$list" |
+  while read -r asf amc given predict; do
+    "$bin/mfgp-predict" clip --model "$model" --asf "$asf" --amc "$amc" --given "$given" --predict "$predict" \
+      -o "$dir/$(basename "$amc" .amc).csv" --log-level warn "${data_args[@]}" >/dev/null
+  done
+}
