@@ -56,6 +56,10 @@ std::string DataRootFor(const std::vector<std::string>& paths, const std::string
 }
 
 namespace {
+// One error line in one write: under mpirun every rank's stderr is forwarded (and mpirun's own
+// MPI_ABORT banner lands between writes), so a line written piece by piece can arrive split.
+void PrintErrorLine(const std::string& line) { std::cerr << line << std::flush; }
+
 int ExitCodeFor(ErrorKind kind) {
   switch (kind) {
     case ErrorKind::kUsage:
@@ -98,20 +102,20 @@ int RunMain(CLI::App* app, int argc, char** argv, const CommonOptions& options, 
     return app->exit(e);
   } catch (const CLI::ParseError& e) {
     // One line, like every other error (a long value is shortened).
-    std::cerr << program << ": usage error: " << Printable(e.what(), 300) << " (see " << program << " --help)\n";
+    PrintErrorLine(program + ": usage error: " + Printable(e.what(), 300) + " (see " + program + " --help)\n");
     return kExitUsage;
   }
   spdlog::set_level(spdlog::level::from_str(options.log_level));
   try {
     return body();
   } catch (const Error& e) {
-    std::cerr << program << ": " << ErrorKindName(e.kind()) << ": " << e.what() << "\n";
+    PrintErrorLine(program + ": " + ErrorKindName(e.kind()) + ": " + e.what() + "\n");
     return ExitCodeFor(e.kind());
   } catch (const std::bad_alloc&) {
-    std::cerr << program << ": out of memory\n";
+    PrintErrorLine(program + ": out of memory\n");
     return kExitNumeric;
   } catch (const std::exception& e) {
-    std::cerr << program << ": internal error: " << e.what() << "\n";
+    PrintErrorLine(program + ": internal error: " + e.what() + "\n");
     return kExitBadInput;
   }
 }
