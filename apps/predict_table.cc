@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <set>
+#include <utility>
 
 #include "cli_common.h"
 #include "core/atomic_file.h"
@@ -52,12 +53,12 @@ void SetUnit(const TableFlags& f, const std::vector<model::Ensemble>& models, ev
 // none), the summary printed as Markdown.
 void WriteScales(const TableFlags& f, const std::vector<model::Ensemble>& models, const eval::Table& table,
                  const std::vector<eval::TestClip>& clips,
-                 const std::vector<std::vector<std::vector<eval::CaseResult>>>& cases) {
+                 std::vector<std::vector<std::vector<eval::CaseResult>>> cases) {
   int present = 0;
   for (const eval::TestClip& c : clips) present += c.missing ? 0 : 1;
   const std::string fitted_on = std::filesystem::path(f.clips).filename().string() + ", " + f.protocol + " protocol, " +
                                 std::to_string(present) + " clips";
-  const std::vector<eval::ScaleFit> fits = eval::FitScales(table.models, clips, cases, fitted_on);
+  const std::vector<eval::ScaleFit> fits = eval::FitScales(table.models, clips, std::move(cases), fitted_on);
   AtomicOutputs outputs;
   std::vector<std::string> paths;
   for (std::size_t k = 0; k < models.size(); ++k) {
@@ -122,7 +123,7 @@ int RunTable(const TableFlags& f) {
       models, clips, options, [](const std::string& line) { spdlog::info("{}", line); },
       f.fit_scale_dir.empty() ? nullptr : &cases);
   std::cout << eval::FormatMarkdown(table, f.calibration);
-  if (!f.fit_scale_dir.empty()) WriteScales(f, models, table, clips, cases);
+  if (!f.fit_scale_dir.empty()) WriteScales(f, models, table, clips, std::move(cases));
   std::filesystem::create_directories(f.out_dir);
   AtomicOutputs outputs;  // both or neither
   outputs.Add(f.out_dir + "/table.csv", eval::FormatCsv(table));

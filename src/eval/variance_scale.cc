@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "core/error.h"
 #include "core/text.h"
@@ -108,7 +109,7 @@ CrossFitted CrossFit(const std::vector<ClipCases>& clips) {
 }
 
 std::vector<ScaleFit> FitScales(const std::vector<std::string>& columns, const std::vector<TestClip>& clips,
-                                const std::vector<std::vector<std::vector<CaseResult>>>& model_cases,
+                                std::vector<std::vector<std::vector<CaseResult>>> model_cases,
                                 const std::string& fitted_on) {
   if (model_cases.size() != columns.size()) throw Error(ErrorKind::kUsage, "", "one case list per model column");
   std::vector<ScaleFit> fits;
@@ -118,9 +119,9 @@ std::vector<ScaleFit> FitScales(const std::vector<std::string>& columns, const s
     std::vector<ClipCases> per_clip;
     for (std::size_t i = 0; i < clips.size() && i < model_cases[k].size(); ++i) {
       if (clips[i].missing) continue;
-      per_clip.push_back(model_cases[k][i]);
-      fit.clips.push_back(clips[i].name);
       for (const CaseResult& r : model_cases[k][i]) fit.scale.values += static_cast<long>(r.truth.rows());
+      per_clip.push_back(std::move(model_cases[k][i]));  // moved, not copied
+      fit.clips.push_back(clips[i].name);
     }
     fit.cross = CrossFit(per_clip);
     fit.scale.factors = FitVarianceScale(per_clip);

@@ -56,10 +56,10 @@ struct ScaleFit {
   CrossFitted cross;               // its leave-one-clip-out score
   std::vector<std::string> clips;  // the present clips, in the table's order
 };
-// For every model column of a RunTable (its column names, clips and model_cases): the scale and
-// its cross-fitted score.
+// For every model column of a RunTable (its column names, clips and model_cases, taken over): the
+// scale and its cross-fitted score.
 std::vector<ScaleFit> FitScales(const std::vector<std::string>& columns, const std::vector<TestClip>& clips,
-                                const std::vector<std::vector<std::vector<CaseResult>>>& model_cases,
+                                std::vector<std::vector<std::vector<CaseResult>>> model_cases,
                                 const std::string& fitted_on);
 // The Markdown section "Variance scale fitted on these clips": per column the coverage and NLPD as
 // predicted and leaving one clip out, the factors' medians over the angles, their velocities and
